@@ -1,0 +1,85 @@
+# tmusim — one top-level Makefile.
+# Targets: all (default: ./tmusim and the static libraries), test, run, asan,
+# clean. Include paths enforce the module dependencies: memsim/ sees only
+# itself, tmu/ sees memsim/, traces/ sees only itself, cli/ and tests/ see all.
+
+CC       ?= cc
+BUILD    ?= build
+OPT      ?= -O2 -g
+SAN      ?=
+VERSION  := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+CSTD      = -std=c11
+WARN      = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
+            -Wmissing-prototypes -Werror
+CPPFLAGS += -D_XOPEN_SOURCE=700 -DTMUSIM_VERSION='"$(VERSION)"' -MMD -MP
+CFLAGS   += $(CSTD) $(WARN) $(OPT) $(SAN)
+LDFLAGS  += $(SAN)
+LDLIBS    = -lm -lpthread
+
+MEMSIM_SRC := $(wildcard memsim/*.c)
+TMU_SRC    := $(wildcard tmu/*.c)
+TRACES_SRC := $(wildcard traces/*.c)
+CLI_SRC    := $(filter-out cli/main.c,$(wildcard cli/*.c))
+TEST_SRC   := $(wildcard tests/*.c)
+
+obj = $(patsubst %.c,$(BUILD)/%.o,$(1))
+
+LIB_MEMSIM := $(BUILD)/libmemsim.a
+LIB_TMU    := $(BUILD)/libtmu.a
+LIB_TRACES := $(BUILD)/libtraces.a
+LIB_CLI    := $(BUILD)/libtmusim_cli.a
+LIBS_ALL   := $(LIB_CLI) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
+
+BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
+TESTS := $(BUILD)/tmusim_tests
+
+.PHONY: all test run asan clean bench
+all: $(BIN) $(LIBS_ALL)
+
+$(BUILD)/memsim/%.o: memsim/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Imemsim -c $< -o $@
+$(BUILD)/tmu/%.o: tmu/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -c $< -o $@
+$(BUILD)/traces/%.o: traces/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -c $< -o $@
+$(BUILD)/cli/%.o: cli/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+$(BUILD)/tests/%.o: tests/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+
+$(LIB_MEMSIM): $(call obj,$(MEMSIM_SRC))
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+$(LIB_TMU): $(call obj,$(TMU_SRC))
+	rm -f $@ && ar rcs $@ $^
+$(LIB_TRACES): $(call obj,$(TRACES_SRC))
+	rm -f $@ && ar rcs $@ $^
+$(LIB_CLI): $(call obj,$(CLI_SRC))
+	rm -f $@ && ar rcs $@ $^
+
+$(BIN): $(call obj,cli/main.c) $(LIBS_ALL)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+$(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# The tests run from the top level: they read tests/data and ../shared/textures
+# and write only below $(BUILD)/testtmp.
+test: $(TESTS) $(BIN)
+	TMUSIM_TEST_TMP=$(BUILD)/testtmp ./$(TESTS)
+
+run: $(BIN)
+	./$(BIN) run --out out
+
+asan:
+	$(MAKE) BUILD=build/asan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
+	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all" test
+
+clean:
+	rm -rf build out tmusim
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,440 @@
+/*
+ * cli_config.c — the key table, value parsing, INI reading and echo.
+ */
+#include "cli_config.h"
+
+#include "tmu_texture.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER };
+
+struct key {
+	const char *name;
+	enum ktype type;
+	size_t off;
+	double lo, hi;              /* K_U32, K_DOUBLE: inclusive range */
+	const char *const *names;   /* K_ENUM, K_ORDER */
+	int count;
+	size_t size;                /* K_STRING: buffer size */
+	const char *doc;
+};
+
+static const char *const texformat_names[CLI_TEXFORMAT_COUNT] = {
+	"auto", "r8_unorm", "rgba8_unorm", "rgba8_srgb",
+};
+
+/* Enum fields are written through int pointers. */
+_Static_assert(sizeof(enum tmu_filter) == sizeof(int), "enum size");
+_Static_assert(sizeof(enum trace_scene_kind) == sizeof(int), "enum size");
+
+#define F(field) offsetof(struct cli_config, field)
+#define ENUMK(n, field, arr, cnt, doc) { n, K_ENUM, F(field), 0, 0, arr, cnt, 0, doc }
+
+static const struct key keys[] = {
+	ENUMK("scene.name", scene.name, trace_scene_names, TRACE_SCENE_KIND_COUNT,
+	      "built-in scene (docs/architecture.md gives the exact geometry)"),
+	{ "scene.width", K_U32, F(scene.width), 1, TRACE_MAX_SCREEN, NULL, 0, 0,
+	  "screen width, pixels" },
+	{ "scene.height", K_U32, F(scene.height), 1, TRACE_MAX_SCREEN, NULL, 0, 0,
+	  "screen height, pixels" },
+	{ "scene.far", K_DOUBLE, F(scene.far), 1e-6, 1e6, NULL, 0, 0,
+	  "plane, plane45: pixels whose hit point lies farther than this (world units) get the sky" },
+	{ "scene.zoom", K_DOUBLE, F(scene.zoom), 1e-4, 1e4, NULL, 0, 0,
+	  "quad: texels per pixel (< 1 magnifies, > 1 minifies)" },
+	{ "scene.rotate_deg", K_DOUBLE, F(scene.rotate_deg), -3600, 3600, NULL, 0, 0,
+	  "quad: rotation about the screen centre, degrees" },
+	{ "raster.order", K_ORDER, F(raster.kind), 0, 0, trace_order_names,
+	  TRACE_ORDER_KIND_COUNT, 0,
+	  "pixel order: scanline, or tiled (NxN tiles, 2x2 quads inside); 'tiled:N' also sets raster.tile" },
+	{ "raster.tile", K_U32, F(raster.tile), 2, 256, NULL, 0, 0,
+	  "tile side of the tiled order, pixels, even" },
+	{ "texture.source", K_STRING, F(texture.source), 0, 0, NULL, 0, CLI_PATH_MAX,
+	  "checker[:N], grid[:N], mipcolors, noise[:SEED], or a .pgm/.ppm/.pam file" },
+	{ "texture.size", K_U32, F(texture.size), 1, TMU_MAX_DIM, NULL, 0, 0,
+	  "procedural textures: texels per side" },
+	ENUMK("texture.format", texture.format, texformat_names, CLI_TEXFORMAT_COUNT,
+	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files"),
+	ENUMK("sampler.filter", sampler.filter, tmu_filter_names, TMU_FILTER_COUNT,
+	      "texture filter"),
+	ENUMK("sampler.wrap_s", sampler.wrap_s, tmu_wrap_names, TMU_WRAP_COUNT,
+	      "wrap mode along s"),
+	ENUMK("sampler.wrap_t", sampler.wrap_t, tmu_wrap_names, TMU_WRAP_COUNT,
+	      "wrap mode along t"),
+	ENUMK("sampler.mip", sampler.mip, tmu_mip_names, TMU_MIP_COUNT,
+	      "level selection of nearest and bilinear: none (level 0) or nearest (GL *_MIPMAP_NEAREST)"),
+	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
+	  "added to the LOD before clamping, levels" },
+	{ "out.dir", K_STRING, F(out.dir), 0, 0, NULL, 0, CLI_PATH_MAX,
+	  "output folder (created if missing)" },
+};
+
+#define NKEYS (sizeof(keys) / sizeof(keys[0]))
+
+void cli_config_default(struct cli_config *cfg)
+{
+	memset(cfg, 0, sizeof(*cfg));
+	trace_scene_config_default(&cfg->scene);
+	trace_order_config_default(&cfg->raster);
+	tmu_sampler_config_default(&cfg->sampler);
+	strcpy(cfg->texture.source, "checker:16");
+	cfg->texture.size = 512;
+	cfg->texture.format = CLI_TEXFORMAT_AUTO;
+	strcpy(cfg->out.dir, "out");
+}
+
+int cli_config_check(const struct cli_config *cfg, char *err, size_t errlen)
+{
+	if (trace_scene_config_check(&cfg->scene, err, errlen) < 0 ||
+	    trace_order_config_check(&cfg->raster, err, errlen) < 0 ||
+	    tmu_sampler_config_check(&cfg->sampler, err, errlen) < 0)
+		return -1;
+	if (!cfg->texture.source[0]) {
+		snprintf(err, errlen, "texture.source: empty (expected a procedural spec or a file)");
+		return -1;
+	}
+	if (!cfg->out.dir[0]) {
+		snprintf(err, errlen, "out.dir: empty (expected a folder)");
+		return -1;
+	}
+	return 0;
+}
+
+static const struct key *find_key(const char *name)
+{
+	for (size_t i = 0; i < NKEYS; i++)
+		if (strcmp(keys[i].name, name) == 0)
+			return &keys[i];
+	return NULL;
+}
+
+static void enum_expected(const struct key *k, char *buf, size_t n)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int i = 0; i < k->count && used + 1 < n; i++) {
+		int w = snprintf(buf + used, n - used, "%s%s", i ? "|" : "", k->names[i]);
+		if (w < 0)
+			break;
+		used += (size_t)w;
+	}
+	if (k->type == K_ORDER && used + 1 < n)
+		snprintf(buf + used, n - used, "|tiled:N");
+}
+
+static int parse_u32(const char *v, double lo, double hi, uint32_t *out)
+{
+	if (*v < '0' || *v > '9')
+		return -1;
+	errno = 0;
+	char *end;
+	unsigned long long x = strtoull(v, &end, 10);
+	if (errno || *end != '\0' || (double)x < lo || (double)x > hi)
+		return -1;
+	*out = (uint32_t)x;
+	return 0;
+}
+
+static int parse_double(const char *v, double lo, double hi, double *out)
+{
+	if (!*v)
+		return -1;
+	errno = 0;
+	char *end;
+	double x = strtod(v, &end);
+	if (errno || *end != '\0' || !isfinite(x) || x < lo || x > hi)
+		return -1;
+	*out = x;
+	return 0;
+}
+
+static int parse_enum(const struct key *k, const char *v, int *out)
+{
+	for (int i = 0; i < k->count; i++) {
+		if (strcmp(v, k->names[i]) == 0) {
+			*out = i;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+int cli_config_set(struct cli_config *cfg, const char *name, const char *value,
+		   const char *where, char *err, size_t errlen)
+{
+	const struct key *k = find_key(name);
+	char expect[256];
+	if (!k) {
+		snprintf(err, errlen, "%s: %s: unknown key (tmusim --help lists the keys)", where, name);
+		return -1;
+	}
+	char *field = (char *)cfg + k->off;
+	switch (k->type) {
+	case K_U32:
+		if (parse_u32(value, k->lo, k->hi, (uint32_t *)field) == 0)
+			return 0;
+		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
+		break;
+	case K_DOUBLE:
+		if (parse_double(value, k->lo, k->hi, (double *)field) == 0)
+			return 0;
+		snprintf(expect, sizeof(expect), "a finite number %g..%g", k->lo, k->hi);
+		break;
+	case K_ENUM:
+		if (parse_enum(k, value, (int *)field) == 0)
+			return 0;
+		enum_expected(k, expect, sizeof(expect));
+		break;
+	case K_ORDER: {
+		const char *colon = strchr(value, ':');
+		if (!colon) {
+			if (parse_enum(k, value, (int *)field) == 0)
+				return 0;
+		} else if (strncmp(value, "tiled:", 6) == 0) {
+			uint32_t n;
+			if (parse_u32(colon + 1, 2, 256, &n) == 0 && !(n & 1)) {
+				cfg->raster.kind = TRACE_ORDER_TILED;
+				cfg->raster.tile = n;
+				return 0;
+			}
+		}
+		enum_expected(k, expect, sizeof(expect));
+		strncat(expect, " (N even, 2..256)", sizeof(expect) - strlen(expect) - 1);
+		break;
+	}
+	default: {
+		size_t len = strlen(value);
+		if (len > 0 && len < k->size) {
+			memcpy(field, value, len + 1);
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "1..%zu characters", k->size - 1);
+		break;
+	}
+	}
+	snprintf(err, errlen, "%s: %s: bad value (got \"%.200s\", expected %s)", where, name,
+		 value, expect);
+	return -1;
+}
+
+int cli_config_set_assignment(struct cli_config *cfg, const char *assignment,
+			      const char *where, char *err, size_t errlen)
+{
+	const char *eq = strchr(assignment, '=');
+	if (!eq || eq == assignment) {
+		snprintf(err, errlen, "%s: bad assignment (got \"%.200s\", expected section.key=value)",
+			 where, assignment);
+		return -1;
+	}
+	char name[128];
+	size_t n = (size_t)(eq - assignment);
+	if (n >= sizeof(name)) {
+		snprintf(err, errlen, "%s: key too long (got \"%.60s...\")", where, assignment);
+		return -1;
+	}
+	memcpy(name, assignment, n);
+	name[n] = '\0';
+	return cli_config_set(cfg, name, eq + 1, where, err, errlen);
+}
+
+static char *trim(char *s)
+{
+	while (*s == ' ' || *s == '\t')
+		s++;
+	size_t n = strlen(s);
+	while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+		s[--n] = '\0';
+	return s;
+}
+
+/* Cuts an inline comment: ';' or '#' preceded by whitespace. */
+static void cut_comment(char *s)
+{
+	for (char *p = s + 1; *p; p++) {
+		if ((*p == ';' || *p == '#') && (p[-1] == ' ' || p[-1] == '\t')) {
+			*p = '\0';
+			return;
+		}
+	}
+}
+
+int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
+			 const char *name, char *err, size_t errlen)
+{
+	char section[64] = "";
+	bool skip = false;
+	size_t pos = 0;
+	unsigned lineno = 0;
+	while (pos < len) {
+		size_t end = pos;
+		while (end < len && text[end] != '\n')
+			end++;
+		lineno++;
+		char line[2048], where[CLI_PATH_MAX + 32];
+		snprintf(where, sizeof(where), "%s:%u", name, lineno);
+		if (end - pos >= sizeof(line)) {
+			snprintf(err, errlen, "%s: line too long (limit %zu bytes)", where,
+				 sizeof(line) - 1);
+			return -1;
+		}
+		memcpy(line, text + pos, end - pos);
+		line[end - pos] = '\0';
+		pos = end + 1;
+		char *s = trim(line);
+		if (!*s || *s == ';' || *s == '#')
+			continue;
+		if (*s == '[') {
+			char *close = strchr(s, ']');
+			if (!close || trim(close + 1)[0] != '\0') {
+				snprintf(err, errlen, "%s: bad section header (got \"%.100s\", expected [section])",
+					 where, s);
+				return -1;
+			}
+			*close = '\0';
+			char *sec = trim(s + 1);
+			if (!*sec || strlen(sec) >= sizeof(section)) {
+				snprintf(err, errlen, "%s: bad section name (got \"%.100s\")", where, sec);
+				return -1;
+			}
+			strcpy(section, sec);
+			skip = strncmp(section, "result", 6) == 0 &&
+			       (section[6] == '\0' || section[6] == '.');
+			continue;
+		}
+		if (skip)
+			continue;
+		cut_comment(s);
+		char *eq = strchr(s, '=');
+		if (!eq) {
+			snprintf(err, errlen, "%s: expected key = value (got \"%.100s\")", where, s);
+			return -1;
+		}
+		*eq = '\0';
+		char *k = trim(s), *v = trim(eq + 1);
+		char full[192];
+		if (!*section) {
+			snprintf(err, errlen, "%s: %s: key outside a [section]", where, k);
+			return -1;
+		}
+		if (snprintf(full, sizeof(full), "%s.%s", section, k) >= (int)sizeof(full)) {
+			snprintf(err, errlen, "%s: key too long", where);
+			return -1;
+		}
+		if (cli_config_set(cfg, full, v, where, err, errlen) < 0)
+			return -1;
+	}
+	return 0;
+}
+
+int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		snprintf(err, errlen, "%s: cannot open (%s)", path, strerror(errno));
+		return -1;
+	}
+	size_t cap = 1 << 20, len = 0;
+	char *buf = malloc(cap);
+	int rc = -1;
+	if (!buf) {
+		snprintf(err, errlen, "%s: out of memory", path);
+		goto out_close;
+	}
+	len = fread(buf, 1, cap, f);
+	if (ferror(f)) {
+		snprintf(err, errlen, "%s: read error", path);
+		goto out_free;
+	}
+	if (len == cap) {
+		snprintf(err, errlen, "%s: configuration file too large (limit %zu bytes)", path, cap - 1);
+		goto out_free;
+	}
+	if (memchr(buf, '\0', len)) {
+		snprintf(err, errlen, "%s: binary data in a configuration file", path);
+		goto out_free;
+	}
+	rc = cli_config_parse_ini(cfg, buf, len, path, err, errlen);
+out_free:
+	free(buf);
+out_close:
+	fclose(f);
+	return rc;
+}
+
+size_t cli_config_key_count(void)
+{
+	return NKEYS;
+}
+
+const char *cli_config_key_name(size_t i)
+{
+	return i < NKEYS ? keys[i].name : NULL;
+}
+
+const char *cli_config_key_doc(size_t i)
+{
+	return i < NKEYS ? keys[i].doc : NULL;
+}
+
+const char *cli_config_key_type(size_t i)
+{
+	if (i >= NKEYS)
+		return NULL;
+	switch (keys[i].type) {
+	case K_U32: return "int";
+	case K_DOUBLE: return "float";
+	case K_STRING: return "string";
+	default: return "enum";
+	}
+}
+
+static void format_double(double v, char *buf, size_t n)
+{
+	snprintf(buf, n, "%.15g", v);
+	if (strtod(buf, NULL) != v)
+		snprintf(buf, n, "%.17g", v);
+}
+
+void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, size_t n)
+{
+	const struct key *k = &keys[i];
+	const char *field = (const char *)cfg + k->off;
+	int e;
+	switch (k->type) {
+	case K_U32:
+		snprintf(buf, n, "%u", *(const uint32_t *)field);
+		break;
+	case K_DOUBLE:
+		format_double(*(const double *)field, buf, n);
+		break;
+	case K_ENUM:
+	case K_ORDER:
+		e = *(const int *)field;
+		snprintf(buf, n, "%s", (e >= 0 && e < k->count) ? k->names[e] : "?");
+		break;
+	default:
+		snprintf(buf, n, "%s", field);
+		break;
+	}
+}
+
+void cli_config_write_ini(const struct cli_config *cfg, FILE *f)
+{
+	char cur[64] = "";
+	for (size_t i = 0; i < NKEYS; i++) {
+		const char *dot = strchr(keys[i].name, '.');
+		size_t sl = (size_t)(dot - keys[i].name);
+		if (strlen(cur) != sl || strncmp(cur, keys[i].name, sl) != 0) {
+			memcpy(cur, keys[i].name, sl);
+			cur[sl] = '\0';
+			fprintf(f, "%s[%s]\n", i ? "\n" : "", cur);
+		}
+		char val[CLI_PATH_MAX + 8];
+		cli_config_key_format(cfg, i, val, sizeof(val));
+		fprintf(f, "%s = %s\n", dot + 1, val);
+	}
+}

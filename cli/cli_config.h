@@ -1,0 +1,84 @@
+/*
+ * cli_config.h — the resolved configuration of a run and its keys.
+ *
+ * One table of keys (section.key = field name) drives parsing of INI files and
+ * --set, the echo of the resolved configuration at the top of every report,
+ * --help, and docs/config.md (a test checks that the doc lists every key).
+ * Precedence: defaults, then --config files in order, then --set and the
+ * shortcut flags in command-line order.
+ */
+#ifndef CLI_CONFIG_H
+#define CLI_CONFIG_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tmu_format.h"
+#include "tmu_sampler.h"
+#include "trace_order.h"
+#include "trace_scene.h"
+
+#define CLI_PATH_MAX 1024
+
+/* texture.format: "auto" picks rgba8_srgb for colour and procedural
+ * textures and r8_unorm for P5 grey files. */
+enum cli_texformat {
+	CLI_TEXFORMAT_AUTO,
+	CLI_TEXFORMAT_R8_UNORM,
+	CLI_TEXFORMAT_RGBA8_UNORM,
+	CLI_TEXFORMAT_RGBA8_SRGB,
+	CLI_TEXFORMAT_COUNT
+};
+
+struct cli_texture_config {
+	char source[CLI_PATH_MAX];  /* procedural spec or netpbm file path */
+	uint32_t size;              /* procedural textures: texels per side */
+	enum cli_texformat format;
+};
+
+struct cli_out_config {
+	char dir[CLI_PATH_MAX];     /* output folder */
+};
+
+struct cli_config {
+	struct trace_scene_config scene;
+	struct trace_order_config raster;
+	struct tmu_sampler_config sampler;
+	struct cli_texture_config texture;
+	struct cli_out_config out;
+};
+
+void cli_config_default(struct cli_config *cfg);
+/* Whole-configuration check after parsing; err names the key. */
+int cli_config_check(const struct cli_config *cfg, char *err, size_t errlen);
+
+/*
+ * Sets one key from its text value. `where` prefixes errors ("--set",
+ * "run.ini:12"). Errors read: where: section.key: problem (got X, expected Y).
+ */
+int cli_config_set(struct cli_config *cfg, const char *key, const char *value,
+		   const char *where, char *err, size_t errlen);
+/* Parses "section.key=value" (as given to --set). */
+int cli_config_set_assignment(struct cli_config *cfg, const char *assignment,
+			      const char *where, char *err, size_t errlen);
+/* Reads an INI file: [section] headers, key = value lines, ';' and '#'
+ * comments (whole lines, or after whitespace); [result.*] sections (as in a
+ * report.txt) are skipped, so a report is a valid configuration. */
+int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen);
+/* The same on text held in memory; `name` is used in messages. */
+int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
+			 const char *name, char *err, size_t errlen);
+
+/* Number of keys, and the name, type, default and doc of key i. */
+size_t cli_config_key_count(void);
+const char *cli_config_key_name(size_t i);
+const char *cli_config_key_doc(size_t i);
+const char *cli_config_key_type(size_t i);   /* "int", "float", "enum a|b", "string" */
+/* Formats key i's value in cfg (round-trips through cli_config_set). */
+void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, size_t n);
+
+/* Writes the configuration as INI sections (report.txt, --config files). */
+void cli_config_write_ini(const struct cli_config *cfg, FILE *f);
+
+#endif

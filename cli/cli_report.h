@@ -1,0 +1,23 @@
+/*
+ * cli_report.h — report.txt (INI-style; the resolved configuration first, so
+ * the file is itself a valid --config) and report.json, and the short stdout
+ * summary. Reports hold no wall-clock figures, so they are bit-identical
+ * across runs of the same input and configuration.
+ */
+#ifndef CLI_REPORT_H
+#define CLI_REPORT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "cli_config.h"
+#include "cli_sim.h"
+
+int cli_report_write_txt(const char *path, const char *command, const struct cli_config *cfg,
+			 const struct cli_sim_result *res, char *err, size_t errlen);
+int cli_report_write_json(const char *path, const char *command, const struct cli_config *cfg,
+			  const struct cli_sim_result *res, char *err, size_t errlen);
+void cli_report_summary(FILE *out, const struct cli_config *cfg,
+			const struct cli_sim_result *res);
+
+#endif

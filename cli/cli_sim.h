@@ -1,0 +1,42 @@
+/*
+ * cli_sim.h — the functional simulation loop shared by the commands: a
+ * stream of requests through a texture unit into an image and counters.
+ */
+#ifndef CLI_SIM_H
+#define CLI_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cli_config.h"
+#include "tmu_stats.h"
+#include "tmu_texture.h"
+
+struct cli_texture_info {
+	char source[CLI_PATH_MAX];
+	enum tmu_format format;
+	uint32_t width, height;
+	unsigned levels;
+};
+
+struct cli_sim_result {
+	uint32_t width, height;      /* screen */
+	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
+	uint64_t screen_pixels;      /* width * height */
+	uint64_t covered_pixels;     /* pixels that received a request */
+	struct tmu_stats tmu;
+	struct cli_texture_info texture;
+};
+
+/* Loads or generates the texture named by the configuration (with its mip
+ * chain). NULL with a reason naming the file or spec. */
+struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
+				     char *err, size_t errlen);
+
+/* Renders the configured scene. Returns 0, or -1 with a reason. The result's
+ * image is owned by the caller (cli_sim_result_free). */
+int cli_sim_run(const struct cli_config *cfg, const struct tmu_texture *tex,
+		struct cli_sim_result *res, char *err, size_t errlen);
+void cli_sim_result_free(struct cli_sim_result *res);
+
+#endif

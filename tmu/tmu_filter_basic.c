@@ -1,0 +1,55 @@
+/*
+ * tmu_filter_basic.c — nearest, bilinear and trilinear planners
+ * (FILTERS.md section 2).
+ */
+#include "tmu_filters.h"
+
+#include <math.h>
+
+double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias)
+{
+	if (!(fp->pmax > 0.0))
+		return -1024.0;
+	return log2(fp->pmax) + lod_bias;
+}
+
+unsigned tmu_level_nearest(double lambda, unsigned levels)
+{
+	if (!(lambda > 0.5))
+		return 0;
+	double l = ceil(lambda + 0.5) - 1.0;
+	if (l >= (double)(levels - 1))
+		return levels - 1;
+	return (unsigned)l;
+}
+
+static unsigned select_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp)
+{
+	if (ctx->smp->mip == TMU_MIP_NONE)
+		return 0;
+	return tmu_level_nearest(tmu_lod_isotropic(fp, ctx->smp->lod_bias), ctx->tex->levels);
+}
+
+void tmu_plan_nearest(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+		      double s, double t, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_point(plan, ctx->tex, ctx->smp, select_level(ctx, fp), s, t, 1.0f, 0);
+}
+
+void tmu_plan_bilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			      double s, double t, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_bilinear(plan, ctx->tex, ctx->smp, select_level(ctx, fp), s, t, 1.0f, 0);
+}
+
+void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			       double s, double t, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	tmu_plan_trilinear(plan, ctx->tex, ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias),
+			   s, t, 1.0f, 0);
+}

@@ -1,0 +1,99 @@
+/*
+ * tmu_format.c — format names, sizes and the exact 8-bit decode tables.
+ * The tables are computed once (pthread_once) in double precision from the
+ * IEC 61966-2-1 piecewise curve and then only read.
+ */
+#include "tmu_format.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <string.h>
+
+static const char *const format_names[TMU_FORMAT_COUNT] = {
+	"r8_unorm", "rgba8_unorm", "rgba8_srgb",
+};
+
+static float unorm_table[256];
+static float srgb_table[256];
+static pthread_once_t tables_once = PTHREAD_ONCE_INIT;
+
+static double srgb_decode(double c)
+{
+	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+static double srgb_encode(double l)
+{
+	return l <= 0.0031308 ? 12.92 * l : 1.055 * pow(l, 1.0 / 2.4) - 0.055;
+}
+
+static void build_tables(void)
+{
+	for (int i = 0; i < 256; i++) {
+		unorm_table[i] = (float)(i / 255.0);
+		srgb_table[i] = (float)srgb_decode(i / 255.0);
+	}
+}
+
+const char *tmu_format_name(enum tmu_format f)
+{
+	return (unsigned)f < TMU_FORMAT_COUNT ? format_names[f] : "?";
+}
+
+int tmu_format_parse(const char *name, enum tmu_format *out)
+{
+	for (int i = 0; i < TMU_FORMAT_COUNT; i++) {
+		if (strcmp(name, format_names[i]) == 0) {
+			*out = (enum tmu_format)i;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+unsigned tmu_format_bytes(enum tmu_format f)
+{
+	return f == TMU_FORMAT_R8_UNORM ? 1u : 4u;
+}
+
+bool tmu_format_is_srgb(enum tmu_format f)
+{
+	return f == TMU_FORMAT_RGBA8_SRGB;
+}
+
+const float *tmu_unorm8_table(void)
+{
+	pthread_once(&tables_once, build_tables);
+	return unorm_table;
+}
+
+const float *tmu_srgb8_table(void)
+{
+	pthread_once(&tables_once, build_tables);
+	return srgb_table;
+}
+
+const float *tmu_format_decode_table(enum tmu_format f)
+{
+	return tmu_format_is_srgb(f) ? tmu_srgb8_table() : tmu_unorm8_table();
+}
+
+uint8_t tmu_srgb_encode8(float linear)
+{
+	double l = linear;
+	if (!(l > 0.0))          /* also maps NaN to 0 */
+		return 0;
+	if (l >= 1.0)
+		return 255;
+	return (uint8_t)floor(srgb_encode(l) * 255.0 + 0.5);
+}
+
+uint8_t tmu_unorm_encode8(float v)
+{
+	double d = v;
+	if (!(d > 0.0))
+		return 0;
+	if (d >= 1.0)
+		return 255;
+	return (uint8_t)floor(d * 255.0 + 0.5);
+}

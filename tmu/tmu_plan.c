@@ -1,0 +1,178 @@
+/*
+ * tmu_plan.c — tap-plan storage, the lookups every filter is built from
+ * (point, bilinear, trilinear), and the shared executor.
+ */
+#include "tmu_plan.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Texel coordinates beyond this are clamped before floor() so that the int64
+ * conversion is defined; wrap modes make the clamp invisible. */
+#define COORD_LIMIT 4.0e15
+
+void tmu_plan_init(struct tmu_plan *p)
+{
+	memset(p, 0, sizeof(*p));
+}
+
+void tmu_plan_free(struct tmu_plan *p)
+{
+	free(p->taps);
+	free(p->ops);
+	tmu_plan_init(p);
+}
+
+void tmu_plan_reset(struct tmu_plan *p)
+{
+	p->n_taps = p->n_ops = 0;
+	p->n_samples = p->n_probes = 0;
+	p->n_bilinear = p->n_point = 0;
+	p->oom = false;
+}
+
+/* Makes room for one more op of `count` taps; false (and oom set) on failure. */
+static bool reserve(struct tmu_plan *p, uint32_t count)
+{
+	if (p->n_taps + count > p->cap_taps) {
+		uint32_t cap = p->cap_taps ? p->cap_taps * 2 : 256;
+		if (cap > (1u << 28)) {
+			p->oom = true;
+			return false;
+		}
+		struct tmu_tap *t = realloc(p->taps, sizeof(*t) * cap);
+		if (!t) {
+			p->oom = true;
+			return false;
+		}
+		p->taps = t;
+		p->cap_taps = cap;
+	}
+	if (p->n_ops + 1 > p->cap_ops) {
+		uint32_t cap = p->cap_ops ? p->cap_ops * 2 : 64;
+		if (cap > (1u << 28)) {
+			p->oom = true;
+			return false;
+		}
+		struct tmu_op *o = realloc(p->ops, sizeof(*o) * cap);
+		if (!o) {
+			p->oom = true;
+			return false;
+		}
+		p->ops = o;
+		p->cap_ops = cap;
+	}
+	return true;
+}
+
+uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
+{
+	int64_t m;
+	switch (mode) {
+	case TMU_WRAP_CLAMP:
+		return i < 0 ? 0 : i >= (int64_t)n ? n - 1 : (uint32_t)i;
+	case TMU_WRAP_MIRROR:
+		m = i % (2 * (int64_t)n);
+		if (m < 0)
+			m += 2 * (int64_t)n;
+		return (uint32_t)(m < (int64_t)n ? m : 2 * (int64_t)n - 1 - m);
+	default:
+		m = i % (int64_t)n;
+		return (uint32_t)(m < 0 ? m + n : m);
+	}
+}
+
+static double clamp_coord(double u)
+{
+	if (!(u > -COORD_LIMIT))    /* also NaN */
+		return -COORD_LIMIT;
+	return u < COORD_LIMIT ? u : COORD_LIMIT;
+}
+
+void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
+		    const struct tmu_sampler_config *smp, unsigned level,
+		    double s, double t, float weight, uint16_t probe)
+{
+	if (!reserve(p, 1))
+		return;
+	const struct tmu_level *l = &tex->level[level];
+	double u = clamp_coord(s * l->width), v = clamp_coord(t * l->height);
+	struct tmu_tap *tap = &p->taps[p->n_taps];
+	tap->x = tmu_wrap_coord((int64_t)floor(u), l->width, smp->wrap_s);
+	tap->y = tmu_wrap_coord((int64_t)floor(v), l->height, smp->wrap_t);
+	tap->weight = weight;
+	tap->level = level;
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
+	p->n_taps += 1;
+	p->n_point++;
+}
+
+void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+		       const struct tmu_sampler_config *smp, unsigned level,
+		       double s, double t, float weight, uint16_t probe)
+{
+	if (!reserve(p, 4))
+		return;
+	const struct tmu_level *l = &tex->level[level];
+	double u = clamp_coord(s * l->width - 0.5), v = clamp_coord(t * l->height - 0.5);
+	double fu = floor(u), fv = floor(v);
+	double a = u - fu, b = v - fv;
+	int64_t i0 = (int64_t)fu, j0 = (int64_t)fv;
+	uint32_t x0 = tmu_wrap_coord(i0, l->width, smp->wrap_s);
+	uint32_t x1 = tmu_wrap_coord(i0 + 1, l->width, smp->wrap_s);
+	uint32_t y0 = tmu_wrap_coord(j0, l->height, smp->wrap_t);
+	uint32_t y1 = tmu_wrap_coord(j0 + 1, l->height, smp->wrap_t);
+	struct tmu_tap *q = &p->taps[p->n_taps];
+	double w = weight;
+	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level };
+	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level };
+	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level };
+	q[3] = (struct tmu_tap){ x1, y1, (float)(w * a * b), level };
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
+	p->n_taps += 4;
+	p->n_bilinear++;
+}
+
+void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+			const struct tmu_sampler_config *smp, double lambda,
+			double s, double t, float weight, uint16_t probe)
+{
+	double top = (double)(tex->levels - 1);
+	p->n_samples++;
+	if (!(lambda > 0.0)) {          /* magnification, or NaN */
+		tmu_plan_bilinear(p, tex, smp, 0, s, t, weight, probe);
+		return;
+	}
+	if (lambda >= top) {
+		tmu_plan_bilinear(p, tex, smp, tex->levels - 1, s, t, weight, probe);
+		return;
+	}
+	double l0 = floor(lambda);
+	double f = lambda - l0;
+	unsigned k = (unsigned)l0;
+	if (f == 0.0) {
+		tmu_plan_bilinear(p, tex, smp, k, s, t, weight, probe);
+		return;
+	}
+	tmu_plan_bilinear(p, tex, smp, k, s, t, (float)(weight * (1.0 - f)), probe);
+	tmu_plan_bilinear(p, tex, smp, k + 1, s, t, (float)(weight * f), probe);
+}
+
+void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
+		      float rgba[4])
+{
+	double acc[4] = { 0, 0, 0, 0 };
+	for (uint32_t i = 0; i < p->n_taps; i++) {
+		const struct tmu_tap *tap = &p->taps[i];
+		float c[4];
+		tmu_texel_fetch(tex, tap->level, tap->x, tap->y, c);
+		double w = tap->weight;
+		acc[0] += w * c[0];
+		acc[1] += w * c[1];
+		acc[2] += w * c[2];
+		acc[3] += w * c[3];
+	}
+	for (int c = 0; c < 4; c++)
+		rgba[c] = (float)acc[c];
+}

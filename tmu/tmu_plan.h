@@ -1,0 +1,76 @@
+/*
+ * tmu_plan.h — the tap plan: the fixed sequence of texel reads a filter turns
+ * one request into, grouped into operations.
+ *
+ * A tap is one weighted texel read (level, x, y, weight), with x and y already
+ * wrapped into the level. Taps are grouped into ops: a bilinear op is the 2x2
+ * quad of one bilinear lookup (4 taps, order (x0,y0) (x1,y0) (x0,y1) (x1,y1));
+ * a point op is one texel (nearest filtering, EWA). Ops are what the memory
+ * model coalesces and what the timed pipeline issues at its rate. Weights of a
+ * plan sum to 1 (within float rounding); the executor needs no normalisation.
+ * A lookup (sample) is one nearest/bilinear/trilinear evaluation at one
+ * position; a probe is one anisotropic probe (a line of lookups). The same plan
+ * drives the image and the memory traffic.
+ */
+#ifndef TMU_PLAN_H
+#define TMU_PLAN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "tmu_sampler.h"
+#include "tmu_texture.h"
+
+struct tmu_tap {
+	uint32_t x, y;      /* texel, wrapped: x < level width, y < level height */
+	float weight;       /* >= 0 for the box and tent filters */
+	uint32_t level;     /* mip level */
+};
+
+struct tmu_op {
+	uint32_t first;     /* index of the first tap */
+	uint16_t count;     /* 4 (bilinear op) or 1 (point op) */
+	uint16_t probe;     /* probe the op belongs to, 0-based */
+};
+
+struct tmu_plan {
+	struct tmu_tap *taps;
+	struct tmu_op *ops;
+	uint32_t n_taps, cap_taps;
+	uint32_t n_ops, cap_ops;
+	uint32_t n_samples;     /* nearest/bilinear/trilinear lookups */
+	uint32_t n_probes;      /* anisotropic probes (1 for isotropic filters) */
+	uint32_t n_bilinear;    /* ops with 4 taps */
+	uint32_t n_point;       /* ops with 1 tap */
+	bool oom;               /* a push failed to grow the arrays */
+};
+
+void tmu_plan_init(struct tmu_plan *p);
+void tmu_plan_free(struct tmu_plan *p);
+/* Empties the plan, keeping its storage. */
+void tmu_plan_reset(struct tmu_plan *p);
+
+/* Wraps a texel index into [0, n) by the wrap mode. */
+uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode);
+
+/* Emits one point op: the texel of the level that contains normalised
+ * (s, t), i.e. (floor(s * width_k), floor(t * height_k)) wrapped, times weight. */
+void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
+		    const struct tmu_sampler_config *smp, unsigned level,
+		    double s, double t, float weight, uint16_t probe);
+/* Emits one bilinear op at normalised (s, t) on a level, times weight. */
+void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+		       const struct tmu_sampler_config *smp, unsigned level,
+		       double s, double t, float weight, uint16_t probe);
+/* Emits a trilinear lookup at LOD lambda (bias already applied; clamped here):
+ * one bilinear op when lambda <= 0, lambda >= levels - 1 or its fraction is 0,
+ * otherwise two blended by the fraction. Counts one sample. */
+void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+			const struct tmu_sampler_config *smp, double lambda,
+			double s, double t, float weight, uint16_t probe);
+
+/* Accumulates a plan: sum of weight * decoded texel, in double. */
+void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
+		      float rgba[4]);
+
+#endif

@@ -1,0 +1,63 @@
+/* tmu_stats.c — the workload histogram. */
+#include "tmu_stats.h"
+
+unsigned tmu_hist_bin(uint64_t v)
+{
+	if (v < TMU_HIST_EXACT)
+		return (unsigned)v;
+	unsigned e = 63u - (unsigned)__builtin_clzll(v);      /* >= 10 */
+	unsigned sub = (unsigned)((v >> (e - 6)) & (TMU_HIST_SUB - 1));
+	return TMU_HIST_EXACT + (e - 10) * TMU_HIST_SUB + sub;
+}
+
+uint64_t tmu_hist_bin_lo(unsigned bin)
+{
+	if (bin < TMU_HIST_EXACT)
+		return bin;
+	unsigned e = (bin - TMU_HIST_EXACT) / TMU_HIST_SUB + 10;
+	unsigned sub = (bin - TMU_HIST_EXACT) % TMU_HIST_SUB;
+	return ((uint64_t)(TMU_HIST_SUB + sub)) << (e - 6);
+}
+
+void tmu_hist_add(struct tmu_hist *h, uint64_t v)
+{
+	h->count++;
+	h->sum += v;
+	if (v > h->max)
+		h->max = v;
+	h->bins[tmu_hist_bin(v)]++;
+}
+
+uint64_t tmu_hist_quantile(const struct tmu_hist *h, double q)
+{
+	if (h->count == 0)
+		return 0;
+	if (q < 0)
+		q = 0;
+	if (q > 1)
+		q = 1;
+	/* Smallest rank r (1-based) with r >= q * count. */
+	double target = q * (double)h->count;
+	uint64_t need = (uint64_t)target;
+	if ((double)need < target)
+		need++;
+	if (need == 0)
+		need = 1;
+	uint64_t cum = 0;
+	for (unsigned i = 0; i < TMU_HIST_BINS; i++) {
+		cum += h->bins[i];
+		if (cum >= need)
+			return tmu_hist_bin_lo(i);
+	}
+	return h->max;
+}
+
+void tmu_hist_merge(struct tmu_hist *a, const struct tmu_hist *b)
+{
+	a->count += b->count;
+	a->sum += b->sum;
+	if (b->max > a->max)
+		a->max = b->max;
+	for (unsigned i = 0; i < TMU_HIST_BINS; i++)
+		a->bins[i] += b->bins[i];
+}

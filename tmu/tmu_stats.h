@@ -1,0 +1,52 @@
+/*
+ * tmu_stats.h — texture-unit counters and per-request workload histograms.
+ *
+ * Conservation laws (tested after every run):
+ *   taps == 4 * bilinear_ops + point_ops      (every tap is one texel read)
+ *   ops == bilinear_ops + point_ops
+ *   hist_bilinear.sum == bilinear_ops, hist_taps.sum == taps,
+ *   hist_*.count == requests
+ * Histograms have exact bins for values below TMU_HIST_EXACT and
+ * TMU_HIST_SUB log-spaced bins per octave above (relative bin width 1/64), so
+ * quantiles above 1023 are bin lower bounds, within 1.6% of the true value.
+ */
+#ifndef TMU_STATS_H
+#define TMU_STATS_H
+
+#include <stdint.h>
+
+#define TMU_HIST_EXACT 1024u
+#define TMU_HIST_SUB   64u
+#define TMU_HIST_BINS  (TMU_HIST_EXACT + 54u * TMU_HIST_SUB)
+
+struct tmu_hist {
+	uint64_t count;          /* values added */
+	uint64_t sum;            /* their sum */
+	uint64_t max;            /* the largest, exact */
+	uint64_t bins[TMU_HIST_BINS];
+};
+
+void tmu_hist_add(struct tmu_hist *h, uint64_t v);
+/* Bin index of a value and the smallest value of a bin. */
+unsigned tmu_hist_bin(uint64_t v);
+uint64_t tmu_hist_bin_lo(unsigned bin);
+/* Smallest bin lower bound v with at least q * count values <= v's bin
+ * (q in [0, 1]); 0 for an empty histogram. */
+uint64_t tmu_hist_quantile(const struct tmu_hist *h, double q);
+/* Adds b into a. */
+void tmu_hist_merge(struct tmu_hist *a, const struct tmu_hist *b);
+
+struct tmu_stats {
+	uint64_t requests;       /* requests filtered */
+	uint64_t bad_requests;   /* of which had NaN/Inf input (stand-in used) */
+	uint64_t probes;         /* anisotropic probes (1 per request for isotropic filters) */
+	uint64_t samples;        /* nearest/bilinear/trilinear lookups */
+	uint64_t ops;            /* bilinear_ops + point_ops */
+	uint64_t bilinear_ops;   /* 2x2 quads */
+	uint64_t point_ops;      /* single-texel reads */
+	uint64_t taps;           /* weighted texel reads = texel_reads */
+	struct tmu_hist hist_bilinear;  /* bilinear ops per request */
+	struct tmu_hist hist_taps;      /* texel reads per request */
+};
+
+#endif

@@ -1,0 +1,180 @@
+/*
+ * tmu_texture.c — texture allocation and mip-chain construction.
+ *
+ * The mip filter is separable and area-weighted: output texel i of a level of
+ * size n_out built from n_in texels covers input interval
+ * [i * n_in / n_out, (i + 1) * n_in / n_out) and each input texel is weighted
+ * by its overlap. For even n_in this is exactly the 2x2 box (weights 1/2, 1/2);
+ * for odd n_in = 2m + 1 each output texel spans 2 + 1/m input texels (three
+ * taps with weights summing to 1), so no input texel is dropped and a
+ * constant texture stays constant. Colour channels are averaged in linear
+ * space for sRGB formats and re-encoded to 8 bits per level; alpha is linear.
+ */
+#include "tmu_texture.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+unsigned tmu_full_levels(uint32_t width, uint32_t height)
+{
+	uint32_t m = width > height ? width : height;
+	unsigned n = 1;
+	while (m > 1) {
+		m >>= 1;
+		n++;
+	}
+	return n;
+}
+
+static uint32_t level_dim(uint32_t d, unsigned k)
+{
+	uint32_t v = d >> k;
+	return v ? v : 1;
+}
+
+int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t errlen)
+{
+	if (width < 1 || height < 1 || width > TMU_MAX_DIM || height > TMU_MAX_DIM) {
+		snprintf(err, errlen, "texture size %ux%u out of range (expected 1..%u per side)",
+			 width, height, TMU_MAX_DIM);
+		return -1;
+	}
+	/* Both sides <= 2^14, so 4 * w * h * 4/3 < 2^32 * 2: fits uint64. */
+	uint64_t bytes = 4ull * width * height * 4 / 3 + 64;
+	if (bytes > TMU_MAX_BYTES) {
+		snprintf(err, errlen, "texture %ux%u needs %llu bytes (limit %llu)",
+			 width, height, (unsigned long long)bytes,
+			 (unsigned long long)TMU_MAX_BYTES);
+		return -1;
+	}
+	return 0;
+}
+
+struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
+				       uint32_t height, unsigned levels,
+				       char *err, size_t errlen)
+{
+	if ((unsigned)format >= TMU_FORMAT_COUNT) {
+		snprintf(err, errlen, "unknown texture format %d", (int)format);
+		return NULL;
+	}
+	if (tmu_texture_size_check(width, height, err, errlen) < 0)
+		return NULL;
+	unsigned full = tmu_full_levels(width, height);
+	if (levels == 0 || levels > full)
+		levels = full;
+	struct tmu_texture *tex = calloc(1, sizeof(*tex));
+	if (!tex)
+		goto out_oom;
+	tex->format = format;
+	tex->width = width;
+	tex->height = height;
+	tex->levels = levels;
+	tex->decode = tmu_format_decode_table(format);
+	tex->decode_alpha = tmu_unorm8_table();
+	unsigned bpp = tmu_format_bytes(format);
+	for (unsigned k = 0; k < levels; k++) {
+		struct tmu_level *l = &tex->level[k];
+		l->width = level_dim(width, k);
+		l->height = level_dim(height, k);
+		l->data = calloc((size_t)l->width * l->height, bpp);
+		if (!l->data)
+			goto out_free_tex;
+	}
+	return tex;
+
+out_free_tex:
+	tmu_texture_destroy(tex);
+out_oom:
+	snprintf(err, errlen, "out of memory for a %ux%u texture", width, height);
+	return NULL;
+}
+
+void tmu_texture_destroy(struct tmu_texture *tex)
+{
+	if (!tex)
+		return;
+	for (unsigned k = 0; k < TMU_MAX_LEVELS; k++)
+		free(tex->level[k].data);
+	free(tex);
+}
+
+/*
+ * Overlap weights of a 1D area-box downsample from n_in to n_out texels:
+ * output i takes inputs first[i] .. first[i] + count[i] - 1 with weights w.
+ * At most 3 inputs per output (n_in / n_out < 3 for a halving).
+ */
+struct box1d {
+	uint32_t first;
+	unsigned count;
+	double w[3];
+};
+
+static void box_weights(uint32_t n_in, uint32_t n_out, struct box1d *b)
+{
+	for (uint32_t i = 0; i < n_out; i++) {
+		/* Interval in units of 1/n_out input texels: [i*n_in, (i+1)*n_in). */
+		uint64_t lo = (uint64_t)i * n_in, hi = lo + n_in;
+		uint32_t j0 = (uint32_t)(lo / n_out);
+		uint32_t j1 = (uint32_t)((hi - 1) / n_out);
+		b[i].first = j0;
+		b[i].count = j1 - j0 + 1;
+		for (uint32_t j = j0; j <= j1; j++) {
+			uint64_t a = (uint64_t)j * n_out, e = a + n_out;
+			uint64_t s = a > lo ? a : lo, t = e < hi ? e : hi;
+			b[i].w[j - j0] = (double)(t - s) / (double)n_in;
+		}
+	}
+}
+
+static int build_level(struct tmu_texture *tex, unsigned k)
+{
+	int rc = -1;
+	const struct tmu_level *src = &tex->level[k - 1];
+	struct tmu_level *dst = &tex->level[k];
+	unsigned ch = tex->format == TMU_FORMAT_R8_UNORM ? 1 : 4;
+	bool srgb = tmu_format_is_srgb(tex->format);
+	struct box1d *bx = malloc(sizeof(*bx) * dst->width);
+	struct box1d *by = malloc(sizeof(*by) * dst->height);
+	if (!bx || !by)
+		goto out_free;
+	box_weights(src->width, dst->width, bx);
+	box_weights(src->height, dst->height, by);
+	for (uint32_t y = 0; y < dst->height; y++) {
+		for (uint32_t x = 0; x < dst->width; x++) {
+			double acc[4] = { 0, 0, 0, 0 };
+			for (unsigned a = 0; a < by[y].count; a++) {
+				uint32_t sy = by[y].first + a;
+				for (unsigned b = 0; b < bx[x].count; b++) {
+					uint32_t sx = bx[x].first + b;
+					double w = by[y].w[a] * bx[x].w[b];
+					const uint8_t *p = src->data +
+						((size_t)sy * src->width + sx) * ch;
+					for (unsigned c = 0; c < ch; c++) {
+						const float *t = (c == 3) ? tex->decode_alpha : tex->decode;
+						acc[c] += w * t[p[c]];
+					}
+				}
+			}
+			uint8_t *q = dst->data + ((size_t)y * dst->width + x) * ch;
+			for (unsigned c = 0; c < ch; c++)
+				q[c] = (srgb && c < 3) ? tmu_srgb_encode8((float)acc[c])
+						       : tmu_unorm_encode8((float)acc[c]);
+		}
+	}
+	rc = 0;
+out_free:
+	free(bx);
+	free(by);
+	return rc;
+}
+
+int tmu_texture_build_mips(struct tmu_texture *tex)
+{
+	for (unsigned k = 1; k < tex->levels; k++)
+		if (build_level(tex, k) < 0)
+			return -1;
+	return 0;
+}

@@ -1,0 +1,84 @@
+/*
+ * tmu_texture.h — a texture: format, mip chain, texel storage and decode.
+ *
+ * Models: a 2D texture as the texture unit sees it in memory: every level
+ * stored in its 8-bit encoded format (as hardware stores mip levels), rows
+ * tightly packed, level k of size max(1, W >> k) x max(1, H >> k) (GL). The
+ * memory layout in bytes is memsim's business; this is only the content.
+ * Mip levels are built by an area-weighted box filter in linear space, which
+ * is the 2x2 box for even sizes and handles odd sizes exactly (each output
+ * texel averages the input area it covers; docs/decisions.md).
+ * Leaves out: 3D, cube and array textures; borders.
+ */
+#ifndef TMU_TEXTURE_H
+#define TMU_TEXTURE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tmu_format.h"
+
+#define TMU_MAX_LEVELS 16         /* enough for 32768 texels */
+#define TMU_MAX_DIM    16384u     /* largest width or height accepted */
+#define TMU_MAX_BYTES  (1ull << 30) /* largest texture (all levels) accepted */
+
+struct tmu_level {
+	uint32_t width, height;   /* texels, >= 1 */
+	uint8_t *data;            /* width * height * bytes-per-texel, row-major */
+};
+
+struct tmu_texture {
+	enum tmu_format format;
+	uint32_t width, height;   /* level 0, texels */
+	unsigned levels;          /* 1 .. TMU_MAX_LEVELS */
+	struct tmu_level level[TMU_MAX_LEVELS];
+	const float *decode;      /* colour-channel decode table of the format */
+	const float *decode_alpha;/* alpha decode table (UNORM) */
+};
+
+/* Number of levels of a full chain down to 1x1: floor(log2(max(w, h))) + 1. */
+unsigned tmu_full_levels(uint32_t width, uint32_t height);
+
+/*
+ * Checks that a texture of this size can be made: 1 <= w, h <= TMU_MAX_DIM and
+ * the whole chain fits TMU_MAX_BYTES. Returns 0, or -1 with a reason in err.
+ */
+int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t errlen);
+
+/*
+ * Allocates a zeroed texture with `levels` levels (0 = the full chain).
+ * Returns NULL with a reason in err on a bad size or allocation failure.
+ */
+struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
+				       uint32_t height, unsigned levels,
+				       char *err, size_t errlen);
+void tmu_texture_destroy(struct tmu_texture *tex);
+
+/* Rebuilds levels 1..levels-1 from level 0 (area box, linear space).
+ * Returns 0, or -1 if scratch memory could not be allocated. */
+int tmu_texture_build_mips(struct tmu_texture *tex);
+
+/*
+ * Decoded linear RGBA of one texel; x, y must already be wrapped into the
+ * level (0 <= x < width, 0 <= y < height).
+ */
+static inline void tmu_texel_fetch(const struct tmu_texture *tex, unsigned level,
+				   uint32_t x, uint32_t y, float rgba[4])
+{
+	const struct tmu_level *l = &tex->level[level];
+	size_t i = (size_t)y * l->width + x;
+	if (tex->format == TMU_FORMAT_R8_UNORM) {
+		float v = tex->decode[l->data[i]];
+		rgba[0] = rgba[1] = rgba[2] = v;
+		rgba[3] = 1.0f;
+	} else {
+		const uint8_t *p = l->data + 4 * i;
+		rgba[0] = tex->decode[p[0]];
+		rgba[1] = tex->decode[p[1]];
+		rgba[2] = tex->decode[p[2]];
+		rgba[3] = tex->decode_alpha[p[3]];
+	}
+}
+
+#endif

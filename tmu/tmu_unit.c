@@ -1,0 +1,94 @@
+/*
+ * tmu_unit.c — dispatch (chosen once at create through a table of planners,
+ * as Mesa's softpipe chooses its sampler functions) and counting.
+ */
+#include "tmu_unit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tmu_filters.h"
+
+struct tmu_unit {
+	struct tmu_sampler_config cfg;
+	const struct tmu_texture *tex;
+	tmu_planner_fn planner;
+	struct tmu_plan plan;
+	struct tmu_stats stats;
+};
+
+static const tmu_planner_fn planners[TMU_FILTER_COUNT] = {
+	[TMU_FILTER_NEAREST] = tmu_plan_nearest,
+	[TMU_FILTER_BILINEAR] = tmu_plan_bilinear_filter,
+	[TMU_FILTER_TRILINEAR] = tmu_plan_trilinear_filter,
+};
+
+struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
+				 const struct tmu_texture *tex,
+				 char *err, size_t errlen)
+{
+	if (tmu_sampler_config_check(cfg, err, errlen) < 0)
+		return NULL;
+	struct tmu_unit *u = calloc(1, sizeof(*u));
+	if (!u) {
+		snprintf(err, errlen, "out of memory for a texture unit");
+		return NULL;
+	}
+	u->cfg = *cfg;
+	u->tex = tex;
+	u->planner = planners[cfg->filter];
+	tmu_plan_init(&u->plan);
+	return u;
+}
+
+void tmu_unit_destroy(struct tmu_unit *u)
+{
+	if (!u)
+		return;
+	tmu_plan_free(&u->plan);
+	free(u);
+}
+
+int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgba[4])
+{
+	struct tmu_footprint fp;
+	struct tmu_plan *p = &u->plan;
+	struct tmu_plan_ctx ctx = { &u->cfg, u->tex };
+	double s = req->s, t = req->t;
+	tmu_footprint_from_derivs(req->dsdx, req->dtdx, req->dsdy, req->dtdy,
+				  u->tex->width, u->tex->height, &fp);
+	if (!isfinite(s) || !isfinite(t)) {
+		fp.bad = true;
+		s = t = 0.0;
+	}
+	tmu_plan_reset(p);
+	u->planner(&ctx, &fp, s, t, p);
+	if (p->oom)
+		return -1;
+	tmu_plan_execute(p, u->tex, rgba);
+
+	struct tmu_stats *st = &u->stats;
+	st->requests++;
+	st->bad_requests += fp.bad;
+	st->probes += p->n_probes;
+	st->samples += p->n_samples;
+	st->ops += p->n_ops;
+	st->bilinear_ops += p->n_bilinear;
+	st->point_ops += p->n_point;
+	st->taps += p->n_taps;
+	tmu_hist_add(&st->hist_bilinear, p->n_bilinear);
+	tmu_hist_add(&st->hist_taps, p->n_taps);
+	return 0;
+}
+
+const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u)
+{
+	return &u->plan;
+}
+
+const struct tmu_stats *tmu_unit_stats(const struct tmu_unit *u)
+{
+	return &u->stats;
+}
