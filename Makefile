@@ -7,6 +7,8 @@ CC       ?= cc
 BUILD    ?= build
 OPT      ?= -O2 -g
 SAN      ?=
+V        ?= 0
+Q         = $(if $(filter 1,$(V)),,@)
 VERSION  := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
 CSTD      = -std=c11
 WARN      = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
@@ -38,34 +40,41 @@ all: $(BIN) $(LIBS_ALL)
 
 $(BUILD)/memsim/%.o: memsim/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Imemsim -c $< -o $@
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Imemsim -c $< -o $@
 $(BUILD)/tmu/%.o: tmu/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -c $< -o $@
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -c $< -o $@
 $(BUILD)/traces/%.o: traces/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -c $< -o $@
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -c $< -o $@
 $(BUILD)/cli/%.o: cli/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Itmu -Imemsim -Itraces -c $< -o $@
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Itmu -Imemsim -Itraces -c $< -o $@
 
 $(LIB_MEMSIM): $(call obj,$(MEMSIM_SRC))
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_TMU): $(call obj,$(TMU_SRC))
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_TRACES): $(call obj,$(TRACES_SRC))
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_CLI): $(call obj,$(CLI_SRC))
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 
 $(BIN): $(call obj,cli/main.c) $(LIBS_ALL)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # The tests run from the top level: they read tests/data and ../shared/textures
 # and write only below $(BUILD)/testtmp.

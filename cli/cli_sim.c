@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "tmu_image.h"
 #include "tmu_procedural.h"
@@ -34,7 +35,11 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 	}
 	struct tmu_image img;
 	if (tmu_image_load(cfg->source, &img, why, sizeof(why)) < 0) {
-		snprintf(err, errlen, "texture.source: %s", why);
+		if (access(cfg->source, F_OK) != 0)
+			snprintf(err, errlen, "texture.source: %s; not a procedural texture either (expected checker[:N], grid[:N], mipcolors, noise[:SEED] or a netpbm file)",
+				 why);
+		else
+			snprintf(err, errlen, "texture.source: %s", why);
 		return NULL;
 	}
 	struct tmu_texture *t = tmu_texture_from_image(&img, resolve_format(cfg->format, img.channels),

@@ -21,7 +21,7 @@
 
 #define TMU_MAX_LEVELS 16         /* enough for 32768 texels */
 #define TMU_MAX_DIM    16384u     /* largest width or height accepted */
-#define TMU_MAX_BYTES  (1ull << 30) /* largest texture (all levels) accepted */
+#define TMU_MAX_BYTES  (3ull << 29) /* largest texture, all levels at 4 B/texel: 1.5 GiB */
 
 struct tmu_level {
 	uint32_t width, height;   /* texels, >= 1 */

@@ -1,0 +1,312 @@
+/* test_cli.c — the front end end to end: outputs, determinism, the report as
+ * a configuration, and every bad-input class (error text, exit code, no
+ * output written). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_config.h"
+#include "cli_sim.h"
+#include "test.h"
+
+static char out[1 << 16], err[1 << 14];
+
+static void path_in(char *buf, size_t n, const char *dir, const char *name)
+{
+	snprintf(buf, n, "%s/%s", dir, name);
+}
+
+static bool same_file(const char *a, const char *b)
+{
+	size_t la, lb;
+	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
+	bool same = x && y && la == lb && memcmp(x, y, la) == 0;
+	free(x);
+	free(y);
+	return same;
+}
+
+/* Removes every line that mentions the output folder (the one key that
+ * legitimately differs between two runs into different folders). */
+static void drop_out_dir_lines(char *s)
+{
+	char *w = s;
+	for (char *line = s; *line; ) {
+		char *nl = strchr(line, '\n');
+		size_t n = nl ? (size_t)(nl - line + 1) : strlen(line);
+		bool drop = false;
+		for (size_t i = 0; i + 7 <= n; i++)
+			drop |= strncmp(line + i, "out.dir", 7) == 0 || strncmp(line + i, "dir = ", 6) == 0;
+		if (!drop) {
+			memmove(w, line, n);
+			w += n;
+		}
+		line += n;
+	}
+	*w = '\0';
+}
+
+/* Same content apart from the output folder. */
+static bool same_report(const char *a, const char *b)
+{
+	size_t la, lb;
+	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
+	bool same = false;
+	if (x && y) {
+		drop_out_dir_lines(x);
+		drop_out_dir_lines(y);
+		same = strcmp(x, y) == 0;
+	}
+	free(x);
+	free(y);
+	return same;
+}
+
+TEST(cli_run_writes_outputs)
+{
+	const char *dir = test_tmpdir("cli_run");
+	char d[1100], p[1200];
+	snprintf(d, sizeof(d), "%s/a/b", dir);   /* nested: created */
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "96", "--height", "64",
+			  "--out", d, NULL);
+	if (!CHECK_EQ(rc, 0))
+		fprintf(stderr, "  stderr: %s\n", err);
+	CHECK_CONTAINS(out, "pixels textured");
+	static const char *const files[] = { "image.png", "report.txt", "report.json" };
+	for (int i = 0; i < 3; i++) {
+		path_in(p, sizeof(p), d, files[i]);
+		CHECK(test_file_exists(p));
+	}
+	size_t len;
+	path_in(p, sizeof(p), d, "report.json");
+	char *json = test_read_file(p, &len);
+	CHECK_CONTAINS(json, "\"config\": {");
+	CHECK_CONTAINS(json, "\"scene.name\": \"plane\"");
+	CHECK_CONTAINS(json, "\"tmu\": {");
+	CHECK_CONTAINS(json, "\"requests\": ");
+	CHECK_CONTAINS(json, "\"texel_reads\": ");
+	CHECK_CONTAINS(json, "\"bilinear_ops_per_pixel\": {");
+	CHECK_CONTAINS(json, "\"p99\": ");
+	CHECK_CONTAINS(json, "\"histogram\": [");
+	free(json);
+	path_in(p, sizeof(p), d, "report.txt");
+	char *txt = test_read_file(p, &len);
+	CHECK(txt && strncmp(txt, "; tmusim", 8) == 0);
+	CHECK_CONTAINS(txt, "[scene]\nname = plane\nwidth = 96\nheight = 64\n");
+	CHECK_CONTAINS(txt, "[result.tmu]");
+	free(txt);
+}
+
+TEST(cli_run_is_deterministic_and_report_is_a_config)
+{
+	const char *base = test_tmpdir("cli_det");
+	char a[1100], b[1100], c[1100], pa[1200], pb[1200], cfgpath[1200];
+	snprintf(a, sizeof(a), "%s/a", base);
+	snprintf(b, sizeof(b), "%s/b", base);
+	snprintf(c, sizeof(c), "%s/c", base);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "80",
+			  "--height", "60", "--scene", "plane45", "--texture", "noise:9",
+			  "--set", "sampler.lod_bias=0.25", "--order", "tiled:4", "--out", a, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "80",
+			  "--height", "60", "--scene", "plane45", "--texture", "noise:9",
+			  "--set", "sampler.lod_bias=0.25", "--order", "tiled:4", "--out", b, NULL), 0);
+	static const char *const files[] = { "image.png", "report.txt", "report.json" };
+	for (int i = 0; i < 3; i++) {
+		path_in(pa, sizeof(pa), a, files[i]);
+		path_in(pb, sizeof(pb), b, files[i]);
+		CHECK(i == 0 ? same_file(pa, pb) : same_report(pa, pb));
+	}
+	/* report.txt fed back as --config reproduces the run (out.dir overridden). */
+	path_in(cfgpath, sizeof(cfgpath), a, "report.txt");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--config", cfgpath,
+			  "--out", c, NULL), 0);
+	path_in(pa, sizeof(pa), a, "image.png");
+	path_in(pb, sizeof(pb), c, "image.png");
+	CHECK(same_file(pa, pb));
+	path_in(pa, sizeof(pa), a, "report.json");
+	path_in(pb, sizeof(pb), c, "report.json");
+	CHECK(same_report(pa, pb));
+	path_in(pa, sizeof(pa), a, "report.txt");
+	path_in(pb, sizeof(pb), c, "report.txt");
+	CHECK(same_report(pa, pb));
+	/* and a different configuration gives a different image */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--config", cfgpath,
+			  "--filter", "nearest", "--out", c, NULL), 0);
+	path_in(pa, sizeof(pa), a, "image.png");
+	path_in(pb, sizeof(pb), c, "image.png");
+	CHECK(!same_file(pa, pb));
+}
+
+TEST(cli_run_conservation_laws)
+{
+	struct cli_config cfg;
+	cli_config_default(&cfg);
+	cfg.scene.width = 128;
+	cfg.scene.height = 96;
+	char msg[600];
+	static const enum tmu_filter filters[] = { TMU_FILTER_NEAREST, TMU_FILTER_BILINEAR,
+						   TMU_FILTER_TRILINEAR };
+	for (int sc = 0; sc < TRACE_SCENE_KIND_COUNT; sc++) {
+		for (int f = 0; f < 3; f++) {
+			cfg.scene.name = (enum trace_scene_kind)sc;
+			cfg.sampler.filter = filters[f];
+			struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+			struct cli_sim_result *res = calloc(1, sizeof(*res));
+			if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, tex, res, msg, sizeof(msg)) == 0)) {
+				tmu_texture_destroy(tex);
+				free(res);
+				return;
+			}
+			const struct tmu_stats *t = &res->tmu;
+			CHECK_EQ(t->requests, res->covered_pixels);
+			CHECK(res->covered_pixels <= res->screen_pixels);
+			CHECK(res->covered_pixels > 0);
+			CHECK_EQ(t->taps, 4 * t->bilinear_ops + t->point_ops);
+			CHECK_EQ(t->ops, t->bilinear_ops + t->point_ops);
+			CHECK_EQ(t->hist_bilinear.count, t->requests);
+			CHECK_EQ(t->hist_bilinear.sum, t->bilinear_ops);
+			CHECK_EQ(t->hist_taps.sum, t->taps);
+			CHECK_EQ(t->probes, t->requests);
+			CHECK_EQ(t->samples, t->requests);
+			CHECK_EQ(t->bad_requests, 0);
+			if (filters[f] == TMU_FILTER_NEAREST)
+				CHECK_EQ(t->taps, t->requests);
+			if (filters[f] == TMU_FILTER_BILINEAR)
+				CHECK_EQ(t->taps, 4 * t->requests);
+			if (filters[f] == TMU_FILTER_TRILINEAR)
+				CHECK(t->bilinear_ops >= t->requests && t->bilinear_ops <= 2 * t->requests);
+			cli_sim_result_free(res);
+			free(res);
+			tmu_texture_destroy(tex);
+		}
+	}
+}
+
+/* A run that must fail: exit code, a message containing `msg`, no output. */
+static void expect_fail(const char *msg, int code, const char *a1, const char *a2,
+			const char *a3, const char *a4)
+{
+	const char *dir = test_tmpdir("cli_bad");
+	char d[1100];
+	snprintf(d, sizeof(d), "%s/out", dir);
+	err[0] = '\0';
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--out", d, a1, a2, a3, a4, NULL);
+	CHECK_EQ(rc, code);
+	CHECK_CONTAINS(err, msg);
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);   /* one line */
+	CHECK(!test_file_exists(d));
+}
+
+TEST(cli_bad_keys_and_values)
+{
+	expect_fail("--set: foo.bar: unknown key", 2, "--set", "foo.bar=1", NULL, NULL);
+	expect_fail("sampler.filter: bad value (got \"ewa9\", expected nearest|bilinear|trilinear)", 2,
+		    "--set", "sampler.filter=ewa9", NULL, NULL);
+	expect_fail("--width: scene.width: bad value (got \"0\", expected an integer 1..16384)", 2,
+		    "--width", "0", NULL, NULL);
+	expect_fail("scene.width: bad value (got \"12x\"", 2, "--width", "12x", NULL, NULL);
+	expect_fail("scene.height: bad value (got \"99999\"", 2, "--height", "99999", NULL, NULL);
+	expect_fail("sampler.lod_bias: bad value (got \"nan\", expected a finite number", 2,
+		    "--set", "sampler.lod_bias=nan", NULL, NULL);
+	expect_fail("scene.zoom: bad value (got \"-1\"", 2, "--set", "scene.zoom=-1", NULL, NULL);
+	expect_fail("raster.order: bad value (got \"tiled:7\"", 2, "--order", "tiled:7", NULL, NULL);
+	expect_fail("raster.order: bad value (got \"zigzag\"", 2, "--order", "zigzag", NULL, NULL);
+	expect_fail("bad assignment (got \"scene.width\", expected section.key=value)", 2,
+		    "--set", "scene.width", NULL, NULL);
+	expect_fail("--set needs a value", 2, "--set", NULL, NULL, NULL);
+	expect_fail("unknown option '--colour'", 2, "--colour", "red", NULL, NULL);
+	expect_fail("not a procedural texture either (expected checker[:N]", 2, "--texture", "plasma:3", NULL, NULL);
+	expect_fail("bad parameter (got 'abc'", 2, "--texture", "checker:abc", NULL, NULL);
+	expect_fail("texture.size: bad value (got \"100000\"", 2, "--set", "texture.size=100000", NULL, NULL);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "frobnicate", NULL), 2);
+	CHECK_CONTAINS(err, "unknown command 'frobnicate'");
+}
+
+TEST(cli_bad_ini_files)
+{
+	char dir[1100], ini[1200];
+	snprintf(dir, sizeof(dir), "%s", test_tmpdir("cli_ini"));
+	snprintf(ini, sizeof(ini), "%s/bad.ini", dir);
+	static const struct {
+		const char *text;
+		const char *msg;
+	} cases[] = {
+		{ "[scene]\nwidth = 64\nheight = tall\n", "bad.ini:3: scene.height: bad value (got \"tall\"" },
+		{ "; c\n[scene]\nwidht = 64\n", "bad.ini:3: scene.widht: unknown key" },
+		{ "width = 64\n", "bad.ini:1: width: key outside a [section]" },
+		{ "[scene\nwidth = 64\n", "bad.ini:1: bad section header" },
+		{ "[scene]\njust words\n", "bad.ini:2: expected key = value" },
+		{ "[sampler]\nfilter = trilinear ; inline comments are fine\nwrap_s = mirror\n[bogus]\nx = 1\n",
+		  "bad.ini:5: bogus.x: unknown key" },
+	};
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		CHECK(test_write_file(ini, cases[i].text, strlen(cases[i].text)));
+		expect_fail(cases[i].msg, 2, "--config", ini, NULL, NULL);
+	}
+	static const char nul[] = "[scene]\nwidth = 1\x00\n";
+	CHECK(test_write_file(ini, nul, sizeof(nul) - 1));
+	expect_fail("binary data", 2, "--config", ini, NULL, NULL);
+	expect_fail("missing.ini: cannot open", 2, "--config", "missing.ini", NULL, NULL);
+}
+
+TEST(cli_bad_texture_files)
+{
+	char dir[1100], f[1200];
+	snprintf(dir, sizeof(dir), "%s", test_tmpdir("cli_tex"));
+	static const struct {
+		const char *data;
+		size_t len;
+		const char *msg;
+	} cases[] = {
+		{ "P5\n8 8\n255\n\x01\x02\x03", 15, "truncated raster" },
+		{ "JFIF....", 8, "not a binary netpbm image" },
+		{ "P6\n8 8\n1023\n", 12, "max value 1023 not supported" },
+		{ "P5\n100000 100000\n255\n", 21, "out of range" },
+	};
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		snprintf(f, sizeof(f), "%s/t%zu.pgm", dir, i);
+		CHECK(test_write_file(f, cases[i].data, cases[i].len));
+		expect_fail(cases[i].msg, 2, "--texture", f, NULL, NULL);
+		expect_fail(f, 2, "--texture", f, NULL, NULL);   /* names the file */
+	}
+	expect_fail("nothing-here.ppm: cannot open", 2, "--texture", "nothing-here.ppm", NULL, NULL);
+}
+
+TEST(cli_unwritable_output_is_an_error_before_work)
+{
+	const char *dir = test_tmpdir("cli_unwritable");
+	char blocker[1100], d[1200];
+	snprintf(blocker, sizeof(blocker), "%s/file", dir);
+	CHECK(test_write_file(blocker, "x", 1));
+	snprintf(d, sizeof(d), "%s/sub", blocker);    /* a folder below a file */
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--out", d, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "out.dir:");
+	CHECK_CONTAINS(err, "cannot create folder");
+}
+
+TEST(cli_help_and_keys_documented)
+{
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "help", NULL), 0);
+	CHECK_CONTAINS(out, "usage: tmusim");
+	size_t len;
+	char *doc = test_read_file("docs/config.md", &len);
+	if (!CHECK(doc != NULL))
+		return;
+	for (size_t i = 0; i < cli_config_key_count(); i++) {
+		char want[200];
+		snprintf(want, sizeof(want), "`%s`", cli_config_key_name(i));
+		CHECK_CONTAINS(doc, want);
+		CHECK_CONTAINS(out, cli_config_key_name(i));
+	}
+	free(doc);
+	/* every key's default round-trips through its own parser */
+	struct cli_config a, b;
+	cli_config_default(&a);
+	cli_config_default(&b);
+	for (size_t i = 0; i < cli_config_key_count(); i++) {
+		char val[1100], msg[300];
+		cli_config_key_format(&a, i, val, sizeof(val));
+		CHECK(cli_config_set(&b, cli_config_key_name(i), val, "test", msg, sizeof(msg)) == 0);
+	}
+	CHECK(memcmp(&a, &b, sizeof(a)) == 0);
+}

@@ -1,0 +1,269 @@
+/* test_filters.c — planners and executor: FILTERS.md section 2 invariants. */
+#include <math.h>
+#include <string.h>
+
+#include "test.h"
+#include "tmu_filters.h"
+#include "tmu_procedural.h"
+#include "tmu_unit.h"
+
+static struct tmu_texture *noise_tex(uint32_t size)
+{
+	char err[200];
+	return tmu_procedural_create("noise:3", size, TMU_FORMAT_RGBA8_SRGB, err, sizeof(err));
+}
+
+static void sample(const struct tmu_sampler_config *smp, const struct tmu_texture *tex,
+		   double s, double t, double dsdx, double dtdx, double dsdy, double dtdy,
+		   float out[4], struct tmu_stats *st)
+{
+	char err[200];
+	struct tmu_unit *u = tmu_unit_create(smp, tex, err, sizeof(err));
+	struct tmu_request r = { s, t, dsdx, dtdx, dsdy, dtdy, 0 };
+	if (!u) {
+		out[0] = out[1] = out[2] = out[3] = NAN;
+		return;
+	}
+	if (tmu_unit_sample(u, &r, out) < 0)
+		out[0] = NAN;
+	if (st)
+		*st = *tmu_unit_stats(u);
+	tmu_unit_destroy(u);
+}
+
+TEST(wrap_modes)
+{
+	CHECK_EQ(tmu_wrap_coord(-1, 4, TMU_WRAP_REPEAT), 3);
+	CHECK_EQ(tmu_wrap_coord(9, 4, TMU_WRAP_REPEAT), 1);
+	CHECK_EQ(tmu_wrap_coord(-8, 4, TMU_WRAP_REPEAT), 0);
+	CHECK_EQ(tmu_wrap_coord(-1, 4, TMU_WRAP_CLAMP), 0);
+	CHECK_EQ(tmu_wrap_coord(7, 4, TMU_WRAP_CLAMP), 3);
+	CHECK_EQ(tmu_wrap_coord(2, 4, TMU_WRAP_CLAMP), 2);
+	/* mirrored repeat, period 8: 0 1 2 3 3 2 1 0 */
+	static const uint32_t m[8] = { 0, 1, 2, 3, 3, 2, 1, 0 };
+	for (int i = -16; i < 16; i++)
+		CHECK_EQ(tmu_wrap_coord(i, 4, TMU_WRAP_MIRROR), m[((i % 8) + 8) % 8]);
+	CHECK_EQ(tmu_wrap_coord(-1, 4, TMU_WRAP_MIRROR), 0);
+	CHECK_EQ(tmu_wrap_coord(5, 1, TMU_WRAP_MIRROR), 0);
+}
+
+TEST(constant_texture_every_filter_level_wrap)
+{
+	char err[200];
+	struct tmu_texture *tex = tmu_texture_create(TMU_FORMAT_RGBA8_SRGB, 64, 32, 0, err, sizeof(err));
+	if (!CHECK(tex != NULL))
+		return;
+	for (size_t i = 0; i < 64 * 32; i++)
+		memcpy(tex->level[0].data + 4 * i, (uint8_t[4]){ 90, 180, 30, 200 }, 4);
+	tmu_texture_build_mips(tex);
+	float want[4];
+	tmu_texel_fetch(tex, 0, 0, 0, want);
+	struct tmu_sampler_config smp;
+	tmu_sampler_config_default(&smp);
+	int bad = 0;
+	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+		for (int w = 0; w < TMU_WRAP_COUNT; w++) {
+			for (double d = 1.0 / 256; d < 200.0 / 64; d *= 1.7) {   /* every level */
+				smp.filter = (enum tmu_filter)f;
+				smp.wrap_s = smp.wrap_t = (enum tmu_wrap)w;
+				float out[4];
+				sample(&smp, tex, 0.37, -1.61, d, 0.1 * d, -0.2 * d, d, out, NULL);
+				for (int c = 0; c < 4; c++)
+					bad |= fabsf(out[c] - want[c]) > 1e-6f;
+			}
+		}
+	}
+	CHECK(!bad);
+	tmu_texture_destroy(tex);
+}
+
+TEST(bilinear_at_texel_centres_is_exact)
+{
+	struct tmu_texture *tex = noise_tex(64);
+	if (!CHECK(tex != NULL))
+		return;
+	struct tmu_sampler_config smp;
+	tmu_sampler_config_default(&smp);
+	smp.filter = TMU_FILTER_BILINEAR;
+	int bad = 0;
+	for (unsigned level = 0; level < 4; level++) {
+		uint32_t n = tex->level[level].width;
+		double d = (double)(1u << level) / 64;   /* lambda = level exactly */
+		for (uint32_t j = 0; j < n; j += 3) {
+			for (uint32_t i = 0; i < n; i += 5) {
+				float out[4], want[4];
+				sample(&smp, tex, (i + 0.5) / n, (j + 0.5) / n, d, 0, 0, d, out, NULL);
+				tmu_texel_fetch(tex, level, i, j, want);
+				bad |= memcmp(out, want, sizeof(out)) != 0;
+			}
+		}
+	}
+	CHECK(!bad);
+	tmu_texture_destroy(tex);
+}
+
+TEST(trilinear_at_integer_lambda_equals_bilinear)
+{
+	struct tmu_texture *tex = noise_tex(128);
+	if (!CHECK(tex != NULL))
+		return;
+	struct tmu_sampler_config tri, bil;
+	tmu_sampler_config_default(&tri);
+	tri.filter = TMU_FILTER_TRILINEAR;
+	bil = tri;
+	bil.filter = TMU_FILTER_BILINEAR;
+	int bad = 0;
+	for (unsigned level = 0; level < tex->levels; level++) {
+		double d = (double)(1u << level) / 128;
+		float a[4], b[4];
+		struct tmu_stats st;
+		sample(&tri, tex, 0.3141, 0.2718, d, 0, 0, d, a, &st);
+		sample(&bil, tex, 0.3141, 0.2718, d, 0, 0, d, b, NULL);
+		bad |= memcmp(a, b, sizeof(a)) != 0;
+		CHECK_EQ(st.bilinear_ops, 1);
+	}
+	CHECK(!bad);
+	/* Between levels: the blend of the two bilinear lookups. */
+	double lambda = 2.25, d = exp2(lambda) / 128;
+	float t[4], b2[4], b3[4];
+	struct tmu_stats st;
+	sample(&tri, tex, 0.3141, 0.2718, d, 0, 0, d, t, &st);
+	CHECK_EQ(st.bilinear_ops, 2);
+	CHECK_EQ(st.taps, 8);
+	sample(&bil, tex, 0.3141, 0.2718, 4.0 / 128, 0, 0, 4.0 / 128, b2, NULL);   /* level 2 */
+	sample(&bil, tex, 0.3141, 0.2718, 8.0 / 128, 0, 0, 8.0 / 128, b3, NULL);   /* level 3 */
+	for (int c = 0; c < 4; c++)
+		CHECK_NEAR(t[c], 0.75 * b2[c] + 0.25 * b3[c], 1e-6);
+	tmu_texture_destroy(tex);
+}
+
+TEST(lod_selection_and_bias)
+{
+	CHECK_EQ(tmu_level_nearest(0.5, 10), 0);
+	CHECK_EQ(tmu_level_nearest(0.51, 10), 1);
+	CHECK_EQ(tmu_level_nearest(1.5, 10), 1);
+	CHECK_EQ(tmu_level_nearest(1.6, 10), 2);
+	CHECK_EQ(tmu_level_nearest(40, 10), 9);
+	CHECK_EQ(tmu_level_nearest(-3, 10), 0);
+	struct tmu_footprint fp;
+	tmu_footprint_from_jacobian(8, 0, 0, 2, &fp);
+	CHECK_NEAR(tmu_lod_isotropic(&fp, 0), 3, 1e-12);
+	CHECK_NEAR(tmu_lod_isotropic(&fp, -1.5), 1.5, 1e-12);
+	/* A bias moves the tap plan's level. */
+	struct tmu_texture *tex = noise_tex(64);
+	if (!CHECK(tex != NULL))
+		return;
+	struct tmu_sampler_config smp;
+	tmu_sampler_config_default(&smp);
+	smp.filter = TMU_FILTER_NEAREST;
+	smp.lod_bias = 2;
+	char err[200];
+	struct tmu_unit *u = tmu_unit_create(&smp, tex, err, sizeof(err));
+	struct tmu_request r = { 0.5, 0.5, 1.0 / 64, 0, 0, 1.0 / 64, 0 };
+	float out[4];
+	if (CHECK(u != NULL) && CHECK(tmu_unit_sample(u, &r, out) == 0))
+		CHECK_EQ(tmu_unit_last_plan(u)->taps[0].level, 2);
+	tmu_unit_destroy(u);
+	/* mip none pins level 0 */
+	smp.mip = TMU_MIP_NONE;
+	u = tmu_unit_create(&smp, tex, err, sizeof(err));
+	if (CHECK(u != NULL) && CHECK(tmu_unit_sample(u, &r, out) == 0))
+		CHECK_EQ(tmu_unit_last_plan(u)->taps[0].level, 0);
+	tmu_unit_destroy(u);
+	tmu_texture_destroy(tex);
+}
+
+TEST(plan_weights_sum_to_one_and_counters_conserve)
+{
+	struct tmu_texture *tex = noise_tex(64);
+	if (!CHECK(tex != NULL))
+		return;
+	char err[200];
+	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+		struct tmu_sampler_config smp;
+		tmu_sampler_config_default(&smp);
+		smp.filter = (enum tmu_filter)f;
+		struct tmu_unit *u = tmu_unit_create(&smp, tex, err, sizeof(err));
+		if (!CHECK(u != NULL))
+			continue;
+		int bad = 0;
+		for (int i = 0; i < 500; i++) {
+			double d = exp2((i % 40) * 0.25 - 4) / 64;
+			struct tmu_request r = { i * 0.013, i * 0.007, d, d * 0.3, -d * 0.2, d * 0.9, 0 };
+			float out[4];
+			if (tmu_unit_sample(u, &r, out) < 0) {
+				bad = 1;
+				break;
+			}
+			const struct tmu_plan *p = tmu_unit_last_plan(u);
+			double sum = 0;
+			for (uint32_t k = 0; k < p->n_taps; k++) {
+				sum += p->taps[k].weight;
+				bad |= p->taps[k].level >= tex->levels;
+				bad |= p->taps[k].x >= tex->level[p->taps[k].level].width;
+			}
+			bad |= fabs(sum - 1.0) > 1e-6;
+		}
+		CHECK(!bad);
+		const struct tmu_stats *st = tmu_unit_stats(u);
+		CHECK_EQ(st->taps, 4 * st->bilinear_ops + st->point_ops);
+		CHECK_EQ(st->ops, st->bilinear_ops + st->point_ops);
+		CHECK_EQ(st->hist_bilinear.sum, st->bilinear_ops);
+		CHECK_EQ(st->hist_taps.sum, st->taps);
+		CHECK_EQ(st->hist_taps.count, st->requests);
+		CHECK_EQ(st->requests, 500);
+		tmu_unit_destroy(u);
+	}
+	tmu_texture_destroy(tex);
+}
+
+TEST(degenerate_derivatives_give_finite_results)
+{
+	struct tmu_texture *tex = noise_tex(32);
+	if (!CHECK(tex != NULL))
+		return;
+	static const double cases[][6] = {
+		{ 0.5, 0.5, 0, 0, 0, 0 },                 /* zero: magnification */
+		{ 0.5, 0.5, 10.0 / 32, 0, 20.0 / 32, 0 }, /* rank 1 */
+		{ 0.5, 0.5, 1e30, 1e30, -1e30, 1e30 },    /* huge */
+		{ 0.5, 0.5, NAN, 0, 0, 0.1 },
+		{ 0.5, 0.5, INFINITY, 0, 0, -INFINITY },
+		{ NAN, INFINITY, 0.01, 0, 0, 0.01 },
+		{ 1e20, -1e20, 0.01, 0, 0, 0.01 },        /* far-away coordinates */
+	};
+	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+		struct tmu_sampler_config smp;
+		tmu_sampler_config_default(&smp);
+		smp.filter = (enum tmu_filter)f;
+		for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+			float out[4];
+			struct tmu_stats st;
+			const double *c = cases[i];
+			sample(&smp, tex, c[0], c[1], c[2], c[3], c[4], c[5], out, &st);
+			for (int k = 0; k < 4; k++)
+				CHECK(isfinite(out[k]) && out[k] >= 0 && out[k] <= 1.0f + 1e-6f);
+			CHECK_EQ(st.bad_requests, (i >= 3 && i <= 5) ? 1 : 0);
+		}
+	}
+	tmu_texture_destroy(tex);
+}
+
+TEST(histogram_bins_and_quantiles)
+{
+	struct tmu_hist h;
+	memset(&h, 0, sizeof(h));
+	for (uint64_t v = 1; v <= 100; v++)
+		tmu_hist_add(&h, v);
+	CHECK_EQ(h.count, 100);
+	CHECK_EQ(h.sum, 5050);
+	CHECK_EQ(tmu_hist_quantile(&h, 0.5), 50);
+	CHECK_EQ(tmu_hist_quantile(&h, 0.99), 99);
+	CHECK_EQ(tmu_hist_quantile(&h, 1.0), 100);
+	for (uint64_t v = 1000; v < 5000000; v = v * 3 + 7) {
+		unsigned b = tmu_hist_bin(v);
+		CHECK(tmu_hist_bin_lo(b) <= v);
+		CHECK(b + 1 >= TMU_HIST_BINS || tmu_hist_bin_lo(b + 1) > v);
+		CHECK(v - tmu_hist_bin_lo(b) <= v / 64);
+	}
+	CHECK(tmu_hist_bin(UINT64_MAX) < TMU_HIST_BINS);
+}
