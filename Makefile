@@ -35,7 +35,7 @@ LIBS_ALL   := $(LIB_CLI) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
 BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
 TESTS := $(BUILD)/tmusim_tests
 
-.PHONY: all test run asan clean bench
+.PHONY: all test run asan clean bench docs
 all: $(BIN) $(LIBS_ALL)
 
 $(BUILD)/memsim/%.o: memsim/%.c
@@ -87,6 +87,13 @@ run: $(BIN)
 asan:
 	$(MAKE) BUILD=build/asan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all" test
+
+# Regenerates the key table of docs/config.md from the key table in the code.
+docs: $(BIN)
+	@awk -v keys="$$(./$(BIN) keys --markdown)" \
+	    '/^<!-- keys:/ { print; print keys; skip = 1; next } \
+	     /^<!-- \/keys -->/ { skip = 0 } !skip' docs/config.md > docs/config.md.tmp
+	@mv docs/config.md.tmp docs/config.md
 
 clean:
 	rm -rf build out tmusim

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER };
+enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER };
 
 struct key {
 	const char *name;
@@ -59,8 +59,8 @@ static const struct key keys[] = {
 	  "procedural textures: texels per side" },
 	ENUMK("texture.format", texture.format, texformat_names, CLI_TEXFORMAT_COUNT,
 	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files"),
-	ENUMK("sampler.filter", sampler.filter, tmu_filter_names, TMU_FILTER_COUNT,
-	      "texture filter"),
+	{ "sampler.filter", K_FILTER, F(sampler), 0, 0, tmu_filter_names, TMU_FILTER_COUNT, 0,
+	  "texture filter: nearest, bilinear, trilinear, anisoN, ewa, ewa_ideal, felineN, meN, with ':'-options (docs/filters.md)" },
 	ENUMK("sampler.wrap_s", sampler.wrap_s, tmu_wrap_names, TMU_WRAP_COUNT,
 	      "wrap mode along s"),
 	ENUMK("sampler.wrap_t", sampler.wrap_t, tmu_wrap_names, TMU_WRAP_COUNT,
@@ -69,6 +69,32 @@ static const struct key keys[] = {
 	      "level selection of nearest and bilinear: none (level 0) or nearest (GL *_MIPMAP_NEAREST)"),
 	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
 	  "added to the LOD before clamping, levels" },
+	{ "sampler.max_aniso", K_U32, F(sampler.max_aniso), 1, 16, NULL, 0, 0,
+	  "hardware probe: largest tap count (A_hw of the multi-ellipse filter)" },
+	{ "sampler.aniso_pow2", K_BOOL, F(sampler.aniso_pow2), 0, 0, NULL, 0, 0,
+	  "hardware probe: round the tap count up to a power of two" },
+	ENUMK("sampler.aniso_lod", sampler.aniso_lod, tmu_aniso_lod_names, TMU_ANISO_LOD_COUNT,
+	      "hardware probe LOD: ext (EXT spec, longer derivative) or eigen (ellipse radii)"),
+	ENUMK("ewa.weights", sampler.ewa.weights, tmu_ewa_weights_names, TMU_EWA_WEIGHTS_COUNT,
+	      "EWA Gaussian: table (1024 entries, Mesa) or exact"),
+	ENUMK("ewa.level", sampler.ewa.level, tmu_ewa_level_names, TMU_EWA_LEVEL_COUNT,
+	      "EWA level choice: mesa (EXT Pmin) or eigen (R_minor), both with the eccentricity clamp"),
+	{ "ewa.levels", K_U32, F(sampler.ewa.levels), 1, 2, NULL, 0, 0,
+	  "EWA: one level (Mesa) or a blend of two (pbrt)" },
+	{ "ewa.max_texels", K_U32, F(sampler.ewa.max_texels), 0, 4194304, NULL, 0, 0,
+	  "EWA: box texels per level before moving one level coarser; 0 = no cap" },
+	{ "ewa.max_aniso", K_DOUBLE, F(sampler.ewa.max_aniso), 1, 1e6, NULL, 0, 0,
+	  "EWA: eccentricity clamp of the level choice" },
+	{ "feline.n_max", K_U32, F(sampler.feline.n_max), 1, 31, NULL, 0, 0,
+	  "Feline: largest probe count, odd" },
+	{ "me.n_max", K_U32, F(sampler.me.n_max), 1, 9, NULL, 0, 0,
+	  "multi-ellipse: probes (1, 3, 5, 7, 9)" },
+	ENUMK("me.mode", sampler.me.mode, tmu_me_mode_names, TMU_ME_MODE_COUNT,
+	      "multi-ellipse: fixed (always n_max probes) or adaptive (fewest odd that cover)"),
+	{ "me.alpha", K_DOUBLE, F(sampler.me.alpha), 0, 64, NULL, 0, 0,
+	  "multi-ellipse: probe half-length per unit minor radius; 0 = max_aniso/2" },
+	ENUMK("me.variant", sampler.me.variant, tmu_me_variant_names, TMU_ME_VARIANT_COUNT,
+	      "multi-ellipse: standard, demo (the authors' shader), spatial, temporal"),
 	{ "out.dir", K_STRING, F(out.dir), 0, 0, NULL, 0, CLI_PATH_MAX,
 	  "output folder (created if missing)" },
 };
@@ -189,6 +215,24 @@ int cli_config_set(struct cli_config *cfg, const char *name, const char *value,
 			return 0;
 		enum_expected(k, expect, sizeof(expect));
 		break;
+	case K_BOOL:
+		if (strcmp(value, "true") == 0 || strcmp(value, "1") == 0 || strcmp(value, "yes") == 0) {
+			*(bool *)field = true;
+			return 0;
+		}
+		if (strcmp(value, "false") == 0 || strcmp(value, "0") == 0 || strcmp(value, "no") == 0) {
+			*(bool *)field = false;
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "true|false");
+		break;
+	case K_FILTER: {
+		char why[300];
+		if (tmu_sampler_apply_spec(&cfg->sampler, value, why, sizeof(why)) == 0)
+			return 0;
+		snprintf(err, errlen, "%s: %s: %s", where, name, why);
+		return -1;
+	}
 	case K_ORDER: {
 		const char *colon = strchr(value, ':');
 		if (!colon) {
@@ -388,6 +432,8 @@ const char *cli_config_key_type(size_t i)
 	case K_U32: return "int";
 	case K_DOUBLE: return "float";
 	case K_STRING: return "string";
+	case K_BOOL: return "bool";
+	case K_FILTER: return "filter";
 	default: return "enum";
 	}
 }
@@ -410,6 +456,12 @@ void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, si
 		break;
 	case K_DOUBLE:
 		format_double(*(const double *)field, buf, n);
+		break;
+	case K_BOOL:
+		snprintf(buf, n, "%s", *(const bool *)field ? "true" : "false");
+		break;
+	case K_FILTER:
+		tmu_sampler_label((const struct tmu_sampler_config *)field, buf, n);
 		break;
 	case K_ENUM:
 	case K_ORDER:

@@ -199,8 +199,17 @@ static void expect_fail(const char *msg, int code, const char *a1, const char *a
 TEST(cli_bad_keys_and_values)
 {
 	expect_fail("--set: foo.bar: unknown key", 2, "--set", "foo.bar=1", NULL, NULL);
-	expect_fail("sampler.filter: bad value (got \"ewa9\", expected nearest|bilinear|trilinear)", 2,
+	expect_fail("--set: sampler.filter: filter ewa takes no count (got \"ewa9\")", 2,
 		    "--set", "sampler.filter=ewa9", NULL, NULL);
+	expect_fail("--filter: sampler.filter: unknown filter (got \"sinc\"", 2, "--filter", "sinc", NULL, NULL);
+	expect_fail("sampler.filter: me.n_max: bad value (got 4, expected 1, 3, 5, 7 or 9)", 2,
+		    "--filter", "me4", NULL, NULL);
+	expect_fail("sampler.filter: unknown option 'fast' for filter me", 2, "--filter", "me5:fast", NULL, NULL);
+	expect_fail("sampler.max_aniso: bad value (got \"17\"", 2, "--set", "sampler.max_aniso=17", NULL, NULL);
+	expect_fail("sampler.aniso_pow2: bad value (got \"maybe\", expected true|false)", 2,
+		    "--set", "sampler.aniso_pow2=maybe", NULL, NULL);
+	expect_fail("feline.n_max: bad value (got 4, expected an odd number 1..31)", 2,
+		    "--set", "feline.n_max=4", NULL, NULL);
 	expect_fail("--width: scene.width: bad value (got \"0\", expected an integer 1..16384)", 2,
 		    "--width", "0", NULL, NULL);
 	expect_fail("scene.width: bad value (got \"12x\"", 2, "--width", "12x", NULL, NULL);

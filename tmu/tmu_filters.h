@@ -4,7 +4,9 @@
  * Each planner turns one footprint at (s, t) into a tap plan; it never reads
  * texel values (that is the executor's job) and never touches memory models.
  * The texture unit picks one planner per sampler at create time.
- * Reference: FILTERS.md section 2 (point, bilinear, trilinear).
+ * References: FILTERS.md sections 2 (point, bilinear, trilinear), 3 (EXT
+ * anisotropic probe), 4 (EWA and the ideal reference), 5 (Feline) and 6
+ * (multi-ellipse).
  */
 #ifndef TMU_FILTERS_H
 #define TMU_FILTERS_H
@@ -17,7 +19,13 @@
 struct tmu_plan_ctx {
 	const struct tmu_sampler_config *smp;
 	const struct tmu_texture *tex;
+	uint32_t frame;         /* frame index (temporal multi-ellipse) */
 };
+
+/* Largest EWA box (texels) a level may have before the planner moves one
+ * level coarser, whatever ewa.max_texels says: keeps the ideal reference and
+ * absurd footprints finite. Counted in tmu.ewa_cap_hits. */
+#define TMU_EWA_HARD_CAP (1u << 22)
 
 typedef void (*tmu_planner_fn)(const struct tmu_plan_ctx *ctx,
 			       const struct tmu_footprint *fp,
@@ -36,5 +44,43 @@ void tmu_plan_bilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_f
 			      double s, double t, struct tmu_plan *plan);
 void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 			       double s, double t, struct tmu_plan *plan);
+
+/*
+ * One EXT hardware anisotropic probe with explicit gradients (textureGrad
+ * semantics): gx = (gxu, gxv) and gy = (gyu, gyv) are the screen-x and
+ * screen-y derivative vectors in level-0 texels. Emits N trilinear lookups of
+ * weight `weight / N` and counts one probe.
+ */
+void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
+			 double gxu, double gxv, double gyu, double gyv,
+			 double weight, struct tmu_plan *plan);
+
+void tmu_plan_aniso_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			   double s, double t, struct tmu_plan *plan);
+void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			 double s, double t, struct tmu_plan *plan);
+void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			double s, double t, struct tmu_plan *plan);
+void tmu_plan_feline_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			    double s, double t, struct tmu_plan *plan);
+void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			double s, double t, struct tmu_plan *plan);
+
+/* The multi-ellipse geometry of FILTERS.md 6 for a footprint (exposed for
+ * tests): probe count, minor radius used, spacing along the major axis. */
+struct tmu_me_geometry {
+	bool single;            /* R_major <= alpha R_minor: one ordinary probe */
+	unsigned n;             /* probes */
+	double n_f;             /* probes needed to cover without blurring */
+	double r;               /* minor radius of each probe, level-0 texels */
+	double delta;           /* spacing of the probe centres, level-0 texels */
+	double r_major;
+};
+void tmu_me_geometry(const struct tmu_sampler_config *smp, const struct tmu_footprint *fp,
+		     unsigned n_max, enum tmu_me_mode mode, struct tmu_me_geometry *g);
+
+/* EWA Gaussian weight of a normalised radius q = Q/F in [0, 1): exp(-2 q)
+ * exactly, or from Mesa's 1024-entry table. */
+double tmu_ewa_weight(double q, enum tmu_ewa_weights kind);
 
 #endif

@@ -29,6 +29,7 @@ void tmu_plan_reset(struct tmu_plan *p)
 	p->n_taps = p->n_ops = 0;
 	p->n_samples = p->n_probes = 0;
 	p->n_bilinear = p->n_point = 0;
+	p->ewa_cap_hits = 0;
 	p->oom = false;
 }
 
@@ -101,6 +102,22 @@ void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 	struct tmu_tap *tap = &p->taps[p->n_taps];
 	tap->x = tmu_wrap_coord((int64_t)floor(u), l->width, smp->wrap_s);
 	tap->y = tmu_wrap_coord((int64_t)floor(v), l->height, smp->wrap_t);
+	tap->weight = weight;
+	tap->level = level;
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
+	p->n_taps += 1;
+	p->n_point++;
+}
+
+void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
+		    const struct tmu_level *l, unsigned level, int64_t x, int64_t y,
+		    float weight, uint16_t probe)
+{
+	if (!reserve(p, 1))
+		return;
+	struct tmu_tap *tap = &p->taps[p->n_taps];
+	tap->x = tmu_wrap_coord(x, l->width, smp->wrap_s);
+	tap->y = tmu_wrap_coord(y, l->height, smp->wrap_t);
 	tap->weight = weight;
 	tap->level = level;
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };

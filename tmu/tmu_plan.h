@@ -42,6 +42,7 @@ struct tmu_plan {
 	uint32_t n_probes;      /* anisotropic probes (1 for isotropic filters) */
 	uint32_t n_bilinear;    /* ops with 4 taps */
 	uint32_t n_point;       /* ops with 1 tap */
+	uint32_t ewa_cap_hits;  /* EWA levels moved coarser by the texel cap */
 	bool oom;               /* a push failed to grow the arrays */
 };
 
@@ -58,6 +59,10 @@ uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode);
 void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 		    const struct tmu_sampler_config *smp, unsigned level,
 		    double s, double t, float weight, uint16_t probe);
+/* Emits one point op reading texel (x, y) of a level (wrapped here). */
+void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
+		    const struct tmu_level *l, unsigned level, int64_t x, int64_t y,
+		    float weight, uint16_t probe);
 /* Emits one bilinear op at normalised (s, t) on a level, times weight. */
 void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		       const struct tmu_sampler_config *smp, unsigned level,

@@ -23,6 +23,11 @@ static const tmu_planner_fn planners[TMU_FILTER_COUNT] = {
 	[TMU_FILTER_NEAREST] = tmu_plan_nearest,
 	[TMU_FILTER_BILINEAR] = tmu_plan_bilinear_filter,
 	[TMU_FILTER_TRILINEAR] = tmu_plan_trilinear_filter,
+	[TMU_FILTER_ANISO] = tmu_plan_aniso_filter,
+	[TMU_FILTER_EWA] = tmu_plan_ewa_filter,
+	[TMU_FILTER_EWA_IDEAL] = tmu_plan_ewa_ideal,
+	[TMU_FILTER_FELINE] = tmu_plan_feline_filter,
+	[TMU_FILTER_ME] = tmu_plan_me_filter,
 };
 
 struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
@@ -55,7 +60,7 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 {
 	struct tmu_footprint fp;
 	struct tmu_plan *p = &u->plan;
-	struct tmu_plan_ctx ctx = { &u->cfg, u->tex };
+	struct tmu_plan_ctx ctx = { &u->cfg, u->tex, req->frame };
 	double s = req->s, t = req->t;
 	tmu_footprint_from_derivs(req->dsdx, req->dtdx, req->dsdy, req->dtdy,
 				  u->tex->width, u->tex->height, &fp);
