@@ -45,6 +45,8 @@ struct tmu_stats {
 	uint64_t bilinear_ops;   /* 2x2 quads */
 	uint64_t point_ops;      /* single-texel reads */
 	uint64_t taps;           /* weighted texel reads = texel_reads */
+	uint64_t distinct_texels;/* sum over requests of distinct (level, x, y) read */
+	uint64_t ewa_cap_hits;   /* EWA levels moved coarser by a texel cap */
 	struct tmu_hist hist_bilinear;  /* bilinear ops per request */
 	struct tmu_hist hist_taps;      /* texel reads per request */
 };

@@ -83,6 +83,7 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	st->bilinear_ops += p->n_bilinear;
 	st->point_ops += p->n_point;
 	st->taps += p->n_taps;
+	st->ewa_cap_hits += p->ewa_cap_hits;
 	tmu_hist_add(&st->hist_bilinear, p->n_bilinear);
 	tmu_hist_add(&st->hist_taps, p->n_taps);
 	return 0;
