@@ -5,7 +5,11 @@
 #include <string.h>
 #include <time.h>
 
+#include <math.h>
+#include <pthread.h>
+
 #include "cli_config.h"
+#include "cli_draw.h"
 #include "cli_output.h"
 #include "cli_png.h"
 #include "cli_report.h"
@@ -34,12 +38,15 @@ static void usage(FILE *f)
 		"\n"
 		"commands:\n"
 		"  run        render a scene through the texture unit model; write image.png,\n"
-		"             report.txt and report.json into the output folder\n"
+		"             reference.png, error.png, workload.png, report.txt and\n"
+		"             report.json into the output folder\n"
+		"  compare    one scene, many filters (--filters a,b,...): quality against the\n"
+		"             ideal EWA reference next to cost; writes compare.csv, contact.png\n"
 		"  keys       list every configuration key (--markdown for docs/config.md)\n"
 		"  version    print the version\n"
 		"  help       this text\n"
 		"\n"
-		"options (run):\n"
+		"options (run, compare):\n"
 		"  --config FILE.ini      read keys from an INI file (repeatable; applied first)\n"
 		"  --set SECTION.KEY=VAL  set one key (repeatable; applied in order)\n"
 		"  --scene NAME           = --set scene.name=NAME (plane, plane45, tunnel, quad)\n"
@@ -49,6 +56,8 @@ static void usage(FILE *f)
 		"  --order ORDER          = --set raster.order=ORDER (scanline, tiled, tiled:N)\n"
 		"  --out DIR              = --set out.dir=DIR (default out)\n"
 		"  --quiet                no summary on stdout\n"
+		"  --filters LIST         compare: comma-separated filter specs (default\n"
+		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
 		"keys (section.key = default):\n");
 	struct cli_config def;
@@ -177,6 +186,106 @@ static double now_seconds(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+/* One render job for a worker thread. */
+struct render_job {
+	const struct cli_config *cfg;
+	struct tmu_sampler_config smp;
+	const struct tmu_texture *tex;
+	struct cli_sim_result *res;
+	int rc;
+	char msg[600];
+};
+
+static void *render_thread(void *arg)
+{
+	struct render_job *j = arg;
+	j->rc = cli_sim_run(j->cfg, &j->smp, j->tex, j->res, j->msg, sizeof(j->msg));
+	return NULL;
+}
+
+/* Runs jobs on up to `threads` threads; every job's result is the same as a
+ * serial run (each job owns its unit and result). */
+static void render_jobs(struct render_job *jobs, size_t n, unsigned threads)
+{
+	size_t next = 0;
+	while (next < n) {
+		pthread_t tid[8];
+		int started[8] = { 0 };
+		size_t batch = n - next < threads ? n - next : threads;
+		for (size_t i = 0; i < batch; i++)
+			started[i] = pthread_create(&tid[i], NULL, render_thread, &jobs[next + i]) == 0;
+		for (size_t i = 0; i < batch; i++) {
+			if (started[i])
+				pthread_join(tid[i], NULL);
+			else
+				render_thread(&jobs[next + i]);
+		}
+		next += batch;
+	}
+}
+
+static void ideal_sampler(const struct cli_config *cfg, struct tmu_sampler_config *smp)
+{
+	*smp = cfg->sampler;
+	smp->filter = TMU_FILTER_EWA_IDEAL;
+}
+
+/* |error| heat map: max channel difference, scaled to its 99.5th percentile. */
+static int write_error_map(const char *path, const struct cli_sim_result *a,
+			   const struct cli_sim_result *ref, char *msg, size_t n)
+{
+	size_t np = (size_t)a->width * a->height;
+	double *v = malloc(sizeof(double) * np);
+	uint64_t hist[256] = { 0 }, count = 0;
+	if (!v) {
+		snprintf(msg, n, "%s: out of memory", path);
+		return -1;
+	}
+	for (size_t i = 0; i < np; i++) {
+		int m = 0;
+		for (int c = 0; c < 3; c++) {
+			int d = abs((int)a->image[3 * i + c] - (int)ref->image[3 * i + c]);
+			m = d > m ? d : m;
+		}
+		v[i] = m;
+		if (ref->mask[i]) {
+			hist[m]++;
+			count++;
+		}
+	}
+	int vmax = 1;
+	uint64_t cum = 0;
+	for (int e = 0; e < 256; e++) {
+		cum += hist[e];
+		if (cum * 1000 >= count * 995) {
+			vmax = e > vmax ? e : vmax;
+			break;
+		}
+	}
+	int rc = cli_heatmap_write(path, v, ref->mask, a->width, a->height, vmax,
+				   "|ERROR| VS REFERENCE (8-BIT, MAX CHANNEL)", msg, n);
+	free(v);
+	return rc;
+}
+
+static int write_workload_map(const char *path, const struct cli_sim_result *a, char *msg, size_t n)
+{
+	size_t np = (size_t)a->width * a->height;
+	double *v = malloc(sizeof(double) * np), vmax = 1;
+	if (!v) {
+		snprintf(msg, n, "%s: out of memory", path);
+		return -1;
+	}
+	for (size_t i = 0; i < np; i++) {
+		v[i] = a->work[i];
+		vmax = v[i] > vmax ? v[i] : vmax;
+	}
+	int rc = cli_heatmap_write(path, v, a->mask, a->width, a->height, vmax,
+				   "BILINEAR OPS / PIXEL", msg, n);
+	free(v);
+	return rc;
+}
+
 static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 {
 	struct cli_config cfg;
@@ -197,26 +306,41 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 		tmu_texture_destroy(tex);
 		return EXIT_USAGE;
 	}
-	struct cli_sim_result *res = calloc(1, sizeof(*res));
+	struct cli_sim_result *res = calloc(2, sizeof(*res)), *ref = res + 1;
 	if (!res) {
 		fprintf(err, "tmusim: out of memory\n");
 		tmu_texture_destroy(tex);
 		return EXIT_RUNTIME;
 	}
 	rc = EXIT_RUNTIME;
-	if (cli_sim_run(&cfg, tex, res, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: %s\n", msg);
-		goto out_free;
+	/* the image and the ideal reference, concurrently */
+	struct render_job jobs[2] = { { .cfg = &cfg, .smp = cfg.sampler, .tex = tex, .res = res },
+				      { .cfg = &cfg, .tex = tex, .res = ref } };
+	ideal_sampler(&cfg, &jobs[1].smp);
+	render_jobs(jobs, 2, 2);
+	for (int j = 0; j < 2; j++) {
+		if (jobs[j].rc < 0) {
+			fprintf(err, "tmusim: %s\n", jobs[j].msg);
+			goto out_free_image;
+		}
 	}
-	static const char *const files[] = { "image.png", "report.txt", "report.json" };
-	for (int f = 0; f < 3; f++) {
+	cli_sim_quality(res, ref);
+	static const char *const files[] = { "image.png", "reference.png", "error.png",
+					     "workload.png", "report.txt", "report.json" };
+	for (int f = 0; f < 6; f++) {
 		if (cli_output_join(path, sizeof(path), cfg.out.dir, files[f]) < 0) {
 			fprintf(err, "tmusim: out.dir: path too long\n");
 			goto out_free_image;
 		}
-		int w = f == 0 ? cli_png_write(path, res->image, res->width, res->height, 3, msg, sizeof(msg))
-		      : f == 1 ? cli_report_write_txt(path, "run", &cfg, res, msg, sizeof(msg))
-			       : cli_report_write_json(path, "run", &cfg, res, msg, sizeof(msg));
+		int w;
+		switch (f) {
+		case 0: w = cli_png_write(path, res->image, res->width, res->height, 3, msg, sizeof(msg)); break;
+		case 1: w = cli_png_write(path, ref->image, ref->width, ref->height, 3, msg, sizeof(msg)); break;
+		case 2: w = write_error_map(path, res, ref, msg, sizeof(msg)); break;
+		case 3: w = write_workload_map(path, res, msg, sizeof(msg)); break;
+		case 4: w = cli_report_write_txt(path, "run", &cfg, res, msg, sizeof(msg)); break;
+		default: w = cli_report_write_json(path, "run", &cfg, res, msg, sizeof(msg)); break;
+		}
 		if (w < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			goto out_free_image;
@@ -224,14 +348,195 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 	}
 	if (!quiet) {
 		cli_report_summary(out, &cfg, res);
-		fprintf(out, "  wrote %s/{image.png,report.txt,report.json} in %.2f s\n", cfg.out.dir,
-			now_seconds() - t0);
+		fprintf(out, "  wrote %s/{image,reference,error,workload}.png, report.txt, report.json in %.2f s\n",
+			cfg.out.dir, now_seconds() - t0);
 	}
 	rc = 0;
 out_free_image:
 	cli_sim_result_free(res);
-out_free:
+	cli_sim_result_free(ref);
 	free(res);
+	tmu_texture_destroy(tex);
+	return rc;
+}
+
+static const char default_filters[] =
+	"nearest,bilinear,trilinear,aniso2,aniso4,aniso8,aniso16,feline,me3,me5,me7,"
+	"me5:adaptive,me5:demo,ewa";
+
+static double mean_of(const struct tmu_hist *h)
+{
+	return h->count ? (double)h->sum / h->count : 0.0;
+}
+
+/* The contact sheet: the same crop just below the horizon (the first
+ * textured row of the centre column, in the reference) for every filter, 2x. */
+static int write_contact(const char *path, const struct render_job *jobs, size_t n,
+			 const char *const *labels, char *msg, size_t msglen)
+{
+	const struct cli_sim_result *ref = jobs[0].res;
+	uint32_t w = ref->width, h = ref->height;
+	int cw = w < 192 ? (int)w : 192, ch = h < 64 ? (int)h : 64, zoom = 2;
+	int x0 = (int)w / 2 - cw / 2, y0 = 0;
+	while ((uint32_t)y0 < h && !ref->mask[(size_t)y0 * w + w / 2])
+		y0++;
+	y0 = y0 + ch > (int)h ? (int)h - ch : y0;
+	int cols = 4, tw = cw * zoom + 8, th = ch * zoom + 18;
+	int rows = (int)(n + cols - 1) / cols;
+	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 };
+	struct cli_canvas c;
+	if (cli_canvas_init(&c, (uint32_t)(cols * tw + 8), (uint32_t)(rows * th + 8), bg) < 0) {
+		snprintf(msg, msglen, "%s: out of memory", path);
+		return -1;
+	}
+	for (size_t i = 0; i < n; i++) {
+		int tx = 8 + (int)(i % cols) * tw, ty = 8 + (int)(i / cols) * th;
+		cli_canvas_text(&c, tx, ty, 1, labels[i], ink);
+		const uint8_t *img = jobs[i].res->image;
+		for (int y = 0; y < ch * zoom; y++)
+			for (int x = 0; x < cw * zoom; x++)
+				cli_canvas_blit(&c, tx + x, ty + 10 + y, img, w, x0 + x / zoom, y0 + y / zoom, 1, 1);
+	}
+	int rc = cli_png_write(path, c.rgb, c.width, c.height, 3, msg, msglen);
+	cli_canvas_free(&c);
+	return rc;
+}
+
+static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
+{
+	/* --filters LIST is compare's own; everything else is run's. */
+	const char *list = default_filters;
+	char *args[256];
+	int nargs = 0;
+	for (int i = 0; i < argc && nargs < 255; i++) {
+		if (i >= 2 && flag_is(argv[i], "--filters")) {
+			const char *v = flag_value(argc, argv, &i, "--filters", err);
+			if (!v)
+				return EXIT_USAGE;
+			list = v;
+			continue;
+		}
+		args[nargs++] = argv[i];
+	}
+	struct cli_config cfg;
+	int quiet = 0;
+	int rc = parse_options(nargs, args, &cfg, &quiet, err);
+	if (rc)
+		return rc;
+	char msg[1400], path[CLI_PATH_MAX + 64];
+	/* Parse every spec before any work. */
+	char specs[64][64];
+	struct tmu_sampler_config smp[64];
+	size_t n = 0;
+	const char *p = list;
+	while (*p) {
+		const char *comma = strchr(p, ',');
+		size_t len = comma ? (size_t)(comma - p) : strlen(p);
+		if (n >= 63 || len == 0 || len >= sizeof(specs[0])) {
+			fprintf(err, "tmusim: --filters: bad list (got \"%.200s\", expected up to 63 comma-separated filter specs)\n", list);
+			return EXIT_USAGE;
+		}
+		memcpy(specs[n], p, len);
+		specs[n][len] = '\0';
+		smp[n] = cfg.sampler;
+		if (tmu_sampler_apply_spec(&smp[n], specs[n], msg, sizeof(msg)) < 0) {
+			fprintf(err, "tmusim: --filters: %s\n", msg);
+			return EXIT_USAGE;
+		}
+		n++;
+		p += len + (comma ? 1 : 0);
+	}
+	double t0 = now_seconds();
+	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	if (!tex) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	if (cli_output_make_dir(cfg.out.dir, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: out.dir: %s\n", msg);
+		tmu_texture_destroy(tex);
+		return EXIT_USAGE;
+	}
+	struct cli_sim_result *res = calloc(n + 1, sizeof(*res));
+	struct render_job *jobs = calloc(n + 1, sizeof(*jobs));
+	const char *labels[65];
+	rc = EXIT_RUNTIME;
+	if (!res || !jobs) {
+		fprintf(err, "tmusim: out of memory\n");
+		goto out_free;
+	}
+	jobs[0] = (struct render_job){ .cfg = &cfg, .tex = tex, .res = &res[0] };
+	ideal_sampler(&cfg, &jobs[0].smp);
+	labels[0] = "reference (ewa_ideal)";
+	for (size_t i = 0; i < n; i++) {
+		jobs[i + 1] = (struct render_job){ .cfg = &cfg, .smp = smp[i], .tex = tex, .res = &res[i + 1] };
+		labels[i + 1] = specs[i];
+	}
+	render_jobs(jobs, n + 1, 2);
+	for (size_t i = 0; i <= n; i++) {
+		if (jobs[i].rc < 0) {
+			fprintf(err, "tmusim: %s: %s\n", labels[i], jobs[i].msg);
+			goto out_free;
+		}
+	}
+	for (size_t i = 1; i <= n; i++)
+		cli_sim_quality(&res[i], &res[0]);
+
+	struct cli_output csv;
+	if (cli_output_join(path, sizeof(path), cfg.out.dir, "compare.csv") < 0 ||
+	    cli_output_open(&csv, path, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		goto out_free;
+	}
+	fprintf(csv.f, "filter,mse,psnr_db,ssim,bilinear_ops_mean,bilinear_ops_p99,bilinear_ops_max,"
+		"texel_reads_mean,texel_reads_p99,probes_mean,distinct_texels_mean,"
+		"hi_aniso_pixels,hi_aniso_psnr_db,hi_aniso_ssim\n");
+	if (!quiet)
+		fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8s %5s %5s | %9s %7s %7s\n", "filter", "mse",
+			"psnr_db", "ssim", "psnr>16", "ssim>16", "bilin/px", "p99", "max", "texels/px",
+			"probes", "distinct");
+	for (size_t i = 1; i <= n; i++) {
+		const struct tmu_stats *t = &res[i].tmu;
+		const struct cli_quality *q = &res[i].quality;
+		fprintf(csv.f, "%s,%.6f,%.6f,%.6f,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%.6f,%.6f\n", specs[i - 1],
+			q->mse, isfinite(q->psnr_db) ? q->psnr_db : 999.0, q->ssim,
+			mean_of(&t->hist_bilinear), (unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
+			(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+			(unsigned long long)tmu_hist_quantile(&t->hist_taps, 0.99),
+			t->requests ? (double)t->probes / t->requests : 0.0,
+			t->requests ? (double)t->distinct_texels / t->requests : 0.0,
+			(unsigned long long)q->hi_pixels, isfinite(q->hi_psnr_db) ? q->hi_psnr_db : 999.0,
+			q->hi_ssim);
+		if (!quiet)
+			fprintf(out, "%-14s %9.3f %8.3f %7.4f | %8.3f %7.4f | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f\n",
+				specs[i - 1], q->mse, q->psnr_db, q->ssim, q->hi_psnr_db, q->hi_ssim,
+				mean_of(&t->hist_bilinear),
+				(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
+				(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+				t->requests ? (double)t->probes / t->requests : 0.0,
+				t->requests ? (double)t->distinct_texels / t->requests : 0.0);
+	}
+	if (cli_output_commit(&csv, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		goto out_free;
+	}
+	if (cli_output_join(path, sizeof(path), cfg.out.dir, "contact.png") < 0 ||
+	    write_contact(path, jobs, n + 1, labels, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		goto out_free;
+	}
+	if (!quiet)
+		fprintf(out, "scene %s %ux%u, texture %s; quality against the ideal EWA reference\n"
+			"  wrote %s/compare.csv and contact.png in %.2f s\n",
+			trace_scene_names[cfg.scene.name], cfg.scene.width, cfg.scene.height,
+			cfg.texture.source, cfg.out.dir, now_seconds() - t0);
+	rc = 0;
+out_free:
+	if (res)
+		for (size_t i = 0; i <= n; i++)
+			cli_sim_result_free(&res[i]);
+	free(res);
+	free(jobs);
 	tmu_texture_destroy(tex);
 	return rc;
 }
@@ -245,6 +550,8 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 	const char *cmd = argv[1];
 	if (strcmp(cmd, "run") == 0)
 		return cmd_run(argc, argv, out, err);
+	if (strcmp(cmd, "compare") == 0)
+		return cmd_compare(argc, argv, out, err);
 	if (strcmp(cmd, "keys") == 0)
 		return cmd_keys(argc, argv, out, err);
 	if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
@@ -255,6 +562,6 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 		usage(out);
 		return 0;
 	}
-	fprintf(err, "tmusim: unknown command '%s' (expected run, keys, version or help)\n", cmd);
+	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, keys, version or help)\n", cmd);
 	return EXIT_USAGE;
 }

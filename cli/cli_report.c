@@ -1,6 +1,7 @@
 /* cli_report.c — text and JSON reports. */
 #include "cli_report.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "cli_output.h"
@@ -142,12 +143,36 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_u64(&w, "point_ops", t->point_ops);
 	jw_u64(&w, "taps", t->taps);
 	jw_u64(&w, "texel_reads", t->taps);
+	jw_u64(&w, "distinct_texels", t->distinct_texels);
+	jw_u64(&w, "ewa_cap_hits", t->ewa_cap_hits);
+	jw_text(&w, "filter", res->filter_label);
 	jw_close(&w, '}');
+	if (res->quality.valid) {
+		jw_open(&w, "quality", '{');
+		jw_text(&w, "reference", "ewa_ideal");
+		jw_num(&w, "mse", res->quality.mse);
+		jw_key(&w, "psnr_db");
+		if (isfinite(res->quality.psnr_db))
+			fprintf(w.f, "%.6f", res->quality.psnr_db);
+		else
+			fputs("null", w.f);
+		jw_num(&w, "ssim", res->quality.ssim);
+		jw_u64(&w, "hi_aniso_pixels", res->quality.hi_pixels);
+		jw_num(&w, "hi_aniso_mse", res->quality.hi_mse);
+		jw_key(&w, "hi_aniso_psnr_db");
+		if (isfinite(res->quality.hi_psnr_db))
+			fprintf(w.f, "%.6f", res->quality.hi_psnr_db);
+		else
+			fputs("null", w.f);
+		jw_num(&w, "hi_aniso_ssim", res->quality.hi_ssim);
+		jw_close(&w, '}');
+	}
 	jw_open(&w, "workload", '{');
 	json_hist(&w, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	json_hist(&w, "texel_reads_per_pixel", &t->hist_taps);
 	jw_num(&w, "probes_per_pixel", ratio(t->probes, t->requests));
 	jw_num(&w, "samples_per_pixel", ratio(t->samples, t->requests));
+	jw_num(&w, "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
 	jw_close(&w, '}');
 	jw_close(&w, '}');
 	fputc('\n', out.f);
@@ -181,17 +206,27 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 		(unsigned long long)res->covered_pixels);
 	fprintf(f, "\n[result.tmu]\npixels = %llu\nrequests = %llu\nbad_requests = %llu\n"
 		"probes = %llu\nsamples = %llu\nops = %llu\nbilinear_ops = %llu\n"
-		"point_ops = %llu\ntaps = %llu\ntexel_reads = %llu\n",
+		"point_ops = %llu\ntaps = %llu\ntexel_reads = %llu\ndistinct_texels = %llu\n"
+		"ewa_cap_hits = %llu\nfilter = %s\n",
 		(unsigned long long)res->covered_pixels, (unsigned long long)t->requests,
 		(unsigned long long)t->bad_requests, (unsigned long long)t->probes,
 		(unsigned long long)t->samples, (unsigned long long)t->ops,
 		(unsigned long long)t->bilinear_ops, (unsigned long long)t->point_ops,
-		(unsigned long long)t->taps, (unsigned long long)t->taps);
+		(unsigned long long)t->taps, (unsigned long long)t->taps,
+		(unsigned long long)t->distinct_texels, (unsigned long long)t->ewa_cap_hits,
+		res->filter_label);
+	if (res->quality.valid)
+		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %.6f\npsnr_db = %.6f\nssim = %.6f\n"
+			"hi_aniso_pixels = %llu\nhi_aniso_mse = %.6f\nhi_aniso_psnr_db = %.6f\nhi_aniso_ssim = %.6f\n",
+			res->quality.mse, res->quality.psnr_db, res->quality.ssim,
+			(unsigned long long)res->quality.hi_pixels, res->quality.hi_mse,
+			res->quality.hi_psnr_db, res->quality.hi_ssim);
 	fprintf(f, "\n[result.workload]\n");
 	txt_hist(f, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	txt_hist(f, "texel_reads_per_pixel", &t->hist_taps);
-	fprintf(f, "probes_per_pixel = %.6f\nsamples_per_pixel = %.6f\n",
-		ratio(t->probes, t->requests), ratio(t->samples, t->requests));
+	fprintf(f, "probes_per_pixel = %.6f\nsamples_per_pixel = %.6f\ndistinct_texels_per_pixel = %.6f\n",
+		ratio(t->probes, t->requests), ratio(t->samples, t->requests),
+		ratio(t->distinct_texels, t->requests));
 	return cli_output_commit(&out, err, errlen);
 }
 
@@ -203,11 +238,17 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 		trace_scene_names[cfg->scene.name], res->width, res->height,
 		res->texture.source, res->texture.width, res->texture.height,
 		tmu_format_name(res->texture.format), res->texture.levels,
-		tmu_filter_name(cfg->sampler.filter));
+		res->filter_label);
 	fprintf(out, "  %llu of %llu pixels textured; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
 		(unsigned long long)res->covered_pixels, (unsigned long long)res->screen_pixels,
 		ratio(t->hist_bilinear.sum, t->hist_bilinear.count),
 		(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
 		(unsigned long long)t->hist_bilinear.max,
 		ratio(t->hist_taps.sum, t->hist_taps.count));
+	if (res->quality.valid)
+		fprintf(out, "  quality against the ideal EWA reference: PSNR %.2f dB, SSIM %.4f, MSE %.3f;"
+			" where eccentricity > 16 (%llu px): PSNR %.2f dB, SSIM %.4f\n",
+			res->quality.psnr_db, res->quality.ssim, res->quality.mse,
+			(unsigned long long)res->quality.hi_pixels, res->quality.hi_psnr_db,
+			res->quality.hi_ssim);
 }

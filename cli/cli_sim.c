@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include "tmu_image.h"
+#include "tmu_footprint.h"
 #include "tmu_procedural.h"
+#include "tmu_quality.h"
 #include "tmu_unit.h"
 #include "trace_scene.h"
 
@@ -50,20 +52,28 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 	return t;
 }
 
-int cli_sim_run(const struct cli_config *cfg, const struct tmu_texture *tex,
-		struct cli_sim_result *res, char *err, size_t errlen)
+int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
+		const struct tmu_texture *tex, struct cli_sim_result *res,
+		char *err, size_t errlen)
 {
 	memset(res, 0, sizeof(*res));
+	if (!smp)
+		smp = &cfg->sampler;
 	uint32_t w = cfg->scene.width, h = cfg->scene.height;
-	struct tmu_unit *unit = tmu_unit_create(&cfg->sampler, tex, err, errlen);
+	struct tmu_unit *unit = tmu_unit_create(smp, tex, err, errlen);
 	if (!unit)
 		return -1;
+	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->width = w;
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;
 	res->image = malloc((size_t)w * h * 3);
-	if (!res->image) {
+	res->mask = calloc((size_t)w * h, 1);
+	res->hi_mask = calloc((size_t)w * h, 1);
+	res->work = calloc((size_t)w * h, sizeof(uint32_t));
+	if (!res->image || !res->mask || !res->hi_mask || !res->work) {
 		tmu_unit_destroy(unit);
+		cli_sim_result_free(res);
 		snprintf(err, errlen, "out of memory for a %ux%u image", w, h);
 		return -1;
 	}
@@ -84,9 +94,17 @@ int cli_sim_run(const struct cli_config *cfg, const struct tmu_texture *tex,
 			cli_sim_result_free(res);
 			return -1;
 		}
-		uint8_t *px = res->image + 3 * ((size_t)rec.y * w + rec.x);
+		size_t pi = (size_t)rec.y * w + rec.x;
+		uint8_t *px = res->image + 3 * pi;
 		for (int c = 0; c < 3; c++)
 			px[c] = srgb ? tmu_srgb_encode8(rgba[c]) : tmu_unorm_encode8(rgba[c]);
+		const struct tmu_plan *plan = tmu_unit_last_plan(unit);
+		res->mask[pi] = 1;
+		struct tmu_footprint fp;
+		tmu_footprint_from_derivs(rec.dsdx, rec.dtdx, rec.dsdy, rec.dtdy, tex->width,
+					  tex->height, &fp);
+		res->hi_mask[pi] = fp.r_major > 16.0 * fp.r_minor;
+		res->work[pi] = plan->n_bilinear + (plan->n_point + 3) / 4;
 		res->covered_pixels++;
 	}
 	res->tmu = *tmu_unit_stats(unit);
@@ -102,5 +120,27 @@ int cli_sim_run(const struct cli_config *cfg, const struct tmu_texture *tex,
 void cli_sim_result_free(struct cli_sim_result *res)
 {
 	free(res->image);
+	free(res->mask);
+	free(res->hi_mask);
+	free(res->work);
 	res->image = NULL;
+	res->mask = NULL;
+	res->hi_mask = NULL;
+	res->work = NULL;
+}
+
+void cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
+{
+	res->quality.valid = true;
+	res->quality.mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
+	res->quality.psnr_db = tmu_quality_psnr(res->quality.mse);
+	res->quality.ssim = tmu_quality_ssim(res->image, ref->image, ref->mask, res->width, res->height);
+	uint64_t n = 0;
+	for (size_t i = 0; i < (size_t)res->width * res->height; i++)
+		n += ref->hi_mask[i];
+	res->quality.hi_pixels = n;
+	res->quality.hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
+	res->quality.hi_psnr_db = tmu_quality_psnr(res->quality.hi_mse);
+	res->quality.hi_ssim = n ? tmu_quality_ssim(res->image, ref->image, ref->hi_mask, res->width,
+						    res->height) : 1.0;
 }

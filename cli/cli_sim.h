@@ -5,6 +5,7 @@
 #ifndef CLI_SIM_H
 #define CLI_SIM_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -19,13 +20,25 @@ struct cli_texture_info {
 	unsigned levels;
 };
 
+struct cli_quality {
+	bool valid;                  /* a reference was rendered */
+	double mse, psnr_db, ssim;   /* against the ideal EWA reference, textured pixels */
+	uint64_t hi_pixels;          /* pixels whose footprint eccentricity exceeds 16 */
+	double hi_mse, hi_psnr_db, hi_ssim;   /* the same over those pixels only */
+};
+
 struct cli_sim_result {
 	uint32_t width, height;      /* screen */
 	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
+	uint8_t *mask;               /* width * height: 1 where a request was made */
+	uint8_t *hi_mask;            /* width * height: 1 where R_major / R_minor > 16 */
+	uint32_t *work;              /* width * height: bilinear ops + point ops / 4 (rounded up) */
 	uint64_t screen_pixels;      /* width * height */
 	uint64_t covered_pixels;     /* pixels that received a request */
 	struct tmu_stats tmu;
 	struct cli_texture_info texture;
+	char filter_label[64];
+	struct cli_quality quality;
 };
 
 /* Loads or generates the texture named by the configuration (with its mip
@@ -33,10 +46,14 @@ struct cli_sim_result {
 struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 				     char *err, size_t errlen);
 
-/* Renders the configured scene. Returns 0, or -1 with a reason. The result's
- * image is owned by the caller (cli_sim_result_free). */
-int cli_sim_run(const struct cli_config *cfg, const struct tmu_texture *tex,
-		struct cli_sim_result *res, char *err, size_t errlen);
+/* Renders the configured scene with the given sampler (cfg->sampler when
+ * NULL). Returns 0, or -1 with a reason. The result's arrays are owned by
+ * the caller (cli_sim_result_free). */
+int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
+		const struct tmu_texture *tex, struct cli_sim_result *res,
+		char *err, size_t errlen);
+/* Fills res->quality against a reference result of the same scene. */
+void cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref);
 void cli_sim_result_free(struct cli_sim_result *res);
 
 #endif

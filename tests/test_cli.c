@@ -151,7 +151,7 @@ TEST(cli_run_conservation_laws)
 			cfg.sampler.filter = filters[f];
 			struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
 			struct cli_sim_result *res = calloc(1, sizeof(*res));
-			if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, tex, res, msg, sizeof(msg)) == 0)) {
+			if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
 				tmu_texture_destroy(tex);
 				free(res);
 				return;

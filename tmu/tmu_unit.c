@@ -17,6 +17,12 @@ struct tmu_unit {
 	tmu_planner_fn planner;
 	struct tmu_plan plan;
 	struct tmu_stats stats;
+	/* distinct-texel counting: open addressing, entries valid when their
+	 * stamp equals the current request's */
+	uint64_t *set_keys;
+	uint32_t *set_stamp;
+	uint32_t set_cap, stamp;
+	uint32_t last_distinct;
 };
 
 static const tmu_planner_fn planners[TMU_FILTER_COUNT] = {
@@ -52,8 +58,55 @@ void tmu_unit_destroy(struct tmu_unit *u)
 {
 	if (!u)
 		return;
+	free(u->set_keys);
+	free(u->set_stamp);
 	tmu_plan_free(&u->plan);
 	free(u);
+}
+
+/* Distinct (level, x, y) among the plan's taps; -1 on allocation failure. */
+static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
+{
+	uint32_t need = 16;
+	while (need < 2 * p->n_taps)
+		need <<= 1;
+	if (need > u->set_cap) {
+		uint64_t *k = malloc(sizeof(*k) * need);
+		uint32_t *st = calloc(need, sizeof(*st));
+		if (!k || !st) {
+			free(k);
+			free(st);
+			return -1;
+		}
+		free(u->set_keys);
+		free(u->set_stamp);
+		u->set_keys = k;
+		u->set_stamp = st;
+		u->set_cap = need;
+		u->stamp = 0;
+	}
+	if (++u->stamp == 0) {      /* wrapped: clear once every 2^32 requests */
+		memset(u->set_stamp, 0, sizeof(*u->set_stamp) * u->set_cap);
+		u->stamp = 1;
+	}
+	uint32_t mask = u->set_cap - 1, n = 0;
+	for (uint32_t i = 0; i < p->n_taps; i++) {
+		const struct tmu_tap *t = &p->taps[i];
+		uint64_t key = ((uint64_t)t->level << 56) ^ ((uint64_t)t->y << 28) ^ t->x;
+		uint32_t h = (uint32_t)((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
+		for (;;) {
+			if (u->set_stamp[h] != u->stamp) {
+				u->set_stamp[h] = u->stamp;
+				u->set_keys[h] = key;
+				n++;
+				break;
+			}
+			if (u->set_keys[h] == key)
+				break;
+			h = (h + 1) & mask;
+		}
+	}
+	return n;
 }
 
 int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgba[4])
@@ -73,6 +126,10 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	if (p->oom)
 		return -1;
 	tmu_plan_execute(p, u->tex, rgba);
+	int64_t distinct = count_distinct(u, p);
+	if (distinct < 0)
+		return -1;
+	u->last_distinct = (uint32_t)distinct;
 
 	struct tmu_stats *st = &u->stats;
 	st->requests++;
@@ -84,6 +141,7 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	st->point_ops += p->n_point;
 	st->taps += p->n_taps;
 	st->ewa_cap_hits += p->ewa_cap_hits;
+	st->distinct_texels += (uint64_t)distinct;
 	tmu_hist_add(&st->hist_bilinear, p->n_bilinear);
 	tmu_hist_add(&st->hist_taps, p->n_taps);
 	return 0;
@@ -92,6 +150,11 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u)
 {
 	return &u->plan;
+}
+
+uint32_t tmu_unit_last_distinct(const struct tmu_unit *u)
+{
+	return u->last_distinct;
 }
 
 const struct tmu_stats *tmu_unit_stats(const struct tmu_unit *u)

@@ -45,6 +45,8 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 
 /* The plan of the last request (valid until the next call). */
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u);
+/* Distinct texels (level, x, y) the last request read. */
+uint32_t tmu_unit_last_distinct(const struct tmu_unit *u);
 const struct tmu_stats *tmu_unit_stats(const struct tmu_unit *u);
 
 #endif

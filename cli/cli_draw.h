@@ -1,0 +1,41 @@
+/*
+ * cli_draw.h — a few drawing helpers for the images tmusim writes: an RGB
+ * canvas, a 5x7 bitmap font (upper-case letters, digits, a little
+ * punctuation; lower case is drawn as upper case), a perceptual-ish colour
+ * map, and heat maps with a labelled colour bar.
+ */
+#ifndef CLI_DRAW_H
+#define CLI_DRAW_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct cli_canvas {
+	uint32_t width, height;
+	uint8_t *rgb;               /* width * height * 3 */
+};
+
+/* Allocates a canvas filled with one colour; -1 on allocation failure. */
+int cli_canvas_init(struct cli_canvas *c, uint32_t width, uint32_t height, const uint8_t bg[3]);
+void cli_canvas_free(struct cli_canvas *c);
+void cli_canvas_rect(struct cli_canvas *c, int x, int y, int w, int h, const uint8_t rgb[3]);
+/* Draws text with its top-left corner at (x, y), glyphs scaled by `scale`. */
+void cli_canvas_text(struct cli_canvas *c, int x, int y, int scale, const char *text,
+		     const uint8_t rgb[3]);
+/* Copies a w x h block of an RGB image into the canvas at (x, y). */
+void cli_canvas_blit(struct cli_canvas *c, int x, int y, const uint8_t *src, uint32_t src_w,
+		     int sx, int sy, int w, int h);
+
+/* Colour of t in [0, 1] (dark blue - purple - orange - yellow). */
+void cli_colormap(double t, uint8_t rgb[3]);
+
+/*
+ * Writes a heat map PNG: values[i] (width * height) mapped from [0, vmax] to
+ * the colour map where mask[i] is set (grey elsewhere), with a colour bar and
+ * tick labels below, and a title. Returns 0 or -1 with err.
+ */
+int cli_heatmap_write(const char *path, const double *values, const uint8_t *mask,
+		      uint32_t width, uint32_t height, double vmax, const char *title,
+		      char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,144 @@
+/* tmu_quality.c — MSE, PSNR, SSIM and the supersampled reference. */
+#include "tmu_quality.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "tmu_plan.h"
+
+double tmu_quality_mse(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+		       uint32_t width, uint32_t height)
+{
+	double sum = 0;
+	uint64_t n = 0;
+	for (size_t i = 0; i < (size_t)width * height; i++) {
+		if (mask && !mask[i])
+			continue;
+		for (int c = 0; c < 3; c++) {
+			double d = (double)a[3 * i + c] - b[3 * i + c];
+			sum += d * d;
+		}
+		n += 3;
+	}
+	return n ? sum / n : 0.0;
+}
+
+double tmu_quality_psnr(double mse)
+{
+	if (!(mse > 0))
+		return INFINITY;
+	return 10.0 * log10(255.0 * 255.0 / mse);
+}
+
+static double luma(const uint8_t *p)
+{
+	return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+}
+
+double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+			uint32_t width, uint32_t height)
+{
+	enum { R = 5, W = 2 * R + 1 };
+	if (width < W || height < W)
+		return -2;
+	double g[W], gs = 0;
+	for (int i = 0; i < W; i++) {
+		g[i] = exp(-(double)((i - R) * (i - R)) / (2 * 1.5 * 1.5));
+		gs += g[i];
+	}
+	for (int i = 0; i < W; i++)
+		g[i] /= gs;
+	size_t n = (size_t)width * height;
+	/* separable sums of x, y, x^2, y^2, xy: horizontal pass into h[5] */
+	double *x = malloc(sizeof(double) * n * 2);
+	double *h = malloc(sizeof(double) * n * 5);
+	if (!x || !h) {
+		free(x);
+		free(h);
+		return -2;
+	}
+	double *y = x + n;
+	for (size_t i = 0; i < n; i++) {
+		x[i] = luma(a + 3 * i);
+		y[i] = luma(b + 3 * i);
+	}
+	for (uint32_t r = 0; r < height; r++) {
+		for (uint32_t c = R; c + R < width; c++) {
+			double s[5] = { 0, 0, 0, 0, 0 };
+			for (int k = -R; k <= R; k++) {
+				size_t i = (size_t)r * width + c + k;
+				double w = g[k + R];
+				s[0] += w * x[i];
+				s[1] += w * y[i];
+				s[2] += w * x[i] * x[i];
+				s[3] += w * y[i] * y[i];
+				s[4] += w * x[i] * y[i];
+			}
+			for (int m = 0; m < 5; m++)
+				h[m * n + (size_t)r * width + c] = s[m];
+		}
+	}
+	const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+	double total = 0;
+	uint64_t count = 0;
+	for (uint32_t r = R; r + R < height; r++) {
+		for (uint32_t c = R; c + R < width; c++) {
+			size_t centre = (size_t)r * width + c;
+			if (mask && !mask[centre])
+				continue;
+			double s[5] = { 0, 0, 0, 0, 0 };
+			for (int k = -R; k <= R; k++)
+				for (int m = 0; m < 5; m++)
+					s[m] += g[k + R] * h[m * n + centre + (ptrdiff_t)k * width];
+			double mx = s[0], my = s[1];
+			double vx = s[2] - mx * mx, vy = s[3] - my * my, cov = s[4] - mx * my;
+			total += ((2 * mx * my + c1) * (2 * cov + c2)) /
+				 ((mx * mx + my * my + c1) * (vx + vy + c2));
+			count++;
+		}
+	}
+	free(x);
+	free(h);
+	return count ? total / count : -2;
+}
+
+unsigned tmu_supersample(const struct tmu_texture *tex, const struct tmu_sampler_config *smp,
+			 double s, double t, double dsdx, double dtdx, double dsdy, double dtdy,
+			 unsigned n_max, float rgba[4])
+{
+	double px = hypot(dsdx * tex->width, dtdx * tex->height);
+	double py = hypot(dsdy * tex->width, dtdy * tex->height);
+	double pmax = px > py ? px : py;
+	double nn = ceil(4.0 * pmax);
+	unsigned n = nn < 16 ? 16 : nn > n_max ? n_max : (unsigned)nn;
+	struct tmu_plan plan;
+	tmu_plan_init(&plan);
+	double acc[4] = { 0, 0, 0, 0 }, wsum = 0;
+	for (unsigned j = 0; j < n; j++) {
+		double dy = -1.0 + (2.0 * j + 1.0) / n;
+		tmu_plan_reset(&plan);
+		for (unsigned i = 0; i < n; i++) {
+			double dx = -1.0 + (2.0 * i + 1.0) / n;
+			double r2 = dx * dx + dy * dy;
+			if (r2 > 1.0)
+				continue;
+			double w = exp(-2.0 * r2);
+			tmu_plan_bilinear(&plan, tex, smp, 0, s + dsdx * dx + dsdy * dy,
+					  t + dtdx * dx + dtdy * dy, (float)w, 0);
+			wsum += w;
+		}
+		if (plan.oom)
+			break;
+		for (uint32_t k = 0; k < plan.n_taps; k++) {
+			float c[4];
+			const struct tmu_tap *tap = &plan.taps[k];
+			tmu_texel_fetch(tex, 0, tap->x, tap->y, c);
+			for (int m = 0; m < 4; m++)
+				acc[m] += (double)tap->weight * c[m];
+		}
+	}
+	tmu_plan_free(&plan);
+	for (int m = 0; m < 4; m++)
+		rgba[m] = wsum > 0 ? (float)(acc[m] / wsum) : 0.0f;
+	return n;
+}

@@ -1,0 +1,44 @@
+/*
+ * tmu_quality.h — image quality against a reference (FILTERS.md section 8)
+ * and the supersampled check of the reference.
+ *
+ * MSE and PSNR are over the 8-bit encoded R, G and B values of the pixels
+ * marked in `mask` (textured pixels; the sky is identical in both and would
+ * only dilute the figures). SSIM follows Wang et al. 2004: 11x11 Gaussian
+ * window, sigma 1.5, K1 = 0.01, K2 = 0.03, L = 255, on Rec. 709 luma of the
+ * encoded values, averaged over the window centres whose window lies inside
+ * the image and whose centre pixel is marked.
+ */
+#ifndef TMU_QUALITY_H
+#define TMU_QUALITY_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tmu_sampler.h"
+#include "tmu_texture.h"
+
+/* a, b: width * height * 3 bytes; mask: width * height (non-zero = counted),
+ * or NULL for every pixel. */
+double tmu_quality_mse(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+		       uint32_t width, uint32_t height);
+/* 10 log10(255^2 / mse); +infinity when mse == 0. */
+double tmu_quality_psnr(double mse);
+/* Mean SSIM; 1 for identical images. Returns -2 if no window qualifies, or
+ * on allocation failure. */
+double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+			uint32_t width, uint32_t height);
+
+/*
+ * The supersampled reference of one request: a Gaussian pixel filter
+ * exp(-2 r^2) (sigma 0.5 pixel) truncated at r = 1, integrated over an n x n
+ * grid of stratum centres on [-1, 1]^2, each mapped through the linearised
+ * footprint to a level-0 bilinear lookup. n = clamp(ceil(4 Pmax), 16, n_max)
+ * gives at least two samples per texel along the longer axis. Returns the
+ * grid size used.
+ */
+unsigned tmu_supersample(const struct tmu_texture *tex, const struct tmu_sampler_config *smp,
+			 double s, double t, double dsdx, double dtdx, double dsdy, double dtdy,
+			 unsigned n_max, float rgba[4]);
+
+#endif
