@@ -40,14 +40,30 @@ double tmu_ewa_weight(double q, enum tmu_ewa_weights kind)
 	return weight_table[i];
 }
 
+/* Brings a texel-space centre coordinate into a range where int64 texel
+ * indices around it are exact: repeat and mirrored repeat are periodic in
+ * 2n, so the reduction changes nothing; clamp-to-edge only needs the centre
+ * to stay beyond the same edge. */
+static double reduce_centre(double c, uint32_t n, enum tmu_wrap mode)
+{
+	const double limit = 1e12;
+	if (!(fabs(c) < limit)) {
+		if (mode == TMU_WRAP_CLAMP || !isfinite(c))
+			return c < 0 ? -limit : limit;
+		return fmod(c, 2.0 * n);
+	}
+	return c;
+}
+
 struct conic {
 	double A, B, C, F;
 	double uc, vc;
 };
 
-static void level_conic(const struct tmu_texture *tex, const struct tmu_footprint *fp,
+static void level_conic(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 			unsigned k, double s, double t, struct conic *q)
 {
+	const struct tmu_texture *tex = ctx->tex;
 	const struct tmu_level *l = &tex->level[k];
 	double sx = (double)l->width / tex->width, sy = (double)l->height / tex->height;
 	double ux = fp->ux * sx, uy = fp->uy * sx, vx = fp->vx * sy, vy = fp->vy * sy;
@@ -55,8 +71,8 @@ static void level_conic(const struct tmu_texture *tex, const struct tmu_footprin
 	q->B = -2.0 * (ux * vx + uy * vy);
 	q->C = ux * ux + uy * uy + 1.0;
 	q->F = q->A * q->C - q->B * q->B / 4.0;
-	q->uc = s * l->width - 0.5;
-	q->vc = t * l->height - 0.5;
+	q->uc = reduce_centre(s * l->width - 0.5, l->width, ctx->smp->wrap_s);
+	q->vc = reduce_centre(t * l->height - 0.5, l->height, ctx->smp->wrap_t);
 }
 
 /* Texels of the bounding box, an upper bound of the texels read. */
@@ -73,7 +89,7 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 {
 	const struct tmu_level *l = &ctx->tex->level[k];
 	struct conic q;
-	level_conic(ctx->tex, fp, k, s, t, &q);
+	level_conic(ctx, fp, k, s, t, &q);
 	if (box_texels(&q) > TMU_EWA_HARD_CAP) {
 		/* Even the coarsest level's ellipse covers the texture thousands of
 		 * times over: its average is the level's texel (apply_cap has moved
@@ -124,7 +140,7 @@ static unsigned apply_cap(const struct tmu_plan_ctx *ctx, const struct tmu_footp
 	double limit = cap && cap < TMU_EWA_HARD_CAP ? cap : TMU_EWA_HARD_CAP;
 	while (k + 1 < ctx->tex->levels) {
 		struct conic q;
-		level_conic(ctx->tex, fp, k, s, t, &q);
+		level_conic(ctx, fp, k, s, t, &q);
 		if (box_texels(&q) <= limit)
 			break;
 		k++;
@@ -132,7 +148,7 @@ static unsigned apply_cap(const struct tmu_plan_ctx *ctx, const struct tmu_footp
 	}
 	if (k + 1 == ctx->tex->levels) {
 		struct conic q;
-		level_conic(ctx->tex, fp, k, s, t, &q);
+		level_conic(ctx, fp, k, s, t, &q);
 		plan->ewa_cap_hits += box_texels(&q) > TMU_EWA_HARD_CAP;
 	}
 	return k;

@@ -1,0 +1,160 @@
+/* test_quality.c — MSE, PSNR, SSIM known values; the ideal EWA reference
+ * against the supersampled one; run and compare outputs. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_config.h"
+#include "cli_sim.h"
+#include "test.h"
+#include "tmu_procedural.h"
+#include "tmu_quality.h"
+#include "tmu_unit.h"
+
+static char out[1 << 16], err[1 << 14];
+
+TEST(quality_mse_psnr_ssim_known_values)
+{
+	enum { W = 32, H = 24 };
+	static uint8_t a[W * H * 3], b[W * H * 3], mask[W * H];
+	for (int i = 0; i < W * H * 3; i++) {
+		a[i] = (uint8_t)((i * 37) % 251);
+		b[i] = a[i];
+	}
+	CHECK_NEAR(tmu_quality_mse(a, b, NULL, W, H), 0, 0);
+	CHECK(isinf(tmu_quality_psnr(0)));
+	CHECK_NEAR(tmu_quality_ssim(a, b, NULL, W, H), 1.0, 1e-12);
+	/* constant images 100 and 110: MSE 100, PSNR 28.13 dB, and with zero
+	 * variance SSIM = (2 mu_x mu_y + C1) / (mu_x^2 + mu_y^2 + C1) */
+	memset(a, 100, sizeof(a));
+	memset(b, 110, sizeof(b));
+	CHECK_NEAR(tmu_quality_mse(a, b, NULL, W, H), 100, 1e-12);
+	CHECK_NEAR(tmu_quality_psnr(100), 10 * log10(65025.0 / 100), 1e-12);
+	CHECK_NEAR(tmu_quality_psnr(100), 28.1308, 1e-4);
+	double c1 = 6.5025;
+	CHECK_NEAR(tmu_quality_ssim(a, b, NULL, W, H), (22000 + c1) / (10000 + 12100 + c1), 1e-9);
+	/* a mask restricts MSE to the marked pixels */
+	memset(mask, 0, sizeof(mask));
+	mask[5] = 1;
+	b[15] = 100;   /* pixel 5, channel 0 */
+	CHECK_NEAR(tmu_quality_mse(a, b, mask, W, H), (0 + 100 + 100) / 3.0, 1e-12);
+	/* an inverted checker against itself shifted in contrast: structure
+	 * term -1, so SSIM is negative */
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++)
+			for (int c = 0; c < 3; c++) {
+				a[3 * (y * W + x) + c] = ((x + y) & 1) ? 200 : 50;
+				b[3 * (y * W + x) + c] = ((x + y) & 1) ? 50 : 200;
+			}
+	CHECK(tmu_quality_ssim(a, b, NULL, W, H) < -0.9);
+}
+
+TEST(ideal_reference_agrees_with_supersampled)
+{
+	/* A moderate scene: the plane at 128x96 with the far cut at 12 world
+	 * units (eccentricity up to ~10), on a smooth noise texture. */
+	struct cli_config cfg;
+	cli_config_default(&cfg);
+	cfg.scene.width = 128;
+	cfg.scene.height = 96;
+	cfg.scene.far = 12;
+	strcpy(cfg.texture.source, "noise:4");
+	cfg.texture.size = 256;
+	char msg[600];
+	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	if (!CHECK(tex))
+		return;
+	struct tmu_sampler_config smp = cfg.sampler;
+	smp.filter = TMU_FILTER_EWA_IDEAL;
+	struct tmu_unit *u = tmu_unit_create(&smp, tex, msg, sizeof(msg));
+	size_t n = (size_t)cfg.scene.width * cfg.scene.height;
+	uint8_t *a = calloc(n, 3), *b = calloc(n, 3), *mask = calloc(n, 1);
+	struct trace_scene_stream st;
+	struct trace_record rec;
+	trace_scene_stream_start(&st, &cfg.scene, &cfg.raster, tex->width, tex->height);
+	unsigned max_grid = 0;
+	while (u && a && b && mask && trace_scene_stream_next(&st, &rec)) {
+		struct tmu_request r = { rec.s, rec.t, rec.dsdx, rec.dtdx, rec.dsdy, rec.dtdy, 0 };
+		float x[4], y[4];
+		tmu_unit_sample(u, &r, x);
+		unsigned g = tmu_supersample(tex, &smp, rec.s, rec.t, rec.dsdx, rec.dtdx, rec.dsdy,
+					     rec.dtdy, 512, y);
+		max_grid = g > max_grid ? g : max_grid;
+		size_t i = (size_t)rec.y * cfg.scene.width + rec.x;
+		mask[i] = 1;
+		for (int c = 0; c < 3; c++) {
+			a[3 * i + c] = tmu_srgb_encode8(x[c]);
+			b[3 * i + c] = tmu_srgb_encode8(y[c]);
+		}
+	}
+	double psnr = tmu_quality_psnr(tmu_quality_mse(a, b, mask, cfg.scene.width, cfg.scene.height));
+	fprintf(stderr, "  ideal vs supersampled: PSNR %.2f dB (grid up to %u^2)\n", psnr, max_grid);
+	CHECK(psnr > 45.0);   /* measured 57.96 dB */
+	free(a);
+	free(b);
+	free(mask);
+	tmu_unit_destroy(u);
+	tmu_texture_destroy(tex);
+}
+
+TEST(run_writes_quality_and_heat_maps)
+{
+	char dir[1100], p[1200];
+	snprintf(dir, sizeof(dir), "%s", test_tmpdir("run_quality"));
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "96",
+			  "--height", "64", "--out", dir, NULL);
+	CHECK_EQ(rc, 0);
+	static const char *const files[] = { "image.png", "reference.png", "error.png", "workload.png" };
+	for (int i = 0; i < 4; i++) {
+		snprintf(p, sizeof(p), "%s/%s", dir, files[i]);
+		CHECK(test_file_exists(p));
+	}
+	size_t len;
+	snprintf(p, sizeof(p), "%s/report.json", dir);
+	char *json = test_read_file(p, &len);
+	CHECK_CONTAINS(json, "\"quality\": {");
+	CHECK_CONTAINS(json, "\"mse\": ");
+	CHECK_CONTAINS(json, "\"psnr_db\": ");
+	CHECK_CONTAINS(json, "\"ssim\": ");
+	CHECK_CONTAINS(json, "\"filter\": \"me5\"");
+	CHECK_CONTAINS(json, "\"distinct_texels\": ");
+	free(json);
+	/* the reference filter against itself: identical, PSNR null, SSIM 1 */
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "64",
+		      "--height", "48", "--filter", "ewa_ideal", "--out", dir, NULL);
+	CHECK_EQ(rc, 0);
+	json = test_read_file(p, &len);
+	CHECK_CONTAINS(json, "\"psnr_db\": null");
+	CHECK_CONTAINS(json, "\"ssim\": 1.000000");
+	free(json);
+}
+
+TEST(compare_writes_table_csv_and_contact_sheet)
+{
+	char dir[1100], p[1200];
+	snprintf(dir, sizeof(dir), "%s", test_tmpdir("compare"));
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "128",
+			  "--height", "96", "--filters", "trilinear,aniso16,me5,ewa", "--out", dir, NULL);
+	if (!CHECK_EQ(rc, 0))
+		fprintf(stderr, "  %s\n", err);
+	CHECK_CONTAINS(out, "me5");
+	size_t len;
+	snprintf(p, sizeof(p), "%s/compare.csv", dir);
+	char *csv = test_read_file(p, &len);
+	CHECK_CONTAINS(csv, "filter,mse,psnr_db,ssim,bilinear_ops_mean");
+	CHECK_CONTAINS(csv, "\nme5,");
+	int lines = 0;
+	for (size_t i = 0; csv && i < len; i++)
+		lines += csv[i] == '\n';
+	CHECK_EQ(lines, 5);
+	free(csv);
+	snprintf(p, sizeof(p), "%s/contact.png", dir);
+	CHECK(test_file_exists(p));
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "64", "--height", "48",
+		      "--filters", "me5,sinc", "--out", dir, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "--filters: unknown filter (got \"sinc\"");
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--filters", "me5,,ewa", NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "--filters: bad list");
+}
