@@ -186,6 +186,24 @@ static double now_seconds(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+/* Loads the texture and makes the output folder, which must be usable
+ * before any work starts. NULL (reason printed) on failure. */
+static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, FILE *err)
+{
+	char msg[1400];
+	struct tmu_texture *tex = cli_texture_load(&cfg->texture, msg, sizeof(msg));
+	if (!tex) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return NULL;
+	}
+	if (cli_output_make_dir(cfg->out.dir, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: out.dir: %s\n", msg);
+		tmu_texture_destroy(tex);
+		return NULL;
+	}
+	return tex;
+}
+
 /* One render job for a worker thread. */
 struct render_job {
 	const struct cli_config *cfg;
@@ -295,17 +313,9 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 		return rc;
 	char msg[1400], path[CLI_PATH_MAX + 64];
 	double t0 = now_seconds();
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	if (!tex) {
-		fprintf(err, "tmusim: %s\n", msg);
+	struct tmu_texture *tex = load_and_prepare(&cfg, err);
+	if (!tex)
 		return EXIT_USAGE;
-	}
-	/* The output folder must be usable before any work starts. */
-	if (cli_output_make_dir(cfg.out.dir, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: out.dir: %s\n", msg);
-		tmu_texture_destroy(tex);
-		return EXIT_USAGE;
-	}
 	struct cli_sim_result *res = calloc(2, sizeof(*res)), *ref = res + 1;
 	if (!res) {
 		fprintf(err, "tmusim: out of memory\n");
@@ -447,16 +457,9 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		p += len + (comma ? 1 : 0);
 	}
 	double t0 = now_seconds();
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	if (!tex) {
-		fprintf(err, "tmusim: %s\n", msg);
+	struct tmu_texture *tex = load_and_prepare(&cfg, err);
+	if (!tex)
 		return EXIT_USAGE;
-	}
-	if (cli_output_make_dir(cfg.out.dir, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: out.dir: %s\n", msg);
-		tmu_texture_destroy(tex);
-		return EXIT_USAGE;
-	}
 	struct cli_sim_result *res = calloc(n + 1, sizeof(*res));
 	struct render_job *jobs = calloc(n + 1, sizeof(*jobs));
 	const char *labels[65];
