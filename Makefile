@@ -35,7 +35,7 @@ LIBS_ALL   := $(LIB_CLI) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
 BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
 TESTS := $(BUILD)/tmusim_tests
 
-.PHONY: all test run asan clean bench docs
+.PHONY: all test run asan clean docs
 all: $(BIN) $(LIBS_ALL)
 
 $(BUILD)/memsim/%.o: memsim/%.c

@@ -150,6 +150,22 @@ TEST(compare_writes_table_csv_and_contact_sheet)
 	free(csv);
 	snprintf(p, sizeof(p), "%s/contact.png", dir);
 	CHECK(test_file_exists(p));
+	/* two threads, same bytes as before: run it again elsewhere */
+	char dir2[1200], p2[1300];
+	snprintf(dir2, sizeof(dir2), "%s/again", dir);
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "128", "--height", "96",
+		      "--filters", "trilinear,aniso16,me5,ewa", "--out", dir2, NULL);
+	CHECK_EQ(rc, 0);
+	static const char *const files[] = { "compare.csv", "contact.png" };
+	for (int i = 0; i < 2; i++) {
+		size_t la, lb;
+		snprintf(p, sizeof(p), "%s/%s", dir, files[i]);
+		snprintf(p2, sizeof(p2), "%s/%s", dir2, files[i]);
+		char *a = test_read_file(p, &la), *b = test_read_file(p2, &lb);
+		CHECK(a && b && la == lb && memcmp(a, b, la) == 0);
+		free(a);
+		free(b);
+	}
 	rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "64", "--height", "48",
 		      "--filters", "me5,sinc", "--out", dir, NULL);
 	CHECK_EQ(rc, 2);
