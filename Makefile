@@ -5,7 +5,8 @@
 
 CC       ?= cc
 BUILD    ?= build
-OPT      ?= -O2 -g
+# DWARF 4: valgrind 3.19 cannot read gcc 12's default DWARF 5.
+OPT      ?= -O2 -gdwarf-4
 SAN      ?=
 V        ?= 0
 Q         = $(if $(filter 1,$(V)),,@)

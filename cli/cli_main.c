@@ -316,12 +316,13 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 	struct tmu_texture *tex = load_and_prepare(&cfg, err);
 	if (!tex)
 		return EXIT_USAGE;
-	struct cli_sim_result *res = calloc(2, sizeof(*res)), *ref = res + 1;
+	struct cli_sim_result *res = calloc(2, sizeof(*res));
 	if (!res) {
 		fprintf(err, "tmusim: out of memory\n");
 		tmu_texture_destroy(tex);
 		return EXIT_RUNTIME;
 	}
+	struct cli_sim_result *ref = res + 1;
 	rc = EXIT_RUNTIME;
 	/* the image and the ideal reference, concurrently */
 	struct render_job jobs[2] = { { .cfg = &cfg, .smp = cfg.sampler, .tex = tex, .res = res },
