@@ -67,10 +67,14 @@ static void jw_u64(struct jw *w, const char *key, uint64_t v)
 	fprintf(w->f, "%llu", (unsigned long long)v);
 }
 
+/* JSON has no infinity or NaN: non-finite values are written as null. */
 static void jw_num(struct jw *w, const char *key, double v)
 {
 	jw_key(w, key);
-	fprintf(w->f, "%.6f", v);
+	if (isfinite(v))
+		fprintf(w->f, "%.6f", v);
+	else
+		fputs("null", w->f);
 }
 
 static void jw_text(struct jw *w, const char *key, const char *v)
@@ -151,19 +155,11 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 		jw_open(&w, "quality", '{');
 		jw_text(&w, "reference", "ewa_ideal");
 		jw_num(&w, "mse", res->quality.mse);
-		jw_key(&w, "psnr_db");
-		if (isfinite(res->quality.psnr_db))
-			fprintf(w.f, "%.6f", res->quality.psnr_db);
-		else
-			fputs("null", w.f);
+		jw_num(&w, "psnr_db", res->quality.psnr_db);
 		jw_num(&w, "ssim", res->quality.ssim);
 		jw_u64(&w, "hi_aniso_pixels", res->quality.hi_pixels);
 		jw_num(&w, "hi_aniso_mse", res->quality.hi_mse);
-		jw_key(&w, "hi_aniso_psnr_db");
-		if (isfinite(res->quality.hi_psnr_db))
-			fprintf(w.f, "%.6f", res->quality.hi_psnr_db);
-		else
-			fputs("null", w.f);
+		jw_num(&w, "hi_aniso_psnr_db", res->quality.hi_psnr_db);
 		jw_num(&w, "hi_aniso_ssim", res->quality.hi_ssim);
 		jw_close(&w, '}');
 	}
