@@ -92,8 +92,9 @@ test: $(TESTS) $(BIN)
 	TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) ./$(TESTS)
 
 # Speed of the simulator (docs/performance.md); wall-clock, so not a test.
+# `make bench PARTS="me5 timed"` runs only those parts.
 bench: $(BENCH)
-	./$(BENCH)
+	./$(BENCH) $(PARTS)
 
 run: $(BIN)
 	./$(BIN) run --out out

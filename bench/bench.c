@@ -60,39 +60,25 @@ static int one(const struct cli_config *cfg, const struct tmu_texture *tex, cons
 	return rc;
 }
 
-int main(void)
+/* Cache-only replay of TMU 0's L1 line stream of the default run (me5). */
+static int replay(const struct cli_config *cfg, const struct tmu_texture *tex)
 {
 	char msg[600];
-	struct cli_config cfg;
-	cli_config_default(&cfg);
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	if (!tex) {
-		fprintf(stderr, "bench: %s\n", msg);
-		return 1;
-	}
-	static const char *const filters[] = { "trilinear", "aniso16", "me5", "ewa" };
-	printf("tmusim bench: default scene %ux%u, texture %s, one thread\n", cfg.scene.width,
-	       cfg.scene.height, cfg.texture.source);
-	printf("%-10s %-9s %9s %14s %14s\n", "filter", "memory", "seconds", "pixels/s", "texel reads/s");
 	struct cli_sim_result res;
 	double secs;
-	for (int f = 0; f < 4; f++) {
-		for (int m = 0; m < 2; m++) {
-			if (one(&cfg, tex, filters[f], m == 1, NULL, &res, &secs) < 0)
-				return 1;
-			printf("%-10s %-9s %9.3f %14.0f %14.0f\n", filters[f], m ? "hierarchy" : "none", secs,
-			       res.covered_pixels / secs, res.tmu.taps / secs);
-			cli_sim_result_free(&res);
-		}
-	}
-	/* cache-only replay of the L1 line stream of the default run (me5) */
 	struct lines l = { 0 };
 	struct cli_sim_opts o = { .line_hook = keep_line, .line_ctx = &l };
-	if (one(&cfg, tex, "me5", true, &o, &res, &secs) < 0)
-		return 1;
+	if (one(cfg, tex, "me5", true, &o, &res, &secs) < 0)
+		return -1;
 	struct mem_hier_config hc;
-	cli_config_memory(&cfg, &hc, msg, sizeof(msg));
+	cli_config_memory(cfg, &hc, msg, sizeof(msg));
 	struct mem_cache *c = mem_cache_create(&hc.l1, "l1", msg, sizeof(msg));
+	if (!c) {
+		fprintf(stderr, "bench: %s\n", msg);
+		free(l.a);
+		cli_sim_result_free(&res);
+		return -1;
+	}
 	uint64_t f;
 	double t0 = now_s();
 	for (size_t i = 0; i < l.n; i++)
@@ -104,17 +90,84 @@ int main(void)
 	mem_cache_destroy(c);
 	free(l.a);
 	cli_sim_result_free(&res);
-	/* timed mode, the default run */
-	cfg.timing.mode = CLI_MODE_TIMED;
-	if (one(&cfg, tex, "me5", true, NULL, &res, &secs) < 0)
-		return 1;
+	return 0;
+}
+
+/* The timed mode on the default run (me5). */
+static int timed(const struct cli_config *cfg, const struct tmu_texture *tex)
+{
+	struct cli_config c = *cfg;
+	struct cli_sim_result res;
+	double secs;
+	c.timing.mode = CLI_MODE_TIMED;
+	if (one(&c, tex, "me5", true, NULL, &res, &secs) < 0)
+		return -1;
 	printf("timed me5: %llu simulated cycles in %.3f s = %.0f cycles/s (%llu skipped), %.0f pixels/s\n",
 	       (unsigned long long)res.timing.r.cycles, secs, res.timing.r.cycles / secs,
 	       (unsigned long long)res.timing.r.skipped_cycles, res.covered_pixels / secs);
 	cli_sim_result_free(&res);
+	return 0;
+}
+
+static const char *const parts[] = { "trilinear", "aniso16", "me5", "ewa", "replay", "timed" };
+
+/* With no arguments every part runs, otherwise only the parts named. */
+static bool wanted(int argc, char **argv, const char *part)
+{
+	if (argc < 2)
+		return true;
+	for (int i = 1; i < argc; i++)
+		if (!strcmp(argv[i], part))
+			return true;
+	return false;
+}
+
+int main(int argc, char **argv)
+{
+	char msg[600];
+	for (int i = 1; i < argc; i++) {
+		bool known = false;
+		for (size_t k = 0; k < sizeof(parts) / sizeof(parts[0]); k++)
+			known |= !strcmp(argv[i], parts[k]);
+		if (!known) {
+			fprintf(stderr, "bench: unknown part '%s' (expected trilinear, aniso16, me5, ewa, replay or timed)\n",
+				argv[i]);
+			return 2;
+		}
+	}
+	struct cli_config cfg;
+	cli_config_default(&cfg);
+	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	if (!tex) {
+		fprintf(stderr, "bench: %s\n", msg);
+		return 1;
+	}
+	printf("tmusim bench: default scene %ux%u, texture %s, one thread\n", cfg.scene.width,
+	       cfg.scene.height, cfg.texture.source);
+	printf("%-10s %-9s %9s %14s %14s\n", "filter", "memory", "seconds", "pixels/s", "texel reads/s");
+	struct cli_sim_result res;
+	double secs;
+	int rc = 0;
+	for (int f = 0; f < 4 && !rc; f++) {
+		if (!wanted(argc, argv, parts[f]))
+			continue;
+		for (int m = 0; m < 2 && !rc; m++) {
+			if (one(&cfg, tex, parts[f], m == 1, NULL, &res, &secs) < 0) {
+				rc = 1;
+				break;
+			}
+			printf("%-10s %-9s %9.3f %14.0f %14.0f\n", parts[f], m ? "hierarchy" : "none", secs,
+			       res.covered_pixels / secs, res.tmu.taps / secs);
+			cli_sim_result_free(&res);
+		}
+	}
+	if (!rc && wanted(argc, argv, "replay") && replay(&cfg, tex) < 0)
+		rc = 1;
+	if (!rc && wanted(argc, argv, "timed") && timed(&cfg, tex) < 0)
+		rc = 1;
 	struct rusage ru;
 	getrusage(RUSAGE_SELF, &ru);
 	printf("peak resident memory: %.1f MB\n", ru.ru_maxrss / 1024.0);
 	tmu_texture_destroy(tex);
-	return 0;
+	return rc;
 }
