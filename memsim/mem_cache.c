@@ -16,6 +16,7 @@ struct mem_cache {
 	uint64_t sets, lines;
 	uint64_t set_mask;        /* sets - 1 when sets is a power of two */
 	bool sets_pow2;
+	bool mru_fast;            /* LRU without a shadow: a hit on the MRU way is checked first */
 	uint32_t ways;
 	uint32_t set_bits;        /* log2 sets (xor index) */
 	uint32_t line_shift, sector_shift, bank_shift, bank_log2;
@@ -187,6 +188,7 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	c->lines = cfg->size_bytes / cfg->line_bytes;
 	c->sets = c->lines / cfg->ways;
 	c->sets_pow2 = mem_is_pow2(c->sets);
+	c->mru_fast = cfg->repl == MEM_REPL_LRU && !cfg->classify;
 	c->set_mask = c->sets - 1;
 	c->set_bits = mem_log2(c->sets);
 	c->line_shift = mem_log2(cfg->line_bytes);
@@ -394,12 +396,12 @@ static inline uint64_t set_of(const struct mem_cache *c, uint64_t lineno)
 bool mem_cache_access(struct mem_cache *c, uint64_t addr, uint64_t sectors, uint64_t *fetch)
 {
 	uint64_t lineno = addr >> c->line_shift, key = lineno + 1;
-	uint64_t set = set_of(c, lineno);
 	if (!sectors)
 		sectors = c->all_sectors;
 	c->st.accesses++;
+	uint64_t set = set_of(c, lineno);
 	/* the common case first: a hit on the set's most recent line */
-	if (!c->shadow && c->cfg.repl == MEM_REPL_LRU) {
+	if (c->mru_fast) {
 		uint32_t h = c->head[set];
 		if (h != NONE) {
 			uint64_t g0 = set * c->ways + h;

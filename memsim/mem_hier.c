@@ -208,35 +208,36 @@ static unsigned op_cycles(const struct mem_hier *h, const uint64_t *addrs, unsig
 }
 
 /* The same for up to four texels of one word each (a bilinear quad of
- * texels no wider than a bank word): a bank mask finds the common
- * conflict-free case without counting. */
+ * texels no wider than a bank word): one cycle unless two distinct words
+ * share a bank, found by comparing the pairs; only then are they counted. */
 static inline unsigned small_op_cycles(const struct mem_hier *h, const uint64_t *addrs, unsigned n)
 {
-	uint64_t w[4], seen = 0;
+	uint64_t w[4];
 	uint32_t b[4];
-	unsigned nw = 0;
-	bool repeat = false;
 	for (unsigned i = 0; i < n; i++) {
 		uint64_t x = addrs[i] >> h->bank_shift;
-		unsigned k = 0;
-		while (k < nw && w[k] != x)
-			k++;
-		if (k < nw)
-			continue;
 		uint64_t y = h->bank_xor ? x ^ ((x >> h->bank_log2) << 1) : x;
-		uint32_t bb = (uint32_t)(y & h->bank_mask);
-		repeat |= (seen >> bb) & 1;
-		seen |= 1ull << bb;
-		w[nw] = x;
-		b[nw++] = bb;
+		w[i] = x;
+		b[i] = (uint32_t)(y & h->bank_mask);
 	}
-	if (!repeat)
+	bool clash = false;
+	for (unsigned i = 1; i < n; i++)
+		for (unsigned j = 0; j < i; j++)
+			clash |= (b[i] == b[j]) & (w[i] != w[j]);
+	if (!clash)
 		return 1;
 	unsigned best = 1;
-	for (unsigned i = 0; i < nw; i++) {
+	for (unsigned i = 0; i < n; i++) {
 		unsigned c = 0;
-		for (unsigned k = 0; k < nw; k++)
-			c += b[k] == b[i];
+		for (unsigned k = 0; k < n; k++) {
+			if (b[k] != b[i])
+				continue;
+			/* count word k once: only at its first occurrence */
+			unsigned first = 0;
+			while (w[first] != w[k])
+				first++;
+			c += first == k;
+		}
 		best = c > best ? c : best;
 	}
 	return best;
@@ -297,9 +298,10 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 		h->st.bank_conflict_cycles += cycles - 1;
 	}
 
-	for (unsigned j = 0; j < nl; j++) {
-		if (tmu == 0 && h->line_hook)
+	if (tmu == 0 && h->line_hook)
+		for (unsigned j = 0; j < nl; j++)
 			h->line_hook(h->line_ctx, lines[j], h->l1_line);
+	for (unsigned j = 0; j < nl; j++) {
 		if (mem_cache_access(l1, lines[j], want[j], &masks[j])) {
 			masks[j] = 0;
 			continue;
@@ -340,6 +342,76 @@ int mem_hier_op(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, unsigne
 	return mem_hier_op_fill(h, tmu, addrs, NULL, n, elem_bytes, 0, res);
 }
 
+/* Bank cycles of a bilinear quad whose texels each lie in one bank word:
+ * one unless two distinct words share a bank (six pair tests), else the
+ * general count. */
+static inline unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
+{
+	uint64_t x0 = a[0] >> h->bank_shift, x1 = a[1] >> h->bank_shift;
+	uint64_t x2 = a[2] >> h->bank_shift, x3 = a[3] >> h->bank_shift;
+	uint64_t b0 = x0, b1 = x1, b2 = x2, b3 = x3;
+	if (h->bank_xor) {
+		b0 ^= (x0 >> h->bank_log2) << 1;
+		b1 ^= (x1 >> h->bank_log2) << 1;
+		b2 ^= (x2 >> h->bank_log2) << 1;
+		b3 ^= (x3 >> h->bank_log2) << 1;
+	}
+	uint64_t m = h->bank_mask;
+	b0 &= m;
+	b1 &= m;
+	b2 &= m;
+	b3 &= m;
+	bool clash = ((b0 == b1) & (x0 != x1)) | ((b0 == b2) & (x0 != x2)) |
+		     ((b0 == b3) & (x0 != x3)) | ((b1 == b2) & (x1 != x2)) |
+		     ((b1 == b3) & (x1 != x3)) | ((b2 == b3) & (x2 != x3));
+	return clash ? small_op_cycles(h, a, 4) : 1;
+}
+
+/* mem_hier_op_fill's common case, the same result by a shorter road: a
+ * bilinear quad (four texels, each within one bank word) through an
+ * unsectored L1 with no line hook and no decode on fill. */
+static void op_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
+		    uint32_t elem_bytes, struct mem_op_result *res)
+{
+	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
+	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
+	uint64_t lines[4], fetch;
+	unsigned nl = 1, miss = 0;
+	/* the distinct lines in order of first appearance */
+	lines[0] = q0;
+	if (q1 != q0)
+		lines[nl++] = q1;
+	if (q2 != q0 && q2 != q1)
+		lines[nl++] = q2;
+	if (q3 != q0 && q3 != q1 && q3 != q2)
+		lines[nl++] = q3;
+	h->st.ops++;
+	h->st.texel_reads += 4;
+	h->st.texel_bytes += 4ull * elem_bytes;
+	h->st.coalesced_texels += 4 - nl;
+	unsigned cycles = quad_cycles(h, a);
+	if (cycles > 1) {
+		h->st.bank_conflict_ops++;
+		h->st.bank_conflict_cycles += cycles - 1;
+	}
+	uint32_t missed = 0;     /* bit j: line j missed */
+	for (unsigned j = 0; j < nl; j++) {
+		if (mem_cache_access(l1, lines[j], 1, &fetch))
+			continue;
+		miss++;
+		missed |= 1u << j;
+		if (mem_set_insert(&h->filled, lines[j] / h->l1_sector) > 0)
+			h->st.unique_l1_bytes += h->l1_sector;
+	}
+	res->l1_accesses = nl;
+	res->l1_misses = miss;
+	res->l2_misses = 0;
+	res->array_cycles = cycles;
+	for (unsigned j = 0; missed; j++, missed >>= 1)
+		if (missed & 1)
+			l2_fetch(h, lines[j], h->l1_sector, res);
+}
+
 int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 		     const uint64_t *fills, unsigned n, uint32_t elem_bytes, uint32_t fill_bytes,
 		     struct mem_op_result *res)
@@ -348,6 +420,11 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 	struct mem_l1_lookup lk;
 	if (!res)
 		res = &local;
+	if (n == 4 && !fills && h->l1_sector == h->l1_line && elem_bytes <= h->bank_bytes &&
+	    tmu < h->cfg.n_tmus && !(tmu == 0 && h->line_hook)) {
+		op_quad(h, h->l1[tmu], addrs, elem_bytes, res);
+		return 0;
+	}
 	memset(res, 0, sizeof(*res));
 	if (mem_hier_l1_lookup(h, tmu, addrs, n, elem_bytes, &lk) < 0)
 		return -1;

@@ -258,23 +258,24 @@ void mem_layout_addr_quad(const struct mem_layout *l, unsigned level, uint32_t x
 		out[3] = mem_layout_addr(l, level, x1, y1);
 		return;
 	}
-	uint64_t cx[2], ry[2];
+	uint64_t cx0, cx1, ry0, ry1;
 	if (l->cfg.kind == MEM_LAYOUT_LINEAR) {
-		cx[0] = x0 * eb;
-		cx[1] = x1 * eb;
-		ry[0] = v->base + (uint64_t)y0 * v->row_units;
-		ry[1] = v->base + (uint64_t)y1 * v->row_units;
+		cx0 = x0 * eb;
+		cx1 = x1 * eb;
+		ry0 = v->base + (uint64_t)y0 * v->row_units;
+		ry1 = v->base + (uint64_t)y1 * v->row_units;
 	} else {
+		/* blocked: the address splits into a column part and a row part */
 		uint32_t bw = l->bw_shift, bh = l->bh_shift, s = bw + bh;
-		uint32_t xs[2] = { x0, x1 }, ys[2] = { y0, y1 };
-		for (int i = 0; i < 2; i++) {
-			cx[i] = ((((uint64_t)(xs[i] >> bw)) << s) + (xs[i] & ((1u << bw) - 1))) * eb;
-			ry[i] = v->base + (((((uint64_t)(ys[i] >> bh)) * v->row_units) << s) +
-					   ((uint64_t)(ys[i] & ((1u << bh) - 1)) << bw)) * eb;
-		}
+		uint32_t mw = (1u << bw) - 1, mh = (1u << bh) - 1;
+		uint64_t ru = v->row_units;
+		cx0 = ((((uint64_t)(x0 >> bw)) << s) + (x0 & mw)) * eb;
+		cx1 = ((((uint64_t)(x1 >> bw)) << s) + (x1 & mw)) * eb;
+		ry0 = v->base + ((((uint64_t)(y0 >> bh) * ru) << s) + ((uint64_t)(y0 & mh) << bw)) * eb;
+		ry1 = v->base + ((((uint64_t)(y1 >> bh) * ru) << s) + ((uint64_t)(y1 & mh) << bw)) * eb;
 	}
-	out[0] = ry[0] + cx[0];
-	out[1] = ry[0] + cx[1];
-	out[2] = ry[1] + cx[0];
-	out[3] = ry[1] + cx[1];
+	out[0] = ry0 + cx0;
+	out[1] = ry0 + cx1;
+	out[2] = ry1 + cx0;
+	out[3] = ry1 + cx1;
 }
