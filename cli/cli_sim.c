@@ -109,6 +109,7 @@ int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *s
 struct sim_mem {
 	struct mem_layout layout;       /* the L1's view of the texture */
 	struct mem_layout fill_layout;  /* decode on fill: the blocks below the L1 */
+	struct mem_layout_sep sep, fill_sep;   /* their address tables */
 	bool decoded;                   /* the L1 holds decoded texels of a compressed texture */
 	struct mem_hier *hier;
 	uint32_t tiles_x, tile;
@@ -124,7 +125,9 @@ static int sim_mem_open(struct sim_mem *m, const struct cli_config *cfg,
 	m->decoded = tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == CLI_L1_DECODED;
 	if (cli_config_memory(cfg, &res->mem.cfg, err, errlen) < 0 ||
 	    tmu_mem_layout(&m->layout, &cfg->layout, tex, !m->decoded, err, errlen) < 0 ||
-	    (m->decoded && tmu_mem_layout(&m->fill_layout, &cfg->layout, tex, true, err, errlen) < 0))
+	    (m->decoded && tmu_mem_layout(&m->fill_layout, &cfg->layout, tex, true, err, errlen) < 0) ||
+	    mem_layout_sep_init(&m->sep, &m->layout, err, errlen) < 0 ||
+	    (m->decoded && mem_layout_sep_init(&m->fill_sep, &m->fill_layout, err, errlen) < 0))
 		return -1;
 	m->hier = mem_hier_create(&res->mem.cfg, err, errlen);
 	if (!m->hier)
@@ -140,6 +143,14 @@ static int sim_mem_open(struct sim_mem *m, const struct cli_config *cfg,
 	res->mem.texture_bytes = m->layout.data_bytes;
 	res->mem.layout_padding = mem_layout_padding(&m->layout);
 	return 0;
+}
+
+static void sim_mem_free(struct sim_mem *m)
+{
+	mem_hier_destroy(m->hier);
+	m->hier = NULL;
+	mem_layout_sep_free(&m->sep);
+	mem_layout_sep_free(&m->fill_sep);
 }
 
 /* Screen tiles go round-robin to the texture units. */
@@ -196,6 +207,7 @@ struct qbuf {
 	uint32_t pixel[4], frame[4], misses[4], accesses[4];
 	struct tmu_pipe_op *ops[4];
 	uint32_t n_ops[4], cap[4];
+	bool point[4];                  /* the lane's pixel has point ops */
 };
 
 /* Records waiting for their unit (timed mode). */
@@ -276,7 +288,8 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 		mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, o->fill, o->count,
 				 s->mem.layout.elem_bytes, s->mem.fill_layout.elem_bytes, &r);
 	else
-		mem_hier_op(s->mem.hier, s->flush_tmu, o->addr, o->count, s->mem.layout.elem_bytes, &r);
+		mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, NULL, o->count,
+				 s->mem.layout.elem_bytes, 0, &r);
 	q->misses[lane] += r.l1_misses;
 	q->accesses[lane] += r.l1_accesses;
 }
@@ -295,7 +308,24 @@ static void quad_flush(struct sim *s, unsigned tmu)
 	s->flush_tmu = tmu;
 	/* a quad's traffic counts in the frame of its first pixel */
 	mem_hier_begin_frame(s->mem.hier, q->frame[0]);
-	tmu_pipe_quad_order(px, q->n, s->cfg->timing.bilinear_ops_per_clock, quad_op, s);
+	uint32_t bops = s->cfg->timing.bilinear_ops_per_clock;
+	bool point = false;
+	uint32_t most = 0;
+	for (unsigned l = 0; l < q->n; l++) {
+		point |= q->point[l];
+		most = q->n_ops[l] > most ? q->n_ops[l] : most;
+	}
+	if (!point && bops >= 4 && bops % 4 == 0) {
+		/* only bilinear ops: each lane issues bops / 4 of them a cycle,
+		 * lane by lane (tmu_pipe_quad_order's order, without the calls) */
+		uint32_t k = bops / 4;
+		for (uint32_t c = 0; c < most; c += k)
+			for (unsigned l = 0; l < q->n; l++)
+				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++)
+					quad_op(s, l, i);
+	} else {
+		tmu_pipe_quad_order(px, q->n, bops, quad_op, s);
+	}
 	for (unsigned l = 0; l < q->n; l++) {
 		s->res->misses[q->pixel[l]] = q->misses[l];
 		tmu_hist_add(&s->res->mem.hist_l1_misses, q->misses[l]);
@@ -321,7 +351,7 @@ static int run_functional(struct sim *s)
 		if (quad) {
 			struct qbuf *q = &s->qb[tmu];
 			unsigned l = q->n;
-			int64_t n = tmu_mem_plan_ops(plan, &m->layout, m->decoded ? &m->fill_layout : NULL,
+			int64_t n = tmu_mem_plan_ops(plan, &m->sep, m->decoded ? &m->fill_sep : NULL,
 						     &q->ops[l], &q->cap[l]);
 			if (n < 0) {
 				snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)",
@@ -329,6 +359,7 @@ static int run_functional(struct sim *s)
 				return -1;
 			}
 			q->n_ops[l] = (uint32_t)n;
+			q->point[l] = plan->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
 			q->frame[l] = rec.frame;
 			if (++q->n == 4)
@@ -401,7 +432,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 	if (!plan)
 		return -1;
 	mem_hier_begin_frame(s->mem.hier, rec.frame);
-	int64_t n = tmu_mem_plan_ops(plan, &s->mem.layout, s->mem.decoded ? &s->mem.fill_layout : NULL,
+	int64_t n = tmu_mem_plan_ops(plan, &s->mem.sep, s->mem.decoded ? &s->mem.fill_sep : NULL,
 				     &s->ops, &s->ops_cap);
 	if (n < 0) {
 		snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec.x, rec.y);
@@ -458,6 +489,7 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 	if (!s.unit)
 		return -1;
 	if (sim_mem_open(&s.mem, cfg, tex, opts, res, err, errlen) < 0) {
+		sim_mem_free(&s.mem);
 		tmu_unit_destroy(s.unit);
 		return -1;
 	}
@@ -511,7 +543,7 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 out:
 	trace_reader_close(s.trace);
 	tmu_unit_destroy(s.unit);
-	mem_hier_destroy(s.mem.hier);
+	sim_mem_free(&s.mem);
 	if (s.qb)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
 			for (int l = 0; l < 4; l++)

@@ -1,42 +1,12 @@
 /* mem_cache.c — one read-only cache level (see mem_cache.h). */
 #include "mem_cache.h"
+#include "mem_cache_int.h"
 #include "mem_bits.h"
 #include "mem_set.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define NONE UINT32_MAX
-/* Above this associativity a hash index replaces the linear way search. */
-#define SCAN_WAYS_MAX 16
-
-struct mem_cache {
-	struct mem_cache_config cfg;
-	uint64_t sets, lines;
-	uint64_t set_mask;        /* sets - 1 when sets is a power of two */
-	bool sets_pow2;
-	bool mru_fast;            /* LRU without a shadow: a hit on the MRU way is checked first */
-	uint32_t ways;
-	uint32_t set_bits;        /* log2 sets (xor index) */
-	uint32_t line_shift, sector_shift, bank_shift, bank_log2;
-	uint64_t all_sectors;     /* mask of every sector of a line */
-	uint64_t *tag;            /* per way: line number + 1, 0 = invalid */
-	uint64_t *valid;          /* per way: present sectors */
-	uint32_t *prev, *next;    /* per way: LRU list (MRU at head) */
-	uint32_t *head, *tail;    /* per set */
-	uint32_t *filled;         /* per set: ways ever filled (invalid ways first) */
-	uint32_t *fifo;           /* per set: next FIFO victim */
-	uint8_t *plru;            /* per set: ways tree nodes (index 1..ways-1) */
-	uint64_t *hkey;           /* hash index: line number + 1, 0 = empty */
-	uint64_t *hslot;          /* hash index: global way index */
-	uint64_t hmask;
-	uint32_t hbits;
-	uint64_t rng;
-	struct mem_cache *shadow; /* classify: fully associative LRU, same capacity */
-	struct mem_set seen;      /* classify: line numbers ever accessed */
-	struct mem_cache_stats st;
-};
 
 const char *const mem_repl_names[MEM_REPL_COUNT] = { "lru", "fifo", "random", "plru" };
 const char *const mem_bank_map_names[MEM_BANK_MAP_COUNT] = { "linear", "xor" };
@@ -189,6 +159,7 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	c->sets = c->lines / cfg->ways;
 	c->sets_pow2 = mem_is_pow2(c->sets);
 	c->mru_fast = cfg->repl == MEM_REPL_LRU && !cfg->classify;
+	c->mru_inline = c->mru_fast && c->sets_pow2 && cfg->set_hash == MEM_SET_MOD;
 	c->set_mask = c->sets - 1;
 	c->set_bits = mem_log2(c->sets);
 	c->line_shift = mem_log2(cfg->line_bytes);

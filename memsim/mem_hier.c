@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mem_cache_int.h"
 #include "mem_set.h"
 
 struct mem_hier {
@@ -396,7 +397,7 @@ static void op_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
 	}
 	uint32_t missed = 0;     /* bit j: line j missed */
 	for (unsigned j = 0; j < nl; j++) {
-		if (mem_cache_access(l1, lines[j], 1, &fetch))
+		if (mem_cache_hit_mru(l1, lines[j], 1) || mem_cache_access(l1, lines[j], 1, &fetch))
 			continue;
 		miss++;
 		missed |= 1u << j;

@@ -4,6 +4,7 @@
 
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *const mem_layout_kind_names[MEM_LAYOUT_KIND_COUNT] = {
@@ -245,37 +246,39 @@ double mem_layout_padding(const struct mem_layout *l)
 	return (double)(l->end - l->cfg.base) / (double)l->data_bytes - 1.0;
 }
 
-void mem_layout_addr_quad(const struct mem_layout *l, unsigned level, uint32_t x0, uint32_t x1,
-			  uint32_t y0, uint32_t y1, uint64_t out[4])
+int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, char *err,
+			size_t errlen)
 {
-	const struct mem_layout_level *v = &l->lvl[level];
-	uint64_t eb = l->elem_bytes;
-	if (l->elem_wshift || l->elem_hshift ||
-	    (l->cfg.kind != MEM_LAYOUT_LINEAR && l->cfg.kind != MEM_LAYOUT_BLOCKED)) {
-		out[0] = mem_layout_addr(l, level, x0, y0);
-		out[1] = mem_layout_addr(l, level, x1, y0);
-		out[2] = mem_layout_addr(l, level, x0, y1);
-		out[3] = mem_layout_addr(l, level, x1, y1);
-		return;
+	memset(t, 0, sizeof(*t));
+	size_t total = 0;
+	for (unsigned k = 0; k < l->levels; k++) {
+		t->width[k] = l->lvl[k].width << l->elem_wshift;
+		t->height[k] = l->lvl[k].height << l->elem_hshift;
+		total += (size_t)t->width[k] + t->height[k];
 	}
-	uint64_t cx0, cx1, ry0, ry1;
-	if (l->cfg.kind == MEM_LAYOUT_LINEAR) {
-		cx0 = x0 * eb;
-		cx1 = x1 * eb;
-		ry0 = v->base + (uint64_t)y0 * v->row_units;
-		ry1 = v->base + (uint64_t)y1 * v->row_units;
-	} else {
-		/* blocked: the address splits into a column part and a row part */
-		uint32_t bw = l->bw_shift, bh = l->bh_shift, s = bw + bh;
-		uint32_t mw = (1u << bw) - 1, mh = (1u << bh) - 1;
-		uint64_t ru = v->row_units;
-		cx0 = ((((uint64_t)(x0 >> bw)) << s) + (x0 & mw)) * eb;
-		cx1 = ((((uint64_t)(x1 >> bw)) << s) + (x1 & mw)) * eb;
-		ry0 = v->base + ((((uint64_t)(y0 >> bh) * ru) << s) + ((uint64_t)(y0 & mh) << bw)) * eb;
-		ry1 = v->base + ((((uint64_t)(y1 >> bh) * ru) << s) + ((uint64_t)(y1 & mh) << bw)) * eb;
+	t->store = malloc(total * sizeof(*t->store));
+	if (!t->store) {
+		snprintf(err, errlen, "layout: out of memory for the address tables (%zu entries)", total);
+		return -1;
 	}
-	out[0] = ry0 + cx0;
-	out[1] = ry0 + cx1;
-	out[2] = ry1 + cx0;
-	out[3] = ry1 + cx1;
+	t->levels = l->levels;
+	uint64_t *at = t->store;
+	for (unsigned k = 0; k < l->levels; k++) {
+		uint64_t origin = mem_layout_addr(l, k, 0, 0);
+		for (uint32_t x = 0; x < t->width[k]; x++)
+			at[x] = mem_layout_addr(l, k, x, 0) - origin;
+		t->col[k] = at;
+		at += t->width[k];
+		for (uint32_t y = 0; y < t->height[k]; y++)
+			at[y] = mem_layout_addr(l, k, 0, y);
+		t->row[k] = at;
+		at += t->height[k];
+	}
+	return 0;
+}
+
+void mem_layout_sep_free(struct mem_layout_sep *t)
+{
+	free(t->store);
+	memset(t, 0, sizeof(*t));
 }

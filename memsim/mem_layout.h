@@ -100,13 +100,33 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 /* Byte address of the element holding texel (x, y) of a level; x, y in range. */
 uint64_t mem_layout_addr(const struct mem_layout *l, unsigned level, uint32_t x, uint32_t y);
 
-/* The four addresses of a 2x2 quad of one level, in the order (x0, y0),
- * (x1, y0), (x0, y1), (x1, y1): the same as four mem_layout_addr calls,
- * with the row and column terms computed once (linear, blocked). */
-void mem_layout_addr_quad(const struct mem_layout *l, unsigned level, uint32_t x0, uint32_t x1,
-			  uint32_t y0, uint32_t y1, uint64_t out[4]);
-
 /* Padding overhead: (end - base) / data_bytes - 1, a fraction >= 0. */
 double mem_layout_padding(const struct mem_layout *l);
+
+/*
+ * Every layout here is separable: the byte address of texel (x, y) of level k
+ * is col[k][x] + row[k][y] (row includes the level's base), because each
+ * layout's address is a sum of terms that each depend on x alone or on y
+ * alone. The tables hold the two parts in texel coordinates, so a hot loop's
+ * address is two loads and an add. They are built from mem_layout_addr, and
+ * tests/test_memsim.c checks the sum against it at every texel of every kind.
+ */
+struct mem_layout_sep {
+	unsigned levels;
+	uint32_t width[MEM_LAYOUT_MAX_LEVELS], height[MEM_LAYOUT_MAX_LEVELS]; /* texels */
+	const uint64_t *col[MEM_LAYOUT_MAX_LEVELS], *row[MEM_LAYOUT_MAX_LEVELS];
+	uint64_t *store;
+};
+
+/* Tabulates layout l; returns 0, or -1 (out of memory) with a reason. */
+int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, char *err,
+			size_t errlen);
+void mem_layout_sep_free(struct mem_layout_sep *t);
+
+static inline uint64_t mem_layout_sep_addr(const struct mem_layout_sep *t, unsigned level,
+					   uint32_t x, uint32_t y)
+{
+	return t->col[level][x] + t->row[level][y];
+}
 
 #endif

@@ -98,30 +98,43 @@ TEST(layouts_are_bijections)
 	}
 }
 
-TEST(layout_quad_addresses_equal_single_ones)
+TEST(layout_tables_equal_the_address_function)
 {
+	/* every kind, odd sizes, 1/4/16-byte texels and 4x4 blocks of 8 bytes,
+	 * default and non-default block shapes: col[x] + row[y] == addr(x, y) */
 	char msg[300];
 	uint32_t w[3] = { 37, 18, 9 }, h[3] = { 23, 11, 5 };
-	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++) {
-		struct mem_layout_config c = mem_layout_config_default();
-		c.kind = (enum mem_layout_kind)kind;
-		struct mem_layout l;
-		if (!CHECK(mem_layout_init(&l, &c, 3, w, h, 4, 1, 1, msg, sizeof(msg)) == 0))
-			continue;
-		bool same = true;
-		for (unsigned k = 0; k < 3; k++)
-			for (uint32_t y = 0; y < h[k]; y++)
-				for (uint32_t x = 0; x < w[k]; x++) {
-					uint32_t x1 = (x + 1) % w[k], y1 = (y + 1) % h[k];   /* wrapped */
-					uint64_t q[4];
-					mem_layout_addr_quad(&l, k, x, x1, y, y1, q);
-					same &= q[0] == mem_layout_addr(&l, k, x, y) &&
-						q[1] == mem_layout_addr(&l, k, x1, y) &&
-						q[2] == mem_layout_addr(&l, k, x, y1) &&
-						q[3] == mem_layout_addr(&l, k, x1, y1);
-				}
-		CHECK(same);
-	}
+	struct { uint32_t eb, ew, eh, bw, bh; } el[] = {
+		{ 4, 1, 1, 4, 4 }, { 1, 1, 1, 8, 2 }, { 16, 1, 1, 2, 8 }, { 8, 4, 4, 4, 4 },
+	};
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (size_t e = 0; e < sizeof(el) / sizeof(el[0]); e++) {
+			struct mem_layout_config c = mem_layout_config_default();
+			c.kind = (enum mem_layout_kind)kind;
+			c.block_w = el[e].bw;
+			c.block_h = el[e].bh;
+			c.super_w = 2;
+			c.gob_blocks = 2;
+			struct mem_layout l;
+			struct mem_layout_sep t;
+			if (!CHECK(mem_layout_init(&l, &c, 3, w, h, el[e].eb, el[e].ew, el[e].eh, msg,
+						   sizeof(msg)) == 0) ||
+			    !CHECK(mem_layout_sep_init(&t, &l, msg, sizeof(msg)) == 0))
+				continue;
+			uint64_t bad = 0;
+			for (unsigned k = 0; k < 3; k++) {
+				CHECK(t.width[k] >= w[k] && t.height[k] >= h[k]);
+				for (uint32_t y = 0; y < t.height[k]; y++)
+					for (uint32_t x = 0; x < t.width[k]; x++)
+						bad += mem_layout_sep_addr(&t, k, x, y) !=
+						       mem_layout_addr(&l, k, x, y);
+			}
+			if (bad)
+				printf("    kind %s, element shape %zu: %llu texels differ\n",
+				       mem_layout_kind_name(c.kind), e, (unsigned long long)bad);
+			CHECK_EQ(bad, 0);
+			mem_layout_sep_free(&t);
+		}
 }
 
 TEST(layout_known_addresses_and_padding)

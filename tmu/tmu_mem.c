@@ -51,8 +51,8 @@ int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout *l,
 	return 0;
 }
 
-int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout *l,
-			 const struct mem_layout *fill, struct tmu_pipe_op **buf, uint32_t *cap)
+int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *l,
+			 const struct mem_layout_sep *fill, struct tmu_pipe_op **buf, uint32_t *cap)
 {
 	if (p->n_ops > *cap) {
 		uint32_t ncap = p->n_ops > 2 * *cap ? p->n_ops : 2 * *cap;
@@ -67,15 +67,21 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout *l,
 		const struct tmu_tap *t = &p->taps[op->first];
 		struct tmu_pipe_op *o = &(*buf)[i];
 		o->count = (uint8_t)op->count;
-		if (op->count == 4 && !fill && t[1].y == t[0].y && t[2].x == t[0].x &&
-		    t[3].x == t[1].x && t[3].y == t[2].y) {
-			mem_layout_addr_quad(l, t[0].level, t[0].x, t[1].x, t[0].y, t[2].y, o->addr);
+		if (op->count == 4 && !fill) {
+			/* a bilinear quad: (x0,y0) (x1,y0) (x0,y1) (x1,y1), two columns and two rows */
+			unsigned k = t[0].level;
+			uint64_t c0 = l->col[k][t[0].x], c1 = l->col[k][t[1].x];
+			uint64_t r0 = l->row[k][t[0].y], r1 = l->row[k][t[2].y];
+			o->addr[0] = r0 + c0;
+			o->addr[1] = r0 + c1;
+			o->addr[2] = r1 + c0;
+			o->addr[3] = r1 + c1;
 			continue;
 		}
 		for (unsigned k = 0; k < op->count; k++) {
-			o->addr[k] = mem_layout_addr(l, t[k].level, t[k].x, t[k].y);
+			o->addr[k] = mem_layout_sep_addr(l, t[k].level, t[k].x, t[k].y);
 			if (fill)
-				o->fill[k] = mem_layout_addr(fill, t[k].level, t[k].x, t[k].y);
+				o->fill[k] = mem_layout_sep_addr(fill, t[k].level, t[k].x, t[k].y);
 		}
 	}
 	return p->n_ops;

@@ -38,11 +38,13 @@ int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout *l,
 		       struct mem_op_result *acc);
 
 /*
- * The ops of plan p as the pipeline takes them (element addresses per op,
- * and with fill non-NULL each texel's block address too), into *buf (grown as needed; *cap is its capacity in ops). Returns the
- * number of ops, or -1 when the buffer cannot grow.
+ * The ops of plan p as the pipeline takes them: element addresses per op from
+ * the layout's tables, and with fill non-NULL each texel's block address too,
+ * into *buf (grown as needed; *cap is its capacity in ops). A 4-tap op is a
+ * bilinear quad in tmu_plan.h's order. Returns the number of ops, or -1 when
+ * the buffer cannot grow.
  */
-int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout *l,
-			 const struct mem_layout *fill, struct tmu_pipe_op **buf, uint32_t *cap);
+int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *l,
+			 const struct mem_layout_sep *fill, struct tmu_pipe_op **buf, uint32_t *cap);
 
 #endif

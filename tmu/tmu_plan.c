@@ -34,7 +34,7 @@ void tmu_plan_reset(struct tmu_plan *p)
 }
 
 /* Makes room for one more op of `count` taps; false (and oom set) on failure. */
-static bool reserve(struct tmu_plan *p, uint32_t count)
+static bool grow(struct tmu_plan *p, uint32_t count)
 {
 	if (p->n_taps + count > p->cap_taps) {
 		uint32_t cap = p->cap_taps ? p->cap_taps * 2 : 256;
@@ -65,6 +65,21 @@ static bool reserve(struct tmu_plan *p, uint32_t count)
 		p->cap_ops = cap;
 	}
 	return true;
+}
+
+static inline bool reserve(struct tmu_plan *p, uint32_t count)
+{
+	if (p->n_taps + count <= p->cap_taps && p->n_ops < p->cap_ops)
+		return true;
+	return grow(p, count);
+}
+
+/* floor() for the clamped range (|u| <= COORD_LIMIT < 2^62), where the
+ * int64 conversion is exact: the same integer as floor, without libm. */
+static inline int64_t floor_i64(double u)
+{
+	int64_t i = (int64_t)u;
+	return i - ((double)i > u);
 }
 
 uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
@@ -102,8 +117,8 @@ void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 	const struct tmu_level *l = &tex->level[level];
 	double u = clamp_coord(s * l->width), v = clamp_coord(t * l->height);
 	struct tmu_tap *tap = &p->taps[p->n_taps];
-	tap->x = tmu_wrap_coord((int64_t)floor(u), l->width, smp->wrap_s);
-	tap->y = tmu_wrap_coord((int64_t)floor(v), l->height, smp->wrap_t);
+	tap->x = tmu_wrap_coord(floor_i64(u), l->width, smp->wrap_s);
+	tap->y = tmu_wrap_coord(floor_i64(v), l->height, smp->wrap_t);
 	tap->weight = weight;
 	tap->level = level;
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
@@ -135,16 +150,26 @@ void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		return;
 	const struct tmu_level *l = &tex->level[level];
 	double u = clamp_coord(s * l->width - 0.5), v = clamp_coord(t * l->height - 0.5);
-	double fu = floor(u), fv = floor(v);
-	double a = u - fu, b = v - fv;
-	int64_t i0 = (int64_t)fu, j0 = (int64_t)fv;
-	uint32_t x0 = tmu_wrap_coord(i0, l->width, smp->wrap_s);
-	uint32_t y0 = tmu_wrap_coord(j0, l->height, smp->wrap_t);
+	int64_t i0 = floor_i64(u), j0 = floor_i64(v);
+	double a = u - (double)i0, b = v - (double)j0;
+	uint32_t x0, y0, x1, y1;
 	/* repeat: the neighbour of a wrapped texel is the next one, or 0 */
-	uint32_t x1 = smp->wrap_s == TMU_WRAP_REPEAT ? (x0 + 1 == l->width ? 0 : x0 + 1) :
-		      tmu_wrap_coord(i0 + 1, l->width, smp->wrap_s);
-	uint32_t y1 = smp->wrap_t == TMU_WRAP_REPEAT ? (y0 + 1 == l->height ? 0 : y0 + 1) :
-		      tmu_wrap_coord(j0 + 1, l->height, smp->wrap_t);
+	if (smp->wrap_s == TMU_WRAP_REPEAT) {
+		x0 = l->width & (l->width - 1) ? tmu_wrap_coord(i0, l->width, TMU_WRAP_REPEAT) :
+		     (uint32_t)(i0 & (int64_t)(l->width - 1));
+		x1 = x0 + 1 == l->width ? 0 : x0 + 1;
+	} else {
+		x0 = tmu_wrap_coord(i0, l->width, smp->wrap_s);
+		x1 = tmu_wrap_coord(i0 + 1, l->width, smp->wrap_s);
+	}
+	if (smp->wrap_t == TMU_WRAP_REPEAT) {
+		y0 = l->height & (l->height - 1) ? tmu_wrap_coord(j0, l->height, TMU_WRAP_REPEAT) :
+		     (uint32_t)(j0 & (int64_t)(l->height - 1));
+		y1 = y0 + 1 == l->height ? 0 : y0 + 1;
+	} else {
+		y0 = tmu_wrap_coord(j0, l->height, smp->wrap_t);
+		y1 = tmu_wrap_coord(j0 + 1, l->height, smp->wrap_t);
+	}
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w = weight;
 	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level };
@@ -184,17 +209,32 @@ void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4])
 {
-	double acc[4] = { 0, 0, 0, 0 };
-	for (uint32_t i = 0; i < p->n_taps; i++) {
-		const struct tmu_tap *tap = &p->taps[i];
-		float c[4];
-		tmu_texel_fetch(tex, tap->level, tap->x, tap->y, c);
-		double w = tap->weight;
-		acc[0] += w * c[0];
-		acc[1] += w * c[1];
-		acc[2] += w * c[2];
-		acc[3] += w * c[3];
+	/* the sum in tap order, as tmu_texel_fetch decodes each texel */
+	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+	const float *dec = tex->decode, *dec_a = tex->decode_alpha;
+	const struct tmu_tap *tap = p->taps, *end = p->taps + p->n_taps;
+	if (tex->format == TMU_FORMAT_R8_UNORM) {
+		for (; tap < end; tap++) {
+			const struct tmu_level *l = &tex->level[tap->level];
+			double w = tap->weight, v = dec[l->data[(size_t)tap->y * l->width + tap->x]];
+			a0 += w * v;
+			a1 += w * v;
+			a2 += w * v;
+			a3 += w * 1.0;
+		}
+	} else {
+		for (; tap < end; tap++) {
+			const struct tmu_level *l = &tex->level[tap->level];
+			const uint8_t *px = l->data + 4 * ((size_t)tap->y * l->width + tap->x);
+			double w = tap->weight;
+			a0 += w * dec[px[0]];
+			a1 += w * dec[px[1]];
+			a2 += w * dec[px[2]];
+			a3 += w * dec_a[px[3]];
+		}
 	}
-	for (int c = 0; c < 4; c++)
-		rgba[c] = (float)acc[c];
+	rgba[0] = (float)a0;
+	rgba[1] = (float)a1;
+	rgba[2] = (float)a2;
+	rgba[3] = (float)a3;
 }

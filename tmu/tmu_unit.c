@@ -17,11 +17,10 @@ struct tmu_unit {
 	tmu_planner_fn planner;
 	struct tmu_plan plan;
 	struct tmu_stats stats;
-	/* distinct-texel counting: open addressing, entries valid when their
-	 * stamp equals the current request's */
-	uint64_t *set_keys;
-	uint32_t *set_stamp;
-	uint32_t set_cap, stamp;
+	/* distinct-texel counting: open addressing over (stamp << 32 | key),
+	 * an entry valid when its stamp is the current request's */
+	uint64_t *set;
+	uint32_t set_cap, set_bits, stamp;
 	uint32_t last_distinct;
 };
 
@@ -58,51 +57,50 @@ void tmu_unit_destroy(struct tmu_unit *u)
 {
 	if (!u)
 		return;
-	free(u->set_keys);
-	free(u->set_stamp);
+	free(u->set);
 	tmu_plan_free(&u->plan);
 	free(u);
 }
 
-/* Distinct (level, x, y) among the plan's taps; -1 on allocation failure. */
+/* Distinct (level, x, y) among the plan's taps; -1 on allocation failure.
+ * A texel packs into 32 bits (level < 16, x and y < 2^14 = TMU_MAX_DIM). */
 static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 {
-	uint32_t need = 16;
-	while (need < 2 * p->n_taps)
+	uint32_t need = 16, bits = 4;
+	while (need < 2 * p->n_taps) {
 		need <<= 1;
+		bits++;
+	}
 	if (need > u->set_cap) {
-		uint64_t *k = malloc(sizeof(*k) * need);
-		uint32_t *st = calloc(need, sizeof(*st));
-		if (!k || !st) {
-			free(k);
-			free(st);
+		uint64_t *t = calloc(need, sizeof(*t));
+		if (!t)
 			return -1;
-		}
-		free(u->set_keys);
-		free(u->set_stamp);
-		u->set_keys = k;
-		u->set_stamp = st;
+		free(u->set);
+		u->set = t;
 		u->set_cap = need;
+		u->set_bits = bits;
 		u->stamp = 0;
 	}
 	if (++u->stamp == 0) {      /* wrapped: clear once every 2^32 requests */
-		memset(u->set_stamp, 0, sizeof(*u->set_stamp) * u->set_cap);
+		memset(u->set, 0, sizeof(*u->set) * u->set_cap);
 		u->stamp = 1;
 	}
-	uint32_t mask = u->set_cap - 1, n = 0;
+	uint32_t mask = u->set_cap - 1, n = 0, shift = 32 - u->set_bits;
+	uint64_t st = (uint64_t)u->stamp << 32;
 	for (uint32_t i = 0; i < p->n_taps; i++) {
 		const struct tmu_tap *t = &p->taps[i];
-		uint64_t key = ((uint64_t)t->level << 56) ^ ((uint64_t)t->y << 28) ^ t->x;
-		uint32_t h = (uint32_t)((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
+		uint32_t key = t->level << 28 | t->y << 14 | t->x;
+		uint64_t e = st | key;
+		uint32_t h = (key * 0x9e3779b1u) >> shift;
 		for (;;) {
-			if (u->set_stamp[h] != u->stamp) {
-				u->set_stamp[h] = u->stamp;
-				u->set_keys[h] = key;
+			uint64_t v = u->set[h];
+			if (v == e)
+				break;
+			if ((v >> 32) != u->stamp) {
+				u->set[h] = e;
 				n++;
 				break;
 			}
-			if (u->set_keys[h] == key)
-				break;
 			h = (h + 1) & mask;
 		}
 	}
