@@ -61,11 +61,7 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 	}
 	uint16_t probe = (uint16_t)plan->n_probes++;
 	double ds = du / tex->width, dt = dv / tex->height;
-	float w = (float)(weight / n);
-	for (unsigned i = 1; i <= n; i++) {
-		double off = (double)i / (n + 1) - 0.5;
-		tmu_plan_trilinear(plan, tex, smp, lambda, s + ds * off, t + dt * off, w, probe);
-	}
+	tmu_plan_trilinear_line(plan, tex, smp, lambda, s, t, ds, dt, n, (float)(weight / n), probe);
 }
 
 void tmu_plan_aniso_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,

@@ -33,45 +33,50 @@ void tmu_plan_reset(struct tmu_plan *p)
 	p->oom = false;
 }
 
-/* Makes room for one more op of `count` taps; false (and oom set) on failure. */
-static bool grow(struct tmu_plan *p, uint32_t count)
+/* Grows the arrays to hold `taps` more taps and `ops` more ops (doubling,
+ * up to 2^28 entries); false (and oom set) on failure. */
+static bool grow(struct tmu_plan *p, uint32_t taps, uint32_t ops)
 {
-	if (p->n_taps + count > p->cap_taps) {
-		uint32_t cap = p->cap_taps ? p->cap_taps * 2 : 256;
-		if (cap > (1u << 28)) {
-			p->oom = true;
-			return false;
-		}
-		struct tmu_tap *t = realloc(p->taps, sizeof(*t) * cap);
+	uint64_t nt = (uint64_t)p->n_taps + taps, no = (uint64_t)p->n_ops + ops;
+	if (nt > p->cap_taps) {
+		uint64_t cap = p->cap_taps ? p->cap_taps : 256;
+		while (cap < nt)
+			cap *= 2;
+		struct tmu_tap *t = cap > (1u << 28) ? NULL : realloc(p->taps, sizeof(*t) * cap);
 		if (!t) {
 			p->oom = true;
 			return false;
 		}
 		p->taps = t;
-		p->cap_taps = cap;
+		p->cap_taps = (uint32_t)cap;
 	}
-	if (p->n_ops + 1 > p->cap_ops) {
-		uint32_t cap = p->cap_ops ? p->cap_ops * 2 : 64;
-		if (cap > (1u << 28)) {
-			p->oom = true;
-			return false;
-		}
-		struct tmu_op *o = realloc(p->ops, sizeof(*o) * cap);
+	if (no > p->cap_ops) {
+		uint64_t cap = p->cap_ops ? p->cap_ops : 64;
+		while (cap < no)
+			cap *= 2;
+		struct tmu_op *o = cap > (1u << 28) ? NULL : realloc(p->ops, sizeof(*o) * cap);
 		if (!o) {
 			p->oom = true;
 			return false;
 		}
 		p->ops = o;
-		p->cap_ops = cap;
+		p->cap_ops = (uint32_t)cap;
 	}
 	return true;
 }
 
+/* Makes room for `ops` more ops of `taps` taps in all. */
+static inline bool reserve_ops(struct tmu_plan *p, uint32_t taps, uint32_t ops)
+{
+	if ((uint64_t)p->n_taps + taps <= p->cap_taps && (uint64_t)p->n_ops + ops <= p->cap_ops)
+		return true;
+	return grow(p, taps, ops);
+}
+
+/* Makes room for one more op of `count` taps. */
 static inline bool reserve(struct tmu_plan *p, uint32_t count)
 {
-	if (p->n_taps + count <= p->cap_taps && p->n_ops < p->cap_ops)
-		return true;
-	return grow(p, count);
+	return reserve_ops(p, count, 1);
 }
 
 /* floor() for the clamped range (|u| <= COORD_LIMIT < 2^62), where the
@@ -142,13 +147,11 @@ void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
 	p->n_point++;
 }
 
-void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
-		       const struct tmu_sampler_config *smp, unsigned level,
-		       double s, double t, float weight, uint16_t probe)
+/* One bilinear op into room already reserved. */
+static inline void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
+				 const struct tmu_sampler_config *smp, unsigned level,
+				 double s, double t, float weight, uint16_t probe)
 {
-	if (!reserve(p, 4))
-		return;
-	const struct tmu_level *l = &tex->level[level];
 	double u = clamp_coord(s * l->width - 0.5), v = clamp_coord(t * l->height - 0.5);
 	int64_t i0 = floor_i64(u), j0 = floor_i64(v);
 	double a = u - (double)i0, b = v - (double)j0;
@@ -181,6 +184,14 @@ void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 	p->n_bilinear++;
 }
 
+void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+		       const struct tmu_sampler_config *smp, unsigned level,
+		       double s, double t, float weight, uint16_t probe)
+{
+	if (reserve(p, 4))
+		emit_bilinear(p, &tex->level[level], smp, level, s, t, weight, probe);
+}
+
 void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 			const struct tmu_sampler_config *smp, double lambda,
 			double s, double t, float weight, uint16_t probe)
@@ -204,6 +215,44 @@ void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 	}
 	tmu_plan_bilinear(p, tex, smp, k, s, t, (float)(weight * (1.0 - f)), probe);
 	tmu_plan_bilinear(p, tex, smp, k + 1, s, t, (float)(weight * f), probe);
+}
+
+void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
+			     const struct tmu_sampler_config *smp, double lambda, double s,
+			     double t, double ds, double dt, unsigned n, float weight, uint16_t probe)
+{
+	/* tmu_plan_trilinear's level choice, made once for the line */
+	double top = (double)(tex->levels - 1);
+	unsigned k, two = 0;
+	float w0 = weight, w1 = 0.0f;
+	if (!(lambda > 0.0)) {
+		k = 0;
+	} else if (lambda >= top) {
+		k = tex->levels - 1;
+	} else {
+		double l0 = floor(lambda), f = lambda - l0;
+		k = (unsigned)l0;
+		if (f != 0.0) {
+			two = 1;
+			w0 = (float)(weight * (1.0 - f));
+			w1 = (float)(weight * f);
+		}
+	}
+	p->n_samples += n;
+	if (n > (1u << 20)) {
+		p->oom = true;
+		return;
+	}
+	if (!reserve_ops(p, 8 * n, 2 * n))
+		return;
+	const struct tmu_level *l0 = &tex->level[k], *l1 = &tex->level[k + two];
+	for (unsigned i = 1; i <= n; i++) {
+		double off = (double)i / (n + 1) - 0.5;
+		double si = s + ds * off, ti = t + dt * off;
+		emit_bilinear(p, l0, smp, k, si, ti, w0, probe);
+		if (two)
+			emit_bilinear(p, l1, smp, k + 1, si, ti, w1, probe);
+	}
 }
 
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,

@@ -74,6 +74,13 @@ void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 			const struct tmu_sampler_config *smp, double lambda,
 			double s, double t, float weight, uint16_t probe);
 
+/* The same as n tmu_plan_trilinear calls at (s + ds * off, t + dt * off),
+ * off = i / (n + 1) - 0.5 for i = 1..n (an anisotropic probe's line of
+ * lookups), with the level choice made once. */
+void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
+			     const struct tmu_sampler_config *smp, double lambda, double s,
+			     double t, double ds, double dt, unsigned n, float weight, uint16_t probe);
+
 /* Accumulates a plan: sum of weight * decoded texel, in double. */
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4]);
