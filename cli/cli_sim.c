@@ -229,8 +229,6 @@ struct sim {
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
 	struct qbuf *qb;
 	struct rqueue *q;
-	struct tmu_pipe_op *ops;
-	uint32_t ops_cap;
 	unsigned flush_tmu;
 	char *err;
 	size_t errlen;
@@ -302,7 +300,7 @@ static void quad_flush(struct sim *s, unsigned tmu)
 		return;
 	struct tmu_pipe_pixel px[4];
 	for (unsigned l = 0; l < q->n; l++) {
-		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->ops[l] };
+		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->ops[l], NULL, 0 };
 		q->misses[l] = q->accesses[l] = 0;
 	}
 	s->flush_tmu = tmu;
@@ -433,14 +431,14 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		return -1;
 	mem_hier_begin_frame(s->mem.hier, rec.frame);
 	int64_t n = tmu_mem_plan_ops(plan, &s->mem.sep, s->mem.decoded ? &s->mem.fill_sep : NULL,
-				     &s->ops, &s->ops_cap);
+				     &px->buf, &px->buf_cap);
 	if (n < 0) {
 		snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec.x, rec.y);
 		return -1;
 	}
 	px->id = (uint32_t)((size_t)rec.y * s->res->width + rec.x);
 	px->n_ops = (uint32_t)n;
-	px->ops = s->ops;
+	px->ops = px->buf;
 	return 1;
 }
 
@@ -553,7 +551,6 @@ out:
 			free(s.q[t].r);
 	free(s.qb);
 	free(s.q);
-	free(s.ops);
 	if (rc < 0)
 		cli_sim_result_free(res);
 	return rc;

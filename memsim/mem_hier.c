@@ -244,6 +244,80 @@ static inline unsigned small_op_cycles(const struct mem_hier *h, const uint64_t 
 	return best;
 }
 
+/* Bank cycles of a bilinear quad whose texels each lie in one bank word:
+ * one unless two distinct words share a bank (six pair tests), else the
+ * general count. */
+static inline unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
+{
+	uint64_t x0 = a[0] >> h->bank_shift, x1 = a[1] >> h->bank_shift;
+	uint64_t x2 = a[2] >> h->bank_shift, x3 = a[3] >> h->bank_shift;
+	uint64_t b0 = x0, b1 = x1, b2 = x2, b3 = x3;
+	if (h->bank_xor) {
+		b0 ^= (x0 >> h->bank_log2) << 1;
+		b1 ^= (x1 >> h->bank_log2) << 1;
+		b2 ^= (x2 >> h->bank_log2) << 1;
+		b3 ^= (x3 >> h->bank_log2) << 1;
+	}
+	uint64_t m = h->bank_mask;
+	b0 &= m;
+	b1 &= m;
+	b2 &= m;
+	b3 &= m;
+	bool clash = ((b0 == b1) & (x0 != x1)) | ((b0 == b2) & (x0 != x2)) |
+		     ((b0 == b3) & (x0 != x3)) | ((b1 == b2) & (x1 != x2)) |
+		     ((b1 == b3) & (x1 != x3)) | ((b2 == b3) & (x2 != x3));
+	return clash ? small_op_cycles(h, a, 4) : 1;
+}
+
+/* The L1 half of a bilinear quad (four texels, each within one bank word)
+ * through an unsectored L1: mem_hier_l1_lookup's result by a shorter road.
+ * Fills lines[] (distinct, in order of first appearance) and fetch[] (1 for a
+ * missed line, else 0); returns the number of lines. */
+static inline unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
+			       uint32_t elem_bytes, uint64_t *lines, uint64_t *fetch,
+			       unsigned *misses, uint32_t *cycles_out)
+{
+	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
+	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
+	unsigned nl = 1, miss = 0;
+	lines[0] = q0;
+	if (q1 != q0)
+		lines[nl++] = q1;
+	if (q2 != q0 && q2 != q1)
+		lines[nl++] = q2;
+	if (q3 != q0 && q3 != q1 && q3 != q2)
+		lines[nl++] = q3;
+	h->st.ops++;
+	h->st.texel_reads += 4;
+	h->st.texel_bytes += 4ull * elem_bytes;
+	h->st.coalesced_texels += 4 - nl;
+	unsigned cycles = quad_cycles(h, a);
+	if (cycles > 1) {
+		h->st.bank_conflict_ops++;
+		h->st.bank_conflict_cycles += cycles - 1;
+	}
+	for (unsigned j = 0; j < nl; j++) {
+		if (mem_cache_hit_mru(l1, lines[j], 1) || mem_cache_access(l1, lines[j], 1, &fetch[j])) {
+			fetch[j] = 0;
+			continue;
+		}
+		miss++;
+		if (mem_set_insert(&h->filled, lines[j] / h->l1_sector) > 0)
+			h->st.unique_l1_bytes += h->l1_sector;
+	}
+	*misses = miss;
+	*cycles_out = cycles;
+	return nl;
+}
+
+/* Whether an op takes l1_quad's road. */
+static inline bool quad_road(const struct mem_hier *h, unsigned tmu, unsigned n,
+			     uint32_t elem_bytes)
+{
+	return n == 4 && h->l1_sector == h->l1_line && elem_bytes <= h->bank_bytes &&
+	       tmu < h->cfg.n_tmus && !(tmu == 0 && h->line_hook);
+}
+
 int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, unsigned n,
 		       uint32_t elem_bytes, struct mem_l1_lookup *out)
 {
@@ -253,6 +327,11 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 	out->array_cycles = 1;
 	if (tmu >= h->cfg.n_tmus || n == 0 || n > MEM_HIER_MAX_OP_TEXELS || elem_bytes == 0)
 		return -1;
+	if (quad_road(h, tmu, n, elem_bytes)) {
+		out->n_lines = l1_quad(h, h->l1[tmu], addrs, elem_bytes, out->line, out->fetch,
+				       &out->n_misses, &out->array_cycles);
+		return 0;
+	}
 	struct mem_cache *l1 = h->l1[tmu];
 	uint64_t *lines = out->line, *masks = out->fetch;
 	uint64_t want[MEM_HIER_MAX_OP_TEXELS];
@@ -343,73 +422,21 @@ int mem_hier_op(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, unsigne
 	return mem_hier_op_fill(h, tmu, addrs, NULL, n, elem_bytes, 0, res);
 }
 
-/* Bank cycles of a bilinear quad whose texels each lie in one bank word:
- * one unless two distinct words share a bank (six pair tests), else the
- * general count. */
-static inline unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
+/* mem_hier_op_fill's common case (a quad on l1_quad's road, no decode on
+ * fill): the L1 half, then each missed line from the L2 in line order. */
+static void op_quad(struct mem_hier *h, unsigned tmu, const uint64_t *a, uint32_t elem_bytes,
+		    struct mem_op_result *res)
 {
-	uint64_t x0 = a[0] >> h->bank_shift, x1 = a[1] >> h->bank_shift;
-	uint64_t x2 = a[2] >> h->bank_shift, x3 = a[3] >> h->bank_shift;
-	uint64_t b0 = x0, b1 = x1, b2 = x2, b3 = x3;
-	if (h->bank_xor) {
-		b0 ^= (x0 >> h->bank_log2) << 1;
-		b1 ^= (x1 >> h->bank_log2) << 1;
-		b2 ^= (x2 >> h->bank_log2) << 1;
-		b3 ^= (x3 >> h->bank_log2) << 1;
-	}
-	uint64_t m = h->bank_mask;
-	b0 &= m;
-	b1 &= m;
-	b2 &= m;
-	b3 &= m;
-	bool clash = ((b0 == b1) & (x0 != x1)) | ((b0 == b2) & (x0 != x2)) |
-		     ((b0 == b3) & (x0 != x3)) | ((b1 == b2) & (x1 != x2)) |
-		     ((b1 == b3) & (x1 != x3)) | ((b2 == b3) & (x2 != x3));
-	return clash ? small_op_cycles(h, a, 4) : 1;
-}
-
-/* mem_hier_op_fill's common case, the same result by a shorter road: a
- * bilinear quad (four texels, each within one bank word) through an
- * unsectored L1 with no line hook and no decode on fill. */
-static void op_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
-		    uint32_t elem_bytes, struct mem_op_result *res)
-{
-	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
-	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
-	uint64_t lines[4], fetch;
-	unsigned nl = 1, miss = 0;
-	/* the distinct lines in order of first appearance */
-	lines[0] = q0;
-	if (q1 != q0)
-		lines[nl++] = q1;
-	if (q2 != q0 && q2 != q1)
-		lines[nl++] = q2;
-	if (q3 != q0 && q3 != q1 && q3 != q2)
-		lines[nl++] = q3;
-	h->st.ops++;
-	h->st.texel_reads += 4;
-	h->st.texel_bytes += 4ull * elem_bytes;
-	h->st.coalesced_texels += 4 - nl;
-	unsigned cycles = quad_cycles(h, a);
-	if (cycles > 1) {
-		h->st.bank_conflict_ops++;
-		h->st.bank_conflict_cycles += cycles - 1;
-	}
-	uint32_t missed = 0;     /* bit j: line j missed */
-	for (unsigned j = 0; j < nl; j++) {
-		if (mem_cache_hit_mru(l1, lines[j], 1) || mem_cache_access(l1, lines[j], 1, &fetch))
-			continue;
-		miss++;
-		missed |= 1u << j;
-		if (mem_set_insert(&h->filled, lines[j] / h->l1_sector) > 0)
-			h->st.unique_l1_bytes += h->l1_sector;
-	}
+	uint64_t lines[4], fetch[4];
+	unsigned miss;
+	uint32_t cycles;
+	unsigned nl = l1_quad(h, h->l1[tmu], a, elem_bytes, lines, fetch, &miss, &cycles);
 	res->l1_accesses = nl;
 	res->l1_misses = miss;
 	res->l2_misses = 0;
 	res->array_cycles = cycles;
-	for (unsigned j = 0; missed; j++, missed >>= 1)
-		if (missed & 1)
+	for (unsigned j = 0; miss && j < nl; j++)
+		if (fetch[j])
 			l2_fetch(h, lines[j], h->l1_sector, res);
 }
 
@@ -421,9 +448,8 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 	struct mem_l1_lookup lk;
 	if (!res)
 		res = &local;
-	if (n == 4 && !fills && h->l1_sector == h->l1_line && elem_bytes <= h->bank_bytes &&
-	    tmu < h->cfg.n_tmus && !(tmu == 0 && h->line_hook)) {
-		op_quad(h, h->l1[tmu], addrs, elem_bytes, res);
+	if (!fills && quad_road(h, tmu, n, elem_bytes)) {
+		op_quad(h, tmu, addrs, elem_bytes, res);
 		return 0;
 	}
 	memset(res, 0, sizeof(*res));

@@ -34,19 +34,6 @@ void ring_free(struct ring *r)
 	r->buf = NULL;
 }
 
-void ring_push(struct ring *r, const void *e)
-{
-	uint32_t i = (r->head + r->n) % r->cap;
-	memcpy(r->buf + (size_t)i * r->esize, e, r->esize);
-	r->n++;
-}
-
-void ring_pop(struct ring *r)
-{
-	r->head = (r->head + 1) % r->cap;
-	r->n--;
-}
-
 struct tmu_pipe_config tmu_pipe_config_default(void)
 {
 	/* MEMORY.md's defaults: 1 quad and 4 bilinear ops per clock, 4 tags

@@ -79,6 +79,11 @@ struct tmu_pipe_pixel {
 	uint32_t id;                   /* the caller's (handed back at retire) */
 	uint32_t n_ops;
 	const struct tmu_pipe_op *ops; /* valid until the next source call */
+	/* The pipeline's own buffer for this pixel's ops (buf_cap entries):
+	 * a source may write the ops there, growing it with realloc (and
+	 * updating buf and buf_cap), and point ops at it, which saves a copy. */
+	struct tmu_pipe_op *buf;
+	uint32_t buf_cap;
 };
 
 /*

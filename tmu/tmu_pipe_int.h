@@ -8,6 +8,7 @@
 
 #include <stdbool.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "tmu_pipe.h"
 
@@ -28,8 +29,23 @@ static inline void *ring_peek(const struct ring *r)
 {
 	return r->buf + (size_t)r->head * r->esize;
 }
-void ring_push(struct ring *r, const void *e);
-void ring_pop(struct ring *r);
+static inline void ring_push(struct ring *r, const void *e)
+{
+	uint32_t i = r->head + r->n;
+	if (i >= r->cap)
+		i -= r->cap;
+	if (r->esize == sizeof(uint32_t))     /* the op FIFOs: a constant-size copy */
+		memcpy(r->buf + (size_t)i * sizeof(uint32_t), e, sizeof(uint32_t));
+	else
+		memcpy(r->buf + (size_t)i * r->esize, e, r->esize);
+	r->n++;
+}
+static inline void ring_pop(struct ring *r)
+{
+	if (++r->head == r->cap)
+		r->head = 0;
+	r->n--;
+}
 
 /* An op in flight. */
 struct pop {
@@ -37,8 +53,8 @@ struct pop {
 	uint8_t count;            /* texels: 4 bilinear, 1 point */
 	uint8_t array_cycles;
 	uint8_t n_wait, n_own;
-	uint64_t addr[4];
-	uint64_t fill[4];         /* decode on fill: each texel's block */
+	const struct tmu_pipe_op *o;   /* its addresses: in the pixel's slot, which
+	                                  outlives the op */
 	uint64_t ready;           /* data ready, as far as known: hits, tag + hit latency */
 	uint64_t tag_cycle;
 	uint32_t wait[4], wait_gen[4];   /* reorder-buffer slots the op needs */

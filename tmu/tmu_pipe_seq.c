@@ -57,8 +57,8 @@ static void lanes_of(struct tmu_pipe *p, const struct tmu_pipe_op **ops, uint32_
 void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 {
 	(void)now;
-	const struct tmu_pipe_op *ops[4];
-	uint32_t n_ops[4], end[4];
+	const struct tmu_pipe_op *ops[4] = { NULL };
+	uint32_t n_ops[4] = { 0 }, end[4];
 	if (!p->seq_active) {
 		if (ring_empty(&p->quads))
 			return;
@@ -68,16 +68,6 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 		for (unsigned l = 0; l < 4; l++)
 			p->seq_cursor[l] = 0;
 		p->progress = true;
-		/* the analytic count: the quad's cycles in the sequencer */
-		lanes_of(p, ops, n_ops);
-		uint32_t cur[4] = { 0 }, c = 0;
-		while (tmu_pipe_quad_cycle(ops, n_ops, p->seq_q.n, p->cfg->bilinear_ops_per_clock,
-					   cur, end)) {
-			for (unsigned l = 0; l < p->seq_q.n; l++)
-				cur[l] = end[l];
-			c++;
-		}
-		p->st.analytic_cycles += c ? c : 1;
 		p->st.quads++;
 	}
 	lanes_of(p, ops, n_ops);
@@ -95,10 +85,7 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 			op->pixel = (uint32_t)((p->seq_q.first + l) % p->px_cap);
 			op->count = o->count;
 			op->cost_left = 0;
-			for (unsigned k = 0; k < o->count; k++) {
-				op->addr[k] = o->addr[k];
-				op->fill[k] = o->fill[k];
-			}
+			op->o = o;
 			ring_push(&p->seq_out, &id);
 			p->st.ops++;
 			if (o->count == 4)
@@ -108,7 +95,11 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 		}
 		p->seq_cursor[l] = end[l];
 	}
+	/* the analytic count (the quad's cycles in the sequencer without
+	 * stalls) is the number of steps that issue: one per cycle's worth,
+	 * and one for a quad without ops */
 	p->st.seq_busy_cycles++;
+	p->st.analytic_cycles++;
 	p->progress = true;
 	bool done = true;
 	for (unsigned l = 0; l < p->seq_q.n; l++)

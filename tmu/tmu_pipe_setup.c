@@ -8,11 +8,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Copies a source pixel into its slot. Returns 0 or -1 (out of memory). */
+/* Takes a source pixel into its slot (whose buffer the source was offered):
+ * copies its ops unless they are already there. Returns 0 or -1 (out of
+ * memory). */
 static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint64_t now)
 {
 	struct pix *x = pix_at(p, p->px_setup);
-	if (in->n_ops > x->cap_ops) {
+	x->ops = in->buf;
+	x->cap_ops = in->buf_cap;
+	if (in->ops != x->ops && in->n_ops > x->cap_ops) {
 		uint32_t ncap = in->n_ops > 2 * x->cap_ops ? in->n_ops : 2 * x->cap_ops;
 		struct tmu_pipe_op *n = realloc(x->ops, ncap * sizeof(*n));
 		if (!n)
@@ -20,7 +24,7 @@ static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint6
 		x->ops = n;
 		x->cap_ops = ncap;
 	}
-	if (in->n_ops)
+	if (in->n_ops && in->ops != x->ops)
 		memcpy(x->ops, in->ops, in->n_ops * sizeof(*x->ops));
 	x->n_ops = in->n_ops;
 	x->id = in->id;
@@ -45,8 +49,12 @@ void tmu_pipe_setup_step(struct tmu_pipe *p, uint64_t now)
 		}
 		struct quad quad = { p->px_setup, 0 };
 		while (quad.n < 4) {
-			struct tmu_pipe_pixel in;
+			struct pix *x = pix_at(p, p->px_setup);
+			struct tmu_pipe_pixel in = { .buf = x->ops, .buf_cap = x->cap_ops };
 			int r = p->src(p->ctx, p->id, &in);
+			/* the source may have grown the slot's buffer */
+			x->ops = in.buf;
+			x->cap_ops = in.buf_cap;
 			if (r < 0 || (r > 0 && take_pixel(p, &in, now) < 0)) {
 				p->failed = true;
 				return;

@@ -17,7 +17,7 @@ static uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop *op)
 	uint32_t n = 0;
 	uint64_t mask = ~(uint64_t)(p->l1_line - 1);
 	for (unsigned k = 0; k < op->count; k++) {
-		uint64_t l = op->addr[k] & mask;
+		uint64_t l = op->o->addr[k] & mask;
 		unsigned j = 0;
 		while (j < n && seen[j] != l)
 			j++;
@@ -133,7 +133,7 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 			}
 		}
 		struct mem_l1_lookup lk;
-		if (mem_hier_l1_lookup(p->h, p->id, op->addr, op->count, p->elem_bytes, &lk) < 0) {
+		if (mem_hier_l1_lookup(p->h, p->id, op->o->addr, op->count, p->elem_bytes, &lk) < 0) {
 			p->failed = true;
 			return;
 		}
@@ -157,13 +157,13 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 					 * texels in this line */
 					uint64_t lm = ~(uint64_t)(p->l1_line - 1);
 					for (unsigned k = 0; k < op->count; k++) {
-						if ((op->addr[k] & lm) != lk.line[j])
+						if ((op->o->addr[k] & lm) != lk.line[j])
 							continue;
 						unsigned q = 0;
-						while (q < m.n_blocks && m.blocks[q] != op->fill[k])
+						while (q < m.n_blocks && m.blocks[q] != op->o->fill[k])
 							q++;
 						if (q == m.n_blocks)
-							m.blocks[m.n_blocks++] = op->fill[k];
+							m.blocks[m.n_blocks++] = op->o->fill[k];
 					}
 					r->runs_left = m.n_blocks;
 				}
