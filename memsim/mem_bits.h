@@ -7,6 +7,13 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+/* For the few hot helpers the compiler would otherwise keep out of line. */
+#if defined(__GNUC__)
+#define MEM_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define MEM_HOT_INLINE inline
+#endif
+
 static inline bool mem_is_pow2(uint64_t v)
 {
 	return v && !(v & (v - 1));

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mem_bits.h"
 #include "mem_cache_int.h"
 #include "mem_set.h"
 
@@ -211,7 +212,7 @@ static unsigned op_cycles(const struct mem_hier *h, const uint64_t *addrs, unsig
 /* The same for up to four texels of one word each (a bilinear quad of
  * texels no wider than a bank word): one cycle unless two distinct words
  * share a bank, found by comparing the pairs; only then are they counted. */
-static inline unsigned small_op_cycles(const struct mem_hier *h, const uint64_t *addrs, unsigned n)
+static unsigned small_op_cycles(const struct mem_hier *h, const uint64_t *addrs, unsigned n)
 {
 	uint64_t w[4];
 	uint32_t b[4];
@@ -245,9 +246,8 @@ static inline unsigned small_op_cycles(const struct mem_hier *h, const uint64_t 
 }
 
 /* Bank cycles of a bilinear quad whose texels each lie in one bank word:
- * one unless two distinct words share a bank (six pair tests), else the
- * general count. */
-static inline unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
+ * one when the four banks differ (six pair tests), else the general count. */
+static MEM_HOT_INLINE unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
 {
 	uint64_t x0 = a[0] >> h->bank_shift, x1 = a[1] >> h->bank_shift;
 	uint64_t x2 = a[2] >> h->bank_shift, x3 = a[3] >> h->bank_shift;
@@ -263,17 +263,17 @@ static inline unsigned quad_cycles(const struct mem_hier *h, const uint64_t *a)
 	b1 &= m;
 	b2 &= m;
 	b3 &= m;
-	bool clash = ((b0 == b1) & (x0 != x1)) | ((b0 == b2) & (x0 != x2)) |
-		     ((b0 == b3) & (x0 != x3)) | ((b1 == b2) & (x1 != x2)) |
-		     ((b1 == b3) & (x1 != x3)) | ((b2 == b3) & (x2 != x3));
-	return clash ? small_op_cycles(h, a, 4) : 1;
+	/* four different banks cannot clash; otherwise count (equal words
+	 * in one bank are one read) */
+	bool shared = (b0 == b1) | (b0 == b2) | (b0 == b3) | (b1 == b2) | (b1 == b3) | (b2 == b3);
+	return shared ? small_op_cycles(h, a, 4) : 1;
 }
 
 /* The L1 half of a bilinear quad (four texels, each within one bank word)
  * through an unsectored L1: mem_hier_l1_lookup's result by a shorter road.
  * Fills lines[] (distinct, in order of first appearance) and fetch[] (1 for a
  * missed line, else 0); returns the number of lines. */
-static inline unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
+static MEM_HOT_INLINE unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1, const uint64_t *a,
 			       uint32_t elem_bytes, uint64_t *lines, uint64_t *fetch,
 			       unsigned *misses, uint32_t *cycles_out)
 {

@@ -15,6 +15,7 @@ static const char *const format_names[TMU_FORMAT_COUNT] = {
 
 static float unorm_table[256];
 static float srgb_table[256];
+static double unorm_table_d[256], srgb_table_d[256];   /* the same values, widened */
 static pthread_once_t tables_once = PTHREAD_ONCE_INIT;
 
 static double srgb_decode(double c)
@@ -32,6 +33,8 @@ static void build_tables(void)
 	for (int i = 0; i < 256; i++) {
 		unorm_table[i] = (float)(i / 255.0);
 		srgb_table[i] = (float)srgb_decode(i / 255.0);
+		unorm_table_d[i] = unorm_table[i];
+		srgb_table_d[i] = srgb_table[i];
 	}
 }
 
@@ -76,6 +79,18 @@ const float *tmu_srgb8_table(void)
 const float *tmu_format_decode_table(enum tmu_format f)
 {
 	return tmu_format_is_srgb(f) ? tmu_srgb8_table() : tmu_unorm8_table();
+}
+
+const double *tmu_format_decode_table_d(enum tmu_format f)
+{
+	pthread_once(&tables_once, build_tables);
+	return tmu_format_is_srgb(f) ? srgb_table_d : unorm_table_d;
+}
+
+const double *tmu_unorm8_table_d(void)
+{
+	pthread_once(&tables_once, build_tables);
+	return unorm_table_d;
 }
 
 uint8_t tmu_srgb_encode8(float linear)

@@ -37,6 +37,10 @@ bool tmu_format_is_srgb(enum tmu_format f);
 const float *tmu_format_decode_table(enum tmu_format f);
 const float *tmu_unorm8_table(void);
 const float *tmu_srgb8_table(void);
+/* The same tables widened to double (exactly the float values), for the
+ * executor's double accumulation without a conversion per texel. */
+const double *tmu_format_decode_table_d(enum tmu_format f);
+const double *tmu_unorm8_table_d(void);
 
 /* sRGB encode of a linear value in [0, 1] (clamped) to 8 bits, rounded to
  * nearest; tmu_srgb_encode8(tmu_srgb8_table()[i]) == i for every i. */

@@ -301,8 +301,10 @@ int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_
 			goto out_free;
 		}
 	}
-	for (unsigned k = 0; k < cfg->n_tmus; k++)
+	for (unsigned k = 0; k < cfg->n_tmus; k++) {
+		tmu_hist_add_n(&u[k].st.hist_hit_latency, cfg->l1_hit_latency, u[k].plain_hits);
 		add_stats(&out->pipe, &u[k].st);
+	}
 	if (mt) {
 		out->dram = *mem_dsched_stats(mem_timed_dram(mt));
 		out->l2 = *mem_timed_stats(mt);

@@ -122,6 +122,7 @@ struct tmu_pipe {
 
 	/* tag stage */
 	uint32_t tag_hold;        /* extra cycles of a multi-cycle lookup */
+	uint64_t plain_hits;      /* hits on lines not in flight: each l1_hit_latency */
 
 	struct rob_slot *rob;
 	uint32_t rob_used;

@@ -186,7 +186,7 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 				op->wait_gen[op->n_wait++] = p->rob[s].gen;
 				p->st.l1_hits_in_flight++;
 			} else {
-				tmu_hist_add(&p->st.hist_hit_latency, c->l1_hit_latency);
+				p->plain_hits++;   /* into hist_hit_latency at the end */
 			}
 		}
 		ring_push(&p->frag, &id);

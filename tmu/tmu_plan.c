@@ -258,12 +258,12 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4])
 {
-	/* the sum in tap order, as tmu_texel_fetch decodes each texel */
+	/* the sum in tap order, as tmu_texel_fetch decodes each texel; the
+	 * double tables hold exactly the float values */
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-	const float *dec = tex->decode, *dec_a = tex->decode_alpha;
-	const struct tmu_tap *tap = p->taps, *end = p->taps + p->n_taps;
+	const double *dec = tex->decode_d, *dec_a = tex->decode_alpha_d;
 	if (tex->format == TMU_FORMAT_R8_UNORM) {
-		for (; tap < end; tap++) {
+		for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
 			const struct tmu_level *l = &tex->level[tap->level];
 			double w = tap->weight, v = dec[l->data[(size_t)tap->y * l->width + tap->x]];
 			a0 += w * v;
@@ -272,14 +272,34 @@ void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 			a3 += w * 1.0;
 		}
 	} else {
-		for (; tap < end; tap++) {
-			const struct tmu_level *l = &tex->level[tap->level];
-			const uint8_t *px = l->data + 4 * ((size_t)tap->y * l->width + tap->x);
-			double w = tap->weight;
-			a0 += w * dec[px[0]];
-			a1 += w * dec[px[1]];
-			a2 += w * dec[px[2]];
-			a3 += w * dec_a[px[3]];
+		for (uint32_t i = 0; i < p->n_ops; i++) {
+			const struct tmu_op *op = &p->ops[i];
+			const struct tmu_tap *q = &p->taps[op->first];
+			const struct tmu_level *l = &tex->level[q->level];
+			if (op->count == 4) {
+				/* a bilinear quad: two rows, two columns */
+				const uint8_t *r0 = l->data + 4 * (size_t)q[0].y * l->width;
+				const uint8_t *r1 = l->data + 4 * (size_t)q[2].y * l->width;
+				const uint8_t *t[4] = { r0 + 4 * q[0].x, r0 + 4 * q[1].x, r1 + 4 * q[0].x,
+							r1 + 4 * q[1].x };
+				for (int k = 0; k < 4; k++) {
+					double w = q[k].weight;
+					a0 += w * dec[t[k][0]];
+					a1 += w * dec[t[k][1]];
+					a2 += w * dec[t[k][2]];
+					a3 += w * dec_a[t[k][3]];
+				}
+				continue;
+			}
+			for (unsigned k = 0; k < op->count; k++) {
+				l = &tex->level[q[k].level];
+				const uint8_t *px = l->data + 4 * ((size_t)q[k].y * l->width + q[k].x);
+				double w = q[k].weight;
+				a0 += w * dec[px[0]];
+				a1 += w * dec[px[1]];
+				a2 += w * dec[px[2]];
+				a3 += w * dec_a[px[3]];
+			}
 		}
 	}
 	rgba[0] = (float)a0;

@@ -28,6 +28,17 @@ void tmu_hist_add(struct tmu_hist *h, uint64_t v)
 	h->bins[tmu_hist_bin(v)]++;
 }
 
+void tmu_hist_add_n(struct tmu_hist *h, uint64_t v, uint64_t n)
+{
+	if (!n)
+		return;
+	h->count += n;
+	h->sum += v * n;
+	if (v > h->max)
+		h->max = v;
+	h->bins[tmu_hist_bin(v)] += n;
+}
+
 uint64_t tmu_hist_quantile(const struct tmu_hist *h, double q)
 {
 	if (h->count == 0)

@@ -27,6 +27,8 @@ struct tmu_hist {
 };
 
 void tmu_hist_add(struct tmu_hist *h, uint64_t v);
+/* n samples of the same value v: the same as n tmu_hist_add calls. */
+void tmu_hist_add_n(struct tmu_hist *h, uint64_t v, uint64_t n);
 /* Bin index of a value and the smallest value of a bin. */
 unsigned tmu_hist_bin(uint64_t v);
 uint64_t tmu_hist_bin_lo(unsigned bin);

@@ -74,6 +74,8 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 	tex->levels = levels;
 	tex->decode = tmu_format_decode_table(format);
 	tex->decode_alpha = tmu_unorm8_table();
+	tex->decode_d = tmu_format_decode_table_d(format);
+	tex->decode_alpha_d = tmu_unorm8_table_d();
 	unsigned bpp = tmu_format_bytes(format);
 	for (unsigned k = 0; k < levels; k++) {
 		struct tmu_level *l = &tex->level[k];

@@ -36,6 +36,7 @@ struct tmu_texture {
 	struct tmu_level level[TMU_MAX_LEVELS];
 	const float *decode;      /* colour-channel decode table of the format */
 	const float *decode_alpha;/* alpha decode table (UNORM) */
+	const double *decode_d, *decode_alpha_d;   /* the same, widened */
 	enum tmu_compression compression; /* stored block-compressed: level data holds
 	                             the decoded texels, memory holds 4x4 blocks */
 };
