@@ -173,7 +173,7 @@ static void unit_step(struct tmu_pipe *p, uint64_t now)
 {
 	p->progress = false;
 	p->wake = UINT64_MAX;
-	memset(p->stalled, 0, sizeof(p->stalled));
+	p->stalled = 0;
 	tmu_pipe_retire_step(p, now);
 	tmu_pipe_filter_step(p, now);
 	tmu_pipe_data_step(p, now);
@@ -252,8 +252,10 @@ int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_
 		uint64_t wake = UINT64_MAX;
 		/* round-robin priority at the shared L2: a different unit first
 		 * each cycle */
+		unsigned first = cfg->n_tmus == 1 ? 0 : (unsigned)(now % cfg->n_tmus);
 		for (unsigned k = 0; k < cfg->n_tmus; k++) {
-			struct tmu_pipe *p = &u[(now + k) % cfg->n_tmus];
+			unsigned at = first + k;
+			struct tmu_pipe *p = &u[at < cfg->n_tmus ? at : at - cfg->n_tmus];
 			unit_step(p, now);
 			if (p->failed) {
 				snprintf(err, errlen, "timing: unit %u failed at cycle %llu (out of memory or a source error)",
@@ -272,8 +274,8 @@ int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_
 		if (done && (!mt || mem_timed_pending(mt) == 0)) {
 			out->cycles = now + 1;
 			for (unsigned k = 0; k < cfg->n_tmus; k++)
-				for (int s = 0; s < TMU_STALL_COUNT; s++)
-					u[k].st.stall[s] += u[k].stalled[s];
+				for (uint32_t m = u[k].stalled; m; m &= m - 1)
+					u[k].st.stall[__builtin_ctz(m)]++;
 			break;
 		}
 		uint64_t next = now + 1;
@@ -291,9 +293,8 @@ int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_
 			}
 		}
 		for (unsigned k = 0; k < cfg->n_tmus; k++)
-			for (int s = 0; s < TMU_STALL_COUNT; s++)
-				if (u[k].stalled[s])
-					u[k].st.stall[s] += next - now;
+			for (uint32_t m = u[k].stalled; m; m &= m - 1)
+				u[k].st.stall[__builtin_ctz(m)] += next - now;
 		now = next;
 		if (cfg->max_cycles && now > cfg->max_cycles) {
 			snprintf(err, errlen, "timing: stopped after timing.max_cycles = %llu cycles",

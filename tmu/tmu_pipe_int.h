@@ -14,6 +14,8 @@
 
 #define PIPE_NONE UINT32_MAX
 
+_Static_assert(TMU_STALL_COUNT <= 32, "stall reasons are bits of a uint32_t");
+
 /* A bounded FIFO of fixed-size elements. */
 struct ring {
 	uint8_t *buf;
@@ -119,6 +121,8 @@ struct tmu_pipe {
 	bool seq_active;
 	struct quad seq_q;
 	uint32_t seq_cursor[4];
+	uint32_t seq_step_ops;    /* bilinear ops per lane per cycle when the quad has
+	                             only bilinear ops (0: count op by op) */
 
 	/* tag stage */
 	uint32_t tag_hold;        /* extra cycles of a multi-cycle lookup */
@@ -133,7 +137,7 @@ struct tmu_pipe {
 	uint64_t retire_scan;         /* first pixel of the head warp not yet seen done */
 
 	bool progress;            /* something moved this cycle */
-	bool stalled[TMU_STALL_COUNT];
+	uint32_t stalled;         /* bit per enum tmu_stall: stalled this cycle */
 	uint64_t wake;            /* a stage's earliest useful future cycle */
 	struct tmu_pipe_stats st;
 };
@@ -145,7 +149,7 @@ static inline struct pix *pix_at(struct tmu_pipe *p, uint64_t seq)
 
 static inline void stall(struct tmu_pipe *p, enum tmu_stall why)
 {
-	p->stalled[why] = true;
+	p->stalled |= 1u << why;
 }
 
 static inline void wake_at(struct tmu_pipe *p, uint64_t t)

@@ -69,10 +69,28 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 			p->seq_cursor[l] = 0;
 		p->progress = true;
 		p->st.quads++;
+		/* a quad of bilinear ops only issues bops / 4 of them per lane per
+		 * cycle: no need to weigh op by op */
+		lanes_of(p, ops, n_ops);
+		uint32_t bops = p->cfg->bilinear_ops_per_clock;
+		bool bilinear = bops >= 4 && bops % 4 == 0;
+		for (unsigned l = 0; l < p->seq_q.n && bilinear; l++)
+			for (uint32_t i = 0; i < n_ops[l] && bilinear; i++)
+				bilinear = ops[l][i].count == 4;
+		p->seq_step_ops = bilinear ? bops / 4 : 0;
 	}
 	lanes_of(p, ops, n_ops);
-	uint32_t count = tmu_pipe_quad_cycle(ops, n_ops, p->seq_q.n, p->cfg->bilinear_ops_per_clock,
-					     p->seq_cursor, end);
+	uint32_t count = 0;
+	if (p->seq_step_ops) {
+		for (unsigned l = 0; l < p->seq_q.n; l++) {
+			uint32_t e = p->seq_cursor[l] + p->seq_step_ops;
+			end[l] = e < n_ops[l] ? e : n_ops[l];
+			count += end[l] - p->seq_cursor[l];
+		}
+	} else {
+		count = tmu_pipe_quad_cycle(ops, n_ops, p->seq_q.n, p->cfg->bilinear_ops_per_clock,
+					    p->seq_cursor, end);
+	}
 	if (ring_room(&p->seq_out) < count) {
 		stall(p, TMU_STALL_SEQ_OP_FIFO);
 		return;

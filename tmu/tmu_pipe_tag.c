@@ -11,11 +11,16 @@
 
 #include <string.h>
 
-static uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop *op)
+static inline uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop *op)
 {
 	uint64_t seen[4];
 	uint32_t n = 0;
 	uint64_t mask = ~(uint64_t)(p->l1_line - 1);
+	if (op->count == 4) {
+		const uint64_t *a = op->o->addr;
+		uint64_t q0 = a[0] & mask, q1 = a[1] & mask, q2 = a[2] & mask, q3 = a[3] & mask;
+		return 1u + (q1 != q0) + (q2 != q0 && q2 != q1) + (q3 != q0 && q3 != q1 && q3 != q2);
+	}
 	for (unsigned k = 0; k < op->count; k++) {
 		uint64_t l = op->o->addr[k] & mask;
 		unsigned j = 0;
