@@ -280,13 +280,14 @@ static MEM_HOT_INLINE unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1,
 	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
 	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
 	unsigned nl = 1, miss = 0;
+	/* branch-free: the count of lines depends on where the quad falls */
 	lines[0] = q0;
-	if (q1 != q0)
-		lines[nl++] = q1;
-	if (q2 != q0 && q2 != q1)
-		lines[nl++] = q2;
-	if (q3 != q0 && q3 != q1 && q3 != q2)
-		lines[nl++] = q3;
+	lines[nl] = q1;
+	nl += q1 != q0;
+	lines[nl] = q2;
+	nl += (q2 != q0) & (q2 != q1);
+	lines[nl] = q3;
+	nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
 	h->st.ops++;
 	h->st.texel_reads += 4;
 	h->st.texel_bytes += 4ull * elem_bytes;
