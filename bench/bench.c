@@ -93,19 +93,24 @@ static int replay(const struct cli_config *cfg, const struct tmu_texture *tex)
 	return 0;
 }
 
-/* The timed mode on the default run (me5). */
+/* The timed mode on the default run, for me5 (the default filter) and for
+ * trilinear (fewer ops per simulated cycle). */
 static int timed(const struct cli_config *cfg, const struct tmu_texture *tex)
 {
-	struct cli_config c = *cfg;
-	struct cli_sim_result res;
-	double secs;
-	c.timing.mode = CLI_MODE_TIMED;
-	if (one(&c, tex, "me5", true, NULL, &res, &secs) < 0)
-		return -1;
-	printf("timed me5: %llu simulated cycles in %.3f s = %.0f cycles/s (%llu skipped), %.0f pixels/s\n",
-	       (unsigned long long)res.timing.r.cycles, secs, res.timing.r.cycles / secs,
-	       (unsigned long long)res.timing.r.skipped_cycles, res.covered_pixels / secs);
-	cli_sim_result_free(&res);
+	static const char *const which[] = { "me5", "trilinear" };
+	for (int f = 0; f < 2; f++) {
+		struct cli_config c = *cfg;
+		struct cli_sim_result res;
+		double secs;
+		c.timing.mode = CLI_MODE_TIMED;
+		if (one(&c, tex, which[f], true, NULL, &res, &secs) < 0)
+			return -1;
+		printf("timed %s: %llu simulated cycles in %.3f s = %.0f cycles/s (%llu skipped), %.0f pixels/s, %.2f ops/cycle\n",
+		       which[f], (unsigned long long)res.timing.r.cycles, secs,
+		       res.timing.r.cycles / secs, (unsigned long long)res.timing.r.skipped_cycles,
+		       res.covered_pixels / secs, (double)res.tmu.ops / (double)res.timing.r.cycles);
+		cli_sim_result_free(&res);
+	}
 	return 0;
 }
 
