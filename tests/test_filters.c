@@ -36,6 +36,10 @@ TEST(wrap_modes)
 	CHECK_EQ(tmu_wrap_coord(-1, 4, TMU_WRAP_REPEAT), 3);
 	CHECK_EQ(tmu_wrap_coord(9, 4, TMU_WRAP_REPEAT), 1);
 	CHECK_EQ(tmu_wrap_coord(-8, 4, TMU_WRAP_REPEAT), 0);
+	/* not a power of two: the general path */
+	CHECK_EQ(tmu_wrap_coord(-1, 5, TMU_WRAP_REPEAT), 4);
+	CHECK_EQ(tmu_wrap_coord(12, 5, TMU_WRAP_REPEAT), 2);
+	CHECK_EQ(tmu_wrap_coord(-10, 5, TMU_WRAP_REPEAT), 0);
 	CHECK_EQ(tmu_wrap_coord(-1, 4, TMU_WRAP_CLAMP), 0);
 	CHECK_EQ(tmu_wrap_coord(7, 4, TMU_WRAP_CLAMP), 3);
 	CHECK_EQ(tmu_wrap_coord(2, 4, TMU_WRAP_CLAMP), 2);

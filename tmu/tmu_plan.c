@@ -87,7 +87,7 @@ static inline int64_t floor_i64(double u)
 	return i - ((double)i > u);
 }
 
-uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
+uint32_t tmu_wrap_coord_any(int64_t i, uint32_t n, enum tmu_wrap mode)
 {
 	int64_t m;
 	switch (mode) {
@@ -158,16 +158,14 @@ static inline void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
 	uint32_t x0, y0, x1, y1;
 	/* repeat: the neighbour of a wrapped texel is the next one, or 0 */
 	if (smp->wrap_s == TMU_WRAP_REPEAT) {
-		x0 = l->width & (l->width - 1) ? tmu_wrap_coord(i0, l->width, TMU_WRAP_REPEAT) :
-		     (uint32_t)(i0 & (int64_t)(l->width - 1));
+		x0 = tmu_wrap_coord(i0, l->width, TMU_WRAP_REPEAT);
 		x1 = x0 + 1 == l->width ? 0 : x0 + 1;
 	} else {
 		x0 = tmu_wrap_coord(i0, l->width, smp->wrap_s);
 		x1 = tmu_wrap_coord(i0 + 1, l->width, smp->wrap_s);
 	}
 	if (smp->wrap_t == TMU_WRAP_REPEAT) {
-		y0 = l->height & (l->height - 1) ? tmu_wrap_coord(j0, l->height, TMU_WRAP_REPEAT) :
-		     (uint32_t)(j0 & (int64_t)(l->height - 1));
+		y0 = tmu_wrap_coord(j0, l->height, TMU_WRAP_REPEAT);
 		y1 = y0 + 1 == l->height ? 0 : y0 + 1;
 	} else {
 		y0 = tmu_wrap_coord(j0, l->height, smp->wrap_t);

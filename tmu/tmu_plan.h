@@ -52,7 +52,13 @@ void tmu_plan_free(struct tmu_plan *p);
 void tmu_plan_reset(struct tmu_plan *p);
 
 /* Wraps a texel index into [0, n) by the wrap mode. */
-uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode);
+uint32_t tmu_wrap_coord_any(int64_t i, uint32_t n, enum tmu_wrap mode);
+static inline uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
+{
+	if (mode == TMU_WRAP_REPEAT && !(n & (n - 1)))
+		return (uint32_t)(i & (int64_t)(n - 1));   /* two's complement: a power of two wraps by mask */
+	return tmu_wrap_coord_any(i, n, mode);
+}
 
 /* Emits one point op: the texel of the level that contains normalised
  * (s, t), i.e. (floor(s * width_k), floor(t * height_k)) wrapped, times weight. */
