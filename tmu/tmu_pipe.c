@@ -100,9 +100,11 @@ int tmu_pipe_config_check(const struct tmu_pipe_config *c, char *err, size_t err
 
 static void unit_free(struct tmu_pipe *p)
 {
-	if (p->px)
-		for (uint32_t i = 0; i < p->px_cap; i++)
-			free(p->px[i].ops);
+	if (p->bufs)
+		for (uint32_t i = 0; i < p->n_bufs; i++)
+			free(p->bufs[i]);
+	free(p->bufs);
+	free(p->buf_cap);
 	free(p->px);
 	free(p->rob);
 	free(p->fl_key);
@@ -134,6 +136,9 @@ static int unit_init(struct tmu_pipe *p, const struct tmu_pipe_config *c, unsign
 	p->ctx = ctx;
 	p->px_cap = c->warps_in_flight * c->warp_pixels;
 	p->px = calloc(p->px_cap, sizeof(*p->px));
+	p->n_bufs = 4 * (c->quad_fifo + 2);
+	p->bufs = calloc(p->n_bufs, sizeof(*p->bufs));
+	p->buf_cap = calloc(p->n_bufs, sizeof(*p->buf_cap));
 	p->rob = calloc(c->reorder_buffer, sizeof(*p->rob));
 	uint32_t fl = 16;
 	while (fl < 2 * c->reorder_buffer)
@@ -141,7 +146,7 @@ static int unit_init(struct tmu_pipe *p, const struct tmu_pipe_config *c, unsign
 	p->fl_mask = fl - 1;
 	p->fl_key = calloc(fl, sizeof(*p->fl_key));
 	p->fl_slot = calloc(fl, sizeof(*p->fl_slot));
-	if (!p->px || !p->rob || !p->fl_key || !p->fl_slot ||
+	if (!p->px || !p->bufs || !p->buf_cap || !p->rob || !p->fl_key || !p->fl_slot ||
 	    ring_init(&p->quads, sizeof(struct quad), c->quad_fifo) < 0 ||
 	    ring_init(&p->seq_out, sizeof(uint32_t), c->op_fifo) < 0 ||
 	    ring_init(&p->tag_in, sizeof(uint32_t), c->op_fifo) < 0 ||

@@ -55,8 +55,8 @@ struct pop {
 	uint8_t count;            /* texels: 4 bilinear, 1 point */
 	uint8_t array_cycles;
 	uint8_t n_wait, n_own;
-	const struct tmu_pipe_op *o;   /* its addresses: in the pixel's slot, which
-	                                  outlives the op */
+	uint64_t addr[4];
+	uint64_t fill[4];         /* decode on fill: each texel's block */
 	uint64_t ready;           /* data ready, as far as known: hits, tag + hit latency */
 	uint64_t tag_cycle;
 	uint32_t wait[4], wait_gen[4];   /* reorder-buffer slots the op needs */
@@ -85,8 +85,8 @@ struct miss_req {
 struct pix {
 	uint32_t id, l1_accesses, l1_misses;
 	uint64_t setup_cycle;
-	struct tmu_pipe_op *ops;
-	uint32_t n_ops, cap_ops;
+	const struct tmu_pipe_op *ops;   /* in an op buffer until its quad is sequenced */
+	uint32_t n_ops;
 	uint32_t ops_left;        /* not yet filtered */
 	uint64_t done_cycle;      /* valid when ops_left == 0 */
 };
@@ -109,6 +109,10 @@ struct tmu_pipe {
 
 	struct pix *px;           /* ring of pixel slots, indexed seq % px_cap */
 	uint32_t px_cap;
+	/* op buffers, indexed seq % n_bufs: only pixels between setup and the
+	 * sequencer hold one (at most quad_fifo + 2 quads), so a few stay hot */
+	struct tmu_pipe_op **bufs;
+	uint32_t *buf_cap, n_bufs;
 	uint64_t px_setup, px_retired;   /* pixel sequence numbers */
 
 	/* ops live in a pool; the op FIFOs (seq_out, tag_in, frag, filt) carry

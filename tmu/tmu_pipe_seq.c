@@ -103,7 +103,11 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 			op->pixel = (uint32_t)((p->seq_q.first + l) % p->px_cap);
 			op->count = o->count;
 			op->cost_left = 0;
-			op->o = o;
+			for (unsigned k = 0; k < o->count; k++)
+				op->addr[k] = o->addr[k];
+			if (p->cfg->fill_bytes)
+				for (unsigned k = 0; k < o->count; k++)
+					op->fill[k] = o->fill[k];
 			ring_push(&p->seq_out, &id);
 			p->st.ops++;
 			if (o->count == 4)

@@ -8,24 +8,27 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Takes a source pixel into its slot (whose buffer the source was offered):
- * copies its ops unless they are already there. Returns 0 or -1 (out of
- * memory). */
+/* Takes a source pixel into its slot; its ops into the slot's op buffer
+ * unless the source wrote them there. Returns 0 or -1 (out of memory). */
 static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint64_t now)
 {
 	struct pix *x = pix_at(p, p->px_setup);
-	x->ops = in->buf;
-	x->cap_ops = in->buf_cap;
-	if (in->ops != x->ops && in->n_ops > x->cap_ops) {
-		uint32_t ncap = in->n_ops > 2 * x->cap_ops ? in->n_ops : 2 * x->cap_ops;
-		struct tmu_pipe_op *n = realloc(x->ops, ncap * sizeof(*n));
-		if (!n)
-			return -1;
-		x->ops = n;
-		x->cap_ops = ncap;
+	uint32_t b = (uint32_t)(p->px_setup % p->n_bufs);
+	p->bufs[b] = in->buf;
+	p->buf_cap[b] = in->buf_cap;
+	if (in->ops != in->buf) {
+		if (in->n_ops > p->buf_cap[b]) {
+			uint32_t ncap = in->n_ops > 2 * p->buf_cap[b] ? in->n_ops : 2 * p->buf_cap[b];
+			struct tmu_pipe_op *n = realloc(p->bufs[b], ncap * sizeof(*n));
+			if (!n)
+				return -1;
+			p->bufs[b] = n;
+			p->buf_cap[b] = ncap;
+		}
+		if (in->n_ops)
+			memcpy(p->bufs[b], in->ops, in->n_ops * sizeof(*in->ops));
 	}
-	if (in->n_ops && in->ops != x->ops)
-		memcpy(x->ops, in->ops, in->n_ops * sizeof(*x->ops));
+	x->ops = p->bufs[b];
 	x->n_ops = in->n_ops;
 	x->id = in->id;
 	x->l1_misses = x->l1_accesses = 0;
@@ -49,12 +52,12 @@ void tmu_pipe_setup_step(struct tmu_pipe *p, uint64_t now)
 		}
 		struct quad quad = { p->px_setup, 0 };
 		while (quad.n < 4) {
-			struct pix *x = pix_at(p, p->px_setup);
-			struct tmu_pipe_pixel in = { .buf = x->ops, .buf_cap = x->cap_ops };
+			uint32_t b = (uint32_t)(p->px_setup % p->n_bufs);
+			struct tmu_pipe_pixel in = { .buf = p->bufs[b], .buf_cap = p->buf_cap[b] };
 			int r = p->src(p->ctx, p->id, &in);
-			/* the source may have grown the slot's buffer */
-			x->ops = in.buf;
-			x->cap_ops = in.buf_cap;
+			/* the source may have grown the buffer */
+			p->bufs[b] = in.buf;
+			p->buf_cap[b] = in.buf_cap;
 			if (r < 0 || (r > 0 && take_pixel(p, &in, now) < 0)) {
 				p->failed = true;
 				return;

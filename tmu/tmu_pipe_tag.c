@@ -17,12 +17,12 @@ static inline uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop
 	uint32_t n = 0;
 	uint64_t mask = ~(uint64_t)(p->l1_line - 1);
 	if (op->count == 4) {
-		const uint64_t *a = op->o->addr;
+		const uint64_t *a = op->addr;
 		uint64_t q0 = a[0] & mask, q1 = a[1] & mask, q2 = a[2] & mask, q3 = a[3] & mask;
 		return 1u + (q1 != q0) + (q2 != q0 && q2 != q1) + (q3 != q0 && q3 != q1 && q3 != q2);
 	}
 	for (unsigned k = 0; k < op->count; k++) {
-		uint64_t l = op->o->addr[k] & mask;
+		uint64_t l = op->addr[k] & mask;
 		unsigned j = 0;
 		while (j < n && seen[j] != l)
 			j++;
@@ -138,7 +138,7 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 			}
 		}
 		struct mem_l1_lookup lk;
-		if (mem_hier_l1_lookup(p->h, p->id, op->o->addr, op->count, p->elem_bytes, &lk) < 0) {
+		if (mem_hier_l1_lookup(p->h, p->id, op->addr, op->count, p->elem_bytes, &lk) < 0) {
 			p->failed = true;
 			return;
 		}
@@ -162,13 +162,13 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 					 * texels in this line */
 					uint64_t lm = ~(uint64_t)(p->l1_line - 1);
 					for (unsigned k = 0; k < op->count; k++) {
-						if ((op->o->addr[k] & lm) != lk.line[j])
+						if ((op->addr[k] & lm) != lk.line[j])
 							continue;
 						unsigned q = 0;
-						while (q < m.n_blocks && m.blocks[q] != op->o->fill[k])
+						while (q < m.n_blocks && m.blocks[q] != op->fill[k])
 							q++;
 						if (q == m.n_blocks)
-							m.blocks[m.n_blocks++] = op->o->fill[k];
+							m.blocks[m.n_blocks++] = op->fill[k];
 					}
 					r->runs_left = m.n_blocks;
 				}
