@@ -8,6 +8,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The op emitter is inlined into each caller's loop even where the
+ * compiler would not (its per-level loads then leave the loop). */
+#if defined(__GNUC__)
+#define HOT_INLINE inline __attribute__((always_inline))
+#else
+#define HOT_INLINE inline
+#endif
+
 /* Texel coordinates beyond this are clamped before floor() so that the int64
  * conversion is defined; wrap modes make the clamp invisible. */
 #define COORD_LIMIT 4.0e15
@@ -148,7 +156,7 @@ void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
 }
 
 /* One bilinear op into room already reserved. */
-static inline void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
+static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
 				 const struct tmu_sampler_config *smp, unsigned level,
 				 double s, double t, float weight, uint16_t probe)
 {
