@@ -136,7 +136,9 @@ static int unit_init(struct tmu_pipe *p, const struct tmu_pipe_config *c, unsign
 	p->ctx = ctx;
 	p->px_cap = c->warps_in_flight * c->warp_pixels;
 	p->px = calloc(p->px_cap, sizeof(*p->px));
-	p->n_bufs = 4 * (c->quad_fifo + 2);
+	p->px_mask = (p->px_cap & (p->px_cap - 1)) ? 0 : p->px_cap - 1;
+	for (p->n_bufs = 1; p->n_bufs < 4 * (c->quad_fifo + 2); p->n_bufs <<= 1)
+		;
 	p->bufs = calloc(p->n_bufs, sizeof(*p->bufs));
 	p->buf_cap = calloc(p->n_bufs, sizeof(*p->buf_cap));
 	p->rob = calloc(c->reorder_buffer, sizeof(*p->rob));

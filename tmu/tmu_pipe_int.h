@@ -109,8 +109,10 @@ struct tmu_pipe {
 
 	struct pix *px;           /* ring of pixel slots, indexed seq % px_cap */
 	uint32_t px_cap;
-	/* op buffers, indexed seq % n_bufs: only pixels between setup and the
-	 * sequencer hold one (at most quad_fifo + 2 quads), so a few stay hot */
+	uint64_t px_mask;         /* px_cap - 1 when px_cap is a power of two, else 0 */
+	/* op buffers, indexed seq & (n_bufs - 1): only pixels between setup and
+	 * the sequencer hold one (at most quad_fifo + 2 quads; n_bufs is that
+	 * many pixels rounded up to a power of two), so a few stay hot */
 	struct tmu_pipe_op **bufs;
 	uint32_t *buf_cap, n_bufs;
 	uint64_t px_setup, px_retired;   /* pixel sequence numbers */
@@ -146,9 +148,15 @@ struct tmu_pipe {
 	struct tmu_pipe_stats st;
 };
 
+/* The slot of pixel sequence number seq. */
+static inline uint32_t pix_index(const struct tmu_pipe *p, uint64_t seq)
+{
+	return (uint32_t)(p->px_mask ? seq & p->px_mask : seq % p->px_cap);
+}
+
 static inline struct pix *pix_at(struct tmu_pipe *p, uint64_t seq)
 {
-	return &p->px[seq % p->px_cap];
+	return &p->px[pix_index(p, seq)];
 }
 
 static inline void stall(struct tmu_pipe *p, enum tmu_stall why)

@@ -100,7 +100,7 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 			const struct tmu_pipe_op *o = &ops[l][i];
 			uint32_t id = p->free_ops[--p->n_free];   /* the FIFO room check covers it */
 			struct pop *op = &p->pool[id];
-			op->pixel = (uint32_t)((p->seq_q.first + l) % p->px_cap);
+			op->pixel = pix_index(p, p->seq_q.first + l);
 			op->count = o->count;
 			op->cost_left = 0;
 			for (unsigned k = 0; k < o->count; k++)

@@ -13,7 +13,7 @@
 static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint64_t now)
 {
 	struct pix *x = pix_at(p, p->px_setup);
-	uint32_t b = (uint32_t)(p->px_setup % p->n_bufs);
+	uint32_t b = (uint32_t)(p->px_setup & (p->n_bufs - 1));
 	p->bufs[b] = in->buf;
 	p->buf_cap[b] = in->buf_cap;
 	if (in->ops != in->buf) {
@@ -52,7 +52,7 @@ void tmu_pipe_setup_step(struct tmu_pipe *p, uint64_t now)
 		}
 		struct quad quad = { p->px_setup, 0 };
 		while (quad.n < 4) {
-			uint32_t b = (uint32_t)(p->px_setup % p->n_bufs);
+			uint32_t b = (uint32_t)(p->px_setup & (p->n_bufs - 1));
 			struct tmu_pipe_pixel in = { .buf = p->bufs[b], .buf_cap = p->buf_cap[b] };
 			int r = p->src(p->ctx, p->id, &in);
 			/* the source may have grown the buffer */
