@@ -127,6 +127,8 @@ struct tmu_pipe {
 	bool seq_active;
 	struct quad seq_q;
 	uint32_t seq_cursor[4];
+	const struct tmu_pipe_op *seq_ops[4];   /* the active quad's lanes */
+	uint32_t seq_n_ops[4];
 	uint32_t seq_step_ops;    /* bilinear ops per lane per cycle when the quad has
 	                             only bilinear ops (0: count op by op) */
 

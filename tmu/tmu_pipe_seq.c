@@ -7,6 +7,8 @@
  */
 #include "tmu_pipe_int.h"
 
+#include <string.h>
+
 uint32_t tmu_pipe_quad_cycle(const struct tmu_pipe_op *const *ops, const uint32_t *n_ops,
 			     unsigned n, uint32_t bops, const uint32_t *cursor, uint32_t *end)
 {
@@ -45,20 +47,26 @@ uint32_t tmu_pipe_quad_order(const struct tmu_pipe_pixel *px, unsigned n, uint32
 	return cycles ? cycles : 1;
 }
 
-static void lanes_of(struct tmu_pipe *p, const struct tmu_pipe_op **ops, uint32_t *n_ops)
+/* Notes the active quad's lanes (their op lists and counts). */
+static void lanes_of(struct tmu_pipe *p)
 {
+	for (unsigned l = 0; l < 4; l++) {
+		p->seq_ops[l] = NULL;
+		p->seq_n_ops[l] = 0;
+	}
 	for (unsigned l = 0; l < p->seq_q.n; l++) {
 		const struct pix *x = pix_at(p, p->seq_q.first + l);
-		ops[l] = x->ops;
-		n_ops[l] = x->n_ops;
+		p->seq_ops[l] = x->ops;
+		p->seq_n_ops[l] = x->n_ops;
 	}
 }
 
 void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 {
 	(void)now;
-	const struct tmu_pipe_op *ops[4] = { NULL };
-	uint32_t n_ops[4] = { 0 }, end[4];
+	const struct tmu_pipe_op *const *ops = p->seq_ops;
+	const uint32_t *n_ops = p->seq_n_ops;
+	uint32_t end[4];
 	if (!p->seq_active) {
 		if (ring_empty(&p->quads))
 			return;
@@ -71,7 +79,7 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 		p->st.quads++;
 		/* a quad of bilinear ops only issues bops / 4 of them per lane per
 		 * cycle: no need to weigh op by op */
-		lanes_of(p, ops, n_ops);
+		lanes_of(p);
 		uint32_t bops = p->cfg->bilinear_ops_per_clock;
 		bool bilinear = bops >= 4 && bops % 4 == 0;
 		for (unsigned l = 0; l < p->seq_q.n && bilinear; l++)
@@ -79,7 +87,6 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 				bilinear = ops[l][i].count == 4;
 		p->seq_step_ops = bilinear ? bops / 4 : 0;
 	}
-	lanes_of(p, ops, n_ops);
 	uint32_t count = 0;
 	if (p->seq_step_ops) {
 		for (unsigned l = 0; l < p->seq_q.n; l++) {
@@ -103,8 +110,11 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 			op->pixel = pix_index(p, p->seq_q.first + l);
 			op->count = o->count;
 			op->cost_left = 0;
-			for (unsigned k = 0; k < o->count; k++)
-				op->addr[k] = o->addr[k];
+			if (o->count == 4)
+				memcpy(op->addr, o->addr, sizeof(op->addr));
+			else
+				for (unsigned k = 0; k < o->count; k++)
+					op->addr[k] = o->addr[k];
 			if (p->cfg->fill_bytes)
 				for (unsigned k = 0; k < o->count; k++)
 					op->fill[k] = o->fill[k];
