@@ -155,6 +155,20 @@ void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
 	p->n_point++;
 }
 
+/* The two texel indices i and i + 1 along one axis of n texels, wrapped;
+ * under repeat the neighbour of a wrapped texel is the next one, or 0. */
+static HOT_INLINE void wrap_pair(int64_t i, uint32_t n, enum tmu_wrap mode, uint32_t *c0,
+				 uint32_t *c1)
+{
+	if (mode == TMU_WRAP_REPEAT) {
+		*c0 = tmu_wrap_coord(i, n, TMU_WRAP_REPEAT);
+		*c1 = *c0 + 1 == n ? 0 : *c0 + 1;
+	} else {
+		*c0 = tmu_wrap_coord(i, n, mode);
+		*c1 = tmu_wrap_coord(i + 1, n, mode);
+	}
+}
+
 /* One bilinear op into room already reserved. */
 static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
 				 const struct tmu_sampler_config *smp, unsigned level,
@@ -164,21 +178,8 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_level 
 	int64_t i0 = floor_i64(u), j0 = floor_i64(v);
 	double a = u - (double)i0, b = v - (double)j0;
 	uint32_t x0, y0, x1, y1;
-	/* repeat: the neighbour of a wrapped texel is the next one, or 0 */
-	if (smp->wrap_s == TMU_WRAP_REPEAT) {
-		x0 = tmu_wrap_coord(i0, l->width, TMU_WRAP_REPEAT);
-		x1 = x0 + 1 == l->width ? 0 : x0 + 1;
-	} else {
-		x0 = tmu_wrap_coord(i0, l->width, smp->wrap_s);
-		x1 = tmu_wrap_coord(i0 + 1, l->width, smp->wrap_s);
-	}
-	if (smp->wrap_t == TMU_WRAP_REPEAT) {
-		y0 = tmu_wrap_coord(j0, l->height, TMU_WRAP_REPEAT);
-		y1 = y0 + 1 == l->height ? 0 : y0 + 1;
-	} else {
-		y0 = tmu_wrap_coord(j0, l->height, smp->wrap_t);
-		y1 = tmu_wrap_coord(j0 + 1, l->height, smp->wrap_t);
-	}
+	wrap_pair(i0, l->width, smp->wrap_s, &x0, &x1);
+	wrap_pair(j0, l->height, smp->wrap_t, &y0, &y1);
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w = weight;
 	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level };
