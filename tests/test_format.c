@@ -1,5 +1,8 @@
 /* test_format.c — sRGB and UNORM tables and encoders. */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "test.h"
 #include "tmu_format.h"
@@ -27,6 +30,54 @@ TEST(srgb_decode_known_values)
 	CHECK_EQ(tmu_srgb_encode8(-1.0f), 0);
 	CHECK_EQ(tmu_srgb_encode8(2.0f), 255);
 	CHECK_EQ(tmu_srgb_encode8(NAN), 0);
+}
+
+static float float_bits(uint32_t b)
+{
+	float f;
+	memcpy(&f, &b, sizeof(f));
+	return f;
+}
+
+TEST(srgb_encoder_table_equals_definition)
+{
+	/* Every 61st float of [0, 1] and the 7 floats around each step of the
+	 * exact encoder; TMUSIM_TEST_EXHAUSTIVE=1 checks all 1,065,353,217
+	 * (about 20 s; passed on 2026-12-14 with this machine's libm). */
+	const char *all = getenv("TMUSIM_TEST_EXHAUSTIVE");
+	uint32_t stride = all && all[0] == '1' ? 1 : 61;
+	uint64_t bad = 0, seen = 0;
+	for (uint32_t b = 0; b <= 0x3f800000u; b += stride, seen++)
+		bad += tmu_srgb_encode8(float_bits(b)) != tmu_srgb_encode8_exact(float_bits(b));
+	/* the steps, found independently by a linear scan of the sample */
+	unsigned steps = 0;
+	uint8_t prev = 0;
+	for (uint32_t b = 0; b <= 0x3f800000u; b += 4096) {
+		uint8_t e = tmu_srgb_encode8_exact(float_bits(b));
+		if (e == prev)
+			continue;
+		/* walk back to the exact step, then check around it */
+		uint32_t lo = b - 4096, hi = b;
+		while (hi - lo > 1) {
+			uint32_t mid = lo + (hi - lo) / 2;
+			if (tmu_srgb_encode8_exact(float_bits(mid)) >= e)
+				hi = mid;
+			else
+				lo = mid;
+		}
+		for (uint32_t k = hi - 3; k <= hi + 3; k++)
+			bad += tmu_srgb_encode8(float_bits(k)) != tmu_srgb_encode8_exact(float_bits(k));
+		steps++;
+		prev = e;
+	}
+	if (bad)
+		printf("    %llu of %llu floats differ\n", (unsigned long long)bad,
+		       (unsigned long long)seen);
+	CHECK_EQ(bad, 0);
+	CHECK(steps >= 200);   /* coarse sampling merges a few steps near 0 */
+	CHECK_EQ(tmu_srgb_encode8(INFINITY), 255);
+	CHECK_EQ(tmu_srgb_encode8(-INFINITY), 0);
+	CHECK_EQ(tmu_srgb_encode8(1e-45f), tmu_srgb_encode8_exact(1e-45f));
 }
 
 TEST(unorm_round_trip_every_value)

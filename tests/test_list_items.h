@@ -1,6 +1,7 @@
 /* Every test, in run order. */
 T(srgb_round_trip_every_value)
 T(srgb_decode_known_values)
+T(srgb_encoder_table_equals_definition)
 T(unorm_round_trip_every_value)
 T(mip_sizes_even_and_odd)
 T(mip_chain_of_constant_is_constant)

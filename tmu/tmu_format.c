@@ -93,7 +93,7 @@ const double *tmu_unorm8_table_d(void)
 	return unorm_table_d;
 }
 
-uint8_t tmu_srgb_encode8(float linear)
+uint8_t tmu_srgb_encode8_exact(float linear)
 {
 	double l = linear;
 	if (!(l > 0.0))          /* also maps NaN to 0 */
@@ -101,6 +101,51 @@ uint8_t tmu_srgb_encode8(float linear)
 	if (l >= 1.0)
 		return 255;
 	return (uint8_t)floor(srgb_encode(l) * 255.0 + 0.5);
+}
+
+/* first[v]: the smallest float whose exact encoding is v or more (v >= 1),
+ * found by bisection over the bit patterns of the floats in (0, 1), which
+ * order as the values do; the encoding is non-decreasing in its input. */
+static float first_of[256];
+static pthread_once_t thresholds_once = PTHREAD_ONCE_INIT;
+
+static float float_of_bits(uint32_t b)
+{
+	float f;
+	memcpy(&f, &b, sizeof(f));
+	return f;
+}
+
+static void build_thresholds(void)
+{
+	const uint32_t one = 0x3f800000u;   /* 1.0f */
+	for (int v = 1; v < 256; v++) {
+		/* the answer lies in (lo, hi]: lo encodes below v, hi at v or above */
+		uint32_t lo = 0, hi = one;
+		while (hi - lo > 1) {
+			uint32_t mid = lo + (hi - lo) / 2;
+			if (tmu_srgb_encode8_exact(float_of_bits(mid)) >= v)
+				hi = mid;
+			else
+				lo = mid;
+		}
+		first_of[v] = float_of_bits(hi);
+	}
+}
+
+uint8_t tmu_srgb_encode8(float linear)
+{
+	if (!(linear > 0.0f))    /* also maps NaN to 0 */
+		return 0;
+	if (linear >= 1.0f)
+		return 255;
+	pthread_once(&thresholds_once, build_thresholds);
+	/* the number of thresholds at or below the value, by bisection */
+	unsigned v = 0;
+	for (unsigned step = 128; step; step >>= 1)
+		if (first_of[v + step] <= linear)
+			v += step;
+	return (uint8_t)v;
 }
 
 uint8_t tmu_unorm_encode8(float v)

@@ -45,6 +45,10 @@ const double *tmu_unorm8_table_d(void);
 /* sRGB encode of a linear value in [0, 1] (clamped) to 8 bits, rounded to
  * nearest; tmu_srgb_encode8(tmu_srgb8_table()[i]) == i for every i. */
 uint8_t tmu_srgb_encode8(float linear);
+/* The definition tmu_srgb_encode8 follows: the curve in double, then
+ * round half up. tmu_srgb_encode8 finds the same value in a table of the
+ * 255 points where it steps (tests compare the two). */
+uint8_t tmu_srgb_encode8_exact(float linear);
 /* UNORM encode: round(clamp(v, 0, 1) * 255). */
 uint8_t tmu_unorm_encode8(float v);
 
