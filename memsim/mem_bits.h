@@ -8,10 +8,13 @@
 #include <stdint.h>
 
 /* For the few hot helpers the compiler would otherwise keep out of line. */
+/* And a cold path kept out of its hot caller (whose frame it would bloat). */
 #if defined(__GNUC__)
 #define MEM_HOT_INLINE inline __attribute__((always_inline))
+#define MEM_NOINLINE __attribute__((noinline))
 #else
 #define MEM_HOT_INLINE inline
+#define MEM_NOINLINE
 #endif
 
 static inline bool mem_is_pow2(uint64_t v)

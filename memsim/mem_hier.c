@@ -425,8 +425,8 @@ int mem_hier_op(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, unsigne
 
 /* mem_hier_op_fill's common case (a quad on l1_quad's road, no decode on
  * fill): the L1 half, then each missed line from the L2 in line order. */
-static void op_quad(struct mem_hier *h, unsigned tmu, const uint64_t *a, uint32_t elem_bytes,
-		    struct mem_op_result *res)
+static MEM_HOT_INLINE void op_quad(struct mem_hier *h, unsigned tmu, const uint64_t *a,
+				   uint32_t elem_bytes, struct mem_op_result *res)
 {
 	uint64_t lines[4], fetch[4];
 	unsigned miss;
@@ -441,18 +441,12 @@ static void op_quad(struct mem_hier *h, unsigned tmu, const uint64_t *a, uint32_
 			l2_fetch(h, lines[j], h->l1_sector, res);
 }
 
-int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
-		     const uint64_t *fills, unsigned n, uint32_t elem_bytes, uint32_t fill_bytes,
-		     struct mem_op_result *res)
+/* mem_hier_op_fill's general road: any op, sectors, decode on fill. */
+static MEM_NOINLINE int op_general(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
+				   const uint64_t *fills, unsigned n, uint32_t elem_bytes,
+				   uint32_t fill_bytes, struct mem_op_result *res)
 {
-	struct mem_op_result local;
 	struct mem_l1_lookup lk;
-	if (!res)
-		res = &local;
-	if (!fills && quad_road(h, tmu, n, elem_bytes)) {
-		op_quad(h, tmu, addrs, elem_bytes, res);
-		return 0;
-	}
 	memset(res, 0, sizeof(*res));
 	if (mem_hier_l1_lookup(h, tmu, addrs, n, elem_bytes, &lk) < 0)
 		return -1;
@@ -488,6 +482,20 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 		}
 	}
 	return 0;
+}
+
+int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
+		     const uint64_t *fills, unsigned n, uint32_t elem_bytes, uint32_t fill_bytes,
+		     struct mem_op_result *res)
+{
+	struct mem_op_result local;
+	if (!res)
+		res = &local;
+	if (!fills && quad_road(h, tmu, n, elem_bytes)) {
+		op_quad(h, tmu, addrs, elem_bytes, res);
+		return 0;
+	}
+	return op_general(h, tmu, addrs, fills, n, elem_bytes, fill_bytes, res);
 }
 
 static void frame_snapshot(struct mem_hier *h, struct mem_hier_frame *f)
