@@ -316,11 +316,20 @@ static void quad_flush(struct sim *s, unsigned tmu)
 	if (!point && bops >= 4 && bops % 4 == 0) {
 		/* only bilinear ops: each lane issues bops / 4 of them a cycle,
 		 * lane by lane (tmu_pipe_quad_order's order, without the calls) */
-		uint32_t k = bops / 4;
+		uint32_t k = bops / 4, eb = s->mem.layout.elem_bytes;
+		struct mem_hier *h = s->mem.hier;
 		for (uint32_t c = 0; c < most; c += k)
 			for (unsigned l = 0; l < q->n; l++)
-				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++)
-					quad_op(s, l, i);
+				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++) {
+					if (s->mem.decoded) {
+						quad_op(s, l, i);
+						continue;
+					}
+					struct mem_op_result r;
+					mem_hier_op_fill(h, tmu, q->ops[l][i].addr, NULL, 4, eb, 0, &r);
+					q->misses[l] += r.l1_misses;
+					q->accesses[l] += r.l1_accesses;
+				}
 	} else {
 		tmu_pipe_quad_order(px, q->n, bops, quad_op, s);
 	}
