@@ -287,15 +287,26 @@ void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 				/* a bilinear quad: two rows, two columns */
 				const uint8_t *r0 = l->data + 4 * (size_t)q[0].y * l->width;
 				const uint8_t *r1 = l->data + 4 * (size_t)q[2].y * l->width;
-				const uint8_t *t[4] = { r0 + 4 * q[0].x, r0 + 4 * q[1].x, r1 + 4 * q[0].x,
-							r1 + 4 * q[1].x };
-				for (int k = 0; k < 4; k++) {
-					double w = q[k].weight;
-					a0 += w * dec[t[k][0]];
-					a1 += w * dec[t[k][1]];
-					a2 += w * dec[t[k][2]];
-					a3 += w * dec_a[t[k][3]];
-				}
+				const uint8_t *t0 = r0 + 4 * q[0].x, *t1 = r0 + 4 * q[1].x;
+				const uint8_t *t2 = r1 + 4 * q[0].x, *t3 = r1 + 4 * q[1].x;
+				double w0 = q[0].weight, w1 = q[1].weight, w2 = q[2].weight, w3 = q[3].weight;
+				/* tap by tap, each channel's sum in tap order */
+				a0 += w0 * dec[t0[0]];
+				a1 += w0 * dec[t0[1]];
+				a2 += w0 * dec[t0[2]];
+				a3 += w0 * dec_a[t0[3]];
+				a0 += w1 * dec[t1[0]];
+				a1 += w1 * dec[t1[1]];
+				a2 += w1 * dec[t1[2]];
+				a3 += w1 * dec_a[t1[3]];
+				a0 += w2 * dec[t2[0]];
+				a1 += w2 * dec[t2[1]];
+				a2 += w2 * dec[t2[2]];
+				a3 += w2 * dec_a[t2[3]];
+				a0 += w3 * dec[t3[0]];
+				a1 += w3 * dec[t3[1]];
+				a2 += w3 * dec[t3[2]];
+				a3 += w3 * dec_a[t3[3]];
 				continue;
 			}
 			for (unsigned k = 0; k < op->count; k++) {
