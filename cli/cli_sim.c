@@ -375,8 +375,8 @@ static int run_functional(struct sim *s)
 		}
 		struct mem_op_result acc = { 0 };
 		if (mem_hier_begin_frame(m->hier, rec.frame) < 0 ||
-		    tmu_mem_issue_fill(plan, &m->layout, m->decoded ? &m->fill_layout : NULL, m->hier,
-				       tmu, &acc) < 0) {
+		    tmu_mem_issue_fill(plan, &m->sep, m->layout.elem_bytes, m->decoded ? &m->fill_sep : NULL,
+				       m->fill_layout.elem_bytes, m->hier, tmu, &acc) < 0) {
 			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec.x, rec.y);
 			return -1;
 		}

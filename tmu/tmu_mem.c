@@ -18,30 +18,28 @@ int tmu_mem_layout(struct mem_layout *l, const struct mem_layout_config *cfg,
 			       err, errlen);
 }
 
-int tmu_mem_issue(const struct tmu_plan *p, const struct mem_layout *l,
+int tmu_mem_issue(const struct tmu_plan *p, const struct mem_layout_sep *l, uint32_t elem_bytes,
 		  struct mem_hier *h, unsigned tmu, struct mem_op_result *acc)
 {
-	return tmu_mem_issue_fill(p, l, NULL, h, tmu, acc);
+	return tmu_mem_issue_fill(p, l, elem_bytes, NULL, 0, h, tmu, acc);
 }
 
-int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout *l,
-		       const struct mem_layout *fill, struct mem_hier *h, unsigned tmu,
-		       struct mem_op_result *acc)
+int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout_sep *l,
+		       uint32_t elem_bytes, const struct mem_layout_sep *fill, uint32_t fill_bytes,
+		       struct mem_hier *h, unsigned tmu, struct mem_op_result *acc)
 {
 	uint64_t addr[4], fa[4];
 	for (uint32_t i = 0; i < p->n_ops; i++) {
 		const struct tmu_op *op = &p->ops[i];
 		const struct tmu_tap *t = &p->taps[op->first];
 		for (unsigned k = 0; k < op->count; k++) {
-			addr[k] = mem_layout_addr(l, t[k].level, t[k].x, t[k].y);
+			addr[k] = mem_layout_sep_addr(l, t[k].level, t[k].x, t[k].y);
 			if (fill)
-				fa[k] = mem_layout_addr(fill, t[k].level, t[k].x, t[k].y);
+				fa[k] = mem_layout_sep_addr(fill, t[k].level, t[k].x, t[k].y);
 		}
 		struct mem_op_result r;
-		int rc = fill ? mem_hier_op_fill(h, tmu, addr, fa, op->count, l->elem_bytes,
-						 fill->elem_bytes, &r) :
-				mem_hier_op(h, tmu, addr, op->count, l->elem_bytes, &r);
-		if (rc < 0)
+		if (mem_hier_op_fill(h, tmu, addr, fill ? fa : NULL, op->count, elem_bytes, fill_bytes,
+				     &r) < 0)
 			return -1;
 		acc->l1_accesses += r.l1_accesses;
 		acc->l1_misses += r.l1_misses;

@@ -25,17 +25,18 @@ int tmu_mem_layout(struct mem_layout *l, const struct mem_layout_config *cfg,
 		   const struct tmu_texture *tex, bool blocks, char *err, size_t errlen);
 
 /*
- * Presents every op of plan p to the hierarchy as texture unit `tmu`;
+ * Presents every op of plan p to the hierarchy as texture unit `tmu`, with
+ * the element addresses from the layout's tables (elements of elem_bytes);
  * adds the per-op results into *acc (accesses, misses, array cycles).
  * Returns 0, or -1 if an op was refused (tmu out of range).
  */
-int tmu_mem_issue(const struct tmu_plan *p, const struct mem_layout *l,
+int tmu_mem_issue(const struct tmu_plan *p, const struct mem_layout_sep *l, uint32_t elem_bytes,
 		  struct mem_hier *h, unsigned tmu, struct mem_op_result *acc);
 /* The same when the L1 holds decoded texels (layout l) of a texture whose
- * blocks (layout fill) are what the levels below hold. */
-int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout *l,
-		       const struct mem_layout *fill, struct mem_hier *h, unsigned tmu,
-		       struct mem_op_result *acc);
+ * blocks (layout fill, fill_bytes each) are what the levels below hold. */
+int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout_sep *l,
+		       uint32_t elem_bytes, const struct mem_layout_sep *fill, uint32_t fill_bytes,
+		       struct mem_hier *h, unsigned tmu, struct mem_op_result *acc);
 
 /*
  * The ops of plan p as the pipeline takes them: element addresses per op from
