@@ -434,6 +434,91 @@ TEST(bank_conflicts_on_crafted_quads)
 	}
 }
 
+static void no_line(void *ctx, uint64_t line, uint32_t bytes)
+{
+	(void)ctx;
+	(void)line;
+	(void)bytes;
+}
+
+static uint64_t xorshift(uint64_t *s)
+{
+	*s ^= *s << 13;
+	*s ^= *s >> 7;
+	*s ^= *s << 17;
+	return *s;
+}
+
+TEST(quad_road_equals_the_general_lookup)
+{
+	/* Two identical hierarchies see the same random quads; a (do-nothing)
+	 * line hook keeps the first on the general path. Every per-op result
+	 * and every counter must agree, over bank counts, bank widths, bank
+	 * maps, line sizes, set indexes and replacement policies. */
+	char msg[300];
+	struct { uint32_t banks, bank_bytes, line, ways; int map, hash, repl; } g[] = {
+		{ 4, 4, 64, 4, MEM_BANK_XOR, MEM_SET_MOD, MEM_REPL_LRU },
+		{ 4, 4, 64, 4, MEM_BANK_LINEAR, MEM_SET_MOD, MEM_REPL_LRU },
+		{ 1, 4, 32, 2, MEM_BANK_LINEAR, MEM_SET_MOD, MEM_REPL_LRU },
+		{ 2, 8, 128, 8, MEM_BANK_XOR, MEM_SET_XOR, MEM_REPL_LRU },
+		{ 8, 16, 64, 4, MEM_BANK_XOR, MEM_SET_MOD, MEM_REPL_PLRU },
+		{ 16, 4, 64, 1, MEM_BANK_LINEAR, MEM_SET_MOD, MEM_REPL_FIFO },
+		{ 4, 4, 64, 4, MEM_BANK_XOR, MEM_SET_MOD, MEM_REPL_RANDOM },
+	};
+	for (size_t k = 0; k < sizeof(g) / sizeof(g[0]); k++) {
+		struct mem_hier_config hc = mem_hier_config_default();
+		hc.l1.size_bytes = 2048;
+		hc.l1.banks = g[k].banks;
+		hc.l1.bank_bytes = g[k].bank_bytes;
+		hc.l1.line_bytes = hc.l1.sector_bytes = g[k].line;
+		hc.l1.ways = g[k].ways;
+		hc.l1.bank_map = (enum mem_bank_map)g[k].map;
+		hc.l1.set_hash = (enum mem_set_hash)g[k].hash;
+		hc.l1.repl = (enum mem_repl)g[k].repl;
+		hc.l2.size_bytes = 8192;
+		struct mem_hier *gen = mem_hier_create(&hc, msg, sizeof(msg));
+		struct mem_hier *road = mem_hier_create(&hc, msg, sizeof(msg));
+		if (!CHECK(gen && road)) {
+			mem_hier_destroy(gen);
+			mem_hier_destroy(road);
+			return;
+		}
+		mem_hier_set_line_hook(gen, no_line, NULL);
+		uint64_t seed = 0x9e3779b97f4a7c15ull + k, differ = 0;
+		for (int i = 0; i < 20000; i++) {
+			/* a quad of 4-byte texels near a random point: rows `pitch`
+			 * apart, sometimes repeated texels (clamped edges) */
+			uint64_t r = xorshift(&seed);
+			uint64_t base = (r % 16384) & ~3ull, pitch = 4ull << (r >> 20) % 7;
+			uint64_t dx = (r >> 30) % 5 == 0 ? 0 : 4, dy = (r >> 33) % 7 == 0 ? 0 : pitch;
+			uint64_t a[4] = { base, base + dx, base + dy, base + dy + dx };
+			if (r % 4 == 0)     /* and any four texels (the road assumes no shape) */
+				for (int t = 0; t < 4; t++)
+					a[t] = (xorshift(&seed) % 4096) & ~3ull;
+			struct mem_op_result x, y;
+			int rx = mem_hier_op(gen, 0, a, 4, 4, &x), ry = mem_hier_op(road, 0, a, 4, 4, &y);
+			differ += rx != ry || memcmp(&x, &y, sizeof(x)) != 0;
+		}
+		const struct mem_cache_stats *c1 = mem_cache_stats(mem_hier_l1(gen, 0));
+		const struct mem_cache_stats *c2 = mem_cache_stats(mem_hier_l1(road, 0));
+		const struct mem_cache_stats *d1 = mem_cache_stats(mem_hier_l2(gen));
+		const struct mem_cache_stats *d2 = mem_cache_stats(mem_hier_l2(road));
+		differ += memcmp(mem_hier_stats(gen), mem_hier_stats(road), sizeof(struct mem_hier_stats)) != 0;
+		differ += memcmp(c1, c2, sizeof(*c1)) != 0 || memcmp(d1, d2, sizeof(*d1)) != 0;
+		differ += memcmp(mem_dram_stats(mem_hier_dram(gen)), mem_dram_stats(mem_hier_dram(road)),
+				 sizeof(struct mem_dram_stats)) != 0;
+		if (differ)
+			printf("    geometry %zu: %llu differences\n", k, (unsigned long long)differ);
+		CHECK_EQ(differ, 0);
+		/* the stream exercised what it should */
+		CHECK(c1->hits > 0 && c1->misses > 0);
+		if (g[k].map == MEM_BANK_LINEAR)
+			CHECK(mem_hier_stats(road)->bank_conflict_ops > 0);
+		mem_hier_destroy(gen);
+		mem_hier_destroy(road);
+	}
+}
+
 TEST(dram_row_outcomes_on_crafted_streams)
 {
 	char msg[300];
