@@ -141,6 +141,51 @@ TEST(trilinear_at_integer_lambda_equals_bilinear)
 	tmu_texture_destroy(tex);
 }
 
+TEST(probe_line_equals_its_trilinear_lookups)
+{
+	/* tmu_plan_trilinear_line is n tmu_plan_trilinear calls: the same taps,
+	 * weights, ops and counts, for lambdas below, between, on and above the
+	 * levels, every wrap mode and line lengths 1..16 */
+	struct tmu_texture *tex = noise_tex(64);
+	if (!CHECK(tex != NULL))
+		return;
+	struct tmu_sampler_config smp;
+	tmu_sampler_config_default(&smp);
+	struct tmu_plan a, b;
+	tmu_plan_init(&a);
+	tmu_plan_init(&b);
+	const double lambdas[] = { -1.0, 0.0, 0.3, 1.0, 2.75, 5.999, 6.0, 9.5, NAN };
+	const enum tmu_wrap wraps[] = { TMU_WRAP_REPEAT, TMU_WRAP_CLAMP, TMU_WRAP_MIRROR };
+	int bad = 0, cases = 0;
+	for (size_t w = 0; w < 3; w++)
+		for (size_t k = 0; k < sizeof(lambdas) / sizeof(lambdas[0]); k++)
+			for (unsigned n = 1; n <= 16; n++) {
+				smp.wrap_s = wraps[w];
+				smp.wrap_t = wraps[(w + 1) % 3];
+				double s = 0.37 - 0.9 * n / 16, t = 1.21 + 0.05 * n;
+				double ds = 0.13 * (1 + (n & 3)), dt = -0.07 * n;
+				float wt = 0.8f / (float)n;
+				tmu_plan_reset(&a);
+				tmu_plan_reset(&b);
+				tmu_plan_trilinear_line(&a, tex, &smp, lambdas[k], s, t, ds, dt, n, wt, 3);
+				for (unsigned i = 1; i <= n; i++) {
+					double off = (double)i / (n + 1) - 0.5;
+					tmu_plan_trilinear(&b, tex, &smp, lambdas[k], s + ds * off, t + dt * off,
+							   wt, 3);
+				}
+				bad += a.n_taps != b.n_taps || a.n_ops != b.n_ops ||
+				       a.n_samples != b.n_samples || a.n_bilinear != b.n_bilinear ||
+				       memcmp(a.taps, b.taps, a.n_taps * sizeof(*a.taps)) != 0 ||
+				       memcmp(a.ops, b.ops, a.n_ops * sizeof(*a.ops)) != 0;
+				cases++;
+			}
+	CHECK_EQ(bad, 0);
+	CHECK_EQ(cases, 3 * 9 * 16);
+	tmu_plan_free(&a);
+	tmu_plan_free(&b);
+	tmu_texture_destroy(tex);
+}
+
 TEST(lod_selection_and_bias)
 {
 	CHECK_EQ(tmu_level_nearest(0.5, 10), 0);
