@@ -36,6 +36,9 @@ const char *test_binary(void);
 /* Runs the CLI in-process; stdout and stderr text are returned in the
  * caller's buffers (truncated to their size). Returns the exit code. */
 int test_cli(char *out, size_t outlen, char *err, size_t errlen, const char *argv0, ...);
+/* The same with the arguments in an array. */
+int test_cli_args(char *out, size_t outlen, char *err, size_t errlen, int nargs,
+		  const char *const *args);
 
 #define TEST(name) void test_##name(void)
 #define T(name) void test_##name(void);

@@ -147,14 +147,24 @@ static void slurp(FILE *f, char *buf, size_t n)
 
 int test_cli(char *out, size_t outlen, char *err, size_t errlen, const char *argv0, ...)
 {
-	char *argv[64];
-	int argc = 0;
+	const char *args[63];
+	int n = 0;
 	va_list ap;
 	va_start(ap, argv0);
-	argv[argc++] = (char *)"tmusim";
-	for (const char *a = argv0; a && argc < 63; a = va_arg(ap, const char *))
-		argv[argc++] = (char *)a;
+	for (const char *a = argv0; a && n < 62; a = va_arg(ap, const char *))
+		args[n++] = a;
 	va_end(ap);
+	return test_cli_args(out, outlen, err, errlen, n, args);
+}
+
+int test_cli_args(char *out, size_t outlen, char *err, size_t errlen, int nargs,
+		  const char *const *args)
+{
+	char *argv[64];
+	int argc = 0;
+	argv[argc++] = (char *)"tmusim";
+	for (int i = 0; i < nargs && argc < 63; i++)
+		argv[argc++] = (char *)args[i];
 	argv[argc] = NULL;
 	FILE *fo = tmpfile(), *fe = tmpfile();
 	int rc = cli_main(argc, argv, fo, fe);
