@@ -86,7 +86,7 @@ $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-# The tests run from the top level: they read tests/data and ../shared/textures
+# The tests run from the top level: they read tests/data and textures/
 # and write only below $(BUILD)/testtmp.
 test: $(TESTS) $(BIN)
 	TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) ./$(TESTS)

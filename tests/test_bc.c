@@ -166,9 +166,9 @@ TEST(bc_encoders_round_trip_within_stated_psnr)
 {
 	/* every shared texture through each encoder: PSNR of the decoded
 	 * texels against the originals (RGB) */
-	static const char *const files[] = { "../shared/textures/astronaut.ppm",
-					     "../shared/textures/coffee.ppm",
-					     "../shared/textures/brick.pgm" };
+	static const char *const files[] = { "textures/astronaut.ppm",
+					     "textures/coffee.ppm",
+					     "textures/brick.pgm" };
 	static const enum tmu_compression cs[3] = { TMU_COMPRESSION_BC1, TMU_COMPRESSION_BC3,
 						    TMU_COMPRESSION_BC7 };
 	static const double floor_db[3] = { 30.0, 30.0, 33.0 };   /* stated in docs/memory.md */

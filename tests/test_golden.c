@@ -31,9 +31,9 @@ static const struct {
 	{ "nearest_pixel_order", "--set sampler.filter=nearest --set memory.issue=pixel" },
 	{ "bilinear_no_l2_mirror", "--set sampler.filter=bilinear --set l2.size_kb=0 --set sampler.wrap_t=mirror" },
 	{ "me5_tunnel_8ops", "--set scene.name=tunnel --set timing.bilinear_ops_per_clock=8 --set memory.n_tmus=2" },
-	{ "me5_quad_coffee", "--set scene.name=quad --set scene.rotate_deg=30 --set scene.zoom=3 --texture ../shared/textures/coffee.ppm" },
+	{ "me5_quad_coffee", "--set scene.name=quad --set scene.rotate_deg=30 --set scene.zoom=3 --texture textures/coffee.ppm" },
 	{ "aniso_blocklinear_timed", "--set sampler.filter=aniso16 --set layout.kind=blocklinear --set memory.n_tmus=3 --mode timed" },
-	{ "me5_brick_ytile", "--texture ../shared/textures/brick.pgm --set layout.kind=ytile" },
+	{ "me5_brick_ytile", "--texture textures/brick.pgm --set layout.kind=ytile" },
 };
 
 static uint64_t fnv1a(const unsigned char *p, size_t n)

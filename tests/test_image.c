@@ -88,7 +88,7 @@ TEST(netpbm_bad_inputs)
 	}
 }
 
-TEST(netpbm_shared_textures)
+TEST(netpbm_repository_textures)
 {
 	char err[300];
 	struct tmu_image img;
@@ -97,11 +97,13 @@ TEST(netpbm_shared_textures)
 		uint32_t w, h;
 		unsigned ch;
 	} files[] = {
-		{ "../shared/textures/brick.pgm", 512, 512, 1 },
-		{ "../shared/textures/astronaut.ppm", 512, 512, 4 },
-		{ "../shared/textures/coffee.ppm", 600, 400, 4 },
+		{ "textures/brick.pgm", 512, 512, 1 },
+		{ "textures/astronaut.ppm", 512, 512, 4 },
+		{ "textures/coffee.ppm", 600, 400, 4 },
+		{ "textures/grass.pgm", 512, 512, 1 },
+		{ "textures/gravel.pgm", 512, 512, 1 },
 	};
-	for (size_t i = 0; i < 3; i++) {
+	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
 		if (!CHECK(tmu_image_load(files[i].path, &img, err, sizeof(err)) == 0)) {
 			fprintf(stderr, "  %s\n", err);
 			continue;
@@ -116,6 +118,6 @@ TEST(netpbm_shared_textures)
 		tmu_texture_destroy(t);
 		tmu_image_free(&img);
 	}
-	CHECK(tmu_image_load("../shared/textures/none.pgm", &img, err, sizeof(err)) < 0);
+	CHECK(tmu_image_load("textures/none.pgm", &img, err, sizeof(err)) < 0);
 	CHECK_CONTAINS(err, "none.pgm: cannot open");
 }
