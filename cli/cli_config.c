@@ -775,7 +775,7 @@ void cli_config_write_ini(const struct cli_config *cfg, FILE *f)
 	}
 }
 
-/* Presets: MEMORY.md's defaults and the configurations of the classic
+/* Presets: docs/memory.md's grounded defaults and the configurations of the classic
  * studies and of two GPU families, as key assignments (docs/presets.md
  * gives the sources and what is approximated). */
 struct preset {
@@ -810,7 +810,7 @@ static const char *const p_tiny[] = {
 };
 
 static const struct preset presets[] = {
-	{ "default", "MEMORY.md's grounded defaults (no change)", p_default },
+	{ "default", "the grounded defaults of docs/memory.md (no change)", p_default },
 	{ "hakura97", "Hakura & Gupta 1997: 32 KB 2-way 128 B-line texture cache, no L2, trilinear, blocked 8x4 texels", p_hakura97 },
 	{ "igehy98", "Igehy, Eldridge & Proudfoot 1998: timed prefetching unit, 16 KB 2-way L1, fixed 100 ns memory, no L2", p_igehy98 },
 	{ "fermi-like", "an NVIDIA Fermi SM: 4 texture units, 12 KB L1 in 32 B sectors of 128 B lines, 768 KB L2, GDDR5, block-linear", p_fermi },

@@ -62,7 +62,7 @@ int mem_dram_sched_parse(const char *s)
 
 /*
  * Device table. tCK, BL, banks, CL, tRCD, tRP, tRAS and bytes per burst are
- * MEMORY.md's. tCCD, tRRD and tFAW: hbm2 from DRAMsim3's HBM2_8Gb_x128,
+ * docs/memory.md's. tCCD, tRRD and tFAW: hbm2 from DRAMsim3's HBM2_8Gb_x128,
  * gddr5 from its GDDR5_8Gb_x32; gddr6 reuses the gddr5 values and lpddr4
  * uses tCCD = BL/2, tRRD = 10 ns, tFAW = 40 ns (choices, docs/decisions.md).
  * Row bytes: 2 KB pages, 1 KB for an HBM2 pseudo channel.

@@ -18,7 +18,7 @@
  * power. Conservation: bursts == row_hits + row_misses + row_conflicts
  * (banked presets); activates == row_misses + row_conflicts; bytes ==
  * bursts * burst_bytes.
- * References: MEMORY.md preset table; DRAMsim3 configs (GDDR5_8Gb_x32,
+ * References: docs/memory.md preset table; DRAMsim3 configs (GDDR5_8Gb_x32,
  * HBM2_8Gb_x128) for tCCD, tRRD and tFAW.
  */
 #ifndef MEM_DRAM_H
@@ -95,7 +95,7 @@ int mem_page_policy_parse(const char *s);
 const char *mem_dram_sched_name(enum mem_dram_sched s);
 int mem_dram_sched_parse(const char *s);
 
-/* The gddr6 preset with MEMORY.md's system defaults (4 channels, open page,
+/* The gddr6 preset with docs/memory.md's system defaults (4 channels, open page,
  * FR-FCFS, 64-entry queue, 256 B interleave). */
 struct mem_dram_config mem_dram_config_default(void);
 /* Replaces the device fields (banks, burst, timing) by those of a preset,

@@ -24,7 +24,7 @@
  * Leaves out: refresh, writes, rank switching, power, read-to-precharge
  * beyond the burst (tRTP), the command/address bus beyond one command per
  * channel per cycle.
- * References: DRAMsim3 timing.cc and bankstate.h (structure); MEMORY.md.
+ * References: DRAMsim3 timing.cc and bankstate.h (structure); docs/memory.md.
  */
 #ifndef MEM_DSCHED_H
 #define MEM_DSCHED_H

@@ -67,7 +67,7 @@ typedef void (*mem_hier_line_fn)(void *ctx, uint64_t line_addr, uint32_t line_by
 
 struct mem_hier;
 
-/* Defaults of MEMORY.md: 16 KB 4-way 64 B LRU L1 with 4 XOR-mapped banks of
+/* Defaults of docs/memory.md: 16 KB 4-way 64 B LRU L1 with 4 XOR-mapped banks of
  * 4 B; 256 KB 16-way 128 B L2 in 32 B sectors; gddr6. */
 struct mem_hier_config mem_hier_config_default(void);
 int mem_hier_config_check(const struct mem_hier_config *cfg, char *err, size_t errlen);

@@ -26,7 +26,7 @@ int mem_layout_kind_parse(const char *s)
 
 struct mem_layout_config mem_layout_config_default(void)
 {
-	/* MEMORY.md defaults: 4x4 RGBA8 blocks = one 64 B line, row-major. A 6d
+	/* docs/memory.md defaults: 4x4 RGBA8 blocks = one 64 B line, row-major. A 6d
 	 * superblock of 8x8 blocks is 4 KB, a quarter of the 16 KB L1 (Hakura
 	 * sizes superblocks near the cache). */
 	struct mem_layout_config c = {

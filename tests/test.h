@@ -1,5 +1,5 @@
 /*
- * test.h — tmusim's own tiny test runner (STYLE.md): a table of named tests,
+ * test.h — tmusim's own tiny test runner: a table of named tests,
  * checks that record file:line and carry on, one test runnable by name, and
  * the closing line "N passed, N failed".
  */

@@ -1,4 +1,4 @@
-/* test_aniso.c — FILTERS.md section 9 for the anisotropic filters: EXT
+/* test_aniso.c — docs/math.md section 9 for the anisotropic filters: EXT
  * probe, multi-ellipse geometry and weights, Feline, EWA, transposition,
  * isotropic reduction to trilinear, the temporal variant. */
 #include <math.h>

@@ -1,4 +1,4 @@
-/* test_filters.c — planners and executor: FILTERS.md section 2 invariants. */
+/* test_filters.c — planners and executor: docs/math.md section 2 invariants. */
 #include <math.h>
 #include <string.h>
 

@@ -1,4 +1,4 @@
-/* test_footprint.c — FILTERS.md section 9 closed forms for section 1. */
+/* test_footprint.c — docs/math.md section 9 closed forms for section 1. */
 #include <math.h>
 
 #include "test.h"

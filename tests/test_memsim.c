@@ -561,7 +561,7 @@ TEST(dram_row_outcomes_on_crafted_streams)
 	CHECK_EQ(mem_dram_stats(d)->row_hits, 0);
 	mem_dram_destroy(d);
 
-	/* presets carry MEMORY.md's table */
+	/* presets carry docs/memory.md's table */
 	mem_dram_apply_preset(&dc, MEM_DRAM_HBM2);
 	CHECK(dc.timing.cl == 14 && dc.timing.bl == 4 && dc.timing.tras == 34);
 	mem_dram_apply_preset(&dc, MEM_DRAM_LPDDR4);

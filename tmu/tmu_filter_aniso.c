@@ -1,6 +1,6 @@
 /*
  * tmu_filter_aniso.c — the EXT_texture_filter_anisotropic probe
- * (FILTERS.md 3): N trilinear lookups along the longer derivative (or the
+ * (docs/math.md 3): N trilinear lookups along the longer derivative (or the
  * ellipse's major axis with the eigen LOD), N = min(ceil(Pmax/Pmin), max_aniso),
  * lambda = log2(Pmax/N), each weighted 1/N.
  */

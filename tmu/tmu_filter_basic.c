@@ -1,6 +1,6 @@
 /*
  * tmu_filter_basic.c — nearest, bilinear and trilinear planners
- * (FILTERS.md section 2).
+ * (docs/math.md section 2).
  */
 #include "tmu_filters.h"
 

@@ -1,5 +1,5 @@
 /*
- * tmu_filter_ewa.c — Heckbert's elliptical weighted average (FILTERS.md 4)
+ * tmu_filter_ewa.c — Heckbert's elliptical weighted average (docs/math.md 4)
  * and the ideal reference.
  *
  * At level k the Jacobian is scaled to that level's texels, Heckbert's

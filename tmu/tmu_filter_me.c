@@ -1,6 +1,6 @@
 /*
  * tmu_filter_me.c — the multi-ellipse filter (Mavridis & Papaioannou, I3D
- * 2011; FILTERS.md 6) and Feline (McCormack et al. 1999; FILTERS.md 5).
+ * 2011; docs/math.md 6) and Feline (McCormack et al. 1999; docs/math.md 5).
  *
  * Multi-ellipse: an EWA footprint of eccentricity above alpha is covered by N
  * hardware anisotropic probes (tmu_plan_aniso_grad), each fed gradients
@@ -15,7 +15,7 @@
 
 #include "tmu_filters.h"
 
-#define ME_MIN_RADIUS 1e-3   /* texels: floor of R_minor (FILTERS.md 6) */
+#define ME_MIN_RADIUS 1e-3   /* texels: floor of R_minor (docs/math.md 6) */
 #define MAX_PROBES 32
 
 static double me_alpha(const struct tmu_sampler_config *smp)

@@ -4,7 +4,7 @@
  * Each planner turns one footprint at (s, t) into a tap plan; it never reads
  * texel values (that is the executor's job) and never touches memory models.
  * The texture unit picks one planner per sampler at create time.
- * References: FILTERS.md sections 2 (point, bilinear, trilinear), 3 (EXT
+ * References: docs/math.md sections 2 (point, bilinear, trilinear), 3 (EXT
  * anisotropic probe), 4 (EWA and the ideal reference), 5 (Feline) and 6
  * (multi-ellipse).
  */
@@ -66,7 +66,7 @@ void tmu_plan_feline_filter(const struct tmu_plan_ctx *ctx, const struct tmu_foo
 void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 			double s, double t, struct tmu_plan *plan);
 
-/* The multi-ellipse geometry of FILTERS.md 6 for a footprint (exposed for
+/* The multi-ellipse geometry of docs/math.md 6 for a footprint (exposed for
  * tests): probe count, minor radius used, spacing along the major axis. */
 struct tmu_me_geometry {
 	bool single;            /* R_major <= alpha R_minor: one ordinary probe */

@@ -1,7 +1,7 @@
 /*
  * tmu_footprint.c — Jacobian to conic, radii, angle and EXT lengths.
  *
- * theta uses the halved form 0.5 * atan2(B, A - C) + pi/2 (FILTERS.md notes
+ * theta uses the halved form 0.5 * atan2(B, A - C) + pi/2 (docs/math.md notes
  * that the authors' demo shader omits the 0.5, which is only right for
  * axis-aligned footprints).
  */

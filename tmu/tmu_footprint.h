@@ -1,5 +1,5 @@
 /*
- * tmu_footprint.h — the pixel footprint in texel space (FILTERS.md section 1).
+ * tmu_footprint.h — the pixel footprint in texel space (docs/math.md section 1).
  *
  * Models: the level-0 texel-space Jacobian of a pixel, Heckbert's conic
  * (A, B, C, F) of the image of the unit circle, its radii (the singular values

@@ -36,7 +36,7 @@ void ring_free(struct ring *r)
 
 struct tmu_pipe_config tmu_pipe_config_default(void)
 {
-	/* MEMORY.md's defaults: 1 quad and 4 bilinear ops per clock, 4 tags
+	/* docs/memory.md's grounded defaults: 1 quad and 4 bilinear ops per clock, 4 tags
 	 * per clock, hit latency 4, prefetching with a 128-entry fragment FIFO,
 	 * 8-entry request FIFO, 128-entry reorder buffer; L2 hit 120 cycles. */
 	struct tmu_pipe_config c = {

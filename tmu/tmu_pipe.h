@@ -9,7 +9,7 @@
  * the four lanes of a quad run in lockstep, each lane issuing
  * bilinear_ops_per_clock / 4 bilinear ops (or four times as many point ops)
  * per cycle, so a quad costs max over its pixels of their ops, and a
- * trilinear pixel costs 2 (FILTERS.md's cost model). Groups of warp_pixels
+ * trilinear pixel costs 2 (docs/math.md's cost model). Groups of warp_pixels
  * pixels retire together. The tag stage looks up the L1 (the functional
  * cache, in the same order as functional mode) ahead of the data; misses go
  * to the request FIFO and the miss handler sends them to the timed L2/DRAM

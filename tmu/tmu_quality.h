@@ -1,5 +1,5 @@
 /*
- * tmu_quality.h — image quality against a reference (FILTERS.md section 8)
+ * tmu_quality.h — image quality against a reference (docs/math.md section 8)
  * and the supersampled check of the reference.
  *
  * MSE and PSNR are over the 8-bit encoded R, G and B values of the pixels

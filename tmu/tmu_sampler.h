@@ -14,9 +14,9 @@ enum tmu_filter {
 	TMU_FILTER_NEAREST,     /* one texel at the selected level */
 	TMU_FILTER_BILINEAR,    /* 2x2 texels at the selected level */
 	TMU_FILTER_TRILINEAR,   /* bilinear at floor(lambda) and floor(lambda)+1 */
-	TMU_FILTER_ANISO,       /* EXT hardware anisotropic probe (FILTERS.md 3) */
+	TMU_FILTER_ANISO,       /* EXT hardware anisotropic probe (docs/math.md 3) */
 	TMU_FILTER_EWA,         /* Heckbert's elliptical weighted average (4) */
-	TMU_FILTER_EWA_IDEAL,   /* the ideal EWA reference of FILTERS.md 4 */
+	TMU_FILTER_EWA_IDEAL,   /* the ideal EWA reference of docs/math.md 4 */
 	TMU_FILTER_FELINE,      /* McCormack et al.'s Feline (5) */
 	TMU_FILTER_ME,          /* multi-ellipse, Mavridis & Papaioannou (6) */
 	TMU_FILTER_COUNT
@@ -63,7 +63,7 @@ enum tmu_me_mode {
 };
 
 enum tmu_me_variant {
-	TMU_ME_VARIANT_STANDARD,  /* FILTERS.md 6 */
+	TMU_ME_VARIANT_STANDARD,  /* docs/math.md 6 */
 	TMU_ME_VARIANT_DEMO,      /* as the authors' demo shader does it */
 	TMU_ME_VARIANT_SPATIAL,   /* hardware probe below e = 12, blend above */
 	TMU_ME_VARIANT_TEMPORAL,  /* 3 probes per frame, alternating */

@@ -2,7 +2,7 @@
  * trace_scene.h — the built-in scenes: one texture request per covered pixel
  * with the exact analytic texture coordinate and derivatives (the Jacobian of
  * (s, t) with respect to screen (x, y) at the pixel centre, not quad
- * differences). Definitions are DESIGN.md's, so results compare with other
+ * differences). Definitions are docs/architecture.md's, so results compare with other
  * renderers:
  *   camera ray dc = (xi - W/2, H/2 - yi, -f), f = (H/2) / tan(30 deg),
  *   d = Rx(pitch) Rz(roll) dc, pixel centre (xi, yi) = (x + 0.5, y + 0.5)
