@@ -231,9 +231,11 @@ static double now_seconds(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-/* Loads the texture and makes the output folder, which must be usable
- * before any work starts. NULL (reason printed) on failure. */
-static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, FILE *err)
+/* Loads the texture and opens the output folder's set (its staging folder),
+ * which must be usable before any work starts. NULL (reason printed) on
+ * failure. */
+static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, struct cli_outset *set,
+					    FILE *err)
 {
 	char msg[1400];
 	struct tmu_texture *tex = cli_texture_load(&cfg->texture, msg, sizeof(msg));
@@ -241,12 +243,23 @@ static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, FILE *
 		fprintf(err, "tmusim: %s\n", msg);
 		return NULL;
 	}
-	if (cli_output_make_dir(cfg->out.dir, msg, sizeof(msg)) < 0) {
+	if (cli_outset_begin(set, cfg->out.dir, NULL, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: out.dir: %s\n", msg);
 		tmu_texture_destroy(tex);
 		return NULL;
 	}
 	return tex;
+}
+
+/* Commits the set; prints the reason on failure. */
+static int commit_set(struct cli_outset *set, FILE *err)
+{
+	char msg[1400];
+	if (cli_outset_commit(set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return -1;
+	}
+	return 0;
 }
 
 /* One render job for a worker thread. */
@@ -494,14 +507,16 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
 	if (rc)
 		return rc;
-	char msg[1400], path[CLI_PATH_MAX + 64];
+	char msg[1400], path[CLI_PATH_MAX + 128];
 	double t0 = now_seconds();
-	struct tmu_texture *tex = load_and_prepare(&cfg, err);
+	struct cli_outset set;
+	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
 	if (!tex)
 		return EXIT_USAGE;
 	struct cli_sim_result *res = calloc(3, sizeof(*res));
 	if (!res) {
 		fprintf(err, "tmusim: out of memory\n");
+		cli_outset_abort(&set);
 		tmu_texture_destroy(tex);
 		return EXIT_RUNTIME;
 	}
@@ -547,7 +562,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		if ((f == 4 && !res->misses) || (f == 5 && !res->latency) ||
 		    ((f == 1 || f == 2) && njobs < 2) || (f < 6 && !cfg.out.images))
 			continue;
-		if (cli_output_join(path, sizeof(path), cfg.out.dir, files[f]) < 0) {
+		if (cli_outset_path(&set, files[f], path, sizeof(path)) < 0) {
 			fprintf(err, "tmusim: out.dir: path too long\n");
 			goto out_free_image;
 		}
@@ -567,26 +582,32 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 			goto out_free_image;
 		}
 	}
-	if (close_exports(&x, 1, err) < 0)
-		goto out_free_image;
 	if (cfg.out.html) {
 		char title[CLI_PATH_MAX + 64];
 		snprintf(title, sizeof(title), "tmusim %s: %s", trace_path ? "replay" : "run",
 			 trace_path ? trace_path : trace_scene_names[cfg.scene.name]);
-		if (cli_output_join(path, sizeof(path), cfg.out.dir, "index.html") < 0 ||
-		    cli_html_run(path, cfg.out.dir, title, msg, sizeof(msg)) < 0) {
+		if (cli_outset_path(&set, "index.html", path, sizeof(path)) < 0 ||
+		    cli_html_run(path, set.stage, title, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			goto out_free_image;
 		}
 	}
+	char wrote[1400];
+	cli_outset_list(&set, wrote, sizeof(wrote));
+	if (close_exports(&x, 1, err) < 0 || commit_set(&set, err) < 0)
+		goto out_free_image;
 	if (!quiet) {
 		cli_report_summary(out, &cfg, res);
-		fprintf(out, "  wrote %s/{image,%sworkload%s%s}.png, report.txt, report.json in %.2f s\n",
-			cfg.out.dir, njobs == 2 ? "reference,error," : "", res->misses ? ",misses" : "",
-			res->latency ? ",latency" : "", now_seconds() - t0);
+		fprintf(out, "  wrote %s/: %s", cfg.out.dir, wrote);
+		if (x.din_path)
+			fprintf(out, "; %s", x.din_path);
+		if (x.dram_path)
+			fprintf(out, "; %s", x.dram_path);
+		fprintf(out, " in %.2f s\n", now_seconds() - t0);
 	}
 	rc = 0;
 out_free_image:
+	cli_outset_abort(&set);
 	close_exports(&x, 0, err);
 	cli_sim_result_free(res);
 	cli_sim_result_free(ref);
@@ -663,7 +684,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	rc = cli_parse_options(nargs, args, NULL, &cfg, &quiet, err);
 	if (rc)
 		return rc;
-	char msg[1400], path[CLI_PATH_MAX + 64];
+	char msg[1400] = "out.dir: path too long", path[CLI_PATH_MAX + 128];
 	/* Parse every spec before any work. */
 	char specs[64][64];
 	struct tmu_sampler_config smp[64];
@@ -687,7 +708,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		p += len + (comma ? 1 : 0);
 	}
 	double t0 = now_seconds();
-	struct tmu_texture *tex = load_and_prepare(&cfg, err);
+	struct cli_outset set;
+	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
 	if (!tex)
 		return EXIT_USAGE;
 	struct cli_sim_result *res = calloc(n + 1, sizeof(*res));
@@ -716,7 +738,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		cli_sim_quality(&res[i], &res[0]);
 
 	struct cli_output csv;
-	if (cli_output_join(path, sizeof(path), cfg.out.dir, "compare.csv") < 0 ||
+	if (cli_outset_path(&set, "compare.csv", path, sizeof(path)) < 0 ||
 	    cli_output_open(&csv, path, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
@@ -774,14 +796,14 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}
-	if (cli_output_join(path, sizeof(path), cfg.out.dir, "contact.png") < 0 ||
+	if (cli_outset_path(&set, "contact.png", path, sizeof(path)) < 0 ||
 	    write_contact(path, jobs, n + 1, labels, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}
 	/* the resolved configuration and the filter list, so compare.csv can be
 	 * reproduced */
-	if (cli_output_join(path, sizeof(path), cfg.out.dir, "compare.ini") < 0 ||
+	if (cli_outset_path(&set, "compare.ini", path, sizeof(path)) < 0 ||
 	    cli_output_open(&csv, path, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
@@ -812,7 +834,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			s->y[s->n] = isfinite(res[i].quality.psnr_db) ? res[i].quality.psnr_db : NAN;
 			snprintf(s->label[s->n++], sizeof(s->label[0]), "%.47s", specs[i - 1]);
 		}
-		if (cli_output_join(path, sizeof(path), cfg.out.dir, "quality_cost.svg") < 0 ||
+		if (cli_outset_path(&set, "quality_cost.svg", path, sizeof(path)) < 0 ||
 		    cli_svg_save(path, chart, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			free(chart);
@@ -824,19 +846,24 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		char title[CLI_PATH_MAX + 64];
 		snprintf(title, sizeof(title), "tmusim compare: %s, %s", trace_scene_names[cfg.scene.name],
 			 cfg.texture.source);
-		if (cli_output_join(path, sizeof(path), cfg.out.dir, "index.html") < 0 ||
-		    cli_html_compare(path, cfg.out.dir, title, msg, sizeof(msg)) < 0) {
+		if (cli_outset_path(&set, "index.html", path, sizeof(path)) < 0 ||
+		    cli_html_compare(path, set.stage, title, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			goto out_free;
 		}
 	}
+	char wrote[1400];
+	cli_outset_list(&set, wrote, sizeof(wrote));
+	if (commit_set(&set, err) < 0)
+		goto out_free;
 	if (!quiet)
 		fprintf(out, "scene %s %ux%u, texture %s; quality against the ideal EWA reference\n"
-			"  wrote %s/compare.csv and contact.png in %.2f s\n",
+			"  wrote %s/: %s in %.2f s\n",
 			trace_scene_names[cfg.scene.name], cfg.scene.width, cfg.scene.height,
-			cfg.texture.source, cfg.out.dir, now_seconds() - t0);
+			cfg.texture.source, cfg.out.dir, wrote, now_seconds() - t0);
 	rc = 0;
 out_free:
+	cli_outset_abort(&set);
 	if (res)
 		for (size_t i = 0; i <= n; i++)
 			cli_sim_result_free(&res[i]);

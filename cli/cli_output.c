@@ -1,14 +1,33 @@
 /* cli_output.c — temporary-name-and-rename output files, output folders. */
 #include "cli_output.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <stdlib.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 /* The one piece of process-wide state: set from a signal handler. */
 static volatile sig_atomic_t interrupted;
+
+/* Fault injection for the tests (docs/reliability.md): with
+ * TMUSIM_FAIL_OUTPUT=N in the environment, the Nth output file a command
+ * commits fails as a full disk would. Counted per command. */
+static atomic_uint commits;
+
+static bool injected_fault(void)
+{
+	const char *v = getenv("TMUSIM_FAIL_OUTPUT");
+	if (!v || !*v)
+		return false;
+	unsigned n = (unsigned)strtoul(v, NULL, 10);
+	return n && atomic_fetch_add(&commits, 1) + 1 == n;
+}
 
 static void on_signal(int sig)
 {
@@ -23,6 +42,7 @@ void cli_signals_install(void)
 	sa.sa_handler = on_signal;
 	sigemptyset(&sa.sa_mask);
 	interrupted = 0;
+	atomic_store(&commits, 0);
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
 }
@@ -32,40 +52,138 @@ bool cli_interrupted(void)
 	return interrupted != 0;
 }
 
+/* Follows a chain of symlinks from path to the name it ends at (which may
+ * not exist yet); -1 on a loop or a name too long. */
+static int resolve_links(const char *path, char *out, size_t n)
+{
+	if (snprintf(out, n, "%s", path) >= (int)n)
+		return -1;
+	for (int hops = 0; hops < 40; hops++) {
+		struct stat st;
+		if (lstat(out, &st) != 0 || !S_ISLNK(st.st_mode))
+			return 0;
+		char link[1100];
+		ssize_t len = readlink(out, link, sizeof(link) - 1);
+		if (len < 0 || (size_t)len >= sizeof(link) - 1)
+			return -1;
+		link[len] = '\0';
+		if (link[0] == '/') {
+			if (snprintf(out, n, "%s", link) >= (int)n)
+				return -1;
+			continue;
+		}
+		/* relative to the folder holding the link */
+		char *slash = strrchr(out, '/');
+		char dir[1100] = ".";
+		if (slash)
+			snprintf(dir, sizeof(dir), "%.*s", (int)(slash - out), out);
+		if (slash && slash == out)
+			snprintf(dir, sizeof(dir), "/");
+		char joined[2300];
+		snprintf(joined, sizeof(joined), "%s/%s", strcmp(dir, "/") ? dir : "", link);
+		if (snprintf(out, n, "%s", joined) >= (int)n)
+			return -1;
+	}
+	errno = ELOOP;
+	return -1;
+}
+
 int cli_output_open(struct cli_output *o, const char *path, char *err, size_t errlen)
 {
 	o->f = NULL;
-	if (snprintf(o->path, sizeof(o->path), "%s", path) >= (int)sizeof(o->path) ||
-	    snprintf(o->tmp, sizeof(o->tmp), "%s.tmp", path) >= (int)sizeof(o->tmp)) {
+	o->stream = false;
+	o->final[0] = o->tmp[0] = '\0';
+	if (snprintf(o->path, sizeof(o->path), "%s", path) >= (int)sizeof(o->path)) {
 		snprintf(err, errlen, "%.200s: path too long", path);
 		return -1;
 	}
-	o->f = fopen(o->tmp, "wb");
-	if (!o->f) {
-		snprintf(err, errlen, "%s: cannot write (%s)", o->tmp, strerror(errno));
+	if (!strcmp(path, "-")) {
+		o->f = stdout;
+		o->stream = true;
+		return 0;
+	}
+	if (resolve_links(path, o->final, sizeof(o->final)) < 0) {
+		snprintf(err, errlen, "%s: cannot follow the symbolic link (%s)", path,
+			 errno ? strerror(errno) : "path too long");
 		return -1;
 	}
-	return 0;
+	struct stat st;
+	if (stat(o->final, &st) == 0) {
+		const char *what = S_ISDIR(st.st_mode) ? "a folder" : S_ISBLK(st.st_mode) ? "a block device" :
+				   S_ISSOCK(st.st_mode) ? "a socket" : NULL;
+		if (what) {
+			snprintf(err, errlen, "%s: is %s, not a file to write", path, what);
+			return -1;
+		}
+		if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+			/* a FIFO blocks here until its reader opens it */
+			o->f = fopen(o->final, "w");
+			if (!o->f) {
+				snprintf(err, errlen, "%s: cannot write (%s)", path, strerror(errno));
+				return -1;
+			}
+			o->stream = true;
+			return 0;
+		}
+	}
+	/* a unique temporary name beside the destination: never someone else's
+	 * file, and two runs writing the same output do not share one */
+	for (int k = 0; k < 100; k++) {
+		int w = k ? snprintf(o->tmp, sizeof(o->tmp), "%s.%ld-%d.tmp", o->final, (long)getpid(), k)
+			  : snprintf(o->tmp, sizeof(o->tmp), "%s.%ld.tmp", o->final, (long)getpid());
+		if (w < 0 || (size_t)w >= sizeof(o->tmp)) {
+			snprintf(err, errlen, "%.200s: path too long", path);
+			return -1;
+		}
+		int fd = open(o->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+		if (fd < 0 && errno == EEXIST)
+			continue;
+		if (fd < 0 || !(o->f = fdopen(fd, "wb"))) {
+			snprintf(err, errlen, "%s: cannot write (%s)", o->tmp, strerror(errno));
+			if (fd >= 0) {
+				close(fd);
+				remove(o->tmp);
+			}
+			return -1;
+		}
+		return 0;
+	}
+	snprintf(err, errlen, "%s: cannot find a free temporary name", path);
+	return -1;
 }
 
 int cli_output_commit(struct cli_output *o, char *err, size_t errlen)
 {
-	int bad = ferror(o->f);
-	if (fclose(o->f) != 0)
+	int bad = fflush(o->f) != 0 || ferror(o->f);
+	int saved = errno;
+	if (!bad && injected_fault()) {
 		bad = 1;
+		saved = ENOSPC;
+	}
+	if (o->f != stdout && fclose(o->f) != 0 && !bad) {
+		bad = 1;
+		saved = errno;
+	}
 	o->f = NULL;
+	if (o->stream) {
+		if (bad) {
+			snprintf(err, errlen, "%s: write error (%s)", o->path, strerror(saved));
+			return -1;
+		}
+		return interrupted ? (snprintf(err, errlen, "%s: interrupted", o->path), -1) : 0;
+	}
 	if (interrupted) {
 		snprintf(err, errlen, "%s: interrupted, not written", o->path);
 		remove(o->tmp);
 		return -1;
 	}
 	if (bad) {
-		snprintf(err, errlen, "%s: write error (%s)", o->tmp, strerror(errno));
+		snprintf(err, errlen, "%s: write error (%s)", o->path, strerror(saved));
 		remove(o->tmp);
 		return -1;
 	}
-	if (rename(o->tmp, o->path) != 0) {
-		snprintf(err, errlen, "%s: cannot rename to %s (%s)", o->tmp, o->path, strerror(errno));
+	if (rename(o->tmp, o->final) != 0) {
+		snprintf(err, errlen, "%s: cannot rename to %s (%s)", o->tmp, o->final, strerror(errno));
 		remove(o->tmp);
 		return -1;
 	}
@@ -75,9 +193,13 @@ int cli_output_commit(struct cli_output *o, char *err, size_t errlen)
 void cli_output_abort(struct cli_output *o)
 {
 	if (o->f) {
-		fclose(o->f);
+		if (o->f != stdout)
+			fclose(o->f);
+		else
+			fflush(o->f);
 		o->f = NULL;
-		remove(o->tmp);
+		if (!o->stream)
+			remove(o->tmp);
 	}
 }
 
@@ -118,4 +240,240 @@ int cli_output_join(char *buf, size_t n, const char *dir, const char *name)
 	size_t dl = strlen(dir);
 	int w = snprintf(buf, n, "%s%s%s", dir, (dl && dir[dl - 1] == '/') ? "" : "/", name);
 	return (w < 0 || (size_t)w >= n) ? -1 : 0;
+}
+
+/* --- output sets --------------------------------------------------------- */
+
+#define MANIFEST ".tmusim-manifest"
+#define MANIFEST_MAGIC "tmusim output set 1"
+#define STAGE_PREFIX ".tmusim-stage-"
+
+static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+	(void)sb;
+	(void)flag;
+	(void)ftw;
+	remove(path);
+	return 0;
+}
+
+void cli_output_remove_tree(const char *path)
+{
+	struct stat st;
+	if (lstat(path, &st) != 0)
+		return;
+	if (S_ISDIR(st.st_mode))
+		nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+	else
+		remove(path);
+}
+
+/* Reads a manifest's entry names (at most CLI_OUTSET_MAX); -1 if it is
+ * missing or not one of ours. */
+static int manifest_read(const char *path, char names[][64], size_t *n)
+{
+	*n = 0;
+	FILE *f = fopen(path, "r");
+	if (!f)
+		return -1;
+	char line[256];
+	int rc = -1;
+	if (fgets(line, sizeof(line), f) && !strncmp(line, MANIFEST_MAGIC, strlen(MANIFEST_MAGIC))) {
+		rc = 0;
+		while (*n < CLI_OUTSET_MAX && fgets(line, sizeof(line), f)) {
+			line[strcspn(line, "\n")] = '\0';
+			/* only plain names directly in the folder */
+			if (!line[0] || strchr(line, '/') || !strcmp(line, ".") || !strcmp(line, "..") ||
+			    strlen(line) >= 64)
+				continue;
+			snprintf(names[(*n)++], 64, "%s", line);
+		}
+	}
+	fclose(f);
+	return rc;
+}
+
+static bool listed(char names[][64], size_t n, const char *name)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!strcmp(names[i], name))
+			return true;
+	return false;
+}
+
+/* Moves a committed stage (one holding its manifest) into dir: the new
+ * entries replace the old, the old set's other entries are removed, the
+ * manifest goes last. Safe to repeat after being cut short at any step. */
+static int apply_stage(const char *dir, const char *stage, char *err, size_t errlen)
+{
+	char path[2400], from[2400], to[2400];
+	char new_names[CLI_OUTSET_MAX][64], old_names[CLI_OUTSET_MAX][64];
+	size_t n_new, n_old;
+	snprintf(path, sizeof(path), "%s/" MANIFEST, stage);
+	if (manifest_read(path, new_names, &n_new) < 0) {
+		snprintf(err, errlen, "%s: unreadable manifest", stage);
+		return -1;
+	}
+	snprintf(path, sizeof(path), "%s/" MANIFEST, dir);
+	if (manifest_read(path, old_names, &n_old) < 0)
+		n_old = 0;
+	for (size_t i = 0; i < n_new; i++) {
+		snprintf(from, sizeof(from), "%s/%s", stage, new_names[i]);
+		snprintf(to, sizeof(to), "%s/%s", dir, new_names[i]);
+		struct stat st, dst;
+		if (lstat(from, &st) != 0)
+			continue;   /* moved by an earlier, interrupted commit */
+		if (S_ISDIR(st.st_mode) && lstat(to, &dst) == 0) {
+			/* a folder cannot be renamed over a full one: the old one
+			 * (ours if listed, else refused) goes first */
+			if (!listed(old_names, n_old, new_names[i])) {
+				snprintf(err, errlen, "%s: exists and was not written by tmusim", to);
+				return -1;
+			}
+			cli_output_remove_tree(to);
+		}
+		if (rename(from, to) != 0) {
+			snprintf(err, errlen, "%s: cannot move into place (%s)", to, strerror(errno));
+			return -1;
+		}
+	}
+	for (size_t i = 0; i < n_old; i++) {
+		if (listed(new_names, n_new, old_names[i]))
+			continue;
+		snprintf(to, sizeof(to), "%s/%s", dir, old_names[i]);
+		cli_output_remove_tree(to);
+	}
+	snprintf(from, sizeof(from), "%s/" MANIFEST, stage);
+	snprintf(to, sizeof(to), "%s/" MANIFEST, dir);
+	if (rename(from, to) != 0) {
+		snprintf(err, errlen, "%s: cannot move into place (%s)", to, strerror(errno));
+		return -1;
+	}
+	cli_output_remove_tree(stage);
+	return 0;
+}
+
+/* Finishes the commits that earlier runs in dir were cut short in, and
+ * removes the private stages of processes that are gone. */
+static int recover(const char *dir, char *err, size_t errlen)
+{
+	DIR *d = opendir(dir);
+	if (!d)
+		return 0;
+	struct dirent *e;
+	int rc = 0;
+	while (rc == 0 && (e = readdir(d))) {
+		if (strncmp(e->d_name, STAGE_PREFIX, strlen(STAGE_PREFIX)))
+			continue;
+		char stage[2400], man[2500];
+		snprintf(stage, sizeof(stage), "%s/%s", dir, e->d_name);
+		snprintf(man, sizeof(man), "%s/" MANIFEST, stage);
+		const char *tail = e->d_name + strlen(STAGE_PREFIX);
+		char *end;
+		long pid = strtol(tail, &end, 10);
+		bool private_stage = end != tail && *end == '\0';
+		bool alive = private_stage && (pid == (long)getpid() || kill((pid_t)pid, 0) == 0 ||
+					       errno == EPERM);
+		if (alive)
+			continue;   /* another run's, in progress */
+		if (access(man, F_OK) == 0)
+			rc = apply_stage(dir, stage, err, errlen);   /* roll forward */
+		else if (private_stage)
+			cli_output_remove_tree(stage);   /* never committed */
+		/* a named stage without a manifest is a sweep to resume: kept */
+	}
+	closedir(d);
+	return rc;
+}
+
+int cli_outset_begin(struct cli_outset *s, const char *dir, const char *persistent,
+		     char *err, size_t errlen)
+{
+	s->n = 0;
+	s->open = false;
+	if (snprintf(s->dir, sizeof(s->dir), "%s", dir) >= (int)sizeof(s->dir)) {
+		snprintf(err, errlen, "%.200s: path too long", dir);
+		return -1;
+	}
+	if (cli_output_make_dir(dir, err, errlen) < 0 || recover(dir, err, errlen) < 0)
+		return -1;
+	int w = persistent ? snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "%s", dir, persistent)
+			   : snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "%ld", dir, (long)getpid());
+	if (w < 0 || (size_t)w >= sizeof(s->stage)) {
+		snprintf(err, errlen, "%.200s: path too long", dir);
+		return -1;
+	}
+	if (!persistent)
+		cli_output_remove_tree(s->stage);   /* a stale one of this pid */
+	if (mkdir(s->stage, 0777) != 0 && !(persistent && errno == EEXIST)) {
+		snprintf(err, errlen, "%s: cannot create the staging folder (%s)", s->stage, strerror(errno));
+		return -1;
+	}
+	s->open = true;
+	return 0;
+}
+
+int cli_outset_path(struct cli_outset *s, const char *name, char *buf, size_t n)
+{
+	if (strlen(name) >= sizeof(s->names[0]) || strchr(name, '/'))
+		return -1;
+	if (!listed(s->names, s->n, name)) {
+		if (s->n == CLI_OUTSET_MAX)
+			return -1;
+		snprintf(s->names[s->n++], sizeof(s->names[0]), "%s", name);
+	}
+	return cli_output_join(buf, n, s->stage, name);
+}
+
+int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen)
+{
+	if (!s->open) {
+		snprintf(err, errlen, "%s: no output set open", s->dir);
+		return -1;
+	}
+	if (interrupted) {
+		cli_outset_abort(s);
+		snprintf(err, errlen, "%s: interrupted; the folder keeps its previous outputs", s->dir);
+		return -1;
+	}
+	/* the stage's manifest marks the set complete: from here on the commit
+	 * is finished, by this run or, if it dies, by the next one */
+	char path[1300];
+	struct cli_output o;
+	snprintf(path, sizeof(path), "%s/" MANIFEST, s->stage);
+	if (cli_output_open(&o, path, err, errlen) < 0) {
+		cli_outset_abort(s);
+		return -1;
+	}
+	fprintf(o.f, "%s\n", MANIFEST_MAGIC);
+	for (size_t i = 0; i < s->n; i++)
+		fprintf(o.f, "%s\n", s->names[i]);
+	if (fflush(o.f) != 0 || fsync(fileno(o.f)) != 0 || cli_output_commit(&o, err, errlen) < 0) {
+		if (o.f)
+			cli_output_abort(&o);
+		cli_outset_abort(s);
+		return -1;
+	}
+	s->open = false;
+	return apply_stage(s->dir, s->stage, err, errlen);
+}
+
+void cli_outset_abort(struct cli_outset *s)
+{
+	if (s->open)
+		cli_output_remove_tree(s->stage);
+	s->open = false;
+}
+
+void cli_outset_list(const struct cli_outset *s, char *buf, size_t n)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (size_t i = 0; i < s->n && used < n; i++) {
+		const char *sep = i == 0 ? "" : i + 1 == s->n ? " and " : ", ";
+		int w = snprintf(buf + used, n - used, "%s%s", sep, s->names[i]);
+		if (w < 0)
+			break;
+		used += (size_t)w;
+	}
 }

@@ -1,6 +1,22 @@
 /*
- * cli_output.h — output files that appear whole or not at all: written to
- * "<path>.tmp" and renamed over <path> on success, removed on failure.
+ * cli_output.h — outputs that never clobber what is not ours and never
+ * appear half-written.
+ *
+ * One file (cli_output_*): a regular file (or a new one) is written to a
+ * unique temporary name in its own folder and renamed over it on success; a
+ * symlink is followed and the file it points to is replaced the same way
+ * (the link stays a link); a character device, FIFO or "-" (stdout) is
+ * streamed into directly (no rename, no seek; a failed stream cannot be
+ * taken back). Block devices, sockets and folders are refused.
+ *
+ * One folder (cli_outset_*): every file of a run is written into a staging
+ * folder inside the output folder, then committed in one step: the files
+ * move into place, the files that tmusim wrote there before (listed in the
+ * folder's manifest, .tmusim-manifest) and that this run did not write are
+ * removed, and the new manifest replaces the old. Nothing that tmusim did
+ * not write is touched. A commit that was cut short by a crash (SIGKILL) is
+ * finished by the next run in that folder, so the folder always ends up
+ * holding one run's set, whole (docs/decisions.md, "Output folders").
  */
 #ifndef CLI_OUTPUT_H
 #define CLI_OUTPUT_H
@@ -11,14 +27,18 @@
 
 struct cli_output {
 	FILE *f;
-	char path[1100];
-	char tmp[1110];
+	bool stream;        /* device, FIFO or stdout: written in place */
+	char path[1100];    /* as the user named it */
+	char final[1100];   /* the file replaced (a symlink's target), regular outputs */
+	char tmp[1140];
 };
 
-/* Opens the temporary file; -1 with a reason naming the path. */
+/* Opens the output (a temporary file, or the stream). -1 with a reason
+ * naming the path. */
 int cli_output_open(struct cli_output *o, const char *path, char *err, size_t errlen);
-/* Flushes, closes and renames; on any write error removes the temporary file
- * and returns -1 with a reason. */
+/* Flushes and closes; renames a temporary file over its destination. On a
+ * write error or an interrupt the temporary file is removed and -1 returned
+ * with a reason. */
 int cli_output_commit(struct cli_output *o, char *err, size_t errlen);
 /* Closes and removes the temporary file (after a failure). */
 void cli_output_abort(struct cli_output *o);
@@ -36,5 +56,37 @@ int cli_output_make_dir(const char *dir, char *err, size_t errlen);
 
 /* Joins dir and name into buf; -1 if it does not fit. */
 int cli_output_join(char *buf, size_t n, const char *dir, const char *name);
+
+#define CLI_OUTSET_MAX 32   /* entries of one set */
+
+/* The files of one run in one folder. */
+struct cli_outset {
+	char dir[1100];          /* the output folder */
+	char stage[1160];        /* the staging folder inside it */
+	char names[CLI_OUTSET_MAX][64];
+	size_t n;
+	bool open;
+};
+
+/* Makes the folder and finishes or discards what earlier runs left there
+ * (commits cut short, stages of dead processes), then makes this run's
+ * staging folder. persistent = NULL: a fresh stage private to this process;
+ * otherwise the stage of that name is kept across runs until committed (a
+ * sweep resumes in it) and is created if missing. -1 with a reason. */
+int cli_outset_begin(struct cli_outset *s, const char *dir, const char *persistent,
+		     char *err, size_t errlen);
+/* The path in the stage where entry `name` (a file or a folder directly in
+ * the output folder) is to be written; records it as part of the set.
+ * -1 if the path does not fit or the set is full. */
+int cli_outset_path(struct cli_outset *s, const char *name, char *buf, size_t n);
+/* Moves the set into place (see above). Refused (the stage is discarded,
+ * the folder keeps its previous set) after an interrupt. -1 with a reason. */
+int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen);
+/* Discards the stage; the folder keeps its previous set. */
+void cli_outset_abort(struct cli_outset *s);
+/* The entries written so far, joined as "a, b and c" into buf. */
+void cli_outset_list(const struct cli_outset *s, char *buf, size_t n);
+/* Removes a folder tree (a stage, or one of tmusim's own folders). */
+void cli_output_remove_tree(const char *path);
 
 #endif

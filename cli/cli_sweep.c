@@ -42,7 +42,9 @@ struct sweep {
 	char val[MAX_KEYS][MAX_VALUES][256];
 	size_t n_points;
 	struct cli_config *cfg;         /* per point */
-	char dir[CLI_PATH_MAX];
+	char dir[CLI_PATH_MAX];          /* the output folder */
+	char work[CLI_PATH_MAX + 160];   /* where the points go: the sweep's stage, or dir */
+	bool *done;                      /* per point: its report is in work (resumed) */
 };
 
 static double now_s(void)
@@ -111,7 +113,7 @@ static void report_get(const char *txt, const char *dotted, bool result, char *o
 /* Reads DIR/sweep.ini (keys, points) and every point's report into t. */
 static int merge_dir(const char *dir, struct table *t, FILE *err)
 {
-	char path[CLI_PATH_MAX + 64];
+	char path[CLI_PATH_MAX + 240];
 	size_t len;
 	memset(t, 0, sizeof(*t));
 	snprintf(path, sizeof(path), "%s/sweep.ini", dir);
@@ -150,7 +152,7 @@ static int merge_dir(const char *dir, struct table *t, FILE *err)
 	for (size_t m = 0; m < N_METRICS; m++)
 		snprintf(t->head[1 + n_keys + m], sizeof(t->head[0]), "%s", metrics[m]);
 	for (size_t p = 0; p < n_points; p++) {
-		char pd[CLI_PATH_MAX + 32];
+		char pd[CLI_PATH_MAX + 200];
 		if (point_dir(pd, sizeof(pd), dir, p) < 0)
 			return EXIT_USAGE;
 		snprintf(path, sizeof(path), "%s/report.txt", pd);
@@ -355,7 +357,7 @@ struct work {
 	char (*ref_keys)[2048];
 	size_t *point_ref;
 	pthread_mutex_t lock;
-	size_t next, done;
+	size_t next, done, resumed;   /* done: finished points, resumed ones included */
 	int rc;
 	char msg[1400];
 	FILE *err;
@@ -365,7 +367,7 @@ struct work {
 
 static void progress(struct work *w)
 {
-	double el = now_s() - w->t0, rate = el > 0 ? w->done / el : 0;
+	double el = now_s() - w->t0, rate = el > 0 ? (w->done - w->resumed) / el : 0;
 	double left = rate > 0 ? (w->s->n_points - w->done) / rate : 0;
 	if (w->tty) {
 		int bar = (int)(30.0 * w->done / w->s->n_points);
@@ -412,8 +414,8 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 		cli_sim_result_free(pr);
 		free(pr);
 	}
-	char pd[CLI_PATH_MAX + 32], path[CLI_PATH_MAX + 64];
-	if (point_dir(pd, sizeof(pd), w->s->dir, p) < 0 || cli_output_make_dir(pd, msg, n) < 0)
+	char pd[CLI_PATH_MAX + 200], path[CLI_PATH_MAX + 240];
+	if (point_dir(pd, sizeof(pd), w->s->work, p) < 0 || cli_output_make_dir(pd, msg, n) < 0)
 		goto out;
 	snprintf(path, sizeof(path), "%s/report.txt", pd);
 	rc = cli_report_write_txt(path, "sweep", cfg, res, msg, n);
@@ -434,6 +436,8 @@ static void *worker(void *arg)
 			w->rc = EXIT_RUNTIME;
 			snprintf(w->msg, sizeof(w->msg), "interrupted");
 		}
+		while (w->next < w->s->n_points && w->s->done[w->next])
+			w->next++;
 		size_t p = w->next < w->s->n_points && !w->rc ? w->next++ : SIZE_MAX;
 		pthread_mutex_unlock(&w->lock);
 		if (p == SIZE_MAX)
@@ -445,8 +449,11 @@ static void *worker(void *arg)
 			w->rc = EXIT_RUNTIME;
 			snprintf(w->msg, sizeof(w->msg), "point %zu: %.1300s", p, msg);
 		}
-		w->done++;
-		progress(w);
+		if (rc == 0) {
+			/* only a point whose report is in place counts as done */
+			w->done++;
+			progress(w);
+		}
 		pthread_mutex_unlock(&w->lock);
 	}
 }
@@ -498,33 +505,104 @@ static void sh_arg(FILE *f, const char *s)
 	fputc('\'', f);
 }
 
-static int write_sweep_ini(const struct sweep *s, FILE *err)
+/* The sweep's definition (sweep.ini); text owned by the caller, NULL when
+ * out of memory. */
+static char *sweep_ini_text(const struct sweep *s)
 {
-	char path[CLI_PATH_MAX + 64], msg[1400];
-	snprintf(path, sizeof(path), "%s/sweep.ini", s->dir);
+	char *text = NULL;
+	size_t len = 0;
+	FILE *f = open_memstream(&text, &len);
+	if (!f)
+		return NULL;
+	fprintf(f, "; tmusim %s sweep: the swept keys and values, then the base configuration\n",
+		TMUSIM_VERSION);
+	fprintf(f, "; (the [sweep] section is for tmusim merge; the rest is a valid --config)\n");
+	fprintf(f, "[sweep]\n");
+	for (size_t k = 0; k < s->n_keys; k++) {
+		fprintf(f, "key = %s\n", s->key[k]);
+		fprintf(f, "; values:");
+		for (size_t v = 0; v < s->n_val[k]; v++)
+			fprintf(f, " %s", s->val[k][v]);
+		fprintf(f, "\n");
+	}
+	fprintf(f, "points = %zu\n\n", s->n_points);
+	cli_config_write_ini(&s->base, f);
+	if (fclose(f) != 0) {
+		free(text);
+		return NULL;
+	}
+	return text;
+}
+
+/* Writes sweep.ini into folder dir. */
+static int write_sweep_ini(const struct sweep *s, const char *dir, FILE *err)
+{
+	char path[CLI_PATH_MAX + 240], msg[1400];
+	snprintf(path, sizeof(path), "%s/sweep.ini", dir);
+	char *text = sweep_ini_text(s);
 	struct cli_output o;
+	if (!text) {
+		fprintf(err, "tmusim: out of memory\n");
+		return EXIT_RUNTIME;
+	}
 	if (cli_output_open(&o, path, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
+		free(text);
 		return EXIT_USAGE;
 	}
-	fprintf(o.f, "; tmusim %s sweep: the swept keys and values, then the base configuration\n",
-		TMUSIM_VERSION);
-	fprintf(o.f, "; (the [sweep] section is for tmusim merge; the rest is a valid --config)\n");
-	fprintf(o.f, "[sweep]\n");
-	for (size_t k = 0; k < s->n_keys; k++) {
-		fprintf(o.f, "key = %s\n", s->key[k]);
-		fprintf(o.f, "; values:");
-		for (size_t v = 0; v < s->n_val[k]; v++)
-			fprintf(o.f, " %s", s->val[k][v]);
-		fprintf(o.f, "\n");
-	}
-	fprintf(o.f, "points = %zu\n\n", s->n_points);
-	cli_config_write_ini(&s->base, o.f);
+	fputs(text, o.f);
+	free(text);
 	if (cli_output_commit(&o, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;
 	}
 	return 0;
+}
+
+/* A sweep in the stage resumes when its sweep.ini is this sweep's, byte for
+ * byte (the same keys, values, base configuration and tmusim version): the
+ * points whose report is there are done. Otherwise the stage is emptied.
+ * Returns the number of points found done, or -1 (reason printed). */
+static long resume_or_clear(struct sweep *s, FILE *err)
+{
+	char path[CLI_PATH_MAX + 240], msg[1400];
+	snprintf(path, sizeof(path), "%s/sweep.ini", s->work);
+	FILE *f = fopen(path, "rb");
+	char *want = sweep_ini_text(s);
+	bool same = false;
+	if (!want) {
+		fprintf(err, "tmusim: out of memory\n");
+		if (f)
+			fclose(f);
+		return -1;
+	}
+	if (f) {
+		size_t n = strlen(want);
+		char *have = malloc(n + 2);
+		same = have && fread(have, 1, n + 1, f) == n && memcmp(have, want, n) == 0;
+		free(have);
+		fclose(f);
+	}
+	free(want);
+	if (!same) {
+		cli_output_remove_tree(s->work);
+		if (cli_output_make_dir(s->work, msg, sizeof(msg)) < 0) {
+			fprintf(err, "tmusim: out.dir: %s\n", msg);
+			return -1;
+		}
+		return write_sweep_ini(s, s->work, err) ? -1 : 0;
+	}
+	long n_done = 0;
+	for (size_t p = 0; p < s->n_points; p++) {
+		char pd[CLI_PATH_MAX + 200];
+		if (point_dir(pd, sizeof(pd), s->work, p) == 0 &&
+		    snprintf(path, sizeof(path), "%s/report.txt", pd) < (int)sizeof(path) &&
+		    access(path, F_OK) == 0) {
+			s->done[p] = true;
+			n_done++;
+		}
+	}
+	return n_done;
 }
 
 static int emit_jobs(const struct sweep *s, const char *file, const char *argv0, FILE *out,
@@ -548,7 +626,7 @@ static int emit_jobs(const struct sweep *s, const char *file, const char *argv0,
 		return EXIT_USAGE;
 	}
 	for (size_t p = 0; p < s->n_points; p++) {
-		char pd[CLI_PATH_MAX + 32];
+		char pd[CLI_PATH_MAX + 200];
 		point_dir(pd, sizeof(pd), s->dir, p);
 		sh_arg(o.f, argv0);
 		fputs(" run --quiet --config ", o.f);
@@ -707,18 +785,41 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 			goto out;
 		}
 	}
-	if (cli_output_make_dir(s->dir, msg, sizeof(msg)) < 0) {
+	if (jobs_file) {
+		/* the jobs write their points into the folder itself, each point a
+		 * run's output set; tmusim merge reads them there */
+		if (cli_output_make_dir(s->dir, msg, sizeof(msg)) < 0) {
+			fprintf(err, "tmusim: out.dir: %s\n", msg);
+			goto out;
+		}
+		if ((rc = write_sweep_ini(s, s->dir, err)) == 0)
+			rc = emit_jobs(s, jobs_file, argv[0], out, err);
+		goto out;
+	}
+	/* The points accumulate in the sweep's stage inside the folder, which
+	 * outlives an interrupt: the same sweep run again resumes there. The
+	 * folder keeps its previous sweep until this one is committed whole. */
+	struct cli_outset set;
+	s->done = calloc(s->n_points, sizeof(*s->done));
+	if (!s->done) {
+		fprintf(err, "tmusim: out of memory\n");
+		rc = EXIT_RUNTIME;
+		goto out;
+	}
+	if (cli_outset_begin(&set, s->dir, "sweep", msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: out.dir: %s\n", msg);
 		goto out;
 	}
-	if ((rc = write_sweep_ini(s, err)) != 0)
+	snprintf(s->work, sizeof(s->work), "%s", set.stage);
+	long n_resumed = resume_or_clear(s, err);
+	if (n_resumed < 0)
 		goto out;
-	if (jobs_file) {
-		rc = emit_jobs(s, jobs_file, argv[0], out, err);
-		goto out;
-	}
+	if (n_resumed > 0 && !quiet)
+		fprintf(err, "sweep: resuming in %s: %ld of %zu points already done\n", s->work,
+			n_resumed, s->n_points);
 	/* the texture: shared when no point changes it */
-	struct work w = { .s = s, .err = err, .tty = isatty(fileno(err)), .t0 = now_s() };
+	struct work w = { .s = s, .err = err, .tty = isatty(fileno(err)), .t0 = now_s(),
+			  .done = (size_t)n_resumed, .resumed = (size_t)n_resumed };
 	bool same_tex = true;
 	for (size_t k = 0; k < s->n_keys; k++)
 		same_tex &= strncmp(s->key[k], "texture.", 8) != 0;
@@ -742,7 +843,7 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 	}
 	for (size_t p = 0; p < s->n_points; p++) {
 		w.point_ref[p] = SIZE_MAX;
-		if (!s->cfg[p].quality.reference)
+		if (!s->cfg[p].quality.reference || s->done[p])
 			continue;
 		char key[2048];
 		ref_key(&s->cfg[p], key, sizeof(key));
@@ -794,15 +895,17 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 	}
 	/* the CSV, the plot and the HTML, from the points' reports */
 	struct table t;
-	if ((rc = merge_dir(s->dir, &t, err)) != 0)
+	if ((rc = merge_dir(s->work, &t, err)) != 0)
 		goto out_work;
-	char path[CLI_PATH_MAX + 64];
-	snprintf(path, sizeof(path), "%s/sweep.csv", s->dir);
+	char path[CLI_PATH_MAX + 128];
+	cli_outset_path(&set, "sweep.ini", path, sizeof(path));
+	cli_outset_path(&set, "points", path, sizeof(path));
+	cli_outset_path(&set, "sweep.csv", path, sizeof(path));
 	rc = write_csv(path, &t, err);
 	struct cli_svg_chart *chart = calloc(1, sizeof(*chart));
 	if (!rc && chart) {
 		sweep_chart(&t, s->n_keys, ymetric, chart);
-		snprintf(path, sizeof(path), "%s/sweep.svg", s->dir);
+		cli_outset_path(&set, "sweep.svg", path, sizeof(path));
 		if (cli_svg_save(path, chart, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			rc = EXIT_RUNTIME;
@@ -810,15 +913,21 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 	}
 	free(chart);
 	if (!rc && s->base.out.html) {
-		snprintf(path, sizeof(path), "%s/index.html", s->dir);
-		if (cli_html_sweep(path, s->dir, &s->base, msg, sizeof(msg)) < 0) {
+		cli_outset_path(&set, "index.html", path, sizeof(path));
+		if (cli_html_sweep(path, s->work, &s->base, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			rc = EXIT_RUNTIME;
 		}
 	}
+	char wrote[1400];
+	cli_outset_list(&set, wrote, sizeof(wrote));
+	if (!rc && cli_outset_commit(&set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		rc = EXIT_RUNTIME;
+	}
 	if (!rc && !quiet)
-		fprintf(out, "sweep: %zu points on %ld threads in %.2f s; wrote %s/sweep.csv, sweep.svg%s\n",
-			s->n_points, threads, now_s() - w.t0, s->dir, s->base.out.html ? ", index.html" : "");
+		fprintf(out, "sweep: %zu points (%zu resumed) on %ld threads in %.2f s; wrote %s/: %s\n",
+			s->n_points, w.resumed, threads, now_s() - w.t0, s->dir, wrote);
 	table_free(&t);
 out_work:
 	if (w.refs)
@@ -829,6 +938,7 @@ out_work:
 	free(w.point_ref);
 	tmu_texture_destroy(tex);
 out:
+	free(s->done);
 	free(s->cfg);
 	free(s);
 	return rc;

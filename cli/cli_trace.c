@@ -127,6 +127,14 @@ static struct trace_writer *open_out(const char *path, struct cli_output *o,
 		fprintf(err, "tmusim trace: %s\n", msg);
 		return NULL;
 	}
+	if (o->stream && trace_path_is_binary(path)) {
+		/* the binary header's record count is patched at the end */
+		fprintf(err, "tmusim trace: %s: a binary trace needs a seekable file (its header's "
+			"record count is written last); stream a text trace instead (a name not "
+			"ending in .tmt)\n", path);
+		cli_output_abort(o);
+		return NULL;
+	}
 	struct trace_writer *w = trace_writer_open(o->f, trace_path_is_binary(path), h, msg, sizeof(msg));
 	if (!w) {
 		fprintf(err, "tmusim trace: %s: %s\n", path, msg);
