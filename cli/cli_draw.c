@@ -126,45 +126,74 @@ static void format_tick(double v, char *buf, size_t n)
 		snprintf(buf, n, "%.3g", v);
 }
 
-int cli_heatmap_write(const char *path, const double *values, const uint8_t *mask,
+/* The heat map's rows: the map rows from the caller's values, then the
+ * legend rows from a canvas of the legend alone. */
+struct heat_rows {
+	cli_heat_row_fn values;
+	void *ctx;
+	const uint8_t *mask;     /* the whole screen, or NULL */
+	uint32_t width, height;
+	double vmax;
+	double *v;               /* one row of values */
+	struct cli_canvas legend;
+};
+
+static void heat_row(void *ctx, uint32_t y, uint8_t *row)
+{
+	static const uint8_t off[3] = { 96, 96, 96 };
+	struct heat_rows *h = ctx;
+	if (y >= h->height) {
+		memcpy(row, h->legend.rgb + (size_t)(y - h->height) * h->width * 3, (size_t)h->width * 3);
+		return;
+	}
+	h->values(h->ctx, y, h->v);
+	const uint8_t *m = h->mask ? h->mask + (size_t)y * h->width : NULL;
+	for (uint32_t x = 0; x < h->width; x++) {
+		if (m && !m[x])
+			memcpy(row + 3 * x, off, 3);
+		else
+			cli_colormap(h->v[x] / h->vmax, row + 3 * x);
+	}
+}
+
+int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const uint8_t *mask,
 		      uint32_t width, uint32_t height, double vmax, const char *title,
 		      char *err, size_t errlen)
 {
-	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 }, off[3] = { 96, 96, 96 };
+	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 };
 	const uint32_t legend = 44;
-	struct cli_canvas c;
-	if (!(vmax > 0))
-		vmax = 1;
-	if (cli_canvas_init(&c, width, height + legend, bg) < 0) {
+	struct heat_rows h = { values, ctx, mask, width, height, vmax, NULL, { 0, 0, NULL } };
+	if (!(h.vmax > 0))
+		h.vmax = 1;
+	h.v = malloc(sizeof(double) * width);
+	if (!h.v || cli_canvas_init(&h.legend, width, legend, bg) < 0) {
+		free(h.v);
 		snprintf(err, errlen, "%s: out of memory", path);
 		return -1;
 	}
-	for (size_t i = 0; i < (size_t)width * height; i++) {
-		if (mask && !mask[i])
-			memcpy(c.rgb + 3 * i, off, 3);
-		else
-			cli_colormap(values[i] / vmax, c.rgb + 3 * i);
-	}
-	/* colour bar: left 60% of the width, ticks at 0, 1/4 .. 1 */
-	int bx = 8, bw = (int)(width * 6 / 10) - 16, by = (int)height + 6;
+	/* colour bar: left 60% of the width, ticks at 0, 1/4 .. 1; the legend
+	 * canvas starts at image row `height` */
+	struct cli_canvas *c = &h.legend;
+	int bx = 8, bw = (int)(width * 6 / 10) - 16, by = 6;
 	if (bw < 40)
 		bw = 40;
 	for (int i = 0; i < bw; i++) {
 		uint8_t col[3];
 		cli_colormap((double)i / (bw - 1), col);
-		cli_canvas_rect(&c, bx + i, by, 1, 12, col);
+		cli_canvas_rect(c, bx + i, by, 1, 12, col);
 	}
 	for (int k = 0; k <= 4; k++) {
 		char t[32];
 		int tx = bx + (bw - 1) * k / 4;
-		format_tick(vmax * k / 4, t, sizeof(t));
-		cli_canvas_rect(&c, tx, by + 12, 1, 4, ink);
+		format_tick(h.vmax * k / 4, t, sizeof(t));
+		cli_canvas_rect(c, tx, by + 12, 1, 4, ink);
 		int tw = (int)strlen(t) * 6 - 1;
 		int lx = k == 0 ? tx : k == 4 ? tx - tw + 1 : tx - tw / 2;
-		cli_canvas_text(&c, lx, by + 18, 1, t, ink);
+		cli_canvas_text(c, lx, by + 18, 1, t, ink);
 	}
-	cli_canvas_text(&c, bx + bw + 12, by + 2, 1, title, ink);
-	int rc = cli_png_write(path, c.rgb, c.width, c.height, 3, err, errlen);
-	cli_canvas_free(&c);
+	cli_canvas_text(c, bx + bw + 12, by + 2, 1, title, ink);
+	int rc = cli_png_write_rows(path, width, height + legend, 3, heat_row, &h, err, errlen);
+	cli_canvas_free(c);
+	free(h.v);
 	return rc;
 }

@@ -29,12 +29,17 @@ void cli_canvas_blit(struct cli_canvas *c, int x, int y, const uint8_t *src, uin
 /* Colour of t in [0, 1] (dark blue - purple - orange - yellow). */
 void cli_colormap(double t, uint8_t rgb[3]);
 
+/* Fills vals[0 .. width-1] with row y of a heat map's values. */
+typedef void (*cli_heat_row_fn)(void *ctx, uint32_t y, double *vals);
+
 /*
- * Writes a heat map PNG: values[i] (width * height) mapped from [0, vmax] to
- * the colour map where mask[i] is set (grey elsewhere), with a colour bar and
- * tick labels below, and a title. Returns 0 or -1 with err.
+ * Writes a heat map PNG: the values (row by row from `values`) mapped from
+ * [0, vmax] to the colour map where mask[i] is set (grey elsewhere), with a
+ * colour bar and tick labels below, and a title. Streams the file: it holds
+ * a row of values and the legend (width x 44), nothing screen-sized.
+ * Returns 0 or -1 with err.
  */
-int cli_heatmap_write(const char *path, const double *values, const uint8_t *mask,
+int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const uint8_t *mask,
 		      uint32_t width, uint32_t height, double vmax, const char *title,
 		      char *err, size_t errlen);
 

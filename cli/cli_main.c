@@ -297,42 +297,68 @@ static void ideal_job(struct render_job *j)
 	j->opts.no_memory = true;
 }
 
+/* Row sources of the heat maps: values computed a row at a time from the
+ * results, so no map holds a screen-sized array. */
+struct error_rows {
+	const struct cli_sim_result *a, *ref;
+};
+
+/* max channel |a - ref| of pixel i, 8-bit units */
+static int max_channel_error(const struct error_rows *e, size_t i)
+{
+	int m = 0;
+	for (int c = 0; c < 3; c++) {
+		int d = abs((int)e->a->image[3 * i + c] - (int)e->ref->image[3 * i + c]);
+		m = d > m ? d : m;
+	}
+	return m;
+}
+
+static void error_row(void *ctx, uint32_t y, double *v)
+{
+	const struct error_rows *e = ctx;
+	size_t i0 = (size_t)y * e->a->width;
+	for (uint32_t x = 0; x < e->a->width; x++)
+		v[x] = max_channel_error(e, i0 + x);
+}
+
 /* |error| heat map: max channel difference, scaled to its 99.5th percentile. */
 static int write_error_map(const char *path, const struct cli_sim_result *a,
 			   const struct cli_sim_result *ref, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
-	double *v = malloc(sizeof(double) * np);
+	struct error_rows e = { a, ref };
 	uint64_t hist[256] = { 0 }, count = 0;
-	if (!v) {
-		snprintf(msg, n, "%s: out of memory", path);
-		return -1;
-	}
 	for (size_t i = 0; i < np; i++) {
-		int m = 0;
-		for (int c = 0; c < 3; c++) {
-			int d = abs((int)a->image[3 * i + c] - (int)ref->image[3 * i + c]);
-			m = d > m ? d : m;
-		}
-		v[i] = m;
 		if (ref->mask[i]) {
-			hist[m]++;
+			hist[max_channel_error(&e, i)]++;
 			count++;
 		}
 	}
 	int vmax = 1;
 	uint64_t cum = 0;
-	for (int e = 0; e < 256; e++) {
-		cum += hist[e];
+	for (int v = 0; v < 256; v++) {
+		cum += hist[v];
 		if (cum * 1000 >= count * 995) {
-			vmax = e > vmax ? e : vmax;
+			vmax = v > vmax ? v : vmax;
 			break;
 		}
 	}
-	int rc = cli_heatmap_write(path, v, ref->mask, a->width, a->height, vmax,
-				   "|ERROR| VS REFERENCE (8-BIT, MAX CHANNEL)", msg, n);
-	free(v);
-	return rc;
+	return cli_heatmap_write(path, error_row, &e, ref->mask, a->width, a->height, vmax,
+				 "|ERROR| VS REFERENCE (8-BIT, MAX CHANNEL)", msg, n);
+}
+
+struct count_rows {
+	const uint32_t *count;
+	uint32_t width;
+};
+
+static void count_row(void *ctx, uint32_t y, double *v)
+{
+	const struct count_rows *c = ctx;
+	const uint32_t *row = c->count + (size_t)y * c->width;
+	for (uint32_t x = 0; x < c->width; x++)
+		v[x] = row[x];
 }
 
 /* A per-pixel count as a heat map, colour bar to the maximum. */
@@ -340,18 +366,11 @@ static int write_count_map(const char *path, const struct cli_sim_result *a,
 			   const uint32_t *count, const char *label, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
-	double *v = malloc(sizeof(double) * np), vmax = 1;
-	if (!v) {
-		snprintf(msg, n, "%s: out of memory", path);
-		return -1;
-	}
-	for (size_t i = 0; i < np; i++) {
-		v[i] = count[i];
-		vmax = v[i] > vmax ? v[i] : vmax;
-	}
-	int rc = cli_heatmap_write(path, v, a->mask, a->width, a->height, vmax, label, msg, n);
-	free(v);
-	return rc;
+	double vmax = 1;
+	for (size_t i = 0; i < np; i++)
+		vmax = count[i] > vmax ? count[i] : vmax;
+	struct count_rows c = { count, a->width };
+	return cli_heatmap_write(path, count_row, &c, a->mask, a->width, a->height, vmax, label, msg, n);
 }
 
 static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
@@ -538,8 +557,10 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		res->timing.efficiency = res->timing.r.cycles ?
 			(double)pr->timing.r.cycles / (double)res->timing.r.cycles : 0.0;
 	}
-	if (njobs == 2)
-		cli_sim_quality(res, ref);
+	if (njobs == 2 && cli_sim_quality(res, ref) < 0) {
+		fprintf(err, "tmusim: interrupted\n");
+		goto out_free_image;
+	}
 	static const char *const files[] = { "image.png", "reference.png", "error.png",
 					     "workload.png", "misses.png", "latency.png",
 					     "report.txt", "report.json" };
@@ -712,8 +733,12 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			goto out_free;
 		}
 	}
-	for (size_t i = 1; i <= n; i++)
-		cli_sim_quality(&res[i], &res[0]);
+	for (size_t i = 1; i <= n; i++) {
+		if (cli_sim_quality(&res[i], &res[0]) < 0) {
+			fprintf(err, "tmusim: interrupted\n");
+			goto out_free;
+		}
+	}
 
 	struct cli_output csv;
 	if (cli_output_join(path, sizeof(path), cfg.out.dir, "compare.csv") < 0 ||

@@ -69,8 +69,46 @@ static void chunk(FILE *f, const char *type, const uint8_t *data, size_t n)
 	fwrite(c, 1, 4, f);
 }
 
-int cli_png_write(const char *path, const uint8_t *pixels, uint32_t width,
-		  uint32_t height, unsigned channels, char *err, size_t errlen)
+/* A stored-block zlib stream written straight to the file, one row at a
+ * time: the stream's length is known up front (2 + raw + 5 per block + 4),
+ * so the IDAT chunk's header is written first and its CRC-32 and the
+ * Adler-32 are kept running; nothing image-sized is held. */
+struct zstream {
+	FILE *f;
+	uint32_t crc, adler;
+	size_t raw, off;             /* filtered bytes in all, and so far */
+	size_t block_left;           /* bytes left in the current stored block */
+};
+
+static void z_put(struct zstream *z, const uint8_t *p, size_t n)
+{
+	fwrite(p, 1, n, z->f);
+	z->crc = cli_crc32(z->crc, p, n);
+}
+
+/* Appends filtered bytes: block headers where a block starts. */
+static void z_data(struct zstream *z, const uint8_t *p, size_t n)
+{
+	while (n) {
+		if (!z->block_left) {
+			size_t m = z->raw - z->off < 65535 ? z->raw - z->off : 65535;
+			uint8_t h[5] = { (uint8_t)(z->off + m == z->raw), /* BFINAL, BTYPE 00 */
+					 (uint8_t)m, (uint8_t)(m >> 8), (uint8_t)~m, (uint8_t)(~m >> 8) };
+			z_put(z, h, 5);
+			z->block_left = m;
+		}
+		size_t k = n < z->block_left ? n : z->block_left;
+		z_put(z, p, k);
+		z->adler = cli_adler32(z->adler, p, k);
+		z->off += k;
+		z->block_left -= k;
+		p += k;
+		n -= k;
+	}
+}
+
+int cli_png_write_rows(const char *path, uint32_t width, uint32_t height, unsigned channels,
+		       cli_png_row_fn row_fn, void *ctx, char *err, size_t errlen)
 {
 	if (width == 0 || height == 0 || (channels != 1 && channels != 3)) {
 		snprintf(err, errlen, "%s: bad image shape %ux%u x %u", path, width, height, channels);
@@ -78,44 +116,21 @@ int cli_png_write(const char *path, const uint8_t *pixels, uint32_t width,
 	}
 	size_t row = (size_t)width * channels + 1;
 	size_t raw = row * height;
-	size_t nblocks = raw / 65535 + 1;
-	size_t zlen = 2 + raw + 5 * nblocks + 4;
-	uint8_t *z = malloc(zlen);
-	uint8_t *filtered = malloc(raw);
-	if (!z || !filtered) {
-		free(z);
-		free(filtered);
-		snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, width, height);
+	size_t nblocks = (raw + 65534) / 65535;
+	uint64_t zlen = 2 + (uint64_t)raw + 5 * (uint64_t)nblocks + 4;
+	if (zlen > 0x7fffffffu) {
+		snprintf(err, errlen, "%s: a %ux%u image is beyond a PNG chunk (%llu bytes, limit 2^31 - 1)",
+			 path, width, height, (unsigned long long)zlen);
 		return -1;
 	}
-	for (uint32_t y = 0; y < height; y++) {
-		filtered[y * row] = 0;   /* filter type None */
-		memcpy(filtered + y * row + 1, pixels + (size_t)y * width * channels, row - 1);
+	uint8_t *buf = malloc(row);
+	if (!buf) {
+		snprintf(err, errlen, "%s: out of memory for a %ux%u image row", path, width, height);
+		return -1;
 	}
-	size_t zp = 0;
-	z[zp++] = 0x78;              /* CM 8, CINFO 7 (32 KB window) */
-	z[zp++] = 0x01;              /* FLEVEL 0, FCHECK: 0x7801 % 31 == 0 */
-	for (size_t off = 0; off < raw || off == 0; ) {
-		size_t n = raw - off < 65535 ? raw - off : 65535;
-		int last = off + n == raw;
-		z[zp++] = (uint8_t)last; /* BFINAL, BTYPE 00 */
-		z[zp++] = (uint8_t)n;
-		z[zp++] = (uint8_t)(n >> 8);
-		z[zp++] = (uint8_t)~n;
-		z[zp++] = (uint8_t)(~n >> 8);
-		memcpy(z + zp, filtered + off, n);
-		zp += n;
-		off += n;
-		if (last)
-			break;
-	}
-	be32(z + zp, cli_adler32(1, filtered, raw));
-	zp += 4;
-	free(filtered);
-
 	struct cli_output out;
 	if (cli_output_open(&out, path, err, errlen) < 0) {
-		free(z);
+		free(buf);
 		return -1;
 	}
 	static const uint8_t sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
@@ -129,8 +144,45 @@ int cli_png_write(const char *path, const uint8_t *pixels, uint32_t width,
 	chunk(out.f, "IHDR", ihdr, 13);
 	static const uint8_t srgb_intent[1] = { 0 };  /* values are sRGB-encoded */
 	chunk(out.f, "sRGB", srgb_intent, 1);
-	chunk(out.f, "IDAT", z, zp);
+
+	uint8_t hdr[8];
+	be32(hdr, (uint32_t)zlen);
+	memcpy(hdr + 4, "IDAT", 4);
+	fwrite(hdr, 1, 8, out.f);
+	struct zstream z = { out.f, cli_crc32(0, hdr + 4, 4), 1, raw, 0, 0 };
+	static const uint8_t zhdr[2] = { 0x78, 0x01 };  /* CM 8, CINFO 7; FLEVEL 0, 0x7801 % 31 == 0 */
+	z_put(&z, zhdr, 2);
+	for (uint32_t y = 0; y < height; y++) {
+		if (cli_interrupted())
+			break;   /* the commit below refuses and removes the file */
+		buf[0] = 0;   /* filter type None */
+		row_fn(ctx, y, buf + 1);
+		z_data(&z, buf, row);
+	}
+	free(buf);
+	uint8_t a[4], c[4];
+	be32(a, z.adler);
+	z_put(&z, a, 4);
+	be32(c, z.crc);
+	fwrite(c, 1, 4, out.f);
 	chunk(out.f, "IEND", NULL, 0);
-	free(z);
 	return cli_output_commit(&out, err, errlen);
+}
+
+struct plain_rows {
+	const uint8_t *pixels;
+	size_t stride;
+};
+
+static void plain_row(void *ctx, uint32_t y, uint8_t *row)
+{
+	const struct plain_rows *p = ctx;
+	memcpy(row, p->pixels + (size_t)y * p->stride, p->stride);
+}
+
+int cli_png_write(const char *path, const uint8_t *pixels, uint32_t width,
+		  uint32_t height, unsigned channels, char *err, size_t errlen)
+{
+	struct plain_rows p = { pixels, (size_t)width * channels };
+	return cli_png_write_rows(path, width, height, channels, plain_row, &p, err, errlen);
 }

@@ -3,7 +3,9 @@
  * per row, the zlib stream made of stored (uncompressed) deflate blocks with
  * its Adler-32, and a CRC-32 on every chunk (PNG spec, RFC 1950, RFC 1951).
  * Stored blocks make writing fast and the format trivially checkable; the
- * price is file size (width * height * channels bytes plus ~0.1%).
+ * price is file size (width * height * channels bytes plus ~0.1%). The file
+ * is streamed row by row: the writer holds one row, never the image, and
+ * stops at the next row once SIGINT/SIGTERM is seen (nothing is committed).
  */
 #ifndef CLI_PNG_H
 #define CLI_PNG_H
@@ -21,5 +23,12 @@ uint32_t cli_adler32(uint32_t a, const uint8_t *p, size_t n);
  */
 int cli_png_write(const char *path, const uint8_t *pixels, uint32_t width,
 		  uint32_t height, unsigned channels, char *err, size_t errlen);
+
+/* Fills row y (width * channels bytes), rows asked for top first. */
+typedef void (*cli_png_row_fn)(void *ctx, uint32_t y, uint8_t *row);
+/* The same file with the rows produced on demand (cli_png_write is this with
+ * a copy from pixels): the same bytes for the same rows. */
+int cli_png_write_rows(const char *path, uint32_t width, uint32_t height, unsigned channels,
+		       cli_png_row_fn row, void *ctx, char *err, size_t errlen);
 
 #endif

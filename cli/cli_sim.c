@@ -237,7 +237,7 @@ struct sim {
 /* The next request of the run: 1, 0 at the end, -1 (err written). */
 static int sim_next(struct sim *s, struct trace_record *rec)
 {
-	if ((++s->polls & 1023) == 0 && cli_interrupted()) {
+	if ((++s->polls & 63) == 0 && cli_interrupted()) {
 		snprintf(s->err, s->errlen, "interrupted");
 		s->failed = true;
 		return -1;
@@ -584,18 +584,26 @@ void cli_sim_result_free(struct cli_sim_result *res)
 	res->work = NULL;
 }
 
-void cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
+static bool stop_on_signal(void *ctx)
+{
+	(void)ctx;
+	return cli_interrupted();
+}
+
+int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
 {
 	res->quality.valid = true;
 	res->quality.mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
 	res->quality.psnr_db = tmu_quality_psnr(res->quality.mse);
-	res->quality.ssim = tmu_quality_ssim(res->image, ref->image, ref->mask, res->width, res->height);
+	res->quality.ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
+						  res->height, stop_on_signal, NULL);
 	uint64_t n = 0;
 	for (size_t i = 0; i < (size_t)res->width * res->height; i++)
 		n += ref->hi_mask[i];
 	res->quality.hi_pixels = n;
 	res->quality.hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
 	res->quality.hi_psnr_db = tmu_quality_psnr(res->quality.hi_mse);
-	res->quality.hi_ssim = n ? tmu_quality_ssim(res->image, ref->image, ref->hi_mask, res->width,
-						    res->height) : 1.0;
+	res->quality.hi_ssim = n ? tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
+							 res->height, stop_on_signal, NULL) : 1.0;
+	return cli_interrupted() ? -1 : 0;
 }

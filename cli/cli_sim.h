@@ -102,8 +102,9 @@ int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *s
 int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
 		     const struct tmu_texture *tex, const struct cli_sim_opts *opts,
 		     struct cli_sim_result *res, char *err, size_t errlen);
-/* Fills res->quality against a reference result of the same scene. */
-void cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref);
+/* Fills res->quality against a reference result of the same scene. Returns
+ * -1 if SIGINT/SIGTERM stopped it (the figures are then meaningless), else 0. */
+int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref);
 void cli_sim_result_free(struct cli_sim_result *res);
 
 #endif

@@ -396,8 +396,10 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 		goto out;
 	if (cli_sim_run(cfg, NULL, tex, res, msg, n) < 0)
 		goto out;
-	if (w->point_ref[p] != SIZE_MAX)
-		cli_sim_quality(res, &w->refs[w->point_ref[p]]);
+	if (w->point_ref[p] != SIZE_MAX && cli_sim_quality(res, &w->refs[w->point_ref[p]]) < 0) {
+		snprintf(msg, n, "interrupted");
+		goto out;
+	}
 	if (cfg->timing.mode == CLI_MODE_TIMED && cfg->timing.efficiency) {
 		/* as run does: the same point with a perfect memory */
 		struct cli_sim_result *pr = calloc(1, sizeof(*pr));

@@ -174,3 +174,104 @@ TEST(compare_writes_table_csv_and_contact_sheet)
 	CHECK_EQ(rc, 2);
 	CHECK_CONTAINS(err, "--filters: bad list");
 }
+
+/* SSIM as it was computed before the strip-wise passes: whole-image luma and
+ * whole-image horizontal sums (56 bytes per pixel). Kept here as the
+ * definition the strip-wise version must reproduce bit for bit. */
+static double ssim_whole_image(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+			       uint32_t width, uint32_t height)
+{
+	enum { R = 5, W = 2 * R + 1 };
+	if (width < W || height < W)
+		return -2;
+	double g[W], gs = 0;
+	for (int i = 0; i < W; i++) {
+		g[i] = exp(-(double)((i - R) * (i - R)) / (2 * 1.5 * 1.5));
+		gs += g[i];
+	}
+	for (int i = 0; i < W; i++)
+		g[i] /= gs;
+	size_t n = (size_t)width * height;
+	double *x = malloc(sizeof(double) * n * 2), *h = malloc(sizeof(double) * n * 5);
+	double *y = x + n;
+	for (size_t i = 0; i < n; i++) {
+		x[i] = 0.2126 * a[3 * i] + 0.7152 * a[3 * i + 1] + 0.0722 * a[3 * i + 2];
+		y[i] = 0.2126 * b[3 * i] + 0.7152 * b[3 * i + 1] + 0.0722 * b[3 * i + 2];
+	}
+	for (uint32_t r = 0; r < height; r++)
+		for (uint32_t c = R; c + R < width; c++) {
+			double s[5] = { 0, 0, 0, 0, 0 };
+			for (int k = -R; k <= R; k++) {
+				size_t i = (size_t)r * width + c + k;
+				double w = g[k + R];
+				s[0] += w * x[i];
+				s[1] += w * y[i];
+				s[2] += w * x[i] * x[i];
+				s[3] += w * y[i] * y[i];
+				s[4] += w * x[i] * y[i];
+			}
+			for (int m = 0; m < 5; m++)
+				h[m * n + (size_t)r * width + c] = s[m];
+		}
+	const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+	double total = 0;
+	uint64_t count = 0;
+	for (uint32_t r = R; r + R < height; r++)
+		for (uint32_t c = R; c + R < width; c++) {
+			size_t centre = (size_t)r * width + c;
+			if (mask && !mask[centre])
+				continue;
+			double s[5] = { 0, 0, 0, 0, 0 };
+			for (int k = -R; k <= R; k++)
+				for (int m = 0; m < 5; m++)
+					s[m] += g[k + R] * h[m * n + centre + (ptrdiff_t)k * width];
+			double mx = s[0], my = s[1];
+			double vx = s[2] - mx * mx, vy = s[3] - my * my, cov = s[4] - mx * my;
+			total += ((2 * mx * my + c1) * (2 * cov + c2)) /
+				 ((mx * mx + my * my + c1) * (vx + vy + c2));
+			count++;
+		}
+	free(x);
+	free(h);
+	return count ? total / count : -2;
+}
+
+static bool stop_at_third_row(void *ctx)
+{
+	return ++*(int *)ctx >= 3;
+}
+
+TEST(ssim_strips_equal_whole_image_bit_for_bit)
+{
+	static const uint32_t sizes[][2] = { { 11, 11 }, { 11, 30 }, { 40, 11 }, { 12, 13 },
+					     { 97, 61 }, { 256, 23 }, { 10, 50 }, { 50, 10 } };
+	uint32_t seed = 12345;
+	for (size_t k = 0; k < sizeof(sizes) / sizeof(sizes[0]); k++) {
+		uint32_t w = sizes[k][0], h = sizes[k][1];
+		size_t n = (size_t)w * h;
+		uint8_t *a = malloc(3 * n), *b = malloc(3 * n), *mask = malloc(n);
+		for (size_t i = 0; i < 3 * n; i++) {
+			seed = seed * 1664525u + 1013904223u;
+			a[i] = (uint8_t)(seed >> 24);
+			/* b: a plus noise of a few units, like a filtered image */
+			b[i] = (uint8_t)(a[i] + (int)((seed >> 8) & 7) - 3);
+		}
+		for (size_t i = 0; i < n; i++) {
+			seed = seed * 1664525u + 1013904223u;
+			mask[i] = (seed >> 20) % 3 != 0;
+		}
+		for (int m = 0; m < 2; m++) {
+			const uint8_t *mk = m ? mask : NULL;
+			double want = ssim_whole_image(a, b, mk, w, h);
+			double got = tmu_quality_ssim(a, b, mk, w, h);
+			if (!CHECK(memcmp(&want, &got, sizeof(got)) == 0))
+				fprintf(stderr, "  %ux%u mask %d: %.17g against %.17g\n", w, h, m, got, want);
+		}
+		int calls = 0;
+		if (w >= 11 && h >= 11)
+			CHECK(tmu_quality_ssim_stop(a, b, NULL, w, h, stop_at_third_row, &calls) == -3);
+		free(a);
+		free(b);
+		free(mask);
+	}
+}

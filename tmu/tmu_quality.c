@@ -38,6 +38,12 @@ static double luma(const uint8_t *p)
 double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 			uint32_t width, uint32_t height)
 {
+	return tmu_quality_ssim_stop(a, b, mask, width, height, NULL, NULL);
+}
+
+double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+			     uint32_t width, uint32_t height, bool (*stop)(void *), void *ctx)
+{
 	enum { R = 5, W = 2 * R + 1 };
 	if (width < W || height < W)
 		return -2;
@@ -48,25 +54,40 @@ double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 	}
 	for (int i = 0; i < W; i++)
 		g[i] /= gs;
-	size_t n = (size_t)width * height;
-	/* separable sums of x, y, x^2, y^2, xy: horizontal pass into h[5] */
-	double *x = malloc(sizeof(double) * n * 2);
-	double *h = malloc(sizeof(double) * n * 5);
+	/* Separable sums of x, y, x^2, y^2, xy. The horizontal pass of a row
+	 * needs only that row's luma; the vertical pass of centre row r needs
+	 * the horizontal sums of rows r - R .. r + R. So the horizontal sums
+	 * live in a ring of W rows (row k in slot k % W) and memory grows with
+	 * the width only; every value and the order of every sum are those of
+	 * the whole-image passes, so the result is bit-identical to them. */
+	size_t wd = width;
+	double *x = malloc(sizeof(double) * wd * 2);
+	double *h = malloc(sizeof(double) * wd * 5 * W);
 	if (!x || !h) {
 		free(x);
 		free(h);
 		return -2;
 	}
-	double *y = x + n;
-	for (size_t i = 0; i < n; i++) {
-		x[i] = luma(a + 3 * i);
-		y[i] = luma(b + 3 * i);
-	}
+	double *y = x + wd;
+	const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+	double total = 0;
+	uint64_t count = 0;
 	for (uint32_t r = 0; r < height; r++) {
+		if (stop && stop(ctx)) {
+			free(x);
+			free(h);
+			return -3;
+		}
+		for (size_t c = 0; c < wd; c++) {
+			size_t i = (size_t)r * wd + c;
+			x[c] = luma(a + 3 * i);
+			y[c] = luma(b + 3 * i);
+		}
+		double *hr = h + (size_t)(r % W) * 5 * wd;   /* slot of row r: [m][c] */
 		for (uint32_t c = R; c + R < width; c++) {
 			double s[5] = { 0, 0, 0, 0, 0 };
 			for (int k = -R; k <= R; k++) {
-				size_t i = (size_t)r * width + c + k;
+				size_t i = c + k;
 				double w = g[k + R];
 				s[0] += w * x[i];
 				s[1] += w * y[i];
@@ -75,21 +96,21 @@ double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 				s[4] += w * x[i] * y[i];
 			}
 			for (int m = 0; m < 5; m++)
-				h[m * n + (size_t)r * width + c] = s[m];
+				hr[m * wd + c] = s[m];
 		}
-	}
-	const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
-	double total = 0;
-	uint64_t count = 0;
-	for (uint32_t r = R; r + R < height; r++) {
+		if (r < 2 * R)
+			continue;
+		uint32_t rc = r - R;   /* the centre row whose window is now complete */
 		for (uint32_t c = R; c + R < width; c++) {
-			size_t centre = (size_t)r * width + c;
+			size_t centre = (size_t)rc * wd + c;
 			if (mask && !mask[centre])
 				continue;
 			double s[5] = { 0, 0, 0, 0, 0 };
-			for (int k = -R; k <= R; k++)
+			for (int k = -R; k <= R; k++) {
+				const double *hk = h + (size_t)((rc + k) % W) * 5 * wd + c;
 				for (int m = 0; m < 5; m++)
-					s[m] += g[k + R] * h[m * n + centre + (ptrdiff_t)k * width];
+					s[m] += g[k + R] * hk[m * wd];
+			}
 			double mx = s[0], my = s[1];
 			double vx = s[2] - mx * mx, vy = s[3] - my * my, cov = s[4] - mx * my;
 			total += ((2 * mx * my + c1) * (2 * cov + c2)) /

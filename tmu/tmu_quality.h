@@ -12,6 +12,7 @@
 #ifndef TMU_QUALITY_H
 #define TMU_QUALITY_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -28,6 +29,11 @@ double tmu_quality_psnr(double mse);
  * on allocation failure. */
 double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 			uint32_t width, uint32_t height);
+/* The same, calling stop(ctx) once a row and returning -3 as soon as it says
+ * true (stop may be NULL). Memory: a row of luma and a ring of 11 rows of
+ * window sums, 57 doubles (456 B) per column, nothing per pixel; the value is bit-identical to whole-image passes. */
+double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
+			     uint32_t width, uint32_t height, bool (*stop)(void *), void *ctx);
 
 /*
  * The supersampled reference of one request: a Gaussian pixel filter
