@@ -15,6 +15,7 @@
 #include "cli_report.h"
 #include "cli_sim.h"
 #include "cli_html.h"
+#include "cli_memory.h"
 #include "cli_svg.h"
 #include "cli_sweep.h"
 #include "cli_trace.h"
@@ -78,6 +79,9 @@ static void usage(FILE *f)
 		"  --html                 also write a self-contained index.html\n"
 		"  -j N                   run, compare: render threads (1..8, default 2); outputs\n"
 		"                         are the same whatever N\n"
+		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
+		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
+		"                         default half the physical memory)\n"
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
 		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
@@ -247,6 +251,21 @@ static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, FILE *
 		return NULL;
 	}
 	return tex;
+}
+
+/* The peak-memory estimate of run/replay (n_filters 0) or compare against
+ * --max-memory, before anything screen- or texture-sized is allocated. */
+static int check_memory(const struct cli_config *cfg, unsigned threads, size_t n_filters,
+			uint64_t limit, FILE *err)
+{
+	char msg[2048];
+	struct cli_mem_estimate e;
+	cli_mem_estimate_run(&e, cfg, threads, n_filters);
+	if (cli_mem_check(&e, limit, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	return 0;
 }
 
 /* One render job for a worker thread. */
@@ -504,14 +523,16 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	int nargs;
 	struct run_exports x = { 0 };
 	unsigned threads;
+	uint64_t max_memory;
 	int rc = take_export_flags(argc, argv, args, &nargs, &x, err);
-	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0)
+	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
+	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
 	struct cli_config base;
 	if (trace_path && (rc = cli_trace_base_config(trace_path, &base, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
-	if (rc)
+	if (rc || (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
 		return rc;
 	char msg[1400], path[CLI_PATH_MAX + 64];
 	double t0 = now_seconds();
@@ -678,8 +699,9 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	struct cli_config cfg;
 	int quiet = 0;
 	unsigned threads;
+	uint64_t max_memory;
 	int rc = take_threads(&nargs, args, &threads, err);
-	if (rc)
+	if (rc || (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, NULL, &cfg, &quiet, err);
 	if (rc)
@@ -707,6 +729,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		n++;
 		p += len + (comma ? 1 : 0);
 	}
+	if ((rc = check_memory(&cfg, threads, n, max_memory, err)) != 0)
+		return rc;
 	double t0 = now_seconds();
 	struct tmu_texture *tex = load_and_prepare(&cfg, err);
 	if (!tex)

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli_html.h"
+#include "cli_memory.h"
 #include "cli_output.h"
 #include "cli_report.h"
 #include "cli_sim.h"
@@ -574,11 +575,58 @@ static int emit_jobs(const struct sweep *s, const char *file, const char *argv0,
 	return 0;
 }
 
-int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
+/* The sweep's peak-memory estimate against --max-memory: the references
+ * (grouped as the run groups them) and `threads` points at once. */
+static int sweep_check_memory(const struct sweep *s, unsigned threads, bool same_tex,
+			      uint64_t limit, FILE *err)
+{
+	size_t *ref_of = calloc(s->n_points, sizeof(*ref_of));
+	char (*keys)[2048] = calloc(s->n_points, sizeof(*keys));
+	int rc = 0;
+	if (!ref_of || !keys) {
+		fprintf(err, "tmusim: out of memory\n");
+		rc = EXIT_RUNTIME;
+		goto out;
+	}
+	size_t n_refs = 0;
+	for (size_t p = 0; p < s->n_points; p++) {
+		ref_of[p] = SIZE_MAX;
+		if (!s->cfg[p].quality.reference)
+			continue;
+		char key[2048];
+		ref_key(&s->cfg[p], key, sizeof(key));
+		size_t r = 0;
+		while (r < n_refs && strcmp(keys[r], key) != 0)
+			r++;
+		if (r == n_refs)
+			snprintf(keys[n_refs++], sizeof(keys[0]), "%s", key);
+		ref_of[p] = r;
+	}
+	struct cli_mem_estimate e;
+	char msg[2048];
+	cli_mem_estimate_sweep(&e, s->cfg, s->n_points, ref_of, n_refs, threads, same_tex);
+	if (cli_mem_check(&e, limit, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: sweep: %s\n", msg);
+		rc = EXIT_USAGE;
+	}
+out:
+	free(ref_of);
+	free(keys);
+	return rc;
+}
+
+int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 {
 	struct sweep *s = calloc(1, sizeof(*s));
-	char *args[256];
-	int nargs = 0, quiet = 0;
+	char *args[256], *argv[256];
+	int nargs = 0, quiet = 0, argc = 0;
+	uint64_t max_memory;
+	for (int i = 0; i < argc_in && argc < 256; i++)
+		argv[argc++] = argv_in[i];
+	if (cli_mem_take_flag(&argc, argv, &max_memory, err) != 0) {
+		free(s);
+		return EXIT_USAGE;
+	}
 	const char *filters = NULL, *jobs_file = NULL, *ymetric = "dram.bytes_per_pixel";
 	long threads = sysconf(_SC_NPROCESSORS_ONLN);
 	int rc = EXIT_USAGE;
@@ -709,6 +757,12 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 			goto out;
 		}
 	}
+	bool same_tex = true;
+	for (size_t k = 0; k < s->n_keys; k++)
+		same_tex &= strncmp(s->key[k], "texture.", 8) != 0;
+	if (!jobs_file && (rc = sweep_check_memory(s, (unsigned)threads, same_tex, max_memory, err)) != 0)
+		goto out;
+	rc = EXIT_USAGE;
 	if (cli_output_make_dir(s->dir, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: out.dir: %s\n", msg);
 		goto out;
@@ -721,9 +775,6 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 	}
 	/* the texture: shared when no point changes it */
 	struct work w = { .s = s, .err = err, .tty = isatty(fileno(err)), .t0 = now_s() };
-	bool same_tex = true;
-	for (size_t k = 0; k < s->n_keys; k++)
-		same_tex &= strncmp(s->key[k], "texture.", 8) != 0;
 	struct tmu_texture *tex = NULL;
 	if (same_tex) {
 		tex = cli_texture_load(&s->base.texture, msg, sizeof(msg));

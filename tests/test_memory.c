@@ -1,0 +1,177 @@
+/* test_memory.c — --max-memory: the estimate stops a run before anything
+ * screen-sized is allocated, and it bounds the peak memory measured on child
+ * runs; the strip-wise passes make memory grow by a few bytes per pixel. */
+/* wait4: a child's own rusage */
+#define _DEFAULT_SOURCE
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli_config.h"
+#include "cli_memory.h"
+#include "cli_trace.h"
+#include "test.h"
+
+static char out[1 << 14], err[1 << 14];
+
+/* Sanitizer builds hold shadow memory and quarantines: peak RSS says
+ * nothing about the program's own allocations there. */
+#if defined(__SANITIZE_ADDRESS__)
+#define UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UNDER_ASAN 1
+#endif
+#endif
+#ifndef UNDER_ASAN
+#define UNDER_ASAN 0
+#endif
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+TEST(max_memory_sizes_parse)
+{
+	uint64_t b = 0;
+	CHECK(cli_mem_parse_size("512M", &b) == 0 && b == 512ull << 20);
+	CHECK(cli_mem_parse_size("4G", &b) == 0 && b == 4ull << 30);
+	CHECK(cli_mem_parse_size("1.5GiB", &b) == 0 && b == 3ull << 29);
+	CHECK(cli_mem_parse_size("64k", &b) == 0 && b == 65536);
+	CHECK(cli_mem_parse_size("123456", &b) == 0 && b == 123456);
+	CHECK(cli_mem_parse_size("2TB", &b) == 0 && b == 2ull << 40);
+	CHECK(cli_mem_parse_size("0", &b) < 0);
+	CHECK(cli_mem_parse_size("-1G", &b) < 0);
+	CHECK(cli_mem_parse_size("G", &b) < 0);
+	CHECK(cli_mem_parse_size("4X", &b) < 0);
+	CHECK(cli_mem_parse_size("", &b) < 0);
+	char s[32];
+	cli_mem_format(12ull << 30, s, sizeof(s));
+	CHECK(strcmp(s, "12.0 GiB") == 0);
+	/* the default is half the physical memory, never 0 */
+	CHECK(cli_mem_default_limit() >= (1ull << 20));
+}
+
+/* A one-record trace whose screen is 16384x16384 (trace import sizes it
+ * from the largest x and y) stops before any screen-sized allocation, at
+ * once, with the estimate and the sizes behind it; nothing is written. */
+TEST(max_memory_stops_a_huge_trace_screen_at_once)
+{
+	const char *dir = test_tmpdir("maxmem");
+	char csv[1100], trace[1100], od[1100];
+	snprintf(csv, sizeof(csv), "%s/one.csv", dir);
+	snprintf(trace, sizeof(trace), "%s/one.tmt", dir);
+	snprintf(od, sizeof(od), "%s/out", dir);
+	const char *rows = "x,y,s,t,dsdx,dtdx,dsdy,dtdy\n16383,16383,0.5,0.5,0.001,0,0,0.001\n";
+	CHECK(test_write_file(csv, rows, strlen(rows)));
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv", csv, "-o",
+			  trace, "--quiet", NULL);
+	if (!CHECK_EQ(rc, 0))
+		fprintf(stderr, "  stderr: %s\n", err);
+	double t0 = now_s();
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "replay", trace, "--max-memory", "256M",
+		      "--out", od, NULL);
+	double dt = now_s() - t0;
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "--max-memory: the estimated peak is more than the limit");
+	CHECK_CONTAINS(err, "screen 16384x16384 x 2 results (image 13 + reference 9 B/pixel) = 5.5 GiB");
+	CHECK_CONTAINS(err, "expected at most 256.0 MiB");
+	CHECK(strchr(err, '\n') == strrchr(err, '\n'));   /* one line */
+	CHECK(!test_file_exists(od));
+	/* nothing was allocated or rendered: a generous bound for a loaded
+	 * machine (the refusal takes milliseconds; a render takes a minute) */
+	CHECK(dt < 5.0);
+	/* the same screen given directly, to run, compare and sweep */
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "16384", "--height",
+		      "16384", "--max-memory=1G", "--out", od, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "screen 16384x16384 x 2 results");
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "8192", "--height",
+		      "8192", "--filters", "bilinear,me5", "--max-memory", "1G", "--out", od, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "screen 8192x8192 x 3 results (2 filters x 13 + reference 9 B/pixel)");
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--set", "l1.size_kb=1,4", "-j", "2",
+		      "--width", "8192", "--height", "8192", "--max-memory", "1G", "--out", od, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "sweep: --max-memory");
+	CHECK_CONTAINS(err, "2 points at once, the largest point 1: screen 8192x8192");
+	CHECK(!test_file_exists(od));
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--max-memory", "lots", "--out", od, NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, "--max-memory: bad size (got \"lots\"");
+	/* a run under its limit is unaffected */
+	rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "32", "--height", "24",
+		      "--max-memory", "512M", "--quiet", "--out", od, NULL);
+	CHECK_EQ(rc, 0);
+}
+
+/* Peak resident memory (bytes) of a child run of the tmusim binary; 0 if it
+ * failed. */
+static uint64_t child_peak_rss(const char *const *args)
+{
+	pid_t pid = fork();
+	if (pid < 0)
+		return 0;
+	if (pid == 0) {
+		freopen("/dev/null", "w", stdout);
+		freopen("/dev/null", "w", stderr);
+		execv(test_binary(), (char *const *)args);
+		_exit(127);
+	}
+	int status = 0;
+	struct rusage ru;
+	if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+		return 0;
+	return (uint64_t)ru.ru_maxrss * 1024;
+}
+
+/* The estimate of the configuration the same arguments give. */
+static uint64_t estimate_of(const char *const *args, int n)
+{
+	struct cli_config cfg;
+	int quiet = 0;
+	if (cli_parse_options(n, (char **)args, NULL, &cfg, &quiet, stderr) != 0)
+		return 0;
+	struct cli_mem_estimate e;
+	cli_mem_estimate_run(&e, &cfg, 2, 0);
+	return e.total;
+}
+
+/* Two runs of a fully textured scene (image, ideal reference, memory model,
+ * every heat map and PNG): the estimate is an upper bound of the measured
+ * peak and within a factor of 3 of it, and the peak grows by less than 40
+ * bytes per screen pixel (image 13 + reference 9 = 22 B are inherent; the
+ * whole-image SSIM, heat-map and PNG buffers made it 78). */
+TEST(memory_estimate_bounds_the_measured_peak)
+{
+	if (UNDER_ASAN) {
+		fprintf(stderr, "  (skipped under AddressSanitizer: its shadow memory is in the peak)\n");
+		return;
+	}
+	const char *dir = test_tmpdir("maxmem_rss");
+	char od[1100];
+	snprintf(od, sizeof(od), "%s/out", dir);
+	static const char *const sizes[2] = { "512", "1024" };
+	uint64_t rss[2], est[2];
+	for (int k = 0; k < 2; k++) {
+		const char *args[] = { "tmusim", "run", "--scene", "tunnel", "--filter", "bilinear",
+				       "--width", sizes[k], "--height", sizes[k], "--quiet", "--out", od, NULL };
+		rss[k] = child_peak_rss(args);
+		est[k] = estimate_of(args, 13);
+		if (!CHECK(rss[k] > 0) || !CHECK(est[k] > 0))
+			return;
+		if (!CHECK(est[k] >= rss[k]) || !CHECK(est[k] <= 3 * rss[k]))
+			fprintf(stderr, "  %sx%s: estimate %llu B, measured peak %llu B\n", sizes[k], sizes[k],
+				(unsigned long long)est[k], (unsigned long long)rss[k]);
+	}
+	double per_px = (double)(rss[1] - rss[0]) / (1024.0 * 1024 - 512.0 * 512);
+	if (!CHECK(rss[1] > rss[0] && per_px < 40))
+		fprintf(stderr, "  %.1f bytes per screen pixel\n", per_px);
+}
