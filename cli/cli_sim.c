@@ -523,8 +523,14 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 		snprintf(err, errlen, "out of memory for a %ux%u image", w, h);
 		goto out;
 	}
-	for (size_t i = 0; i < (size_t)w * h; i++)
-		memcpy(res->image + 3 * i, trace_scene_sky_rgb, 3);
+	for (uint32_t y = 0; y < h; y++) {
+		if (cli_interrupted()) {
+			snprintf(err, errlen, "interrupted");
+			goto out;
+		}
+		for (size_t i = (size_t)y * w; i < (size_t)(y + 1) * w; i++)
+			memcpy(res->image + 3 * i, trace_scene_sky_rgb, 3);
+	}
 	s.srgb = tmu_format_is_srgb(tex->format);
 	trace_scene_stream_start(&s.st, &cfg->scene, &cfg->raster, tex->width, tex->height);
 	if (opts && opts->trace_path) {
