@@ -15,6 +15,7 @@
 #include "cli_report.h"
 #include "cli_sim.h"
 #include "cli_html.h"
+#include "cli_memory.h"
 #include "cli_svg.h"
 #include "cli_sweep.h"
 #include "cli_trace.h"
@@ -78,6 +79,9 @@ static void usage(FILE *f)
 		"  --html                 also write a self-contained index.html\n"
 		"  -j N                   run, compare: render threads (1..8, default 2); outputs\n"
 		"                         are the same whatever N\n"
+		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
+		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
+		"                         default half the physical memory)\n"
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
 		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
@@ -262,6 +266,21 @@ static int commit_set(struct cli_outset *set, FILE *err)
 	return 0;
 }
 
+/* The peak-memory estimate of run/replay (n_filters 0) or compare against
+ * --max-memory, before anything screen- or texture-sized is allocated. */
+static int check_memory(const struct cli_config *cfg, unsigned threads, size_t n_filters,
+			uint64_t limit, FILE *err)
+{
+	char msg[2048];
+	struct cli_mem_estimate e;
+	cli_mem_estimate_run(&e, cfg, threads, n_filters);
+	if (cli_mem_check(&e, limit, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 /* One render job for a worker thread. */
 struct render_job {
 	const struct cli_config *cfg;
@@ -310,42 +329,68 @@ static void ideal_job(struct render_job *j)
 	j->opts.no_memory = true;
 }
 
+/* Row sources of the heat maps: values computed a row at a time from the
+ * results, so no map holds a screen-sized array. */
+struct error_rows {
+	const struct cli_sim_result *a, *ref;
+};
+
+/* max channel |a - ref| of pixel i, 8-bit units */
+static int max_channel_error(const struct error_rows *e, size_t i)
+{
+	int m = 0;
+	for (int c = 0; c < 3; c++) {
+		int d = abs((int)e->a->image[3 * i + c] - (int)e->ref->image[3 * i + c]);
+		m = d > m ? d : m;
+	}
+	return m;
+}
+
+static void error_row(void *ctx, uint32_t y, double *v)
+{
+	const struct error_rows *e = ctx;
+	size_t i0 = (size_t)y * e->a->width;
+	for (uint32_t x = 0; x < e->a->width; x++)
+		v[x] = max_channel_error(e, i0 + x);
+}
+
 /* |error| heat map: max channel difference, scaled to its 99.5th percentile. */
 static int write_error_map(const char *path, const struct cli_sim_result *a,
 			   const struct cli_sim_result *ref, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
-	double *v = malloc(sizeof(double) * np);
+	struct error_rows e = { a, ref };
 	uint64_t hist[256] = { 0 }, count = 0;
-	if (!v) {
-		snprintf(msg, n, "%s: out of memory", path);
-		return -1;
-	}
 	for (size_t i = 0; i < np; i++) {
-		int m = 0;
-		for (int c = 0; c < 3; c++) {
-			int d = abs((int)a->image[3 * i + c] - (int)ref->image[3 * i + c]);
-			m = d > m ? d : m;
-		}
-		v[i] = m;
 		if (ref->mask[i]) {
-			hist[m]++;
+			hist[max_channel_error(&e, i)]++;
 			count++;
 		}
 	}
 	int vmax = 1;
 	uint64_t cum = 0;
-	for (int e = 0; e < 256; e++) {
-		cum += hist[e];
+	for (int v = 0; v < 256; v++) {
+		cum += hist[v];
 		if (cum * 1000 >= count * 995) {
-			vmax = e > vmax ? e : vmax;
+			vmax = v > vmax ? v : vmax;
 			break;
 		}
 	}
-	int rc = cli_heatmap_write(path, v, ref->mask, a->width, a->height, vmax,
-				   "|ERROR| VS REFERENCE (8-BIT, MAX CHANNEL)", msg, n);
-	free(v);
-	return rc;
+	return cli_heatmap_write(path, error_row, &e, ref->mask, a->width, a->height, vmax,
+				 "|ERROR| VS REFERENCE (8-BIT, MAX CHANNEL)", msg, n);
+}
+
+struct count_rows {
+	const uint32_t *count;
+	uint32_t width;
+};
+
+static void count_row(void *ctx, uint32_t y, double *v)
+{
+	const struct count_rows *c = ctx;
+	const uint32_t *row = c->count + (size_t)y * c->width;
+	for (uint32_t x = 0; x < c->width; x++)
+		v[x] = row[x];
 }
 
 /* A per-pixel count as a heat map, colour bar to the maximum. */
@@ -353,18 +398,11 @@ static int write_count_map(const char *path, const struct cli_sim_result *a,
 			   const uint32_t *count, const char *label, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
-	double *v = malloc(sizeof(double) * np), vmax = 1;
-	if (!v) {
-		snprintf(msg, n, "%s: out of memory", path);
-		return -1;
-	}
-	for (size_t i = 0; i < np; i++) {
-		v[i] = count[i];
-		vmax = v[i] > vmax ? v[i] : vmax;
-	}
-	int rc = cli_heatmap_write(path, v, a->mask, a->width, a->height, vmax, label, msg, n);
-	free(v);
-	return rc;
+	double vmax = 1;
+	for (size_t i = 0; i < np; i++)
+		vmax = count[i] > vmax ? count[i] : vmax;
+	struct count_rows c = { count, a->width };
+	return cli_heatmap_write(path, count_row, &c, a->mask, a->width, a->height, vmax, label, msg, n);
 }
 
 static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
@@ -498,14 +536,16 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	int nargs;
 	struct run_exports x = { 0 };
 	unsigned threads;
+	uint64_t max_memory;
 	int rc = take_export_flags(argc, argv, args, &nargs, &x, err);
-	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0)
+	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
+	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
 	struct cli_config base;
 	if (trace_path && (rc = cli_trace_base_config(trace_path, &base, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
-	if (rc)
+	if (rc || (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
 		return rc;
 	char msg[1400], path[CLI_PATH_MAX + 128];
 	double t0 = now_seconds();
@@ -553,8 +593,10 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		res->timing.efficiency = res->timing.r.cycles ?
 			(double)pr->timing.r.cycles / (double)res->timing.r.cycles : 0.0;
 	}
-	if (njobs == 2)
-		cli_sim_quality(res, ref);
+	if (njobs == 2 && cli_sim_quality(res, ref) < 0) {
+		fprintf(err, "tmusim: interrupted\n");
+		goto out_free_image;
+	}
 	static const char *const files[] = { "image.png", "reference.png", "error.png",
 					     "workload.png", "misses.png", "latency.png",
 					     "report.txt", "report.json" };
@@ -678,8 +720,9 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	struct cli_config cfg;
 	int quiet = 0;
 	unsigned threads;
+	uint64_t max_memory;
 	int rc = take_threads(&nargs, args, &threads, err);
-	if (rc)
+	if (rc || (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, NULL, &cfg, &quiet, err);
 	if (rc)
@@ -707,6 +750,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		n++;
 		p += len + (comma ? 1 : 0);
 	}
+	if ((rc = check_memory(&cfg, threads, n, max_memory, err)) != 0)
+		return rc;
 	double t0 = now_seconds();
 	struct cli_outset set;
 	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
@@ -734,8 +779,12 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			goto out_free;
 		}
 	}
-	for (size_t i = 1; i <= n; i++)
-		cli_sim_quality(&res[i], &res[0]);
+	for (size_t i = 1; i <= n; i++) {
+		if (cli_sim_quality(&res[i], &res[0]) < 0) {
+			fprintf(err, "tmusim: interrupted\n");
+			goto out_free;
+		}
+	}
 
 	struct cli_output csv;
 	if (cli_outset_path(&set, "compare.csv", path, sizeof(path)) < 0 ||
