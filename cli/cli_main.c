@@ -1,6 +1,7 @@
 /* cli_main.c — commands, argument parsing, help. */
 #include "cli_main.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -852,6 +853,14 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 {
 	cli_signals_install();
 	int rc = dispatch(argc, argv, out, err);
+	/* every command's stdout text: a failed write (a full disk, a closed
+	 * pipe) is a failure of the command, not a silent loss */
+	errno = 0;
+	if ((fflush(out) != 0 || ferror(out)) && rc == 0) {
+		fprintf(err, "tmusim: stdout: write failed (%s)\n",
+			errno ? strerror(errno) : "error on the stream");
+		rc = EXIT_RUNTIME;
+	}
 	/* the command has said "interrupted"; 130 is the shell's code for SIGINT */
 	return rc && cli_interrupted() ? 130 : rc;
 }
