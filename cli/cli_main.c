@@ -77,8 +77,9 @@ static void usage(FILE *f)
 		"  --quiet                no summary on stdout\n"
 		"  --preset NAME          a named configuration under --config and --set\n"
 		"  --html                 also write a self-contained index.html\n"
-		"  -j N                   run, compare: render threads (1..8, default 2); outputs\n"
-		"                         are the same whatever N\n"
+		"  -j N                   run, compare, replay, sweep: threads (1..8; default 2,\n"
+		"                         sweep: the processors up to 8); outputs are the\n"
+		"                         same whatever N\n"
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
 		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
@@ -274,8 +275,8 @@ static void render_jobs(struct render_job *jobs, size_t n, unsigned threads)
 {
 	size_t next = 0;
 	while (next < n) {
-		pthread_t tid[8];
-		int started[8] = { 0 };
+		pthread_t tid[CLI_MAX_THREADS];
+		int started[CLI_MAX_THREADS] = { 0 };
 		size_t batch = n - next < threads ? n - next : threads;
 		for (size_t i = 0; i < batch; i++)
 			started[i] = pthread_create(&tid[i], NULL, render_thread, &jobs[next + i]) == 0;
@@ -360,22 +361,31 @@ static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
 	trace_export_write(ctx, addr, bytes);
 }
 
-/* Takes "-j N" (render threads, 1..8; default 2) out of argv in place.
- * Returns 0 or an exit code. The thread count is not configuration: the
- * outputs are the same whatever it is, so reports do not echo it. */
+int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err)
+{
+	char *end = NULL;
+	long n = v ? strtol(v, &end, 10) : 0;
+	if (!v || !*v || *end || n < 1 || n > CLI_MAX_THREADS) {
+		fprintf(err, "tmusim %s: -j: bad thread count (got \"%.20s\", expected 1..%d)\n", cmd,
+			v ? v : "", CLI_MAX_THREADS);
+		return EXIT_USAGE;
+	}
+	*threads = (unsigned)n;
+	return 0;
+}
+
+/* Takes "-j N" (render threads, 1..CLI_MAX_THREADS; default 2) out of argv
+ * in place. Returns 0 or an exit code. The thread count is not
+ * configuration: the outputs are the same whatever it is, so reports do not
+ * echo it. */
 static int take_threads(int *argc, char **argv, unsigned *threads, FILE *err)
 {
 	int n = 0;
 	*threads = 2;
 	for (int i = 0; i < *argc; i++) {
 		if (i >= 2 && strcmp(argv[i], "-j") == 0) {
-			char *end;
-			long v = i + 1 < *argc ? strtol(argv[i + 1], &end, 10) : 0;
-			if (i + 1 >= *argc || *end || v < 1 || v > 8) {
-				fprintf(err, "tmusim: -j: bad thread count (expected 1..8)\n");
+			if (cli_parse_threads(argv[1], i + 1 < *argc ? argv[i + 1] : NULL, threads, err))
 				return EXIT_USAGE;
-			}
-			*threads = (unsigned)v;
 			i++;
 			continue;
 		}

@@ -579,6 +579,7 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 	int nargs = 0, quiet = 0;
 	const char *filters = NULL, *jobs_file = NULL, *ymetric = "dram.bytes_per_pixel";
 	long threads = sysconf(_SC_NPROCESSORS_ONLN);
+	threads = threads < 1 ? 1 : threads > CLI_MAX_THREADS ? CLI_MAX_THREADS : threads;
 	int rc = EXIT_USAGE;
 	if (!s) {
 		fprintf(err, "tmusim: out of memory\n");
@@ -625,12 +626,10 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 			continue;
 		}
 		if (v && strcmp(a, "-j") == 0) {
-			char *end;
-			threads = strtol(v, &end, 10);
-			if (*end || threads < 1 || threads > 256) {
-				fprintf(err, "tmusim sweep: -j: bad thread count (got \"%.20s\", expected 1..256)\n", v);
+			unsigned tn;
+			if (cli_parse_threads("sweep", v, &tn, err))
 				goto out;
-			}
+			threads = (long)tn;
 			i++;
 			continue;
 		}

@@ -13,6 +13,13 @@
 #define EXIT_RUNTIME 1
 #define EXIT_USAGE 2
 
+/* The one limit of -j (run, compare, replay, sweep): worker threads 1..8. */
+#define CLI_MAX_THREADS 8
+
+/* Parses a -j value into *threads (1..CLI_MAX_THREADS). Returns 0, or
+ * EXIT_USAGE with the message printed ("tmusim CMD: -j: ..."). */
+int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err);
+
 /* `tmusim trace SUBCOMMAND ...`; returns the exit code. */
 int cli_trace_main(int argc, char **argv, FILE *out, FILE *err);
 

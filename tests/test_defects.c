@@ -54,3 +54,44 @@ TEST(stdout_write_failures_are_errors)
 	/* a command that prints nothing still succeeds */
 	CHECK_EQ(run_to_full(strcat(run, " --quiet")), 0);
 }
+
+TEST(thread_count_has_one_limit_everywhere)
+{
+	const char *tmp = test_tmpdir("defects_threads");
+	char d[1100], trace[1100];
+	snprintf(d, sizeof(d), "%s/out", tmp);
+	snprintf(trace, sizeof(trace), "%s/t.trace", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--width", "8",
+			  "--height", "8", "-o", trace, NULL), 0);
+	static const char *const cmds[][2] = { { "run", NULL }, { "compare", NULL }, { "replay", "" },
+					       { "sweep", "l1.size_kb=1,2" } };
+	for (size_t i = 0; i < 4; i++) {
+		const char *args[16];
+		int n = 0;
+		args[n++] = cmds[i][0];
+		if (i == 2)
+			args[n++] = trace;
+		if (i == 3) {
+			args[n++] = "--set";
+			args[n++] = cmds[i][1];
+		}
+		args[n++] = "--quiet";
+		args[n++] = "--out";
+		args[n++] = d;
+		args[n++] = "--width";
+		args[n++] = "8";
+		args[n++] = "--height";
+		args[n++] = "8";
+		args[n++] = "-j";
+		args[n++] = "100";
+		err[0] = '\0';
+		if (!CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 2))
+			fprintf(stderr, "  command %s\n", cmds[i][0]);
+		CHECK_CONTAINS(err, "-j: bad thread count (got \"100\", expected 1..8)");
+		args[n - 1] = "9";
+		CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 2);
+		args[n - 1] = "8";
+		if (i != 1 && !CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 0))
+			fprintf(stderr, "  %s: %s\n", cmds[i][0], err);
+	}
+}
