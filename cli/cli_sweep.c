@@ -605,8 +605,16 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 					v, MAX_KEYS);
 				goto out;
 			}
-			size_t k = s->n_keys++;
+			size_t k = s->n_keys;
 			snprintf(s->key[k], sizeof(s->key[k]), "%.*s", (int)(eq - v), v);
+			for (size_t j = 0; j < k; j++) {
+				if (strcmp(s->key[j], s->key[k]) == 0) {
+					fprintf(err, "tmusim sweep: --set %s: swept twice (give one list of values per key)\n",
+						s->key[k]);
+					goto out;
+				}
+			}
+			s->n_keys++;
 			for (const char *p = eq + 1; *p;) {
 				size_t len = strcspn(p, ",");
 				if (s->n_val[k] == MAX_VALUES || len == 0 || len >= sizeof(s->val[k][0])) {
@@ -649,6 +657,12 @@ int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err)
 		if (s->n_keys == MAX_KEYS) {
 			fprintf(err, "tmusim sweep: too many swept keys\n");
 			goto out;
+		}
+		for (size_t j = 0; j < s->n_keys; j++) {
+			if (strcmp(s->key[j], "sampler.filter") == 0) {
+				fprintf(err, "tmusim sweep: --filters: sampler.filter is also swept by --set (give one list)\n");
+				goto out;
+			}
 		}
 		size_t k = s->n_keys++;
 		snprintf(s->key[k], sizeof(s->key[k]), "sampler.filter");

@@ -95,3 +95,22 @@ TEST(thread_count_has_one_limit_everywhere)
 			fprintf(stderr, "  %s: %s\n", cmds[i][0], err);
 	}
 }
+
+TEST(sweep_rejects_a_key_swept_twice)
+{
+	const char *tmp = test_tmpdir("defects_sweep_twice");
+	char d[1100];
+	snprintf(d, sizeof(d), "%s/out", tmp);
+	err[0] = '\0';
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--quiet", "--width", "8", "--height",
+			  "8", "--set", "l1.size_kb=1,2", "--set", "l1.size_kb=4,8", "--out", d, NULL), 2);
+	CHECK_CONTAINS(err, "tmusim sweep: --set l1.size_kb: swept twice");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	CHECK(!test_file_exists(d));
+	err[0] = '\0';
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--quiet", "--width", "8", "--height",
+			  "8", "--set", "sampler.filter=bilinear,trilinear", "--filters", "me3,me5", "--out", d,
+			  NULL), 2);
+	CHECK_CONTAINS(err, "sampler.filter is also swept");
+	CHECK(!test_file_exists(d));
+}
