@@ -103,11 +103,11 @@ asan:
 	$(MAKE) BUILD=build/asan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all" test
 
-# libFuzzer targets (clang): build/fuzz/fuzz_{trace,netpbm,config,dds}.
+# libFuzzer targets (clang): build/fuzz/fuzz_{trace,netpbm,config,dds,csv}.
 # `make fuzz-run FUZZ_SECONDS=600` runs each for that long on a fresh corpus
 # seeded from tests/data and generated traces (docs/reliability.md).
 FUZZ_SECONDS ?= 60
-FUZZERS := trace netpbm config dds
+FUZZERS := trace netpbm config dds csv
 fuzz:
 	$(MAKE) BUILD=build/fuzzlib CC=clang OPT="-O1 -g" \
 	    SAN="-fsanitize=fuzzer-no-link,address,undefined" all
@@ -121,12 +121,14 @@ fuzz:
 	done
 fuzz-run: fuzz
 	@mkdir -p build/fuzz/corpus_trace build/fuzz/corpus_netpbm build/fuzz/corpus_config \
-	    build/fuzz/corpus_dds
+	    build/fuzz/corpus_dds build/fuzz/corpus_csv
 	@{ printf 'DDS \174\000\000\000\007\020\000\000\004\000\000\000\004\000\000\000'; \
 	   head -c 56 /dev/zero; printf '\040\000\000\000\004\000\000\000DXT1'; \
 	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \
 	   printf '\000\370\037\000\344\344\344\344'; } > build/fuzz/corpus_dds/seed.dds
 	@./tmusim trace gen --quiet --width 8 --height 6 -o build/fuzz/corpus_trace/seed.trace
+	@printf 'dtdy, dsdy ,y,x,t,s,dtdx,dsdx,frame,texture,extra\n0.001,0,0.5,0.5,0.25,0.25,0,0.002,0,0,7\n\n3,0,1.5,2,0.5,0.75,0,1e-3,1,0,x\n' \
+	    > build/fuzz/corpus_csv/seed.csv
 	@./tmusim trace gen --quiet --width 8 --height 6 -o build/fuzz/corpus_trace/seed.tmt
 	@printf 'P5\n# c\n2 2\n255\n\001\002\003\004' > build/fuzz/corpus_netpbm/seed.pgm
 	@printf 'P6\n1 2\n255\n\001\002\003\004\005\006' > build/fuzz/corpus_netpbm/seed.ppm

@@ -54,7 +54,7 @@ static const struct key keys[] = {
 	  "quad: texels per pixel (< 1 magnifies, > 1 minifies)" },
 	{ "scene.rotate_deg", K_DOUBLE, F(scene.rotate_deg), -3600, 3600, NULL, 0, 0,
 	  "quad: rotation about the screen centre, degrees" },
-	{ "scene.frames", K_U32, F(scene.frames), 1, 100000, NULL, 0, 0,
+	{ "scene.frames", K_U32, F(scene.frames), 1, TRACE_MAX_FRAMES, NULL, 0, 0,
 	  "frames: the camera moves scene.move per frame (caches stay warm across frames)" },
 	{ "scene.move", K_DOUBLE, F(scene.move), -1e4, 1e4, NULL, 0, 0,
 	  "camera motion per frame: world units along the view (plane, plane45, tunnel), texels along u (quad)" },
@@ -589,6 +589,9 @@ int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 	char section[64] = "";
 	bool skip = false;
 	size_t pos = 0;
+	/* a UTF-8 byte-order mark (editors on Windows write one) is not text */
+	if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
+		pos = 3;
 	unsigned lineno = 0;
 	while (pos < len) {
 		size_t end = pos;

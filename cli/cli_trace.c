@@ -11,6 +11,7 @@
 #include "cli_output.h"
 #include "cli_sim.h"
 #include "tmu_footprint.h"
+#include "trace_csv.h"
 #include "trace_file.h"
 #include "trace_scene.h"
 
@@ -240,8 +241,9 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 	tmu_texture_destroy(tex);
 	rc = close_out(w, &o, ok, err);
 	if (!rc && !quiet)
-		fprintf(out, "wrote %s: %llu records, %u frames, screen %ux%u (%s)\n", fl.out,
-			(unsigned long long)n, h.frames, h.width, h.height,
+		fprintf(out, "wrote %s: %llu record%s, %u frame%s, screen %ux%u (%s)\n", fl.out,
+			(unsigned long long)n, n == 1 ? "" : "s", h.frames, h.frames == 1 ? "" : "s",
+			h.width, h.height,
 			trace_path_is_binary(fl.out) ? "binary" : "text");
 	return rc;
 }
@@ -270,7 +272,8 @@ static int cmd_convert(int argc, char **argv, FILE *out, FILE *err)
 	trace_reader_close(r);
 	int rc = close_out(w, &o, ok, err);
 	if (!rc)
-		fprintf(out, "wrote %s: %llu records (%s)\n", argv[4], (unsigned long long)n,
+		fprintf(out, "wrote %s: %llu record%s (%s)\n", argv[4], (unsigned long long)n,
+			n == 1 ? "" : "s",
 			trace_path_is_binary(argv[4]) ? "binary" : "text");
 	return rc ? rc : 0;
 }
@@ -352,145 +355,10 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 
 /* --- CSV import ------------------------------------------------------- */
 
-enum { C_X, C_Y, C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_FRAME, C_TEXTURE, C_COUNT };
-static const char *const csv_names[C_COUNT] = { "x", "y", "s", "t", "dsdx", "dtdx", "dsdy",
-						"dtdy", "frame", "texture" };
-
-struct csv {
-	FILE *f;
-	const char *path;
-	int col[C_COUNT];           /* field index of each column, -1 if absent */
-	int n_fields;
-	uint64_t line;
-	char buf[8192];
-};
-
-static char *csv_field(char **p)
-{
-	char *s = *p;
-	while (*s == ' ' || *s == '\t')
-		s++;
-	char *end = strchr(s, ',');
-	if (end) {
-		*end = '\0';
-		*p = end + 1;
-	} else {
-		*p = s + strlen(s);
-	}
-	size_t n = strlen(s);
-	while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
-		s[--n] = '\0';
-	return s;
-}
-
-static int csv_header(struct csv *c, FILE *err)
-{
-	for (int i = 0; i < C_COUNT; i++)
-		c->col[i] = -1;
-	c->line = 1;
-	if (!fgets(c->buf, sizeof(c->buf), c->f)) {
-		fprintf(err, "tmusim: %s: empty (expected a header line naming the columns)\n", c->path);
-		return -1;
-	}
-	char *p = c->buf;
-	c->n_fields = 0;
-	while (*p) {
-		char *name = csv_field(&p);
-		for (char *q = name; *q; q++)
-			*q = (char)tolower((unsigned char)*q);
-		for (int i = 0; i < C_COUNT; i++)
-			if (strcmp(name, csv_names[i]) == 0)
-				c->col[i] = c->n_fields;
-		c->n_fields++;
-	}
-	for (int i = 0; i < C_FRAME; i++) {
-		if (c->col[i] < 0) {
-			fprintf(err, "tmusim: %s:1: no column %s (expected x, y, s, t, dsdx, dtdx, dsdy, dtdy)\n",
-				c->path, csv_names[i]);
-			return -1;
-		}
-	}
-	return 0;
-}
-
-/* Next CSV row as a record: 1, 0 at the end, -1 (message printed). */
-static int csv_row(struct csv *c, struct trace_record *rec, FILE *err)
-{
-	for (;;) {
-		if (!fgets(c->buf, sizeof(c->buf), c->f))
-			return 0;
-		c->line++;
-		size_t n = strlen(c->buf);
-		if (n == sizeof(c->buf) - 1 && c->buf[n - 1] != '\n') {
-			fprintf(err, "tmusim: %s:%llu: line too long\n", c->path, (unsigned long long)c->line);
-			return -1;
-		}
-		char *p = c->buf;
-		while (*p == ' ' || *p == '\t')
-			p++;
-		if (*p == '\n' || *p == '\r' || !*p)
-			continue;
-		double v[C_COUNT] = { 0 };
-		int field = 0;
-		while (*p || field == 0) {
-			char *s = csv_field(&p);
-			for (int i = 0; i < C_COUNT; i++) {
-				if (c->col[i] != field)
-					continue;
-				char *end;
-				errno = 0;
-				v[i] = strtod(s, &end);
-				if (!*s || *end || errno || !isfinite(v[i])) {
-					fprintf(err, "tmusim: %s:%llu: column %s: bad number (got \"%.40s\")\n",
-						c->path, (unsigned long long)c->line, csv_names[i], s);
-					return -1;
-				}
-			}
-			field++;
-			if (!*p)
-				break;
-		}
-		if (field < c->n_fields) {
-			fprintf(err, "tmusim: %s:%llu: %d fields (the header names %d)\n", c->path,
-				(unsigned long long)c->line, field, c->n_fields);
-			return -1;
-		}
-		static const int ints[4] = { C_X, C_Y, C_FRAME, C_TEXTURE };
-		for (int k = 0; k < 4; k++) {
-			double x = v[ints[k]];
-			if (x < 0 || x >= 4294967296.0) {
-				fprintf(err, "tmusim: %s:%llu: column %s: out of range (got %g)\n", c->path,
-					(unsigned long long)c->line, csv_names[ints[k]], x);
-				return -1;
-			}
-		}
-		/* x and y may be gl_FragCoord values (pixel centres at .5): floor */
-		rec->x = (uint32_t)floor(v[C_X]);
-		rec->y = (uint32_t)floor(v[C_Y]);
-		rec->s = (float)v[C_S];
-		rec->t = (float)v[C_T];
-		rec->dsdx = (float)v[C_DSDX];
-		rec->dtdx = (float)v[C_DTDX];
-		rec->dsdy = (float)v[C_DSDY];
-		rec->dtdy = (float)v[C_DTDY];
-		rec->frame = (uint32_t)v[C_FRAME];
-		rec->texture = (uint32_t)v[C_TEXTURE];
-		return 1;
-	}
-}
-
-/* csv_row as a record source (it reports its own errors) */
-struct csv_source {
-	struct csv *c;
-	FILE *err;
-};
-
+/* a CSV reader as a record source: its reasons carry the file and line */
 static int csv_source_next(void *ctx, struct trace_record *rec, char *msg, size_t cap)
 {
-	(void)msg;
-	(void)cap;
-	struct csv_source *s = ctx;
-	return csv_row(s->c, rec, s->err);
+	return trace_csv_next(ctx, rec, msg, cap);
 }
 
 static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
@@ -520,9 +388,8 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)
 		return rc;
 	char msg[1400];
-	struct csv c = { .path = fl.csv };
-	c.f = fopen(fl.csv, "r");
-	if (!c.f) {
+	FILE *cf = fopen(fl.csv, "rb");
+	if (!cf) {
 		fprintf(err, "tmusim: %s: cannot open (%s)\n", fl.csv, strerror(errno));
 		tmu_texture_destroy(tex);
 		return EXIT_USAGE;
@@ -531,22 +398,24 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	struct trace_record rec;
 	uint32_t mx = 0, my = 0, mf = 0;
 	uint64_t rows = 0;
-	int g = csv_header(&c, err) < 0 ? -1 : 0;
-	while (g == 0 && (g = csv_row(&c, &rec, err)) > 0) {
+	struct trace_csv *c = trace_csv_open(cf, fl.csv, msg, sizeof(msg));
+	int g = c ? 0 : -1;
+	while (c && (g = trace_csv_next(c, &rec, msg, sizeof(msg))) > 0) {
 		mx = rec.x > mx ? rec.x : mx;
 		my = rec.y > my ? rec.y : my;
 		mf = rec.frame > mf ? rec.frame : mf;
 		if (rec.texture) {
-			fprintf(err, "tmusim: %s:%llu: texture %u (import makes one-texture traces)\n",
-				fl.csv, (unsigned long long)c.line, rec.texture);
+			snprintf(msg, sizeof(msg), "%s:%llu: texture %u (import makes one-texture traces)",
+				 fl.csv, (unsigned long long)trace_csv_line(c), rec.texture);
 			g = -1;
 			break;
 		}
 		rows++;
-		g = 0;
 	}
+	trace_csv_close(c);
 	if (g < 0) {
-		fclose(c.f);
+		fprintf(err, "tmusim: %s\n", msg);
+		fclose(cf);
 		tmu_texture_destroy(tex);
 		return EXIT_USAGE;
 	}
@@ -556,7 +425,7 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 		if (sw > TRACE_MAX_SCREEN || sh > TRACE_MAX_SCREEN || !rows) {
 			fprintf(err, "tmusim: %s: %s (give --screen WxH)\n", fl.csv,
 				rows ? "pixels beyond a 16384x16384 screen" : "no rows");
-			fclose(c.f);
+			fclose(cf);
 			tmu_texture_destroy(tex);
 			return EXIT_USAGE;
 		}
@@ -570,24 +439,32 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	struct cli_output o;
 	struct trace_writer *w = rc ? NULL : open_out(fl.out, &o, &h, err);
 	if (!w) {
-		fclose(c.f);
+		fclose(cf);
 		return rc ? rc : EXIT_USAGE;
 	}
 	/* pass 2: write */
-	rewind(c.f);
-	bool ok = csv_header(&c, err) == 0;
+	rewind(cf);
+	c = trace_csv_open(cf, fl.csv, msg, sizeof(msg));
+	bool ok = c != NULL;
 	if (ok) {
-		struct csv_source src = { &c, err };
 		uint64_t n;
-		ok = pump(w, csv_source_next, &src, &n, msg, sizeof(msg));
-		if (!ok && msg[0])
-			fprintf(err, "tmusim: %s:%llu: %s\n", fl.csv, (unsigned long long)c.line, msg);
+		ok = pump(w, csv_source_next, c, &n, msg, sizeof(msg));
 	}
-	fclose(c.f);
+	if (!ok && msg[0]) {
+		/* the reader's reasons name the file; the writer's need its line */
+		if (strncmp(msg, fl.csv, strlen(fl.csv)) == 0)
+			fprintf(err, "tmusim: %s\n", msg);
+		else
+			fprintf(err, "tmusim: %s:%llu: %s\n", fl.csv,
+				(unsigned long long)(c ? trace_csv_line(c) : 0), msg);
+	}
+	trace_csv_close(c);
+	fclose(cf);
 	rc = close_out(w, &o, ok, err);
 	if (!rc && !quiet)
-		fprintf(out, "wrote %s: %llu records, %u frames, screen %ux%u\n", fl.out,
-			(unsigned long long)rows, h.frames, sw, sh);
+		fprintf(out, "wrote %s: %llu record%s, %u frame%s, screen %ux%u\n", fl.out,
+			(unsigned long long)rows, rows == 1 ? "" : "s", h.frames, h.frames == 1 ? "" : "s",
+			sw, sh);
 	return rc;
 }
 

@@ -12,7 +12,6 @@
 #define BIN_FIXED 48                /* bytes of the fixed binary header */
 #define BIN_HEADER_MAX (1u << 20)
 #define MAX_SCREEN 16384u
-#define MAX_FRAMES 1000000u
 
 void trace_header_init(struct trace_header *h)
 {
@@ -199,8 +198,8 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 	}
 	if (strncmp(s, "frames", 6) == 0 && (s[6] == ' ' || s[6] == '\t')) {
 		char *p = s + 6;
-		if (take_u32(&p, MAX_FRAMES, &h->frames) < 0 || *skip_ws(p) || h->frames < 1) {
-			snprintf(err, errlen, "%s: frames: bad count (expected 1..%u)", where, MAX_FRAMES);
+		if (take_u32(&p, TRACE_MAX_FRAMES, &h->frames) < 0 || *skip_ws(p) || h->frames < 1) {
+			snprintf(err, errlen, "%s: frames: bad count (expected 1..%u)", where, TRACE_MAX_FRAMES);
 			return -1;
 		}
 		return 0;
@@ -300,9 +299,9 @@ static int open_binary(struct trace_reader *r, char *err, size_t errlen)
 			 r->name, h->width, h->height, MAX_SCREEN);
 		return -1;
 	}
-	if (h->frames < 1 || h->frames > MAX_FRAMES) {
+	if (h->frames < 1 || h->frames > TRACE_MAX_FRAMES) {
 		snprintf(err, errlen, "%s: byte 24: frames out of range (got %u, expected 1..%u)", r->name,
-			 h->frames, MAX_FRAMES);
+			 h->frames, TRACE_MAX_FRAMES);
 		return -1;
 	}
 	if (ntex < 1 || ntex > TRACE_MAX_TEXTURES) {
@@ -633,7 +632,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 				       char *err, size_t errlen)
 {
 	if (h->width < 1 || h->width > MAX_SCREEN || h->height < 1 || h->height > MAX_SCREEN ||
-	    h->frames < 1 || h->frames > MAX_FRAMES || h->n_textures < 1 ||
+	    h->frames < 1 || h->frames > TRACE_MAX_FRAMES || h->n_textures < 1 ||
 	    h->n_textures > TRACE_MAX_TEXTURES) {
 		snprintf(err, errlen, "trace header out of range (screen %ux%u, %u frames, %u textures)",
 			 h->width, h->height, h->frames, h->n_textures);

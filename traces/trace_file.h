@@ -36,7 +36,7 @@ struct trace_texture {
 struct trace_header {
 	uint32_t version;
 	uint32_t width, height;     /* screen, 1..16384 */
-	uint32_t frames;            /* 1..1e6; records have frame < frames */
+	uint32_t frames;            /* 1..TRACE_MAX_FRAMES; records have frame < frames */
 	uint32_t n_textures;        /* 1..TRACE_MAX_TEXTURES */
 	struct trace_texture tex[TRACE_MAX_TEXTURES];
 	uint32_t n_sets;            /* configuration assignments "section.key=value" */

@@ -9,6 +9,10 @@
 
 #include <stdint.h>
 
+/* Frames of a run or a trace, the one limit of every trace reader, writer
+ * and importer and of scene.frames: frame indexes 0..TRACE_MAX_FRAMES - 1. */
+#define TRACE_MAX_FRAMES 100000u
+
 struct trace_record {
 	uint32_t x, y;                  /* pixel, y down, 0-based */
 	float s, t;                     /* normalised texture coordinate */

@@ -44,8 +44,9 @@ int trace_scene_config_check(const struct trace_scene_config *cfg, char *err, si
 		snprintf(err, errlen, "scene.zoom: out of range (got %g, expected 1e-4..1e4)", cfg->zoom);
 		return -1;
 	}
-	if (cfg->frames < 1 || cfg->frames > 100000) {
-		snprintf(err, errlen, "scene.frames: out of range (got %u, expected 1..100000)", cfg->frames);
+	if (cfg->frames < 1 || cfg->frames > TRACE_MAX_FRAMES) {
+		snprintf(err, errlen, "scene.frames: out of range (got %u, expected 1..%u)", cfg->frames,
+			 TRACE_MAX_FRAMES);
 		return -1;
 	}
 	if (!(fabs(cfg->move) <= 1e4)) {
