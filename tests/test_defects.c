@@ -114,3 +114,162 @@ TEST(sweep_rejects_a_key_swept_twice)
 	CHECK_CONTAINS(err, "sampler.filter is also swept");
 	CHECK(!test_file_exists(d));
 }
+
+/* trace import of `text` into tmp/t.trace: the exit code, stderr in err. */
+static int import_csv(const char *tmp, const char *text, size_t len)
+{
+	char csv[1100], tr[1100];
+	snprintf(csv, sizeof(csv), "%s/in.csv", tmp);
+	snprintf(tr, sizeof(tr), "%s/t.trace", tmp);
+	CHECK(test_write_file(csv, text, len));
+	err[0] = '\0';
+	return test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--quiet", "--csv", csv,
+			"-o", tr, NULL);
+}
+
+TEST(trace_import_long_headers_and_strict_rows)
+{
+	const char *tmp = test_tmpdir("defects_csv");
+	char tmpdir[1100], tr[1200], d[1200];
+	snprintf(tmpdir, sizeof(tmpdir), "%s", tmp);
+	snprintf(tr, sizeof(tr), "%s/t.trace", tmpdir);
+	snprintf(d, sizeof(d), "%s/replay", tmpdir);
+	size_t cap = 1 << 18, n;
+	char *t = malloc(cap);
+	/* 1000 extra columns: a header of ~11 KB, rows of 1008 fields */
+	n = (size_t)snprintf(t, cap, "x,y,s,t,dsdx,dtdx,dsdy,dtdy");
+	for (int i = 0; i < 1000; i++)
+		n += (size_t)snprintf(t + n, cap - n, ",extra_column_%04d", i);
+	CHECK(n > 8191);
+	for (int r = 0; r < 2; r++) {
+		n += (size_t)snprintf(t + n, cap - n, "\n%d,%d,0.25,0.25,0.002,0,0,0.002", r + 1, 2 * r + 1);
+		for (int i = 0; i < 1000; i++)
+			n += (size_t)snprintf(t + n, cap - n, ",%d", i);
+	}
+	t[n++] = '\n';
+	if (!CHECK_EQ(import_csv(tmpdir, t, n), 0))
+		fprintf(stderr, "  %s", err);
+	size_t len;
+	char *got = test_read_file(tr, &len);
+	CHECK_CONTAINS(got, "screen 3 4\n");
+	CHECK_CONTAINS(got, "\n2 3 0.25 0.25 ");
+	free(got);
+	/* a 100 KB header, a bad number on line 3: the line is named right */
+	n = (size_t)snprintf(t, cap, "x,y,s,t,dsdx,dtdx,dsdy,dtdy");
+	while (n < 100000)
+		n += (size_t)snprintf(t + n, cap - n, ",padding_column_name");
+	n += (size_t)snprintf(t + n, cap - n, "\n");
+	size_t fields = 1;
+	for (size_t i = 0; i < n; i++)
+		fields += t[i] == ',';
+	for (int r = 0; r < 2; r++) {
+		n += (size_t)snprintf(t + n, cap - n, "1,1,%s,0,0,0,0,0", r ? "zz" : "0");
+		for (size_t i = 8; i < fields; i++)
+			n += (size_t)snprintf(t + n, cap - n, ",0");
+		t[n++] = '\n';
+	}
+	CHECK_EQ(import_csv(tmpdir, t, n), 2);
+	CHECK_CONTAINS(err, "in.csv:3: column s: bad number (got \"zz\")");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	free(t);
+	/* one frame limit: import, the readers and replay agree */
+	static const char frames_ok[] = "x,y,s,t,dsdx,dtdx,dsdy,dtdy,frame\n0,0,0.5,0.5,0.01,0,0,0.01,99999\n";
+	CHECK_EQ(import_csv(tmpdir, frames_ok, sizeof(frames_ok) - 1), 0);
+	got = test_read_file(tr, &len);
+	CHECK_CONTAINS(got, "frames 100000\n");
+	free(got);
+	if (!CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", d, NULL), 0))
+		fprintf(stderr, "  %s", err);
+	static const struct {
+		const char *csv, *msg;
+	} bad[] = {
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy,frame\n0,0,0.5,0.5,0.01,0,0,0.01,999999\n",
+		  "in.csv:2: column frame: out of range (got 999999, expected 0..99999)" },
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy,frame\n0,0,0.5,0.5,0.01,0,0,0.01,1.5\n",
+		  "in.csv:2: column frame: not an integer (got 1.5)" },
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy,texture\n0,0,0.5,0.5,0.01,0,0,0.01,0.5\n",
+		  "in.csv:2: column texture: not an integer (got 0.5)" },
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy,X\n0,0,0.5,0.5,0.01,0,0,0.01,3\n",
+		  "in.csv:1: column x named twice (fields 1 and 9)" },
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy\n0,0,0.5,0.5,0.01,0,0,0.01\n0,0,0.5,0.5,0.01,0,0,0.01,7\n",
+		  "in.csv:3: more fields than the header's 8" },
+		{ "x,y,s,t,dsdx,dtdx,dsdy,dtdy\n0,0,1e300,0.5,0.01,0,0,0.01\n",
+		  "in.csv:2: column s: out of the fp32 range" },
+	};
+	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		CHECK_EQ(import_csv(tmpdir, bad[i].csv, strlen(bad[i].csv)), 2);
+		if (!CHECK_CONTAINS(err, bad[i].msg))
+			fprintf(stderr, "  case %zu\n", i);
+		CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	}
+	/* the text and binary readers take 1..100000 frames, no more */
+	static const char hdr[] = "TMUSIM-TRACE 1\nscreen 4 4\nframes 100001\ntexture 0 rgba8_srgb 8 8 checker\nrecords\n";
+	char p[1200];
+	snprintf(p, sizeof(p), "%s/many.trace", tmpdir);
+	CHECK(test_write_file(p, hdr, sizeof(hdr) - 1));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "info", p, NULL), 2);
+	CHECK_CONTAINS(err, "frames: bad count (expected 1..100000)");
+	err[0] = '\0';
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--set", "scene.frames=100001", "--out", d,
+			  NULL), 2);
+	CHECK_CONTAINS(err, "scene.frames: bad value (got \"100001\", expected an integer 1..100000)");
+}
+
+TEST(byte_order_marks_are_skipped)
+{
+	const char *tmp = test_tmpdir("defects_bom");
+	char tmpdir[1100], ini[1200], d[1200];
+	snprintf(tmpdir, sizeof(tmpdir), "%s", tmp);
+	snprintf(ini, sizeof(ini), "%s/c.ini", tmpdir);
+	snprintf(d, sizeof(d), "%s/out", tmpdir);
+	static const char text[] = "\xEF\xBB\xBF[scene]\nwidth = 8\nheight = 6\n";
+	CHECK(test_write_file(ini, text, sizeof(text) - 1));
+	if (!CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--config", ini, "--out",
+			       d, NULL), 0))
+		fprintf(stderr, "  %s", err);
+	char rep[1300];
+	snprintf(rep, sizeof(rep), "%s/report.txt", d);
+	size_t len;
+	char *r = test_read_file(rep, &len);
+	CHECK_CONTAINS(r, "[scene]\nname = plane\nwidth = 8\nheight = 6\n");
+	free(r);
+	static const char csv[] = "\xEF\xBB\xBFx,y,s,t,dsdx,dtdx,dsdy,dtdy\n1,0,0.5,0.5,0.01,0,0,0.01\n";
+	if (!CHECK_EQ(import_csv(tmpdir, csv, sizeof(csv) - 1), 0))
+		fprintf(stderr, "  %s", err);
+}
+
+TEST(summary_names_compression_frames_and_trace_source)
+{
+	const char *tmp = test_tmpdir("defects_summary");
+	char tmpdir[1100], d[1200], tr[1200], want[1400];
+	snprintf(tmpdir, sizeof(tmpdir), "%s", tmp);
+	snprintf(d, sizeof(d), "%s/out", tmpdir);
+	snprintf(tr, sizeof(tr), "%s/t.trace", tmpdir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "16", "--height", "16",
+			  "--set", "texture.format=bc1", "--set", "quality.reference=false", "--out", d, NULL), 0);
+	CHECK_CONTAINS(out, "texture checker:16 512x512 bc1 (10 levels)");
+	CHECK(!strstr(out, "rgba8_srgb"));
+	char rep[1300];
+	snprintf(rep, sizeof(rep), "%s/report.txt", d);
+	size_t len;
+	char *r = test_read_file(rep, &len);
+	CHECK_CONTAINS(r, "[result.texture]\nsource = checker:16\nformat = rgba8_srgb\ncompression = bc1\n");
+	free(r);
+	/* "1 frame", "1 record" */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--width", "8", "--height", "8",
+			  "-o", tr, NULL), 0);
+	CHECK_CONTAINS(out, " records, 1 frame, screen 8x8");
+	static const char csv[] = "x,y,s,t,dsdx,dtdx,dsdy,dtdy\n1,0,0.5,0.5,0.01,0,0,0.01\n";
+	CHECK_EQ(import_csv(tmpdir, csv, sizeof(csv) - 1), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv", "in.csv", NULL), 2);
+	char csvp[1200];
+	snprintf(csvp, sizeof(csvp), "%s/in.csv", tmpdir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv", csvp, "-o", tr,
+			  NULL), 0);
+	CHECK_CONTAINS(out, ": 1 record, 1 frame, screen 2x1\n");
+	/* a replay is labelled by its trace, not by the scene keys */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--out", d, NULL), 0);
+	snprintf(want, sizeof(want), "trace %s 2x1, texture checker:16", tr);
+	CHECK_CONTAINS(out, want);
+	CHECK(!strstr(out, "scene plane"));
+}
