@@ -6,6 +6,14 @@
 
 #include "cli_output.h"
 
+/* What the texture is in memory: its block format when compressed (bc1,
+ * bc3, bc7), else its texel format. */
+static const char *texture_format_label(const struct cli_texture_info *t)
+{
+	return t->compression != TMU_COMPRESSION_NONE ? tmu_compression_names[t->compression]
+						      : tmu_format_name(t->format);
+}
+
 static double ratio(uint64_t a, uint64_t b)
 {
 	return b ? (double)a / (double)b : 0.0;
@@ -271,6 +279,8 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_open(&w, "texture", '{');
 	jw_text(&w, "source", res->texture.source);
 	jw_text(&w, "format", tmu_format_name(res->texture.format));
+	jw_text(&w, "compression", res->texture.compression != TMU_COMPRESSION_NONE ?
+		tmu_compression_names[res->texture.compression] : "none");
 	jw_u64(&w, "width", res->texture.width);
 	jw_u64(&w, "height", res->texture.height);
 	jw_u64(&w, "levels", res->texture.levels);
@@ -380,8 +390,10 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 	fprintf(f, "; tmusim %s %s report\n", TMUSIM_VERSION, command);
 	fprintf(f, "; resolved configuration: this file is a valid --config ([result.*] sections are ignored)\n\n");
 	cli_config_write_ini(cfg, f);
-	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
-		res->texture.source, tmu_format_name(res->texture.format), res->texture.width,
+	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\ncompression = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
+		res->texture.source, tmu_format_name(res->texture.format),
+		res->texture.compression != TMU_COMPRESSION_NONE ?
+		tmu_compression_names[res->texture.compression] : "none", res->texture.width,
 		res->texture.height, res->texture.levels);
 	fprintf(f, "\n[result.screen]\nwidth = %u\nheight = %u\npixels = %llu\ncovered_pixels = %llu\n",
 		res->width, res->height, (unsigned long long)res->screen_pixels,
@@ -440,11 +452,12 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 			const struct cli_sim_result *res)
 {
 	const struct tmu_stats *t = &res->tmu;
-	fprintf(out, "scene %s %ux%u, texture %s %ux%u %s (%u levels), filter %s\n",
-		trace_scene_names[cfg->scene.name], res->width, res->height,
-		res->texture.source, res->texture.width, res->texture.height,
-		tmu_format_name(res->texture.format), res->texture.levels,
-		res->filter_label);
+	/* a replay's requests come from its trace, not from the scene keys */
+	fprintf(out, "%s %s %ux%u, texture %s %ux%u %s (%u levels), filter %s\n",
+		res->trace_path ? "trace" : "scene",
+		res->trace_path ? res->trace_path : trace_scene_names[cfg->scene.name],
+		res->width, res->height, res->texture.source, res->texture.width, res->texture.height,
+		texture_format_label(&res->texture), res->texture.levels, res->filter_label);
 	fprintf(out, "  %llu of %llu pixels textured; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
 		(unsigned long long)res->covered_pixels, (unsigned long long)res->screen_pixels,
 		ratio(t->hist_bilinear.sum, t->hist_bilinear.count),

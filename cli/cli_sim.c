@@ -543,6 +543,8 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 	res->tmu = *tmu_unit_stats(s.unit);
 	snprintf(res->texture.source, sizeof(res->texture.source), "%s", cfg->texture.source);
 	res->texture.format = tex->format;
+	res->texture.compression = tex->compression;
+	res->trace_path = opts ? opts->trace_path : NULL;
 	res->texture.width = tex->width;
 	res->texture.height = tex->height;
 	res->texture.levels = tex->levels;

@@ -16,7 +16,8 @@
 
 struct cli_texture_info {
 	char source[CLI_PATH_MAX];
-	enum tmu_format format;
+	enum tmu_format format;          /* the texel format (of the decoded texels when compressed) */
+	enum tmu_compression compression;/* TMU_COMPRESSION_NONE, or the block format in memory */
 	uint32_t width, height;
 	unsigned levels;
 };
@@ -84,6 +85,7 @@ struct cli_sim_result {
 	double core_ghz;             /* timing.core_ghz of the run */
 	struct cli_texture_info texture;
 	char filter_label[64];
+	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct cli_quality quality;
 };
 
