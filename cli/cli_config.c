@@ -10,6 +10,7 @@
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS };
 
@@ -583,8 +584,17 @@ static void cut_comment(char *s)
 	}
 }
 
+static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
+		     cli_config_note_fn note, void *ctx, char *err, size_t errlen);
+
 int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 			 const char *name, char *err, size_t errlen)
+{
+	return parse_ini(cfg, text, len, name, NULL, NULL, err, errlen);
+}
+
+static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
+		     cli_config_note_fn note, void *ctx, char *err, size_t errlen)
 {
 	char section[64] = "";
 	bool skip = false;
@@ -650,11 +660,19 @@ int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 		}
 		if (cli_config_set(cfg, full, v, where, err, errlen) < 0)
 			return -1;
+		if (note)
+			note(ctx, full, where);
 	}
 	return 0;
 }
 
 int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen)
+{
+	return cli_config_load_ini_noted(cfg, path, NULL, NULL, err, errlen);
+}
+
+int cli_config_load_ini_noted(struct cli_config *cfg, const char *path, cli_config_note_fn note,
+			      void *ctx, char *err, size_t errlen)
 {
 	FILE *f = fopen(path, "rb");
 	if (!f) {
@@ -662,15 +680,21 @@ int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, siz
 		return -1;
 	}
 	size_t cap = 1 << 20, len = 0;
-	char *buf = malloc(cap);
+	char *buf = NULL;
 	int rc = -1;
+	struct stat sb;
+	if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		snprintf(err, errlen, "%s: a folder, not a configuration file", path);
+		goto out_close;
+	}
+	buf = malloc(cap);
 	if (!buf) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		goto out_close;
 	}
 	len = fread(buf, 1, cap, f);
 	if (ferror(f)) {
-		snprintf(err, errlen, "%s: read error", path);
+		snprintf(err, errlen, "%s: read error (%s)", path, strerror(errno));
 		goto out_free;
 	}
 	if (len == cap) {
@@ -681,7 +705,7 @@ int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, siz
 		snprintf(err, errlen, "%s: binary data in a configuration file", path);
 		goto out_free;
 	}
-	rc = cli_config_parse_ini(cfg, buf, len, path, err, errlen);
+	rc = parse_ini(cfg, buf, len, path, note, ctx, err, errlen);
 out_free:
 	free(buf);
 out_close:

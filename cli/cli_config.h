@@ -154,6 +154,12 @@ int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, siz
 /* The same on text held in memory; `name` is used in messages. */
 int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 			 const char *name, char *err, size_t errlen);
+/* cli_config_load_ini, telling note(ctx, key, "FILE:LINE") of every key set
+ * (the front end keeps where each key came from, for the checks that
+ * combine keys). */
+typedef void (*cli_config_note_fn)(void *ctx, const char *key, const char *where);
+int cli_config_load_ini_noted(struct cli_config *cfg, const char *path, cli_config_note_fn note,
+			      void *ctx, char *err, size_t errlen);
 
 /* Applies a named preset's assignments. Returns 0, or -1 with a reason
  * listing the presets. */

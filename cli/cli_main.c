@@ -135,24 +135,116 @@ static int flag_is(const char *arg, const char *flag)
 	return strncmp(arg, flag, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
 }
 
-int cli_parse_options(int argc, char **argv, const struct cli_config *base,
-		      struct cli_config *cfg, int *quiet, FILE *err)
+/* Where each key got its value (for the checks that combine keys, whose
+ * errors must say WHERE like every other: docs/config.md). */
+struct origins {
+	size_t n;
+	char (*where)[CLI_PATH_MAX + 32];
+	uint64_t *seq;             /* when it was set (0: never) */
+	uint64_t clock;
+	char (*val)[CLI_PATH_MAX + 8];   /* the values before the step being noted */
+};
+
+static int origins_init(struct origins *o)
+{
+	o->n = cli_config_key_count();
+	o->clock = 0;
+	o->where = calloc(o->n, sizeof(*o->where));
+	o->seq = calloc(o->n, sizeof(*o->seq));
+	o->val = calloc(o->n, sizeof(*o->val));
+	return o->where && o->seq && o->val ? 0 : -1;
+}
+
+static void origins_free(struct origins *o)
+{
+	free(o->where);
+	free(o->seq);
+	free(o->val);
+}
+
+static void origins_set(struct origins *o, size_t i, const char *where)
+{
+	snprintf(o->where[i], sizeof(o->where[i]), "%s", where);
+	o->seq[i] = ++o->clock;
+}
+
+static void note_key(void *ctx, const char *key, const char *where)
+{
+	struct origins *o = ctx;
+	for (size_t i = 0; i < o->n; i++)
+		if (strcmp(cli_config_key_name(i), key) == 0)
+			origins_set(o, i, where);
+}
+
+/* Remembers every value before a step ... */
+static void origins_before(struct origins *o, const struct cli_config *cfg)
+{
+	for (size_t i = 0; i < o->n; i++)
+		cli_config_key_format(cfg, i, o->val[i], sizeof(o->val[i]));
+}
+
+/* ... and gives the keys the step changed its WHERE. */
+static void origins_after(struct origins *o, const struct cli_config *cfg, const char *where)
+{
+	char v[CLI_PATH_MAX + 8];
+	for (size_t i = 0; i < o->n; i++) {
+		cli_config_key_format(cfg, i, v, sizeof(v));
+		if (strcmp(v, o->val[i]) != 0)
+			origins_set(o, i, where);
+	}
+}
+
+/* The WHERE of a check's message "section.key: ...": where that key was
+ * set; if it has its default, the latest key set in its section, else the
+ * latest key set at all (one of the keys combined was set somewhere). */
+static const char *origin_of(const struct origins *o, const char *msg)
+{
+	size_t tl = strcspn(msg, ":/ ");
+	size_t sl = strcspn(msg, ".:/ ");
+	const char *best = NULL, *any = NULL;
+	uint64_t best_seq = 0, any_seq = 0;
+	for (size_t i = 0; i < o->n; i++) {
+		if (!o->seq[i])
+			continue;
+		const char *k = cli_config_key_name(i);
+		if (strlen(k) == tl && strncmp(k, msg, tl) == 0)
+			return o->where[i];
+		if (strncmp(k, msg, sl) == 0 && k[sl] == '.' && o->seq[i] > best_seq) {
+			best = o->where[i];
+			best_seq = o->seq[i];
+		}
+		if (o->seq[i] > any_seq) {
+			any = o->where[i];
+			any_seq = o->seq[i];
+		}
+	}
+	return best ? best : any ? any : "defaults";
+}
+
+static int parse_options(int argc, char **argv, const struct cli_config *base,
+			 struct cli_config *cfg, int *quiet, struct origins *o, FILE *err)
 {
 	char msg[1400];
-	if (base)
+	cli_config_default(cfg);
+	if (base) {
+		origins_before(o, cfg);
 		*cfg = *base;
-	else
-		cli_config_default(cfg);
+		origins_after(o, cfg, "the trace header");
+	}
 	/* Pass 0: the preset, under everything else. */
 	for (int i = 2; i < argc; i++) {
 		if (flag_is(argv[i], "--preset")) {
 			const char *v = flag_value(argc, argv, &i, "--preset", err);
 			if (!v)
 				return EXIT_USAGE;
+			origins_before(o, cfg);
 			if (cli_config_apply_preset(cfg, v, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
+			char where[200];
+			snprintf(where, sizeof(where), "--preset %.100s", v);
+			origins_after(o, cfg, where);
 		}
 	}
 	/* Pass 1: --config files, in order. */
@@ -161,7 +253,7 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 			const char *v = flag_value(argc, argv, &i, "--config", err);
 			if (!v)
 				return EXIT_USAGE;
-			if (cli_config_load_ini(cfg, v, msg, sizeof(msg)) < 0) {
+			if (cli_config_load_ini_noted(cfg, v, note_key, o, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
@@ -197,10 +289,12 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 			const char *v = flag_value(argc, argv, &i, "--set", err);
 			if (!v)
 				return EXIT_USAGE;
+			origins_before(o, cfg);
 			if (cli_config_set_assignment(cfg, v, "--set", msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
+			origins_after(o, cfg, "--set");
 			continue;
 		}
 		size_t k;
@@ -214,16 +308,35 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 		const char *v = flag_value(argc, argv, &i, shortcuts[k].flag, err);
 		if (!v)
 			return EXIT_USAGE;
+		origins_before(o, cfg);
 		if (cli_config_set(cfg, shortcuts[k].key, v, shortcuts[k].flag, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			return EXIT_USAGE;
 		}
+		origins_after(o, cfg, shortcuts[k].flag);
 	}
+	/* the checks that combine keys: WHERE is where the key they name (or
+	 * its section's latest) was set */
 	if (cli_config_check(cfg, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: %s\n", msg);
+		fprintf(err, "tmusim: %s: %s\n", origin_of(o, msg), msg);
 		return EXIT_USAGE;
 	}
 	return 0;
+}
+
+int cli_parse_options(int argc, char **argv, const struct cli_config *base,
+		      struct cli_config *cfg, int *quiet, FILE *err)
+{
+	struct origins o;
+	int rc;
+	if (origins_init(&o) < 0) {
+		fprintf(err, "tmusim: out of memory\n");
+		rc = EXIT_RUNTIME;
+	} else {
+		rc = parse_options(argc, argv, base, cfg, quiet, &o, err);
+	}
+	origins_free(&o);
+	return rc;
 }
 
 static double now_seconds(void)

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli_output.h"
@@ -50,6 +51,11 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 				     char *err, size_t errlen)
 {
 	char why[512];
+	struct stat sb;
+	if (!tmu_procedural_is(cfg->source) && stat(cfg->source, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		snprintf(err, errlen, "texture.source: %s: a folder, not a texture file", cfg->source);
+		return NULL;
+	}
 	if (is_dds(cfg->source)) {
 		if (cfg->format != CLI_TEXFORMAT_AUTO) {
 			snprintf(err, errlen, "texture.format: a DDS file keeps its own format (expected auto)");
@@ -475,7 +481,10 @@ static int run_timed(struct sim *s, bool perfect)
 	if (tmu_timed_run(&pc, s->mem.hier, s->mem.layout.elem_bytes, timed_source, timed_retire, s,
 			  &s->res->timing.r, why, sizeof(why)) < 0) {
 		/* a source failure has already written s->err */
-		if (!strstr(why, "source error") || !s->err[0])
+		if (strstr(why, "the cycle limit"))
+			snprintf(s->err, s->errlen, "timing.max_mcycles: stopped after %u million cycles "
+				 "(raise timing.max_mcycles, or 0 for no limit)", s->cfg->timing.max_mcycles);
+		else if (!strstr(why, "source error") || !s->err[0])
 			snprintf(s->err, s->errlen, "%s", why);
 		return -1;
 	}

@@ -141,7 +141,7 @@ static int close_out(struct trace_writer *w, struct cli_output *o, bool ok, FILE
 	char msg[1400];
 	int rc = trace_writer_close(w, msg, sizeof(msg));
 	if (!ok || rc < 0) {
-		if (rc < 0)
+		if (ok)   /* else the failure is reported already */
 			fprintf(err, "tmusim trace: %s: %s\n", o->path, msg);
 		cli_output_abort(o);
 		return EXIT_RUNTIME;
@@ -237,7 +237,7 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 	uint64_t n;
 	bool ok = pump(w, scene_source, &st, &n, msg, sizeof(msg));
 	if (!ok)
-		fprintf(err, "tmusim trace gen: %s\n", msg);
+		fprintf(err, "tmusim trace gen: %s: %s\n", fl.out, msg);
 	tmu_texture_destroy(tex);
 	rc = close_out(w, &o, ok, err);
 	if (!rc && !quiet)

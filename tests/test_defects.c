@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include "test.h"
+#include "trace_file.h"
 
 static char out[1 << 16], err[1 << 14];
 
@@ -272,4 +273,88 @@ TEST(summary_names_compression_frames_and_trace_source)
 	snprintf(want, sizeof(want), "trace %s 2x1, texture checker:16", tr);
 	CHECK_CONTAINS(out, want);
 	CHECK(!strstr(out, "scene plane"));
+}
+
+/* One failing run: exit code, one line on stderr containing msg. */
+static void run_fails(const char *msg, const char *const *args, int n)
+{
+	err[0] = '\0';
+	CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 2 - (strstr(msg, "max_mcycles") != NULL));
+	if (!CHECK_CONTAINS(err, msg))
+		fprintf(stderr, "  wanted: %s\n", msg);
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+}
+
+TEST(error_messages_name_what_is_wrong)
+{
+	const char *tmp = test_tmpdir("defects_errors");
+	char tmpdir[1100], d[1200], ini[1200], folder[1200];
+	snprintf(tmpdir, sizeof(tmpdir), "%s", tmp);
+	snprintf(d, sizeof(d), "%s/out", tmpdir);
+	snprintf(ini, sizeof(ini), "%s/a.ini", tmpdir);
+	snprintf(folder, sizeof(folder), "%s/folder.ppm", tmpdir);
+	CHECK(mkdir(folder, 0777) == 0);
+	/* the key that was set, not an internal name */
+	const char *a1[] = { "run", "--quiet", "--mode", "timed", "--width", "512", "--height", "256",
+			     "--set", "timing.max_mcycles=1", "--set", "quality.reference=false", "--out", folder };
+	err[0] = '\0';
+	CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), 14, a1), 1);
+	CHECK_CONTAINS(err, "timing.max_mcycles: stopped after 1 million cycles");
+	CHECK(!strstr(err, "max_cycles "));
+	/* folders where files are expected */
+	char want[1400];
+	const char *a2[] = { "run", "--texture", folder, "--out", d };
+	snprintf(want, sizeof(want), "texture.source: %s: a folder, not a texture file", folder);
+	run_fails(want, a2, 5);
+	const char *a3[] = { "run", "--config", tmpdir, "--out", d };
+	snprintf(want, sizeof(want), "tmusim: %s: a folder, not a configuration file", tmpdir);
+	run_fails(want, a3, 5);
+	/* checks combining keys say WHERE */
+	const char *a4[] = { "run", "--mode", "timed", "--set", "memory.enabled=false", "--out", d };
+	run_fails("tmusim: --mode: timing.mode: timed needs memory.enabled = true", a4, 7);
+	const char *a5[] = { "run", "--set", "l1.size_kb=1", "--set", "l1.ways=64", "--out", d };
+	run_fails("tmusim: --set: l1.ways: out of range (got 64", a5, 7);
+	static const char text[] = "[timing]\nmode = timed\n[memory]\nissue = pixel\n";
+	CHECK(test_write_file(ini, text, sizeof(text) - 1));
+	const char *a6[] = { "run", "--config", ini, "--out", d };
+	snprintf(want, sizeof(want), "tmusim: %s:4: memory.issue: timed mode issues in quad order", ini);
+	run_fails(want, a6, 5);
+	const char *a7[] = { "run", "--preset", "igehy98", "--set", "layout.kind=blocked", "--set",
+			     "layout.block_w=3", "--out", d };
+	run_fails("tmusim: --set: layout.block_w: not a power of two", a7, 9);
+	CHECK(!test_file_exists(d));
+}
+
+TEST(trace_writer_full_disk_is_a_write_error)
+{
+	struct stat sb;
+	if (stat("/dev/full", &sb) != 0 || !S_ISCHR(sb.st_mode)) {
+		printf("  skipped: /dev/full is not a character device here\n");
+		return;
+	}
+	for (int binary = 0; binary < 2; binary++) {
+		FILE *f = fopen("/dev/full", "wb");   /* the device itself: nothing is renamed */
+		if (!CHECK(f != NULL))
+			return;
+		char msg[600] = "";
+		struct trace_header h;
+		trace_header_init(&h);
+		h.width = h.height = 64;
+		h.n_textures = 1;
+		snprintf(h.tex[0].format, sizeof(h.tex[0].format), "rgba8_srgb");
+		snprintf(h.tex[0].source, sizeof(h.tex[0].source), "checker:16");
+		struct trace_writer *w = trace_writer_open(f, binary, &h, msg, sizeof(msg));
+		CHECK(w != NULL);
+		struct trace_record rec = { 1, 2, 0.5f, 0.5f, 0.01f, 0, 0, 0.01f, 0, 0 };
+		int rc = 0;
+		for (int i = 0; i < 100000 && rc == 0; i++)
+			rc = trace_writer_put(w, &rec, msg, sizeof(msg));
+		CHECK(rc < 0);   /* the put that hits the full disk fails */
+		CHECK_CONTAINS(msg, "write failed (No space left on device)");
+		msg[0] = '\0';
+		CHECK(trace_writer_close(w, msg, sizeof(msg)) < 0);
+		CHECK_CONTAINS(msg, "write failed (No space left on device)");
+		CHECK(!strstr(msg, "must be a file"));
+		fclose(f);
+	}
 }

@@ -304,7 +304,7 @@ int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_
 				u[k].st.stall[__builtin_ctz(m)] += next - now;
 		now = next;
 		if (cfg->max_cycles && now > cfg->max_cycles) {
-			snprintf(err, errlen, "timing: stopped after timing.max_cycles = %llu cycles",
+			snprintf(err, errlen, "timing: stopped at the cycle limit (%llu cycles)",
 				 (unsigned long long)cfg->max_cycles);
 			goto out_free;
 		}

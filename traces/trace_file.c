@@ -613,7 +613,18 @@ struct trace_writer {
 	bool binary;
 	struct trace_header h;
 	uint64_t count;
+	int write_errno;            /* of the first failed write, 0 if none */
 };
+
+/* A failed write (a full disk): the stream's error, said as such. */
+static int write_failed(struct trace_writer *w, int e, char *err, size_t errlen)
+{
+	if (!w->write_errno)
+		w->write_errno = e;
+	e = w->write_errno;
+	snprintf(err, errlen, "write failed (%s)", e ? strerror(e) : "error on the stream");
+	return -1;
+}
 
 static void header_text(FILE *f, const struct trace_header *h, bool with_screen)
 {
@@ -704,11 +715,15 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 		putf(b + 28, rec->dtdy);
 		put32(b + 32, rec->frame);
 		put32(b + 36, rec->texture);
-		fwrite(b, 1, sizeof(b), w->f);
+		errno = 0;
+		if (fwrite(b, 1, sizeof(b), w->f) != sizeof(b))
+			return write_failed(w, errno, err, errlen);
 	} else {
-		fprintf(w->f, "%u %u %.9g %.9g %.9g %.9g %.9g %.9g %u %u\n", rec->x, rec->y,
-			(double)rec->s, (double)rec->t, (double)rec->dsdx, (double)rec->dtdx,
-			(double)rec->dsdy, (double)rec->dtdy, rec->texture, rec->frame);
+		errno = 0;
+		if (fprintf(w->f, "%u %u %.9g %.9g %.9g %.9g %.9g %.9g %u %u\n", rec->x, rec->y,
+			    (double)rec->s, (double)rec->t, (double)rec->dsdx, (double)rec->dtdx,
+			    (double)rec->dsdy, (double)rec->dtdy, rec->texture, rec->frame) < 0)
+			return write_failed(w, errno, err, errlen);
 	}
 	w->count++;
 	return 0;
@@ -717,13 +732,22 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 int trace_writer_close(struct trace_writer *w, char *err, size_t errlen)
 {
 	int rc = 0;
-	if (w->binary) {
+	/* the buffered records first: a full disk is a failed write, not a
+	 * seek problem */
+	errno = 0;
+	if (fflush(w->f) != 0 || ferror(w->f)) {
+		rc = write_failed(w, errno, err, errlen);
+	} else if (w->binary) {
 		uint8_t b[8];
 		put64(b, w->count);
-		if (fseek(w->f, 32, SEEK_SET) != 0 || fwrite(b, 1, 8, w->f) != 8 ||
-		    fseek(w->f, 0, SEEK_END) != 0) {
-			snprintf(err, errlen, "cannot patch the record count (the output must be a file)");
+		errno = 0;
+		if (fseek(w->f, 32, SEEK_SET) != 0) {
+			snprintf(err, errlen, "cannot patch the record count (%s; the binary form needs a seekable file)",
+				 strerror(errno));
 			rc = -1;
+		} else if (fwrite(b, 1, 8, w->f) != 8 || fseek(w->f, 0, SEEK_END) != 0 ||
+			   fflush(w->f) != 0) {
+			rc = write_failed(w, errno, err, errlen);
 		}
 	}
 	free(w);
