@@ -858,15 +858,21 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	for (size_t i = 1; i <= n; i++) {
 		const struct tmu_stats *t = &res[i].tmu;
 		const struct cli_quality *q = &res[i].quality;
-		fprintf(csv.f, "%s,%.6f,%.6f,%.6f,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%.6f,%.6f", specs[i - 1],
-			q->mse, isfinite(q->psnr_db) ? q->psnr_db : 999.0, q->ssim,
+		/* n/a where a figure cannot be computed; an infinite PSNR
+		 * (identical images) as 999 */
+		char qv[11][32];
+		fprintf(csv.f, "%s,%s,%s,%s,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%s,%s", specs[i - 1],
+			cli_report_metric(qv[0], 32, "%.6f", q->mse),
+			cli_report_metric(qv[1], 32, "%.6f", isinf(q->psnr_db) ? 999.0 : q->psnr_db),
+			cli_report_metric(qv[2], 32, "%.6f", q->ssim),
 			mean_of(&t->hist_bilinear), (unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
 			(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
 			(unsigned long long)tmu_hist_quantile(&t->hist_taps, 0.99),
 			t->requests ? (double)t->probes / t->requests : 0.0,
 			t->requests ? (double)t->distinct_texels / t->requests : 0.0,
-			(unsigned long long)q->hi_pixels, isfinite(q->hi_psnr_db) ? q->hi_psnr_db : 999.0,
-			q->hi_ssim);
+			(unsigned long long)q->hi_pixels,
+			cli_report_metric(qv[3], 32, "%.6f", isinf(q->hi_psnr_db) ? 999.0 : q->hi_psnr_db),
+			cli_report_metric(qv[4], 32, "%.6f", q->hi_ssim));
 		const struct cli_mem_result *m = &res[i].mem;
 		double px = res[i].covered_pixels ? (double)res[i].covered_pixels : 1.0;
 		double l1_hit = m->l1.accesses ? (double)m->l1.hits / m->l1.accesses : 0.0;
@@ -881,8 +887,12 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		else
 			fprintf(csv.f, ",,,\n");
 		if (!quiet)
-			fprintf(out, "%-14s %9.3f %8.3f %7.4f | %8.3f %7.4f | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
-				specs[i - 1], q->mse, q->psnr_db, q->ssim, q->hi_psnr_db, q->hi_ssim,
+			fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
+				specs[i - 1], cli_report_metric(qv[5], 32, "%.3f", q->mse),
+				cli_report_metric(qv[6], 32, "%.3f", q->psnr_db),
+				cli_report_metric(qv[7], 32, "%.4f", q->ssim),
+				cli_report_metric(qv[8], 32, "%.3f", q->hi_psnr_db),
+				cli_report_metric(qv[9], 32, "%.4f", q->hi_ssim),
 				mean_of(&t->hist_bilinear),
 				(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
 				(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),

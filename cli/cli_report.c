@@ -14,6 +14,17 @@ static const char *texture_format_label(const struct cli_texture_info *t)
 						      : tmu_format_name(t->format);
 }
 
+const char *cli_report_metric(char *buf, size_t n, const char *fmt, double v)
+{
+	if (isnan(v))
+		snprintf(buf, n, "n/a");
+	else if (isinf(v))
+		snprintf(buf, n, "%sinf", v < 0 ? "-" : "");
+	else
+		snprintf(buf, n, fmt, v);
+	return buf;
+}
+
 static double ratio(uint64_t a, uint64_t b)
 {
 	return b ? (double)a / (double)b : 0.0;
@@ -409,12 +420,17 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 		(unsigned long long)t->taps, (unsigned long long)t->taps,
 		(unsigned long long)t->distinct_texels, (unsigned long long)t->ewa_cap_hits,
 		res->filter_label);
-	if (res->quality.valid)
-		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %.6f\npsnr_db = %.6f\nssim = %.6f\n"
-			"hi_aniso_pixels = %llu\nhi_aniso_mse = %.6f\nhi_aniso_psnr_db = %.6f\nhi_aniso_ssim = %.6f\n",
-			res->quality.mse, res->quality.psnr_db, res->quality.ssim,
-			(unsigned long long)res->quality.hi_pixels, res->quality.hi_mse,
-			res->quality.hi_psnr_db, res->quality.hi_ssim);
+	if (res->quality.valid) {
+		const struct cli_quality *q = &res->quality;
+		char v[6][32];
+		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %s\npsnr_db = %s\nssim = %s\n"
+			"hi_aniso_pixels = %llu\nhi_aniso_mse = %s\nhi_aniso_psnr_db = %s\nhi_aniso_ssim = %s\n",
+			cli_report_metric(v[0], 32, "%.6f", q->mse), cli_report_metric(v[1], 32, "%.6f", q->psnr_db),
+			cli_report_metric(v[2], 32, "%.6f", q->ssim), (unsigned long long)q->hi_pixels,
+			cli_report_metric(v[3], 32, "%.6f", q->hi_mse),
+			cli_report_metric(v[4], 32, "%.6f", q->hi_psnr_db),
+			cli_report_metric(v[5], 32, "%.6f", q->hi_ssim));
+	}
 	fprintf(f, "\n[result.workload]\n");
 	txt_hist(f, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	txt_hist(f, "texel_reads_per_pixel", &t->hist_taps);
@@ -464,12 +480,16 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 		(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
 		(unsigned long long)t->hist_bilinear.max,
 		ratio(t->hist_taps.sum, t->hist_taps.count));
-	if (res->quality.valid)
-		fprintf(out, "  quality against the ideal EWA reference: PSNR %.2f dB, SSIM %.4f, MSE %.3f;"
-			" where eccentricity > 16 (%llu px): PSNR %.2f dB, SSIM %.4f\n",
-			res->quality.psnr_db, res->quality.ssim, res->quality.mse,
-			(unsigned long long)res->quality.hi_pixels, res->quality.hi_psnr_db,
-			res->quality.hi_ssim);
+	if (res->quality.valid) {
+		const struct cli_quality *q = &res->quality;
+		char v[5][32];
+		fprintf(out, "  quality against the ideal EWA reference: PSNR %s dB, SSIM %s, MSE %s;"
+			" where eccentricity > 16 (%llu px): PSNR %s dB, SSIM %s\n",
+			cli_report_metric(v[0], 32, "%.2f", q->psnr_db), cli_report_metric(v[1], 32, "%.4f", q->ssim),
+			cli_report_metric(v[2], 32, "%.3f", q->mse), (unsigned long long)q->hi_pixels,
+			cli_report_metric(v[3], 32, "%.2f", q->hi_psnr_db),
+			cli_report_metric(v[4], 32, "%.4f", q->hi_ssim));
+	}
 	const struct cli_mem_result *m = &res->mem;
 	if (m->enabled) {
 		uint64_t px = res->covered_pixels;

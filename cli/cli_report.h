@@ -19,5 +19,9 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 			  const struct cli_sim_result *res, char *err, size_t errlen);
 void cli_report_summary(FILE *out, const struct cli_config *cfg,
 			const struct cli_sim_result *res);
+/* A quality figure as text: printf's fmt, "n/a" for a value that could not
+ * be computed (NaN: an SSIM window does not fit, no pixel in the subset),
+ * "inf" for an infinite PSNR (identical images). Returns buf. */
+const char *cli_report_metric(char *buf, size_t n, const char *fmt, double v);
 
 #endif

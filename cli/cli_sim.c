@@ -1,6 +1,7 @@
 /* cli_sim.c — texture loading and the functional render loop. */
 #include "cli_sim.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -597,16 +598,29 @@ void cli_sim_result_free(struct cli_sim_result *res)
 
 void cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
 {
-	res->quality.valid = true;
-	res->quality.mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
-	res->quality.psnr_db = tmu_quality_psnr(res->quality.mse);
-	res->quality.ssim = tmu_quality_ssim(res->image, ref->image, ref->mask, res->width, res->height);
-	uint64_t n = 0;
-	for (size_t i = 0; i < (size_t)res->width * res->height; i++)
-		n += ref->hi_mask[i];
-	res->quality.hi_pixels = n;
-	res->quality.hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
-	res->quality.hi_psnr_db = tmu_quality_psnr(res->quality.hi_mse);
-	res->quality.hi_ssim = n ? tmu_quality_ssim(res->image, ref->image, ref->hi_mask, res->width,
-						    res->height) : 1.0;
+	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
+	 * subset without pixels, or no SSIM window inside the image over a
+	 * pixel of the subset (the library's value below -1) */
+	struct cli_quality *q = &res->quality;
+	q->valid = true;
+	uint64_t n = 0, hi = 0;
+	for (size_t i = 0; i < (size_t)res->width * res->height; i++) {
+		n += ref->mask[i];
+		hi += ref->hi_mask[i];
+	}
+	q->mse = q->psnr_db = q->ssim = NAN;
+	if (n) {
+		q->mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
+		q->psnr_db = tmu_quality_psnr(q->mse);
+		q->ssim = tmu_quality_ssim(res->image, ref->image, ref->mask, res->width, res->height);
+		q->ssim = q->ssim >= -1 ? q->ssim : NAN;
+	}
+	q->hi_pixels = hi;
+	q->hi_mse = q->hi_psnr_db = q->hi_ssim = NAN;
+	if (hi) {
+		q->hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
+		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
+		q->hi_ssim = tmu_quality_ssim(res->image, ref->image, ref->hi_mask, res->width, res->height);
+		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
+	}
 }

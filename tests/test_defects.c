@@ -358,3 +358,63 @@ TEST(trace_writer_full_disk_is_a_write_error)
 		fclose(f);
 	}
 }
+
+/* report.txt and report.json of dir, into *txt and *json (caller frees). */
+static void reports_of(const char *dir, char **txt, char **json)
+{
+	char p[1300];
+	size_t len;
+	snprintf(p, sizeof(p), "%s/report.txt", dir);
+	*txt = test_read_file(p, &len);
+	snprintf(p, sizeof(p), "%s/report.json", dir);
+	*json = test_read_file(p, &len);
+}
+
+TEST(quality_not_computable_is_na_and_null)
+{
+	const char *tmp = test_tmpdir("defects_na");
+	char tmpdir[1100], d[1200], tr[1200], p[1300];
+	snprintf(tmpdir, sizeof(tmpdir), "%s", tmp);
+	snprintf(d, sizeof(d), "%s/out", tmpdir);
+	snprintf(tr, sizeof(tr), "%s/t.trace", tmpdir);
+	char *txt, *json;
+	/* 8x8: no 11x11 SSIM window fits; no pixel of eccentricity > 16 */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "8", "--height", "8", "--out",
+			  d, NULL), 0);
+	CHECK_CONTAINS(out, "SSIM n/a, MSE ");
+	CHECK_CONTAINS(out, "(0 px): PSNR n/a dB, SSIM n/a\n");
+	reports_of(d, &txt, &json);
+	CHECK_CONTAINS(txt, "\nssim = n/a\nhi_aniso_pixels = 0\nhi_aniso_mse = n/a\nhi_aniso_psnr_db = n/a\nhi_aniso_ssim = n/a\n");
+	CHECK_CONTAINS(json, "\"ssim\": null,");
+	CHECK_CONTAINS(json, "\"hi_aniso_ssim\": null\n");
+	CHECK(!strstr(txt, "-2.0") && !strstr(json, "-2.0") && !strstr(txt, "= inf"));
+	free(txt);
+	free(json);
+	/* no textured pixel at all */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "16", "--height", "16",
+			  "--set", "scene.far=0.001", "--out", d, NULL), 0);
+	reports_of(d, &txt, &json);
+	CHECK_CONTAINS(txt, "covered_pixels = 0\n");
+	CHECK_CONTAINS(txt, "\nmse = n/a\npsnr_db = n/a\nssim = n/a\n");
+	CHECK_CONTAINS(json, "\"mse\": null,");
+	free(txt);
+	free(json);
+	/* a 2x1 imported trace */
+	static const char csv[] = "x,y,s,t,dsdx,dtdx,dsdy,dtdy\n1,0,0.5,0.5,0.01,0,0,0.01\n";
+	CHECK_EQ(import_csv(tmpdir, csv, sizeof(csv) - 1), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", d, NULL), 0);
+	reports_of(d, &txt, &json);
+	CHECK_CONTAINS(txt, "\nssim = n/a\n");
+	free(txt);
+	free(json);
+	/* the compare table and compare.csv */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "8", "--height", "8",
+			  "--filters", "bilinear,ewa", "--out", d, NULL), 0);
+	CHECK_CONTAINS(out, "     n/a |      n/a     n/a |");
+	snprintf(p, sizeof(p), "%s/compare.csv", d);
+	size_t len;
+	txt = test_read_file(p, &len);
+	CHECK_CONTAINS(txt, "\nbilinear,0.450000,51.598678,n/a,");
+	CHECK(!strstr(txt, "-2.0"));
+	free(txt);
+}
