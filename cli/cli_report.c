@@ -474,8 +474,17 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 		res->trace_path ? res->trace_path : trace_scene_names[cfg->scene.name],
 		res->width, res->height, res->texture.source, res->texture.width, res->texture.height,
 		texture_format_label(&res->texture), res->texture.levels, res->filter_label);
-	fprintf(out, "  %llu of %llu pixels textured; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
-		(unsigned long long)res->covered_pixels, (unsigned long long)res->screen_pixels,
+	/* over several frames the textured pixels add up frame by frame; the
+	 * screen is the same every frame */
+	uint32_t frames = cfg->scene.frames;
+	if (frames > 1)
+		fprintf(out, "  %llu pixels textured over %u frames (%.1f per frame of %llu)",
+			(unsigned long long)res->covered_pixels, frames,
+			(double)res->covered_pixels / frames, (unsigned long long)res->screen_pixels);
+	else
+		fprintf(out, "  %llu of %llu pixels textured", (unsigned long long)res->covered_pixels,
+			(unsigned long long)res->screen_pixels);
+	fprintf(out, "; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
 		ratio(t->hist_bilinear.sum, t->hist_bilinear.count),
 		(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
 		(unsigned long long)t->hist_bilinear.max,

@@ -418,3 +418,28 @@ TEST(quality_not_computable_is_na_and_null)
 	CHECK(!strstr(txt, "-2.0"));
 	free(txt);
 }
+
+TEST(summary_counts_textured_pixels_per_frame_and_in_total)
+{
+	const char *tmp = test_tmpdir("defects_frames");
+	char d[1100];
+	snprintf(d, sizeof(d), "%s/out", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "64", "--height", "48",
+			  "--set", "scene.frames=4", "--set", "quality.reference=false", "--out", d, NULL), 0);
+	unsigned long long total = 0, screen = 0;
+	unsigned frames = 0;
+	double per = 0;
+	const char *l = strstr(out, "\n  ");
+	CHECK(l && sscanf(l, "\n  %llu pixels textured over %u frames (%lf per frame of %llu)", &total, &frames,
+			  &per, &screen) == 4);
+	CHECK_EQ(frames, 4);
+	CHECK_EQ(screen, 64 * 48);
+	CHECK(total > screen);            /* four frames' worth */
+	CHECK_NEAR(per * 4, (double)total, 0.2);
+	CHECK(per <= (double)screen);
+	CHECK(!strstr(out, " of 3072 pixels textured"));
+	/* one frame keeps "N of M" */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "64", "--height", "48",
+			  "--set", "quality.reference=false", "--out", d, NULL), 0);
+	CHECK_CONTAINS(out, " of 3072 pixels textured;");
+}
