@@ -845,14 +845,14 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}
-	fprintf(csv.f, "filter,mse,psnr_db,ssim,bilinear_ops_mean,bilinear_ops_p99,bilinear_ops_max,"
+	fprintf(csv.f, "filter,mse,psnr_db,ssim,cost_mean,cost_p99,cost_max,"
 		"texel_reads_mean,texel_reads_p99,probes_mean,distinct_texels_mean,"
 		"hi_aniso_pixels,hi_aniso_psnr_db,hi_aniso_ssim,l1_accesses_per_pixel,l1_hit_rate,"
 		"l1_bytes_per_pixel,l2_hit_rate,l2_bytes_per_pixel,dram_bytes_per_pixel,"
 		"dram_row_hit_rate,cycles,cycles_per_pixel,bilinear_ops_per_cycle\n");
 	if (!quiet)
 		fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8s %5s %5s | %9s %7s %7s | %6s %7s %7s%s\n",
-			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "bilin/px", "p99",
+			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "cost/px", "p99",
 			"max", "texels/px", "probes", "distinct", "L1 hit", "L1 B/px", "DRAM/px",
 			cfg.timing.mode == CLI_MODE_TIMED ? " | cyc/px" : "");
 	for (size_t i = 1; i <= n; i++) {
@@ -865,8 +865,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			cli_report_metric(qv[0], 32, "%.6f", q->mse),
 			cli_report_metric(qv[1], 32, "%.6f", isinf(q->psnr_db) ? 999.0 : q->psnr_db),
 			cli_report_metric(qv[2], 32, "%.6f", q->ssim),
-			mean_of(&t->hist_bilinear), (unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-			(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+			mean_of(&t->hist_cost), (unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+			(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 			(unsigned long long)tmu_hist_quantile(&t->hist_taps, 0.99),
 			t->requests ? (double)t->probes / t->requests : 0.0,
 			t->requests ? (double)t->distinct_texels / t->requests : 0.0,
@@ -893,9 +893,9 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 				cli_report_metric(qv[7], 32, "%.4f", q->ssim),
 				cli_report_metric(qv[8], 32, "%.3f", q->hi_psnr_db),
 				cli_report_metric(qv[9], 32, "%.4f", q->hi_ssim),
-				mean_of(&t->hist_bilinear),
-				(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-				(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+				mean_of(&t->hist_cost),
+				(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+				(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 				t->requests ? (double)t->probes / t->requests : 0.0,
 				t->requests ? (double)t->distinct_texels / t->requests : 0.0,
 				l1_hit, m->l1.bytes_in / px, m->dram.bytes / px);
@@ -933,14 +933,14 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		snprintf(chart->title, sizeof(chart->title), "quality against cost: %s, %.100s",
 			 trace_scene_names[cfg.scene.name], cfg.texture.source);
 		snprintf(chart->xlabel, sizeof(chart->xlabel),
-			 "bilinear ops per pixel (EWA point ops count a quarter)");
+			 "cost per pixel, bilinear ops (point ops count 4 to an op, rounded up)");
 		snprintf(chart->ylabel, sizeof(chart->ylabel), "PSNR against ideal EWA, dB");
 		chart->scatter = true;
 		chart->n_series = 1;
 		snprintf(chart->s[0].name, sizeof(chart->s[0].name), "filters");
 		for (size_t i = 1; i <= n && i <= CLI_SVG_MAX_POINTS; i++) {
 			const struct tmu_stats *t = &res[i].tmu;
-			double cost = t->requests ? (t->bilinear_ops + t->point_ops / 4.0) / t->requests : 0;
+			double cost = mean_of(&t->hist_cost);   /* the summary's and compare.csv's */
 			struct cli_svg_series *s = &chart->s[0];
 			s->x[s->n] = cost;
 			s->y[s->n] = isfinite(res[i].quality.psnr_db) ? res[i].quality.psnr_db : NAN;

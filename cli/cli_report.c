@@ -332,6 +332,7 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_open(&w, "workload", '{');
 	json_hist(&w, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	json_hist(&w, "texel_reads_per_pixel", &t->hist_taps);
+	json_hist(&w, "cost_per_pixel", &t->hist_cost);
 	jw_num(&w, "probes_per_pixel", ratio(t->probes, t->requests));
 	jw_num(&w, "samples_per_pixel", ratio(t->samples, t->requests));
 	jw_num(&w, "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
@@ -434,6 +435,7 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 	fprintf(f, "\n[result.workload]\n");
 	txt_hist(f, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	txt_hist(f, "texel_reads_per_pixel", &t->hist_taps);
+	txt_hist(f, "cost_per_pixel", &t->hist_cost);
 	fprintf(f, "probes_per_pixel = %.6f\nsamples_per_pixel = %.6f\ndistinct_texels_per_pixel = %.6f\n",
 		ratio(t->probes, t->requests), ratio(t->samples, t->requests),
 		ratio(t->distinct_texels, t->requests));
@@ -484,10 +486,10 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 	else
 		fprintf(out, "  %llu of %llu pixels textured", (unsigned long long)res->covered_pixels,
 			(unsigned long long)res->screen_pixels);
-	fprintf(out, "; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
-		ratio(t->hist_bilinear.sum, t->hist_bilinear.count),
-		(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-		(unsigned long long)t->hist_bilinear.max,
+	fprintf(out, "; per pixel: cost mean %.3f p99 %llu max %llu bilinear ops, texel reads mean %.3f\n",
+		ratio(t->hist_cost.sum, t->hist_cost.count),
+		(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+		(unsigned long long)t->hist_cost.max,
 		ratio(t->hist_taps.sum, t->hist_taps.count));
 	if (res->quality.valid) {
 		const struct cli_quality *q = &res->quality;

@@ -278,7 +278,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, s->tex->width,
 				  s->tex->height, &fp);
 	res->hi_mask[pi] = fp.r_major > 16.0 * fp.r_minor;
-	res->work[pi] = plan->n_bilinear + (plan->n_point + 3) / 4;
+	res->work[pi] = (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
 	res->covered_pixels++;
 	return plan;
 }

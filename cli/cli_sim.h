@@ -74,7 +74,7 @@ struct cli_sim_result {
 	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
 	uint8_t *mask;               /* width * height: 1 where a request was made */
 	uint8_t *hi_mask;            /* width * height: 1 where R_major / R_minor > 16 */
-	uint32_t *work;              /* width * height: bilinear ops + point ops / 4 (rounded up) */
+	uint32_t *work;              /* width * height: the cost, tmu_cost_ops (hist_cost's values) */
 	uint64_t screen_pixels;      /* width * height */
 	uint64_t covered_pixels;     /* pixels that received a request */
 	uint32_t *misses;            /* width * height: L1 misses (NULL without memory model) */

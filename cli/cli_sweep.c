@@ -27,7 +27,7 @@
 /* The headline metrics of a CSV row: section.key of report.txt. */
 static const char *const metrics[] = {
 	"quality.psnr_db", "quality.ssim", "quality.hi_aniso_psnr_db", "quality.hi_aniso_ssim",
-	"workload.bilinear_ops_per_pixel.mean", "workload.texel_reads_per_pixel.mean",
+	"workload.cost_per_pixel.mean", "workload.texel_reads_per_pixel.mean",
 	"l1.hit_rate", "l1.bytes_per_pixel", "l2.hit_rate", "l2.bytes_per_pixel",
 	"dram.bytes_per_pixel", "dram.row_hit_rate", "timing.cycles", "timing.cycles_per_pixel",
 	"timing.efficiency",

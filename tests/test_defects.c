@@ -1,11 +1,14 @@
 /* test_defects.c — the defects of issue 14 section 5, each with the input
  * that showed it: stdout write failures, thread limits, swept keys, error
  * messages, byte-order marks, labels and counts in the summary. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "cli_config.h"
+#include "cli_sim.h"
 #include "test.h"
 #include "trace_file.h"
 
@@ -442,4 +445,72 @@ TEST(summary_counts_textured_pixels_per_frame_and_in_total)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "64", "--height", "48",
 			  "--set", "quality.reference=false", "--out", d, NULL), 0);
 	CHECK_CONTAINS(out, " of 3072 pixels textured;");
+}
+
+/* The value after "key = " in text (NAN if absent). */
+static double value_after(const char *text, const char *key)
+{
+	const char *p = text ? strstr(text, key) : NULL;
+	return p ? strtod(p + strlen(key), NULL) : NAN;
+}
+
+TEST(ewa_cost_has_one_definition)
+{
+	/* in process: workload.png's per-pixel values are the cost histogram's */
+	struct cli_config cfg;
+	cli_config_default(&cfg);
+	cfg.scene.width = 48;
+	cfg.scene.height = 32;
+	cfg.quality.reference = false;
+	char msg[600];
+	CHECK(tmu_sampler_apply_spec(&cfg.sampler, "ewa", msg, sizeof(msg)) == 0);
+	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct cli_sim_result *res = calloc(1, sizeof(*res));
+	if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
+		tmu_texture_destroy(tex);
+		free(res);
+		return;
+	}
+	uint64_t work = 0;
+	for (size_t i = 0; i < (size_t)res->width * res->height; i++)
+		work += res->work[i];
+	const struct tmu_stats *t = &res->tmu;
+	CHECK_EQ(t->bilinear_ops, 0);
+	CHECK(t->point_ops > 0);
+	CHECK_EQ(work, t->hist_cost.sum);
+	CHECK_EQ(t->hist_cost.count, t->requests);
+	CHECK(t->hist_cost.sum >= t->point_ops / 4 && t->hist_cost.sum <= t->point_ops / 4 + t->requests);
+	double mean = (double)t->hist_cost.sum / (double)t->requests;
+	cli_sim_result_free(res);
+	free(res);
+	tmu_texture_destroy(tex);
+	/* the summary, report.txt, the compare table and compare.csv say the same */
+	const char *tmp = test_tmpdir("defects_ewa_cost");
+	char d[1100], p[1200];
+	snprintf(d, sizeof(d), "%s/out", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "48", "--height", "32",
+			  "--filter", "ewa", "--set", "quality.reference=false", "--out", d, NULL), 0);
+	CHECK_NEAR(value_after(out, "cost mean "), mean, 0.001);
+	snprintf(p, sizeof(p), "%s/report.txt", d);
+	size_t len;
+	char *txt = test_read_file(p, &len);
+	CHECK_NEAR(value_after(txt, "cost_per_pixel.mean = "), mean, 1e-5);
+	free(txt);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "48", "--height", "32",
+			  "--filters", "ewa", "--out", d, NULL), 0);
+	char want[64];
+	snprintf(want, sizeof(want), "| %8.2f ", mean);
+	CHECK_CONTAINS(out, want);
+	snprintf(p, sizeof(p), "%s/compare.csv", d);
+	txt = test_read_file(p, &len);
+	const char *row = txt ? strstr(txt, "\newa,") : NULL;
+	double csv_cost = NAN;
+	if (CHECK(row != NULL)) {
+		for (int comma = 0; comma < 4 && row; comma++)
+			row = strchr(row + 1, ',');
+		csv_cost = row ? strtod(row + 1, NULL) : NAN;
+	}
+	CHECK_NEAR(csv_cost, mean, 1e-5);
+	CHECK(csv_cost > 1.0);   /* was 0: EWA has no bilinear ops */
+	free(txt);
 }

@@ -141,7 +141,7 @@ TEST(compare_writes_table_csv_and_contact_sheet)
 	size_t len;
 	snprintf(p, sizeof(p), "%s/compare.csv", dir);
 	char *csv = test_read_file(p, &len);
-	CHECK_CONTAINS(csv, "filter,mse,psnr_db,ssim,bilinear_ops_mean");
+	CHECK_CONTAINS(csv, "filter,mse,psnr_db,ssim,cost_mean,cost_p99,cost_max,");
 	CHECK_CONTAINS(csv, "\nme5,");
 	int lines = 0;
 	for (size_t i = 0; csv && i < len; i++)

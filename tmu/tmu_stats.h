@@ -6,6 +6,9 @@
  *   ops == bilinear_ops + point_ops
  *   hist_bilinear.sum == bilinear_ops, hist_taps.sum == taps,
  *   hist_*.count == requests
+ * A request's cost, the one definition every output uses (summary, reports,
+ * compare, workload.png, quality_cost.svg): its bilinear ops plus its point
+ * ops counted four to an op, rounded up (tmu_cost_ops).
  * Histograms have exact bins for values below TMU_HIST_EXACT and
  * TMU_HIST_SUB log-spaced bins per octave above (relative bin width 1/64), so
  * quantiles above 1023 are bin lower bounds, within 1.6% of the true value.
@@ -51,6 +54,14 @@ struct tmu_stats {
 	uint64_t ewa_cap_hits;   /* EWA levels moved coarser by a texel cap */
 	struct tmu_hist hist_bilinear;  /* bilinear ops per request */
 	struct tmu_hist hist_taps;      /* texel reads per request */
+	struct tmu_hist hist_cost;      /* cost per request, tmu_cost_ops */
 };
+
+/* The cost of a request in bilinear ops: a filter unit does one bilinear op
+ * or up to four point reads a step (EWA, nearest). */
+static inline uint64_t tmu_cost_ops(uint64_t n_bilinear, uint64_t n_point)
+{
+	return n_bilinear + (n_point + 3) / 4;
+}
 
 #endif

@@ -142,6 +142,7 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	st->distinct_texels += (uint64_t)distinct;
 	tmu_hist_add(&st->hist_bilinear, p->n_bilinear);
 	tmu_hist_add(&st->hist_taps, p->n_taps);
+	tmu_hist_add(&st->hist_cost, tmu_cost_ops(p->n_bilinear, p->n_point));
 	return 0;
 }
 
