@@ -474,6 +474,26 @@ static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
 	trace_export_write(ctx, addr, bytes);
 }
 
+/* run's request-stream exports (struct run_exports below). */
+struct dram_export {
+	struct trace_export e;
+	double dram_per_core;        /* DRAM clocks per core cycle: tCK / core period */
+};
+
+/* Timed mode: a burst at the core cycle it reaches the DRAM controller,
+ * written in DRAM clocks (DRAMsim3's CYCLE is the memory clock). */
+static void export_burst_at(void *ctx, uint64_t addr, uint32_t bytes, uint64_t cycle)
+{
+	struct dram_export *x = ctx;
+	trace_export_write_at(&x->e, addr, bytes, (uint64_t)floor((double)cycle * x->dram_per_core));
+}
+
+static void export_burst(void *ctx, uint64_t addr, uint32_t bytes)
+{
+	struct dram_export *x = ctx;
+	trace_export_write(&x->e, addr, bytes);
+}
+
 int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err)
 {
 	char *end = NULL;
@@ -513,7 +533,8 @@ struct run_exports {
 	const char *din_path, *dram_path;
 	enum trace_export_format dram_format;
 	struct cli_output din_out, dram_out;
-	struct trace_export din, dram;
+	struct trace_export din;
+	struct dram_export dram;
 	int din_open, dram_open;
 };
 
@@ -572,8 +593,13 @@ static int open_exports(struct run_exports *x, const struct cli_config *cfg,
 			return -1;
 		}
 		x->dram_open = 1;
-		x->dram = (struct trace_export){ x->dram_out.f, x->dram_format, 0 };
-		opts->burst_hook = export_line;
+		x->dram.e = (struct trace_export){ x->dram_out.f, x->dram_format, 0 };
+		struct mem_hier_config h;
+		x->dram.dram_per_core = 1.0;
+		if (cli_config_memory(cfg, &h, msg, sizeof(msg)) == 0 && h.dram.timing.tck_ns > 0)
+			x->dram.dram_per_core = 1.0 / (h.dram.timing.tck_ns * cfg->timing.core_ghz);
+		opts->burst_hook = export_burst;
+		opts->timed_burst_hook = export_burst_at;
 		opts->burst_ctx = &x->dram;
 	}
 	return 0;

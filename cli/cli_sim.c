@@ -143,6 +143,8 @@ static int sim_mem_open(struct sim_mem *m, const struct cli_config *cfg,
 		mem_hier_set_line_hook(m->hier, opts->line_hook, opts->line_ctx);
 	if (opts && opts->burst_hook)
 		mem_hier_set_burst_hook(m->hier, opts->burst_hook, opts->burst_ctx);
+	if (opts && opts->timed_burst_hook)
+		mem_hier_set_timed_burst_hook(m->hier, opts->timed_burst_hook, opts->burst_ctx);
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
 	res->mem.enabled = true;

@@ -67,6 +67,7 @@ struct cli_sim_opts {
 	void *line_ctx;
 	mem_dram_burst_fn burst_hook;
 	void *burst_ctx;
+	mem_dram_timed_burst_fn timed_burst_hook;   /* timed mode: the controller's bursts (burst_ctx) */
 };
 
 struct cli_sim_result {

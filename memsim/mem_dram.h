@@ -114,6 +114,9 @@ void mem_dram_decode(const struct mem_dram *d, uint64_t addr, struct mem_dram_ad
 /* Callback seeing every burst in issue order (export). */
 typedef void (*mem_dram_burst_fn)(void *ctx, uint64_t addr, uint32_t bytes);
 void mem_dram_set_burst_hook(struct mem_dram *d, mem_dram_burst_fn fn, void *ctx);
+/* The timed controller's burst stream: every burst it queues, with the core
+ * cycle at which it reaches the controller (mem_dsched_send's `arrive`). */
+typedef void (*mem_dram_timed_burst_fn)(void *ctx, uint64_t addr, uint32_t bytes, uint64_t cycle);
 
 /* Functional read of [addr, addr + size): split into bursts and classified in
  * order. */

@@ -48,7 +48,15 @@ struct mem_dsched {
 	uint64_t queued;
 	bool oom;                 /* a completion could not be recorded */
 	struct mem_dsched_stats st;
+	mem_dram_timed_burst_fn hook;
+	void *hook_ctx;
 };
+
+void mem_dsched_set_send_hook(struct mem_dsched *d, mem_dram_timed_burst_fn fn, void *ctx)
+{
+	d->hook = fn;
+	d->hook_ctx = ctx;
+}
 
 static uint32_t to_core(uint32_t dram_cycles, double tck_ns, double ghz)
 {
@@ -159,6 +167,8 @@ int mem_dsched_send(struct mem_dsched *d, uint64_t addr, uint64_t arrive, uint64
 			return -1;
 		}
 		d->queued++;
+		if (d->hook)
+			d->hook(d->hook_ctx, addr, d->cfg.burst_bytes, arrive);
 		return 0;
 	}
 	struct mem_dram_addr a;
@@ -170,6 +180,8 @@ int mem_dsched_send(struct mem_dsched *d, uint64_t addr, uint64_t arrive, uint64
 	}
 	c->q[c->n++] = (struct dreq){ addr, arrive, tag, a, false, false };
 	d->queued++;
+	if (d->hook)
+		d->hook(d->hook_ctx, addr, d->cfg.burst_bytes, arrive);
 	return 0;
 }
 

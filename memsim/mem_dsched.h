@@ -65,6 +65,10 @@ struct mem_dsched *mem_dsched_create(const struct mem_dram_config *cfg, double c
 				     char *err, size_t errlen);
 void mem_dsched_destroy(struct mem_dsched *d);
 
+/* Calls fn for every burst queued (not for a refused send), in send order:
+ * the arrival cycles never decrease when the sender's clock does not. */
+void mem_dsched_set_send_hook(struct mem_dsched *d, mem_dram_timed_burst_fn fn, void *ctx);
+
 /* True if the channel of addr can queue `n` more bursts. */
 bool mem_dsched_can_accept(const struct mem_dsched *d, uint64_t addr, unsigned n);
 /* Queues one burst at addr that may issue from cycle `arrive` on. Returns 0,

@@ -21,6 +21,8 @@ struct mem_hier {
 	struct mem_set filled;        /* L1 sector numbers ever filled */
 	mem_hier_line_fn line_hook;
 	void *line_ctx;
+	mem_dram_timed_burst_fn timed_hook;
+	void *timed_ctx;
 	struct mem_hier_frame *frames;
 	size_t n_frames, cap_frames;
 	struct mem_hier_stats st;
@@ -547,6 +549,18 @@ void mem_hier_set_line_hook(struct mem_hier *h, mem_hier_line_fn fn, void *ctx)
 void mem_hier_set_burst_hook(struct mem_hier *h, mem_dram_burst_fn fn, void *ctx)
 {
 	mem_dram_set_burst_hook(h->dram, fn, ctx);
+}
+
+void mem_hier_set_timed_burst_hook(struct mem_hier *h, mem_dram_timed_burst_fn fn, void *ctx)
+{
+	h->timed_hook = fn;
+	h->timed_ctx = ctx;
+}
+
+mem_dram_timed_burst_fn mem_hier_timed_burst_hook(const struct mem_hier *h, void **ctx)
+{
+	*ctx = h->timed_ctx;
+	return h->timed_hook;
 }
 
 const struct mem_hier_config *mem_hier_cfg(const struct mem_hier *h)

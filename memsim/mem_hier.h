@@ -119,6 +119,10 @@ const struct mem_hier_frame *mem_hier_frames(struct mem_hier *h, size_t *n);
 
 void mem_hier_set_line_hook(struct mem_hier *h, mem_hier_line_fn fn, void *ctx);
 void mem_hier_set_burst_hook(struct mem_hier *h, mem_dram_burst_fn fn, void *ctx);
+/* The timed DRAM controller's stream (timed mode: mem_timed_create hands
+ * it to its controller), and the hook set (NULL if none). */
+void mem_hier_set_timed_burst_hook(struct mem_hier *h, mem_dram_timed_burst_fn fn, void *ctx);
+mem_dram_timed_burst_fn mem_hier_timed_burst_hook(const struct mem_hier *h, void **ctx);
 
 const struct mem_hier_config *mem_hier_cfg(const struct mem_hier *h);
 const struct mem_hier_stats *mem_hier_stats(const struct mem_hier *h);

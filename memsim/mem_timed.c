@@ -84,6 +84,10 @@ struct mem_timed *mem_timed_create(struct mem_hier *h, const struct mem_timed_co
 	}
 	for (uint32_t i = 0; i < cfg->l2_banks; i++)
 		t->bank_cycle[i] = UINT64_MAX;
+	void *hook_ctx;
+	mem_dram_timed_burst_fn hook = mem_hier_timed_burst_hook(h, &hook_ctx);
+	if (hook)
+		mem_dsched_set_send_hook(t->dram, hook, hook_ctx);
 	return t;
 }
 

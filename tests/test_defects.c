@@ -514,3 +514,60 @@ TEST(ewa_cost_has_one_definition)
 	CHECK(csv_cost > 1.0);   /* was 0: EWA has no bilinear ops */
 	free(txt);
 }
+
+TEST(timed_dram_export_has_every_request_and_its_cycle)
+{
+	const char *tmp = test_tmpdir("defects_timed_dram");
+	char d[1100], f[1100], rep[1200];
+	snprintf(d, sizeof(d), "%s/out", tmp);
+	snprintf(f, sizeof(f), "%s/dram.trace", tmp);
+	snprintf(rep, sizeof(rep), "%s/report.txt", d);
+	static const char *const presets[] = { "dram.preset=gddr6", "dram.preset=fixed" };
+	for (int p = 0; p < 2; p++) {
+		if (!CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--mode", "timed",
+				       "--width", "64", "--height", "48", "--set", "quality.reference=false",
+				       "--set", presets[p], "--export-dram", f, "--out", d, NULL), 0))
+			fprintf(stderr, "  %s", err);
+		size_t len;
+		char *txt = test_read_file(rep, &len);
+		const char *dram = txt ? strstr(txt, "\n[result.dram]\n") : NULL;
+		double bursts = dram ? value_after(dram, "\nbursts = ") : NAN;
+		free(txt);
+		char *tr = test_read_file(f, &len);
+		if (!CHECK(tr != NULL))
+			return;
+		uint64_t n = 0, prev = 0, cycle;
+		bool ordered = true, parsed = true;
+		unsigned long long addr;
+		for (char *line = tr; *line; ) {
+			char *nl = strchr(line, '\n');
+			unsigned long long c;
+			parsed &= sscanf(line, "0x%llx READ %llu", &addr, &c) == 2;
+			cycle = c;
+			ordered &= cycle >= prev;
+			prev = cycle;
+			n++;
+			line = nl ? nl + 1 : line + strlen(line);
+		}
+		free(tr);
+		CHECK(n > 0);                     /* was an empty file */
+		CHECK(parsed);
+		CHECK(ordered);                   /* issue cycles never decrease */
+		CHECK(prev > n || p == 1);        /* cycles, not the request index */
+		CHECK_NEAR((double)n, bursts, 0); /* every request the report counts */
+	}
+	/* ramulator: the same requests, in the same order */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--mode", "timed", "--width",
+			  "64", "--height", "48", "--set", "quality.reference=false", "--export-dram", f,
+			  "--dram-format", "ramulator", "--out", d, NULL), 0);
+	size_t len;
+	char *tr = test_read_file(f, &len), *txt = test_read_file(rep, &len);
+	uint64_t n = 0;
+	for (char *c = tr; c && *c; c++)
+		n += *c == '\n';
+	const char *dram = txt ? strstr(txt, "\n[result.dram]\n") : NULL;
+	CHECK_NEAR((double)n, dram ? value_after(dram, "\nbursts = ") : NAN, 0);
+	CHECK(n > 0);
+	free(tr);
+	free(txt);
+}

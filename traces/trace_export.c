@@ -20,13 +20,18 @@ int trace_export_format_parse(const char *s)
 
 void trace_export_write(struct trace_export *e, uint64_t addr, uint32_t size)
 {
+	trace_export_write_at(e, addr, size, e->count);
+}
+
+void trace_export_write_at(struct trace_export *e, uint64_t addr, uint32_t size, uint64_t cycle)
+{
 	unsigned long long a = (unsigned long long)addr;
 	switch (e->format) {
 	case TRACE_EXPORT_DIN:
 		fprintf(e->f, "r %llx %x\n", a, size);
 		break;
 	case TRACE_EXPORT_DRAMSIM3:
-		fprintf(e->f, "0x%llx READ %llu\n", a, (unsigned long long)e->count);
+		fprintf(e->f, "0x%llx READ %llu\n", a, (unsigned long long)cycle);
 		break;
 	default:
 		fprintf(e->f, "0x%llx R\n", a);

@@ -6,7 +6,8 @@
  *   din       Dinero IV extended din (-informat D): "r ADDR SIZE", address
  *             and size in hexadecimal without 0x; every request is a read.
  *   dramsim3  DRAMsim3 trace: "0xADDR READ CYCLE"; tmusim's functional mode
- *             has no time, so CYCLE is the request's index (one per cycle).
+ *             has no time, so CYCLE is the request's index (one per cycle);
+ *             timed mode gives the cycle (trace_export_write_at).
  *   ramulator Ramulator DRAM trace: "0xADDR R".
  * Leaves out: writes (textures are read-only).
  */
@@ -34,5 +35,8 @@ int trace_export_format_parse(const char *s);
 
 /* Writes one read request of `size` bytes at `addr`. */
 void trace_export_write(struct trace_export *e, uint64_t addr, uint32_t size);
+/* The same at a known cycle (DRAMsim3's CYCLE field; the other formats have
+ * none and keep the order). */
+void trace_export_write_at(struct trace_export *e, uint64_t addr, uint32_t size, uint64_t cycle);
 
 #endif
