@@ -10,6 +10,7 @@
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS };
 
@@ -54,7 +55,7 @@ static const struct key keys[] = {
 	  "quad: texels per pixel (< 1 magnifies, > 1 minifies)" },
 	{ "scene.rotate_deg", K_DOUBLE, F(scene.rotate_deg), -3600, 3600, NULL, 0, 0,
 	  "quad: rotation about the screen centre, degrees" },
-	{ "scene.frames", K_U32, F(scene.frames), 1, 100000, NULL, 0, 0,
+	{ "scene.frames", K_U32, F(scene.frames), 1, TRACE_MAX_FRAMES, NULL, 0, 0,
 	  "frames: the camera moves scene.move per frame (caches stay warm across frames)" },
 	{ "scene.move", K_DOUBLE, F(scene.move), -1e4, 1e4, NULL, 0, 0,
 	  "camera motion per frame: world units along the view (plane, plane45, tunnel), texels along u (quad)" },
@@ -583,12 +584,24 @@ static void cut_comment(char *s)
 	}
 }
 
+static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
+		     cli_config_note_fn note, void *ctx, char *err, size_t errlen);
+
 int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 			 const char *name, char *err, size_t errlen)
+{
+	return parse_ini(cfg, text, len, name, NULL, NULL, err, errlen);
+}
+
+static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
+		     cli_config_note_fn note, void *ctx, char *err, size_t errlen)
 {
 	char section[64] = "";
 	bool skip = false;
 	size_t pos = 0;
+	/* a UTF-8 byte-order mark (editors on Windows write one) is not text */
+	if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
+		pos = 3;
 	unsigned lineno = 0;
 	while (pos < len) {
 		size_t end = pos;
@@ -647,11 +660,19 @@ int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
 		}
 		if (cli_config_set(cfg, full, v, where, err, errlen) < 0)
 			return -1;
+		if (note)
+			note(ctx, full, where);
 	}
 	return 0;
 }
 
 int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen)
+{
+	return cli_config_load_ini_noted(cfg, path, NULL, NULL, err, errlen);
+}
+
+int cli_config_load_ini_noted(struct cli_config *cfg, const char *path, cli_config_note_fn note,
+			      void *ctx, char *err, size_t errlen)
 {
 	FILE *f = fopen(path, "rb");
 	if (!f) {
@@ -659,15 +680,21 @@ int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, siz
 		return -1;
 	}
 	size_t cap = 1 << 20, len = 0;
-	char *buf = malloc(cap);
+	char *buf = NULL;
 	int rc = -1;
+	struct stat sb;
+	if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		snprintf(err, errlen, "%s: a folder, not a configuration file", path);
+		goto out_close;
+	}
+	buf = malloc(cap);
 	if (!buf) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		goto out_close;
 	}
 	len = fread(buf, 1, cap, f);
 	if (ferror(f)) {
-		snprintf(err, errlen, "%s: read error", path);
+		snprintf(err, errlen, "%s: read error (%s)", path, strerror(errno));
 		goto out_free;
 	}
 	if (len == cap) {
@@ -678,7 +705,7 @@ int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, siz
 		snprintf(err, errlen, "%s: binary data in a configuration file", path);
 		goto out_free;
 	}
-	rc = cli_config_parse_ini(cfg, buf, len, path, err, errlen);
+	rc = parse_ini(cfg, buf, len, path, note, ctx, err, errlen);
 out_free:
 	free(buf);
 out_close:

@@ -1,6 +1,7 @@
 /* cli_main.c — commands, argument parsing, help. */
 #include "cli_main.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -77,8 +78,9 @@ static void usage(FILE *f)
 		"  --quiet                no summary on stdout\n"
 		"  --preset NAME          a named configuration under --config and --set\n"
 		"  --html                 also write a self-contained index.html\n"
-		"  -j N                   run, compare: render threads (1..8, default 2); outputs\n"
-		"                         are the same whatever N\n"
+		"  -j N                   run, compare, replay, sweep: threads (1..8; default 2,\n"
+		"                         sweep: the processors up to 8); outputs are the\n"
+		"                         same whatever N\n"
 		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
 		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
 		"                         default half the physical memory)\n"
@@ -137,24 +139,116 @@ static int flag_is(const char *arg, const char *flag)
 	return strncmp(arg, flag, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
 }
 
-int cli_parse_options(int argc, char **argv, const struct cli_config *base,
-		      struct cli_config *cfg, int *quiet, FILE *err)
+/* Where each key got its value (for the checks that combine keys, whose
+ * errors must say WHERE like every other: docs/config.md). */
+struct origins {
+	size_t n;
+	char (*where)[CLI_PATH_MAX + 32];
+	uint64_t *seq;             /* when it was set (0: never) */
+	uint64_t clock;
+	char (*val)[CLI_PATH_MAX + 8];   /* the values before the step being noted */
+};
+
+static int origins_init(struct origins *o)
+{
+	o->n = cli_config_key_count();
+	o->clock = 0;
+	o->where = calloc(o->n, sizeof(*o->where));
+	o->seq = calloc(o->n, sizeof(*o->seq));
+	o->val = calloc(o->n, sizeof(*o->val));
+	return o->where && o->seq && o->val ? 0 : -1;
+}
+
+static void origins_free(struct origins *o)
+{
+	free(o->where);
+	free(o->seq);
+	free(o->val);
+}
+
+static void origins_set(struct origins *o, size_t i, const char *where)
+{
+	snprintf(o->where[i], sizeof(o->where[i]), "%s", where);
+	o->seq[i] = ++o->clock;
+}
+
+static void note_key(void *ctx, const char *key, const char *where)
+{
+	struct origins *o = ctx;
+	for (size_t i = 0; i < o->n; i++)
+		if (strcmp(cli_config_key_name(i), key) == 0)
+			origins_set(o, i, where);
+}
+
+/* Remembers every value before a step ... */
+static void origins_before(struct origins *o, const struct cli_config *cfg)
+{
+	for (size_t i = 0; i < o->n; i++)
+		cli_config_key_format(cfg, i, o->val[i], sizeof(o->val[i]));
+}
+
+/* ... and gives the keys the step changed its WHERE. */
+static void origins_after(struct origins *o, const struct cli_config *cfg, const char *where)
+{
+	char v[CLI_PATH_MAX + 8];
+	for (size_t i = 0; i < o->n; i++) {
+		cli_config_key_format(cfg, i, v, sizeof(v));
+		if (strcmp(v, o->val[i]) != 0)
+			origins_set(o, i, where);
+	}
+}
+
+/* The WHERE of a check's message "section.key: ...": where that key was
+ * set; if it has its default, the latest key set in its section, else the
+ * latest key set at all (one of the keys combined was set somewhere). */
+static const char *origin_of(const struct origins *o, const char *msg)
+{
+	size_t tl = strcspn(msg, ":/ ");
+	size_t sl = strcspn(msg, ".:/ ");
+	const char *best = NULL, *any = NULL;
+	uint64_t best_seq = 0, any_seq = 0;
+	for (size_t i = 0; i < o->n; i++) {
+		if (!o->seq[i])
+			continue;
+		const char *k = cli_config_key_name(i);
+		if (strlen(k) == tl && strncmp(k, msg, tl) == 0)
+			return o->where[i];
+		if (strncmp(k, msg, sl) == 0 && k[sl] == '.' && o->seq[i] > best_seq) {
+			best = o->where[i];
+			best_seq = o->seq[i];
+		}
+		if (o->seq[i] > any_seq) {
+			any = o->where[i];
+			any_seq = o->seq[i];
+		}
+	}
+	return best ? best : any ? any : "defaults";
+}
+
+static int parse_options(int argc, char **argv, const struct cli_config *base,
+			 struct cli_config *cfg, int *quiet, struct origins *o, FILE *err)
 {
 	char msg[1400];
-	if (base)
+	cli_config_default(cfg);
+	if (base) {
+		origins_before(o, cfg);
 		*cfg = *base;
-	else
-		cli_config_default(cfg);
+		origins_after(o, cfg, "the trace header");
+	}
 	/* Pass 0: the preset, under everything else. */
 	for (int i = 2; i < argc; i++) {
 		if (flag_is(argv[i], "--preset")) {
 			const char *v = flag_value(argc, argv, &i, "--preset", err);
 			if (!v)
 				return EXIT_USAGE;
+			origins_before(o, cfg);
 			if (cli_config_apply_preset(cfg, v, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
+			char where[200];
+			snprintf(where, sizeof(where), "--preset %.100s", v);
+			origins_after(o, cfg, where);
 		}
 	}
 	/* Pass 1: --config files, in order. */
@@ -163,7 +257,7 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 			const char *v = flag_value(argc, argv, &i, "--config", err);
 			if (!v)
 				return EXIT_USAGE;
-			if (cli_config_load_ini(cfg, v, msg, sizeof(msg)) < 0) {
+			if (cli_config_load_ini_noted(cfg, v, note_key, o, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
@@ -199,10 +293,12 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 			const char *v = flag_value(argc, argv, &i, "--set", err);
 			if (!v)
 				return EXIT_USAGE;
+			origins_before(o, cfg);
 			if (cli_config_set_assignment(cfg, v, "--set", msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
+			origins_after(o, cfg, "--set");
 			continue;
 		}
 		size_t k;
@@ -216,16 +312,35 @@ int cli_parse_options(int argc, char **argv, const struct cli_config *base,
 		const char *v = flag_value(argc, argv, &i, shortcuts[k].flag, err);
 		if (!v)
 			return EXIT_USAGE;
+		origins_before(o, cfg);
 		if (cli_config_set(cfg, shortcuts[k].key, v, shortcuts[k].flag, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			return EXIT_USAGE;
 		}
+		origins_after(o, cfg, shortcuts[k].flag);
 	}
+	/* the checks that combine keys: WHERE is where the key they name (or
+	 * its section's latest) was set */
 	if (cli_config_check(cfg, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: %s\n", msg);
+		fprintf(err, "tmusim: %s: %s\n", origin_of(o, msg), msg);
 		return EXIT_USAGE;
 	}
 	return 0;
+}
+
+int cli_parse_options(int argc, char **argv, const struct cli_config *base,
+		      struct cli_config *cfg, int *quiet, FILE *err)
+{
+	struct origins o;
+	int rc;
+	if (origins_init(&o) < 0) {
+		fprintf(err, "tmusim: out of memory\n");
+		rc = EXIT_RUNTIME;
+	} else {
+		rc = parse_options(argc, argv, base, cfg, quiet, &o, err);
+	}
+	origins_free(&o);
+	return rc;
 }
 
 static double now_seconds(void)
@@ -305,8 +420,8 @@ static void render_jobs(struct render_job *jobs, size_t n, unsigned threads)
 {
 	size_t next = 0;
 	while (next < n) {
-		pthread_t tid[8];
-		int started[8] = { 0 };
+		pthread_t tid[CLI_MAX_THREADS];
+		int started[CLI_MAX_THREADS] = { 0 };
 		size_t batch = n - next < threads ? n - next : threads;
 		for (size_t i = 0; i < batch; i++)
 			started[i] = pthread_create(&tid[i], NULL, render_thread, &jobs[next + i]) == 0;
@@ -410,22 +525,51 @@ static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
 	trace_export_write(ctx, addr, bytes);
 }
 
-/* Takes "-j N" (render threads, 1..8; default 2) out of argv in place.
- * Returns 0 or an exit code. The thread count is not configuration: the
- * outputs are the same whatever it is, so reports do not echo it. */
+/* run's request-stream exports (struct run_exports below). */
+struct dram_export {
+	struct trace_export e;
+	double dram_per_core;        /* DRAM clocks per core cycle: tCK / core period */
+};
+
+/* Timed mode: a burst at the core cycle it reaches the DRAM controller,
+ * written in DRAM clocks (DRAMsim3's CYCLE is the memory clock). */
+static void export_burst_at(void *ctx, uint64_t addr, uint32_t bytes, uint64_t cycle)
+{
+	struct dram_export *x = ctx;
+	trace_export_write_at(&x->e, addr, bytes, (uint64_t)floor((double)cycle * x->dram_per_core));
+}
+
+static void export_burst(void *ctx, uint64_t addr, uint32_t bytes)
+{
+	struct dram_export *x = ctx;
+	trace_export_write(&x->e, addr, bytes);
+}
+
+int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err)
+{
+	char *end = NULL;
+	long n = v ? strtol(v, &end, 10) : 0;
+	if (!v || !*v || *end || n < 1 || n > CLI_MAX_THREADS) {
+		fprintf(err, "tmusim %s: -j: bad thread count (got \"%.20s\", expected 1..%d)\n", cmd,
+			v ? v : "", CLI_MAX_THREADS);
+		return EXIT_USAGE;
+	}
+	*threads = (unsigned)n;
+	return 0;
+}
+
+/* Takes "-j N" (render threads, 1..CLI_MAX_THREADS; default 2) out of argv
+ * in place. Returns 0 or an exit code. The thread count is not
+ * configuration: the outputs are the same whatever it is, so reports do not
+ * echo it. */
 static int take_threads(int *argc, char **argv, unsigned *threads, FILE *err)
 {
 	int n = 0;
 	*threads = 2;
 	for (int i = 0; i < *argc; i++) {
 		if (i >= 2 && strcmp(argv[i], "-j") == 0) {
-			char *end;
-			long v = i + 1 < *argc ? strtol(argv[i + 1], &end, 10) : 0;
-			if (i + 1 >= *argc || *end || v < 1 || v > 8) {
-				fprintf(err, "tmusim: -j: bad thread count (expected 1..8)\n");
+			if (cli_parse_threads(argv[1], i + 1 < *argc ? argv[i + 1] : NULL, threads, err))
 				return EXIT_USAGE;
-			}
-			*threads = (unsigned)v;
 			i++;
 			continue;
 		}
@@ -440,7 +584,8 @@ struct run_exports {
 	const char *din_path, *dram_path;
 	enum trace_export_format dram_format;
 	struct cli_output din_out, dram_out;
-	struct trace_export din, dram;
+	struct trace_export din;
+	struct dram_export dram;
 	int din_open, dram_open;
 };
 
@@ -499,8 +644,13 @@ static int open_exports(struct run_exports *x, const struct cli_config *cfg,
 			return -1;
 		}
 		x->dram_open = 1;
-		x->dram = (struct trace_export){ x->dram_out.f, x->dram_format, 0 };
-		opts->burst_hook = export_line;
+		x->dram.e = (struct trace_export){ x->dram_out.f, x->dram_format, 0 };
+		struct mem_hier_config h;
+		x->dram.dram_per_core = 1.0;
+		if (cli_config_memory(cfg, &h, msg, sizeof(msg)) == 0 && h.dram.timing.tck_ns > 0)
+			x->dram.dram_per_core = 1.0 / (h.dram.timing.tck_ns * cfg->timing.core_ghz);
+		opts->burst_hook = export_burst;
+		opts->timed_burst_hook = export_burst_at;
 		opts->burst_ctx = &x->dram;
 	}
 	return 0;
@@ -792,28 +942,34 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}
-	fprintf(csv.f, "filter,mse,psnr_db,ssim,bilinear_ops_mean,bilinear_ops_p99,bilinear_ops_max,"
+	fprintf(csv.f, "filter,mse,psnr_db,ssim,cost_mean,cost_p99,cost_max,"
 		"texel_reads_mean,texel_reads_p99,probes_mean,distinct_texels_mean,"
 		"hi_aniso_pixels,hi_aniso_psnr_db,hi_aniso_ssim,l1_accesses_per_pixel,l1_hit_rate,"
 		"l1_bytes_per_pixel,l2_hit_rate,l2_bytes_per_pixel,dram_bytes_per_pixel,"
 		"dram_row_hit_rate,cycles,cycles_per_pixel,bilinear_ops_per_cycle\n");
 	if (!quiet)
 		fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8s %5s %5s | %9s %7s %7s | %6s %7s %7s%s\n",
-			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "bilin/px", "p99",
+			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "cost/px", "p99",
 			"max", "texels/px", "probes", "distinct", "L1 hit", "L1 B/px", "DRAM/px",
 			cfg.timing.mode == CLI_MODE_TIMED ? " | cyc/px" : "");
 	for (size_t i = 1; i <= n; i++) {
 		const struct tmu_stats *t = &res[i].tmu;
 		const struct cli_quality *q = &res[i].quality;
-		fprintf(csv.f, "%s,%.6f,%.6f,%.6f,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%.6f,%.6f", specs[i - 1],
-			q->mse, isfinite(q->psnr_db) ? q->psnr_db : 999.0, q->ssim,
-			mean_of(&t->hist_bilinear), (unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-			(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+		/* n/a where a figure cannot be computed; an infinite PSNR
+		 * (identical images) as 999 */
+		char qv[11][32];
+		fprintf(csv.f, "%s,%s,%s,%s,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%s,%s", specs[i - 1],
+			cli_report_metric(qv[0], 32, "%.6f", q->mse),
+			cli_report_metric(qv[1], 32, "%.6f", isinf(q->psnr_db) ? 999.0 : q->psnr_db),
+			cli_report_metric(qv[2], 32, "%.6f", q->ssim),
+			mean_of(&t->hist_cost), (unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+			(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 			(unsigned long long)tmu_hist_quantile(&t->hist_taps, 0.99),
 			t->requests ? (double)t->probes / t->requests : 0.0,
 			t->requests ? (double)t->distinct_texels / t->requests : 0.0,
-			(unsigned long long)q->hi_pixels, isfinite(q->hi_psnr_db) ? q->hi_psnr_db : 999.0,
-			q->hi_ssim);
+			(unsigned long long)q->hi_pixels,
+			cli_report_metric(qv[3], 32, "%.6f", isinf(q->hi_psnr_db) ? 999.0 : q->hi_psnr_db),
+			cli_report_metric(qv[4], 32, "%.6f", q->hi_ssim));
 		const struct cli_mem_result *m = &res[i].mem;
 		double px = res[i].covered_pixels ? (double)res[i].covered_pixels : 1.0;
 		double l1_hit = m->l1.accesses ? (double)m->l1.hits / m->l1.accesses : 0.0;
@@ -828,11 +984,15 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		else
 			fprintf(csv.f, ",,,\n");
 		if (!quiet)
-			fprintf(out, "%-14s %9.3f %8.3f %7.4f | %8.3f %7.4f | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
-				specs[i - 1], q->mse, q->psnr_db, q->ssim, q->hi_psnr_db, q->hi_ssim,
-				mean_of(&t->hist_bilinear),
-				(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-				(unsigned long long)t->hist_bilinear.max, mean_of(&t->hist_taps),
+			fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
+				specs[i - 1], cli_report_metric(qv[5], 32, "%.3f", q->mse),
+				cli_report_metric(qv[6], 32, "%.3f", q->psnr_db),
+				cli_report_metric(qv[7], 32, "%.4f", q->ssim),
+				cli_report_metric(qv[8], 32, "%.3f", q->hi_psnr_db),
+				cli_report_metric(qv[9], 32, "%.4f", q->hi_ssim),
+				mean_of(&t->hist_cost),
+				(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+				(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 				t->requests ? (double)t->probes / t->requests : 0.0,
 				t->requests ? (double)t->distinct_texels / t->requests : 0.0,
 				l1_hit, m->l1.bytes_in / px, m->dram.bytes / px);
@@ -870,14 +1030,14 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		snprintf(chart->title, sizeof(chart->title), "quality against cost: %s, %.100s",
 			 trace_scene_names[cfg.scene.name], cfg.texture.source);
 		snprintf(chart->xlabel, sizeof(chart->xlabel),
-			 "bilinear ops per pixel (EWA point ops count a quarter)");
+			 "cost per pixel, bilinear ops (point ops count 4 to an op, rounded up)");
 		snprintf(chart->ylabel, sizeof(chart->ylabel), "PSNR against ideal EWA, dB");
 		chart->scatter = true;
 		chart->n_series = 1;
 		snprintf(chart->s[0].name, sizeof(chart->s[0].name), "filters");
 		for (size_t i = 1; i <= n && i <= CLI_SVG_MAX_POINTS; i++) {
 			const struct tmu_stats *t = &res[i].tmu;
-			double cost = t->requests ? (t->bilinear_ops + t->point_ops / 4.0) / t->requests : 0;
+			double cost = mean_of(&t->hist_cost);   /* the summary's and compare.csv's */
 			struct cli_svg_series *s = &chart->s[0];
 			s->x[s->n] = cost;
 			s->y[s->n] = isfinite(res[i].quality.psnr_db) ? res[i].quality.psnr_db : NAN;
@@ -928,6 +1088,14 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 {
 	cli_signals_install();
 	int rc = dispatch(argc, argv, out, err);
+	/* every command's stdout text: a failed write (a full disk, a closed
+	 * pipe) is a failure of the command, not a silent loss */
+	errno = 0;
+	if ((fflush(out) != 0 || ferror(out)) && rc == 0) {
+		fprintf(err, "tmusim: stdout: write failed (%s)\n",
+			errno ? strerror(errno) : "error on the stream");
+		rc = EXIT_RUNTIME;
+	}
 	/* the command has said "interrupted"; 130 is the shell's code for SIGINT */
 	return rc && cli_interrupted() ? 130 : rc;
 }

@@ -6,6 +6,25 @@
 
 #include "cli_output.h"
 
+/* What the texture is in memory: its block format when compressed (bc1,
+ * bc3, bc7), else its texel format. */
+static const char *texture_format_label(const struct cli_texture_info *t)
+{
+	return t->compression != TMU_COMPRESSION_NONE ? tmu_compression_names[t->compression]
+						      : tmu_format_name(t->format);
+}
+
+const char *cli_report_metric(char *buf, size_t n, const char *fmt, double v)
+{
+	if (isnan(v))
+		snprintf(buf, n, "n/a");
+	else if (isinf(v))
+		snprintf(buf, n, "%sinf", v < 0 ? "-" : "");
+	else
+		snprintf(buf, n, fmt, v);
+	return buf;
+}
+
 static double ratio(uint64_t a, uint64_t b)
 {
 	return b ? (double)a / (double)b : 0.0;
@@ -271,6 +290,8 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_open(&w, "texture", '{');
 	jw_text(&w, "source", res->texture.source);
 	jw_text(&w, "format", tmu_format_name(res->texture.format));
+	jw_text(&w, "compression", res->texture.compression != TMU_COMPRESSION_NONE ?
+		tmu_compression_names[res->texture.compression] : "none");
 	jw_u64(&w, "width", res->texture.width);
 	jw_u64(&w, "height", res->texture.height);
 	jw_u64(&w, "levels", res->texture.levels);
@@ -311,6 +332,7 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_open(&w, "workload", '{');
 	json_hist(&w, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	json_hist(&w, "texel_reads_per_pixel", &t->hist_taps);
+	json_hist(&w, "cost_per_pixel", &t->hist_cost);
 	jw_num(&w, "probes_per_pixel", ratio(t->probes, t->requests));
 	jw_num(&w, "samples_per_pixel", ratio(t->samples, t->requests));
 	jw_num(&w, "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
@@ -380,8 +402,10 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 	fprintf(f, "; tmusim %s %s report\n", TMUSIM_VERSION, command);
 	fprintf(f, "; resolved configuration: this file is a valid --config ([result.*] sections are ignored)\n\n");
 	cli_config_write_ini(cfg, f);
-	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
-		res->texture.source, tmu_format_name(res->texture.format), res->texture.width,
+	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\ncompression = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
+		res->texture.source, tmu_format_name(res->texture.format),
+		res->texture.compression != TMU_COMPRESSION_NONE ?
+		tmu_compression_names[res->texture.compression] : "none", res->texture.width,
 		res->texture.height, res->texture.levels);
 	fprintf(f, "\n[result.screen]\nwidth = %u\nheight = %u\npixels = %llu\ncovered_pixels = %llu\n",
 		res->width, res->height, (unsigned long long)res->screen_pixels,
@@ -397,15 +421,21 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 		(unsigned long long)t->taps, (unsigned long long)t->taps,
 		(unsigned long long)t->distinct_texels, (unsigned long long)t->ewa_cap_hits,
 		res->filter_label);
-	if (res->quality.valid)
-		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %.6f\npsnr_db = %.6f\nssim = %.6f\n"
-			"hi_aniso_pixels = %llu\nhi_aniso_mse = %.6f\nhi_aniso_psnr_db = %.6f\nhi_aniso_ssim = %.6f\n",
-			res->quality.mse, res->quality.psnr_db, res->quality.ssim,
-			(unsigned long long)res->quality.hi_pixels, res->quality.hi_mse,
-			res->quality.hi_psnr_db, res->quality.hi_ssim);
+	if (res->quality.valid) {
+		const struct cli_quality *q = &res->quality;
+		char v[6][32];
+		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %s\npsnr_db = %s\nssim = %s\n"
+			"hi_aniso_pixels = %llu\nhi_aniso_mse = %s\nhi_aniso_psnr_db = %s\nhi_aniso_ssim = %s\n",
+			cli_report_metric(v[0], 32, "%.6f", q->mse), cli_report_metric(v[1], 32, "%.6f", q->psnr_db),
+			cli_report_metric(v[2], 32, "%.6f", q->ssim), (unsigned long long)q->hi_pixels,
+			cli_report_metric(v[3], 32, "%.6f", q->hi_mse),
+			cli_report_metric(v[4], 32, "%.6f", q->hi_psnr_db),
+			cli_report_metric(v[5], 32, "%.6f", q->hi_ssim));
+	}
 	fprintf(f, "\n[result.workload]\n");
 	txt_hist(f, "bilinear_ops_per_pixel", &t->hist_bilinear);
 	txt_hist(f, "texel_reads_per_pixel", &t->hist_taps);
+	txt_hist(f, "cost_per_pixel", &t->hist_cost);
 	fprintf(f, "probes_per_pixel = %.6f\nsamples_per_pixel = %.6f\ndistinct_texels_per_pixel = %.6f\n",
 		ratio(t->probes, t->requests), ratio(t->samples, t->requests),
 		ratio(t->distinct_texels, t->requests));
@@ -440,23 +470,37 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 			const struct cli_sim_result *res)
 {
 	const struct tmu_stats *t = &res->tmu;
-	fprintf(out, "scene %s %ux%u, texture %s %ux%u %s (%u levels), filter %s\n",
-		trace_scene_names[cfg->scene.name], res->width, res->height,
-		res->texture.source, res->texture.width, res->texture.height,
-		tmu_format_name(res->texture.format), res->texture.levels,
-		res->filter_label);
-	fprintf(out, "  %llu of %llu pixels textured; per pixel: bilinear ops mean %.3f p99 %llu max %llu, texel reads mean %.3f\n",
-		(unsigned long long)res->covered_pixels, (unsigned long long)res->screen_pixels,
-		ratio(t->hist_bilinear.sum, t->hist_bilinear.count),
-		(unsigned long long)tmu_hist_quantile(&t->hist_bilinear, 0.99),
-		(unsigned long long)t->hist_bilinear.max,
+	/* a replay's requests come from its trace, not from the scene keys */
+	fprintf(out, "%s %s %ux%u, texture %s %ux%u %s (%u levels), filter %s\n",
+		res->trace_path ? "trace" : "scene",
+		res->trace_path ? res->trace_path : trace_scene_names[cfg->scene.name],
+		res->width, res->height, res->texture.source, res->texture.width, res->texture.height,
+		texture_format_label(&res->texture), res->texture.levels, res->filter_label);
+	/* over several frames the textured pixels add up frame by frame; the
+	 * screen is the same every frame */
+	uint32_t frames = cfg->scene.frames;
+	if (frames > 1)
+		fprintf(out, "  %llu pixels textured over %u frames (%.1f per frame of %llu)",
+			(unsigned long long)res->covered_pixels, frames,
+			(double)res->covered_pixels / frames, (unsigned long long)res->screen_pixels);
+	else
+		fprintf(out, "  %llu of %llu pixels textured", (unsigned long long)res->covered_pixels,
+			(unsigned long long)res->screen_pixels);
+	fprintf(out, "; per pixel: cost mean %.3f p99 %llu max %llu bilinear ops, texel reads mean %.3f\n",
+		ratio(t->hist_cost.sum, t->hist_cost.count),
+		(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
+		(unsigned long long)t->hist_cost.max,
 		ratio(t->hist_taps.sum, t->hist_taps.count));
-	if (res->quality.valid)
-		fprintf(out, "  quality against the ideal EWA reference: PSNR %.2f dB, SSIM %.4f, MSE %.3f;"
-			" where eccentricity > 16 (%llu px): PSNR %.2f dB, SSIM %.4f\n",
-			res->quality.psnr_db, res->quality.ssim, res->quality.mse,
-			(unsigned long long)res->quality.hi_pixels, res->quality.hi_psnr_db,
-			res->quality.hi_ssim);
+	if (res->quality.valid) {
+		const struct cli_quality *q = &res->quality;
+		char v[5][32];
+		fprintf(out, "  quality against the ideal EWA reference: PSNR %s dB, SSIM %s, MSE %s;"
+			" where eccentricity > 16 (%llu px): PSNR %s dB, SSIM %s\n",
+			cli_report_metric(v[0], 32, "%.2f", q->psnr_db), cli_report_metric(v[1], 32, "%.4f", q->ssim),
+			cli_report_metric(v[2], 32, "%.3f", q->mse), (unsigned long long)q->hi_pixels,
+			cli_report_metric(v[3], 32, "%.2f", q->hi_psnr_db),
+			cli_report_metric(v[4], 32, "%.4f", q->hi_ssim));
+	}
 	const struct cli_mem_result *m = &res->mem;
 	if (m->enabled) {
 		uint64_t px = res->covered_pixels;

@@ -1,9 +1,11 @@
 /* cli_sim.c — texture loading and the functional render loop. */
 #include "cli_sim.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli_output.h"
@@ -50,6 +52,11 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 				     char *err, size_t errlen)
 {
 	char why[512];
+	struct stat sb;
+	if (!tmu_procedural_is(cfg->source) && stat(cfg->source, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		snprintf(err, errlen, "texture.source: %s: a folder, not a texture file", cfg->source);
+		return NULL;
+	}
 	if (is_dds(cfg->source)) {
 		if (cfg->format != CLI_TEXFORMAT_AUTO) {
 			snprintf(err, errlen, "texture.format: a DDS file keeps its own format (expected auto)");
@@ -136,6 +143,8 @@ static int sim_mem_open(struct sim_mem *m, const struct cli_config *cfg,
 		mem_hier_set_line_hook(m->hier, opts->line_hook, opts->line_ctx);
 	if (opts && opts->burst_hook)
 		mem_hier_set_burst_hook(m->hier, opts->burst_hook, opts->burst_ctx);
+	if (opts && opts->timed_burst_hook)
+		mem_hier_set_timed_burst_hook(m->hier, opts->timed_burst_hook, opts->burst_ctx);
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
 	res->mem.enabled = true;
@@ -271,7 +280,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, s->tex->width,
 				  s->tex->height, &fp);
 	res->hi_mask[pi] = fp.r_major > 16.0 * fp.r_minor;
-	res->work[pi] = plan->n_bilinear + (plan->n_point + 3) / 4;
+	res->work[pi] = (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
 	res->covered_pixels++;
 	return plan;
 }
@@ -475,7 +484,10 @@ static int run_timed(struct sim *s, bool perfect)
 	if (tmu_timed_run(&pc, s->mem.hier, s->mem.layout.elem_bytes, timed_source, timed_retire, s,
 			  &s->res->timing.r, why, sizeof(why)) < 0) {
 		/* a source failure has already written s->err */
-		if (!strstr(why, "source error") || !s->err[0])
+		if (strstr(why, "the cycle limit"))
+			snprintf(s->err, s->errlen, "timing.max_mcycles: stopped after %u million cycles "
+				 "(raise timing.max_mcycles, or 0 for no limit)", s->cfg->timing.max_mcycles);
+		else if (!strstr(why, "source error") || !s->err[0])
 			snprintf(s->err, s->errlen, "%s", why);
 		return -1;
 	}
@@ -549,6 +561,8 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 	res->tmu = *tmu_unit_stats(s.unit);
 	snprintf(res->texture.source, sizeof(res->texture.source), "%s", cfg->texture.source);
 	res->texture.format = tex->format;
+	res->texture.compression = tex->compression;
+	res->trace_path = opts ? opts->trace_path : NULL;
 	res->texture.width = tex->width;
 	res->texture.height = tex->height;
 	res->texture.levels = tex->levels;
@@ -598,18 +612,32 @@ static bool stop_on_signal(void *ctx)
 
 int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
 {
-	res->quality.valid = true;
-	res->quality.mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
-	res->quality.psnr_db = tmu_quality_psnr(res->quality.mse);
-	res->quality.ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
-						  res->height, stop_on_signal, NULL);
-	uint64_t n = 0;
-	for (size_t i = 0; i < (size_t)res->width * res->height; i++)
-		n += ref->hi_mask[i];
-	res->quality.hi_pixels = n;
-	res->quality.hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
-	res->quality.hi_psnr_db = tmu_quality_psnr(res->quality.hi_mse);
-	res->quality.hi_ssim = n ? tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
-							 res->height, stop_on_signal, NULL) : 1.0;
+	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
+	 * subset without pixels, or no SSIM window inside the image over a
+	 * pixel of the subset (the library's value below -1) */
+	struct cli_quality *q = &res->quality;
+	q->valid = true;
+	uint64_t n = 0, hi = 0;
+	for (size_t i = 0; i < (size_t)res->width * res->height; i++) {
+		n += ref->mask[i];
+		hi += ref->hi_mask[i];
+	}
+	q->mse = q->psnr_db = q->ssim = NAN;
+	if (n) {
+		q->mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
+		q->psnr_db = tmu_quality_psnr(q->mse);
+		q->ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
+						res->height, stop_on_signal, NULL);
+		q->ssim = q->ssim >= -1 ? q->ssim : NAN;
+	}
+	q->hi_pixels = hi;
+	q->hi_mse = q->hi_psnr_db = q->hi_ssim = NAN;
+	if (hi) {
+		q->hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
+		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
+		q->hi_ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
+						   res->height, stop_on_signal, NULL);
+		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
+	}
 	return cli_interrupted() ? -1 : 0;
 }

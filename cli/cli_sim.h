@@ -16,7 +16,8 @@
 
 struct cli_texture_info {
 	char source[CLI_PATH_MAX];
-	enum tmu_format format;
+	enum tmu_format format;          /* the texel format (of the decoded texels when compressed) */
+	enum tmu_compression compression;/* TMU_COMPRESSION_NONE, or the block format in memory */
 	uint32_t width, height;
 	unsigned levels;
 };
@@ -66,6 +67,7 @@ struct cli_sim_opts {
 	void *line_ctx;
 	mem_dram_burst_fn burst_hook;
 	void *burst_ctx;
+	mem_dram_timed_burst_fn timed_burst_hook;   /* timed mode: the controller's bursts (burst_ctx) */
 };
 
 struct cli_sim_result {
@@ -73,7 +75,7 @@ struct cli_sim_result {
 	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
 	uint8_t *mask;               /* width * height: 1 where a request was made */
 	uint8_t *hi_mask;            /* width * height: 1 where R_major / R_minor > 16 */
-	uint32_t *work;              /* width * height: bilinear ops + point ops / 4 (rounded up) */
+	uint32_t *work;              /* width * height: the cost, tmu_cost_ops (hist_cost's values) */
 	uint64_t screen_pixels;      /* width * height */
 	uint64_t covered_pixels;     /* pixels that received a request */
 	uint32_t *misses;            /* width * height: L1 misses (NULL without memory model) */
@@ -84,6 +86,7 @@ struct cli_sim_result {
 	double core_ghz;             /* timing.core_ghz of the run */
 	struct cli_texture_info texture;
 	char filter_label[64];
+	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct cli_quality quality;
 };
 

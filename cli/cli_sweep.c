@@ -28,7 +28,7 @@
 /* The headline metrics of a CSV row: section.key of report.txt. */
 static const char *const metrics[] = {
 	"quality.psnr_db", "quality.ssim", "quality.hi_aniso_psnr_db", "quality.hi_aniso_ssim",
-	"workload.bilinear_ops_per_pixel.mean", "workload.texel_reads_per_pixel.mean",
+	"workload.cost_per_pixel.mean", "workload.texel_reads_per_pixel.mean",
 	"l1.hit_rate", "l1.bytes_per_pixel", "l2.hit_rate", "l2.bytes_per_pixel",
 	"dram.bytes_per_pixel", "dram.row_hit_rate", "timing.cycles", "timing.cycles_per_pixel",
 	"timing.efficiency",
@@ -707,6 +707,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 	}
 	const char *filters = NULL, *jobs_file = NULL, *ymetric = "dram.bytes_per_pixel";
 	long threads = sysconf(_SC_NPROCESSORS_ONLN);
+	threads = threads < 1 ? 1 : threads > CLI_MAX_THREADS ? CLI_MAX_THREADS : threads;
 	int rc = EXIT_USAGE;
 	if (!s) {
 		fprintf(err, "tmusim: out of memory\n");
@@ -732,8 +733,16 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 					v, MAX_KEYS);
 				goto out;
 			}
-			size_t k = s->n_keys++;
+			size_t k = s->n_keys;
 			snprintf(s->key[k], sizeof(s->key[k]), "%.*s", (int)(eq - v), v);
+			for (size_t j = 0; j < k; j++) {
+				if (strcmp(s->key[j], s->key[k]) == 0) {
+					fprintf(err, "tmusim sweep: --set %s: swept twice (give one list of values per key)\n",
+						s->key[k]);
+					goto out;
+				}
+			}
+			s->n_keys++;
 			for (const char *p = eq + 1; *p;) {
 				size_t len = strcspn(p, ",");
 				if (s->n_val[k] == MAX_VALUES || len == 0 || len >= sizeof(s->val[k][0])) {
@@ -753,12 +762,10 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 			continue;
 		}
 		if (v && strcmp(a, "-j") == 0) {
-			char *end;
-			threads = strtol(v, &end, 10);
-			if (*end || threads < 1 || threads > 256) {
-				fprintf(err, "tmusim sweep: -j: bad thread count (got \"%.20s\", expected 1..256)\n", v);
+			unsigned tn;
+			if (cli_parse_threads("sweep", v, &tn, err))
 				goto out;
-			}
+			threads = (long)tn;
 			i++;
 			continue;
 		}
@@ -778,6 +785,12 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		if (s->n_keys == MAX_KEYS) {
 			fprintf(err, "tmusim sweep: too many swept keys\n");
 			goto out;
+		}
+		for (size_t j = 0; j < s->n_keys; j++) {
+			if (strcmp(s->key[j], "sampler.filter") == 0) {
+				fprintf(err, "tmusim sweep: --filters: sampler.filter is also swept by --set (give one list)\n");
+				goto out;
+			}
 		}
 		size_t k = s->n_keys++;
 		snprintf(s->key[k], sizeof(s->key[k]), "sampler.filter");

@@ -12,7 +12,6 @@
 #define BIN_FIXED 48                /* bytes of the fixed binary header */
 #define BIN_HEADER_MAX (1u << 20)
 #define MAX_SCREEN 16384u
-#define MAX_FRAMES 1000000u
 
 void trace_header_init(struct trace_header *h)
 {
@@ -199,8 +198,8 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 	}
 	if (strncmp(s, "frames", 6) == 0 && (s[6] == ' ' || s[6] == '\t')) {
 		char *p = s + 6;
-		if (take_u32(&p, MAX_FRAMES, &h->frames) < 0 || *skip_ws(p) || h->frames < 1) {
-			snprintf(err, errlen, "%s: frames: bad count (expected 1..%u)", where, MAX_FRAMES);
+		if (take_u32(&p, TRACE_MAX_FRAMES, &h->frames) < 0 || *skip_ws(p) || h->frames < 1) {
+			snprintf(err, errlen, "%s: frames: bad count (expected 1..%u)", where, TRACE_MAX_FRAMES);
 			return -1;
 		}
 		return 0;
@@ -300,9 +299,9 @@ static int open_binary(struct trace_reader *r, char *err, size_t errlen)
 			 r->name, h->width, h->height, MAX_SCREEN);
 		return -1;
 	}
-	if (h->frames < 1 || h->frames > MAX_FRAMES) {
+	if (h->frames < 1 || h->frames > TRACE_MAX_FRAMES) {
 		snprintf(err, errlen, "%s: byte 24: frames out of range (got %u, expected 1..%u)", r->name,
-			 h->frames, MAX_FRAMES);
+			 h->frames, TRACE_MAX_FRAMES);
 		return -1;
 	}
 	if (ntex < 1 || ntex > TRACE_MAX_TEXTURES) {
@@ -614,7 +613,18 @@ struct trace_writer {
 	bool binary;
 	struct trace_header h;
 	uint64_t count;
+	int write_errno;            /* of the first failed write, 0 if none */
 };
+
+/* A failed write (a full disk): the stream's error, said as such. */
+static int write_failed(struct trace_writer *w, int e, char *err, size_t errlen)
+{
+	if (!w->write_errno)
+		w->write_errno = e;
+	e = w->write_errno;
+	snprintf(err, errlen, "write failed (%s)", e ? strerror(e) : "error on the stream");
+	return -1;
+}
 
 static void header_text(FILE *f, const struct trace_header *h, bool with_screen)
 {
@@ -633,7 +643,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 				       char *err, size_t errlen)
 {
 	if (h->width < 1 || h->width > MAX_SCREEN || h->height < 1 || h->height > MAX_SCREEN ||
-	    h->frames < 1 || h->frames > MAX_FRAMES || h->n_textures < 1 ||
+	    h->frames < 1 || h->frames > TRACE_MAX_FRAMES || h->n_textures < 1 ||
 	    h->n_textures > TRACE_MAX_TEXTURES) {
 		snprintf(err, errlen, "trace header out of range (screen %ux%u, %u frames, %u textures)",
 			 h->width, h->height, h->frames, h->n_textures);
@@ -705,11 +715,15 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 		putf(b + 28, rec->dtdy);
 		put32(b + 32, rec->frame);
 		put32(b + 36, rec->texture);
-		fwrite(b, 1, sizeof(b), w->f);
+		errno = 0;
+		if (fwrite(b, 1, sizeof(b), w->f) != sizeof(b))
+			return write_failed(w, errno, err, errlen);
 	} else {
-		fprintf(w->f, "%u %u %.9g %.9g %.9g %.9g %.9g %.9g %u %u\n", rec->x, rec->y,
-			(double)rec->s, (double)rec->t, (double)rec->dsdx, (double)rec->dtdx,
-			(double)rec->dsdy, (double)rec->dtdy, rec->texture, rec->frame);
+		errno = 0;
+		if (fprintf(w->f, "%u %u %.9g %.9g %.9g %.9g %.9g %.9g %u %u\n", rec->x, rec->y,
+			    (double)rec->s, (double)rec->t, (double)rec->dsdx, (double)rec->dtdx,
+			    (double)rec->dsdy, (double)rec->dtdy, rec->texture, rec->frame) < 0)
+			return write_failed(w, errno, err, errlen);
 	}
 	w->count++;
 	return 0;
@@ -718,13 +732,22 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 int trace_writer_close(struct trace_writer *w, char *err, size_t errlen)
 {
 	int rc = 0;
-	if (w->binary) {
+	/* the buffered records first: a full disk is a failed write, not a
+	 * seek problem */
+	errno = 0;
+	if (fflush(w->f) != 0 || ferror(w->f)) {
+		rc = write_failed(w, errno, err, errlen);
+	} else if (w->binary) {
 		uint8_t b[8];
 		put64(b, w->count);
-		if (fseek(w->f, 32, SEEK_SET) != 0 || fwrite(b, 1, 8, w->f) != 8 ||
-		    fseek(w->f, 0, SEEK_END) != 0) {
-			snprintf(err, errlen, "cannot patch the record count (the output must be a file)");
+		errno = 0;
+		if (fseek(w->f, 32, SEEK_SET) != 0) {
+			snprintf(err, errlen, "cannot patch the record count (%s; the binary form needs a seekable file)",
+				 strerror(errno));
 			rc = -1;
+		} else if (fwrite(b, 1, 8, w->f) != 8 || fseek(w->f, 0, SEEK_END) != 0 ||
+			   fflush(w->f) != 0) {
+			rc = write_failed(w, errno, err, errlen);
 		}
 	}
 	free(w);
