@@ -17,7 +17,8 @@ static volatile sig_atomic_t interrupted;
 
 /* Fault injection for the tests (docs/reliability.md): with
  * TMUSIM_FAIL_OUTPUT=N in the environment, the Nth output file a command
- * commits fails as a full disk would. Counted per command. */
+ * commits fails as a full disk would; with TMUSIM_FAIL_OUTPUT=sigint:N the
+ * process sends itself SIGINT just before it. Counted per command. */
 static atomic_uint commits;
 
 static bool injected_fault(void)
@@ -25,8 +26,15 @@ static bool injected_fault(void)
 	const char *v = getenv("TMUSIM_FAIL_OUTPUT");
 	if (!v || !*v)
 		return false;
-	unsigned n = (unsigned)strtoul(v, NULL, 10);
-	return n && atomic_fetch_add(&commits, 1) + 1 == n;
+	bool sig = strncmp(v, "sigint:", 7) == 0;
+	unsigned n = (unsigned)strtoul(v + (sig ? 7 : 0), NULL, 10);
+	if (!n || atomic_fetch_add(&commits, 1) + 1 != n)
+		return false;
+	if (sig) {
+		raise(SIGINT);   /* the handler sets the flag the commit checks */
+		return false;
+	}
+	return true;
 }
 
 static void on_signal(int sig)

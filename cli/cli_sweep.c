@@ -992,8 +992,9 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		rc = EXIT_RUNTIME;
 	}
 	if (!rc && !quiet)
-		fprintf(out, "sweep: %zu points (%zu resumed) on %ld threads in %.2f s; wrote %s/: %s\n",
-			s->n_points, w.resumed, threads, now_s() - w.t0, s->dir, wrote);
+		fprintf(out, "sweep: %zu point%s (%zu resumed) on %ld thread%s in %.2f s; wrote %s/: %s\n",
+			s->n_points, s->n_points == 1 ? "" : "s", w.resumed, threads,
+			threads == 1 ? "" : "s", now_s() - w.t0, s->dir, wrote);
 	table_free(&t);
 out_work:
 	if (w.refs)

@@ -391,6 +391,24 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 			return EXIT_USAGE;
 		}
 	}
+	/* the screen and frames come from the rows (or --screen): a run option
+	 * that sets them would be overwritten silently */
+	for (int i = 0; i < nargs; i++) {
+		const char *a = args[i], *v = i + 1 < nargs ? args[i + 1] : "";
+		bool sets = !strncmp(a, "--width", 7) || !strncmp(a, "--height", 8) ||
+			    !strncmp(a, "--frames", 8);
+		if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+			const char *kv = a[5] == '=' ? a + 6 : v;
+			sets = !strncmp(kv, "scene.width", 11) || !strncmp(kv, "scene.height", 12) ||
+			       !strncmp(kv, "scene.frames", 12);
+		}
+		if (sets) {
+			fprintf(err, "tmusim trace import: %s: the screen and frames come from the CSV's "
+				"rows (give --screen WxH for the screen)\n", !strncmp(a, "--set", 5) ?
+				(a[5] == '=' ? a + 6 : v) : a);
+			return EXIT_USAGE;
+		}
+	}
 	struct cli_config cfg;
 	struct tmu_texture *tex;
 	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)

@@ -235,6 +235,24 @@ TEST(output_folder_keeps_the_previous_set_when_a_write_fails)
 			free(now);
 		}
 	}
+	/* SIGINT in the write phase, before any of the seven files: the same */
+	for (int k = 1; k <= 7; k += 3) {
+		char n[16];
+		snprintf(n, sizeof(n), "sigint:%d", k);
+		setenv("TMUSIM_FAIL_OUTPUT", n, 1);
+		CHECK_EQ(small_run(dir, "--filter", "aniso16", NULL), 130);
+		unsetenv("TMUSIM_FAIL_OUTPUT");
+		CHECK_CONTAINS(err, "interrupted");
+		listing(dir, list, sizeof(list));
+		CHECK(!strcmp(list, before));
+		for (size_t f = 0; f < 7; f++) {
+			size_t len;
+			snprintf(a, sizeof(a), "%s/%s", dir, files[f]);
+			char *now = test_read_file(a, &len);
+			CHECK(now && old[f] && len == old_len[f] && !memcmp(now, old[f], len));
+			free(now);
+		}
+	}
 	for (size_t f = 0; f < 7; f++)
 		free(old[f]);
 	/* and no stage is left behind */

@@ -271,3 +271,21 @@ TEST(bad_traces_are_clear_errors)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "info", "/nonexistent.tmt", NULL), 2);
 	CHECK_CONTAINS(err, "cannot open");
 }
+
+TEST(trace_import_refuses_options_it_would_overwrite)
+{
+	char tr[1200];
+	snprintf(tr, sizeof(tr), "%s/x.tmt", test_tmpdir("trace_import_screen"));
+	static const char *const bad[][2] = { { "--width", "64" }, { "--height", "64" },
+					      { "--frames", "3" }, { "--set", "scene.width=64" },
+					      { "--set", "scene.frames=2" } };
+	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv",
+				  "docs/examples/dump.csv", "-o", tr, bad[i][0], bad[i][1], (char *)NULL), 2);
+		CHECK_CONTAINS(err, "come from the CSV's rows (give --screen WxH");
+		CHECK(!test_file_exists(tr));
+	}
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv",
+			  "docs/examples/dump.csv", "-o", tr, "--screen", "200x100", (char *)NULL), 0);
+	CHECK_CONTAINS(out, "screen 200x100");
+}
