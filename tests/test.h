@@ -31,6 +31,8 @@ char *test_read_file(const char *path, size_t *len);
 /* Writes bytes to a file; false on failure. */
 bool test_write_file(const char *path, const void *data, size_t len);
 bool test_file_exists(const char *path);
+/* Whether two files exist and hold the same bytes. */
+bool test_same_file(const char *a, const char *b);
 /* The tmusim binary under test ($TMUSIM_TEST_BIN, else ./tmusim). */
 const char *test_binary(void);
 /* Runs the CLI in-process; stdout and stderr text are returned in the

@@ -15,16 +15,6 @@ static void path_in(char *buf, size_t n, const char *dir, const char *name)
 	snprintf(buf, n, "%s/%s", dir, name);
 }
 
-static bool same_file(const char *a, const char *b)
-{
-	size_t la, lb;
-	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
-	bool same = x && y && la == lb && memcmp(x, y, la) == 0;
-	free(x);
-	free(y);
-	return same;
-}
-
 /* Removes every line that mentions the output folder (the one key that
  * legitimately differs between two runs into different folders). */
 static void drop_out_dir_lines(char *s)
@@ -113,7 +103,7 @@ TEST(cli_run_is_deterministic_and_report_is_a_config)
 	for (int i = 0; i < 3; i++) {
 		path_in(pa, sizeof(pa), a, files[i]);
 		path_in(pb, sizeof(pb), b, files[i]);
-		CHECK(i == 0 ? same_file(pa, pb) : same_report(pa, pb));
+		CHECK(i == 0 ? test_same_file(pa, pb) : same_report(pa, pb));
 	}
 	/* report.txt fed back as --config reproduces the run (out.dir overridden). */
 	path_in(cfgpath, sizeof(cfgpath), a, "report.txt");
@@ -121,7 +111,7 @@ TEST(cli_run_is_deterministic_and_report_is_a_config)
 			  "--out", c, NULL), 0);
 	path_in(pa, sizeof(pa), a, "image.png");
 	path_in(pb, sizeof(pb), c, "image.png");
-	CHECK(same_file(pa, pb));
+	CHECK(test_same_file(pa, pb));
 	path_in(pa, sizeof(pa), a, "report.json");
 	path_in(pb, sizeof(pb), c, "report.json");
 	CHECK(same_report(pa, pb));
@@ -133,7 +123,7 @@ TEST(cli_run_is_deterministic_and_report_is_a_config)
 			  "--filter", "nearest", "--out", c, NULL), 0);
 	path_in(pa, sizeof(pa), a, "image.png");
 	path_in(pb, sizeof(pb), c, "image.png");
-	CHECK(!same_file(pa, pb));
+	CHECK(!test_same_file(pa, pb));
 }
 
 TEST(cli_run_conservation_laws)

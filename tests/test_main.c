@@ -125,6 +125,16 @@ bool test_write_file(const char *path, const void *data, size_t len)
 	return fclose(f) == 0 && ok;
 }
 
+bool test_same_file(const char *a, const char *b)
+{
+	size_t la, lb;
+	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
+	bool same = x && y && la == lb && memcmp(x, y, la) == 0;
+	free(x);
+	free(y);
+	return same;
+}
+
 const char *test_binary(void)
 {
 	const char *b = getenv("TMUSIM_TEST_BIN");

@@ -33,16 +33,6 @@ static void listing(const char *dir, char *buf, size_t n)
 		free(e);
 }
 
-static bool same_file(const char *a, const char *b)
-{
-	size_t la, lb;
-	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
-	bool same = x && y && la == lb && memcmp(x, y, la) == 0;
-	free(x);
-	free(y);
-	return same;
-}
-
 static int trace_gen(const char *path)
 {
 	return test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet",
@@ -62,14 +52,14 @@ TEST(output_symlink_stays_a_link_and_its_target_is_written)
 	CHECK_EQ(trace_gen(link), 0);
 	struct stat st;
 	CHECK(lstat(link, &st) == 0 && S_ISLNK(st.st_mode));
-	CHECK(same_file(target, ref));
+	CHECK(test_same_file(target, ref));
 	/* a dangling link: the file it names is created */
 	snprintf(dangling, sizeof(dangling), "%s/dangling.trace", tmp);
 	snprintf(made, sizeof(made), "%s/made.trace", tmp);
 	CHECK(symlink("made.trace", dangling) == 0);
 	CHECK_EQ(trace_gen(dangling), 0);
 	CHECK(lstat(dangling, &st) == 0 && S_ISLNK(st.st_mode));
-	CHECK(same_file(made, ref));
+	CHECK(test_same_file(made, ref));
 	/* a folder is refused, by name */
 	CHECK(trace_gen(tmp) != 0);
 	CHECK_CONTAINS(err, "is a folder");
@@ -105,7 +95,7 @@ TEST(output_fifo_reader_gets_the_bytes)
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 	struct stat st;
 	CHECK(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode));
-	CHECK(same_file(got, ref));
+	CHECK(test_same_file(got, ref));
 }
 
 TEST(output_device_stays_a_device)
@@ -174,7 +164,7 @@ TEST(output_dash_is_stdout)
 		return;
 	waitpid(pid, &status, 0);
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-	CHECK(same_file(got, ref));
+	CHECK(test_same_file(got, ref));
 }
 
 TEST(output_folder_drops_its_own_stale_files_only)
@@ -201,10 +191,27 @@ TEST(output_folder_drops_its_own_stale_files_only)
 	CHECK(!strstr(out, ".png"));
 }
 
+/* The folder lists `before` and each of its seven files holds old[f]. */
+static bool unchanged(const char *dir, const char *before, const char *const *files,
+		      char *const *old, const size_t *old_len)
+{
+	char list[2000], a[1200];
+	listing(dir, list, sizeof(list));
+	bool same = !strcmp(list, before);
+	for (size_t f = 0; f < 7; f++) {
+		size_t len;
+		snprintf(a, sizeof(a), "%s/%s", dir, files[f]);
+		char *now = test_read_file(a, &len);
+		same &= now && old[f] && len == old_len[f] && !memcmp(now, old[f], len);
+		free(now);
+	}
+	return same;
+}
+
 TEST(output_folder_keeps_the_previous_set_when_a_write_fails)
 {
 	const char *tmp = test_tmpdir("out_fail");
-	char dir[1100], a[1200], list[2000], before[2000];
+	char dir[1100], a[1200], before[2000];
 	snprintf(dir, sizeof(dir), "%s/o", tmp);
 	CHECK_EQ(small_run(dir, "--filter", "bilinear", NULL), 0);
 	listing(dir, before, sizeof(before));
@@ -225,15 +232,7 @@ TEST(output_folder_keeps_the_previous_set_when_a_write_fails)
 		CHECK(small_run(dir, "--filter", "aniso16", "--mode=timed") != 0);
 		unsetenv("TMUSIM_FAIL_OUTPUT");
 		CHECK_CONTAINS(err, "No space left on device");
-		listing(dir, list, sizeof(list));
-		CHECK(!strcmp(list, before));
-		for (size_t f = 0; f < 7; f++) {
-			size_t len;
-			snprintf(a, sizeof(a), "%s/%s", dir, files[f]);
-			char *now = test_read_file(a, &len);
-			CHECK(now && old[f] && len == old_len[f] && !memcmp(now, old[f], len));
-			free(now);
-		}
+		CHECK(unchanged(dir, before, files, old, old_len));
 	}
 	/* SIGINT in the write phase, before any of the seven files: the same */
 	for (int k = 1; k <= 7; k += 3) {
@@ -243,15 +242,7 @@ TEST(output_folder_keeps_the_previous_set_when_a_write_fails)
 		CHECK_EQ(small_run(dir, "--filter", "aniso16", NULL), 130);
 		unsetenv("TMUSIM_FAIL_OUTPUT");
 		CHECK_CONTAINS(err, "interrupted");
-		listing(dir, list, sizeof(list));
-		CHECK(!strcmp(list, before));
-		for (size_t f = 0; f < 7; f++) {
-			size_t len;
-			snprintf(a, sizeof(a), "%s/%s", dir, files[f]);
-			char *now = test_read_file(a, &len);
-			CHECK(now && old[f] && len == old_len[f] && !memcmp(now, old[f], len));
-			free(now);
-		}
+		CHECK(unchanged(dir, before, files, old, old_len));
 	}
 	for (size_t f = 0; f < 7; f++)
 		free(old[f]);
@@ -343,7 +334,7 @@ TEST(sweep_resumes_and_keeps_the_previous_sweep_until_done)
 	CHECK_CONTAINS(err, "sweep: 3/6 points done");
 	CHECK(!strstr(err, "sweep: 2/6 points done"));
 	snprintf(b, sizeof(b), "%s/sweep.csv", whole);
-	CHECK(same_file(a, b));
+	CHECK(test_same_file(a, b));
 	snprintf(a, sizeof(a), "%s/points/0005/report.txt", dir);
 	CHECK(test_file_exists(a));
 	snprintf(a, sizeof(a), "%s/.tmusim-stage-sweep", dir);

@@ -9,16 +9,6 @@
 
 static char out[1 << 16], err[1 << 14];
 
-static bool same_file(const char *a, const char *b)
-{
-	size_t la, lb;
-	char *x = test_read_file(a, &la), *y = test_read_file(b, &lb);
-	bool same = x && y && la == lb && memcmp(x, y, la) == 0;
-	free(x);
-	free(y);
-	return same;
-}
-
 /* The [result.*] part of a report.txt (NULL if missing); caller frees. */
 static char *results_of(const char *dir)
 {
@@ -62,9 +52,9 @@ TEST(trace_round_trips_and_replay_equals_run)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", SCENE, "-o", bin, NULL), 0);
 	/* gen -> convert -> convert back is bit-exact, both ways */
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "convert", txt, bin2, NULL), 0);
-	CHECK(same_file(bin, bin2));
+	CHECK(test_same_file(bin, bin2));
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "convert", bin2, txt2, NULL), 0);
-	CHECK(same_file(txt, txt2));
+	CHECK(test_same_file(txt, txt2));
 	/* the text and binary traces replay to identical results and images,
 	 * equal to run on the scene */
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", SCENE, "--out", d0, NULL), 0);
@@ -76,9 +66,9 @@ TEST(trace_round_trips_and_replay_equals_run)
 	for (int i = 0; i < 4; i++) {
 		snprintf(p0, sizeof(p0), "%s/%s", d1, files[i]);
 		snprintf(p1, sizeof(p1), "%s/%s", d2, files[i]);
-		CHECK(same_file(p0, p1));
+		CHECK(test_same_file(p0, p1));
 		snprintf(p1, sizeof(p1), "%s/%s", d0, files[i]);
-		CHECK(same_file(p0, p1));
+		CHECK(test_same_file(p0, p1));
 	}
 	CHECK(same_results(d1, d2));
 	CHECK(same_results(d0, d1));
