@@ -85,14 +85,24 @@ static void png(FILE *f, const char *dir, const char *name, const char *caption)
 	if (!d)
 		return;
 	fprintf(f, "<figure><img alt=\"%s\" src=\"data:image/png;base64,", name);
+	char buf[4096];
+	size_t used = 0;
 	for (size_t i = 0; i < n; i += 3) {
 		uint32_t v = (uint32_t)d[i] << 16 | (i + 1 < n ? (uint32_t)d[i + 1] << 8 : 0) |
 			     (i + 2 < n ? d[i + 2] : 0);
-		fputc(b64[v >> 18 & 63], f);
-		fputc(b64[v >> 12 & 63], f);
-		fputc(i + 1 < n ? b64[v >> 6 & 63] : '=', f);
-		fputc(i + 2 < n ? b64[v & 63] : '=', f);
+		buf[used++] = b64[v >> 18 & 63];
+		buf[used++] = b64[v >> 12 & 63];
+		buf[used++] = i + 1 < n ? b64[v >> 6 & 63] : '=';
+		buf[used++] = i + 2 < n ? b64[v & 63] : '=';
+		if (used == sizeof(buf)) {
+			fwrite(buf, 1, used, f);
+			used = 0;
+			/* an interrupt stops the page: its commit is then refused */
+			if (cli_interrupted())
+				break;
+		}
 	}
+	fwrite(buf, 1, used, f);
 	fprintf(f, "\"><figcaption>");
 	esc(f, caption, strlen(caption));
 	fprintf(f, "</figcaption></figure>\n");

@@ -628,6 +628,10 @@ static int open_exports(struct run_exports *x, const struct cli_config *cfg,
 		fprintf(err, "tmusim: --export-din and --export-dram need memory.enabled = true\n");
 		return -1;
 	}
+	if (x->din_path && x->dram_path && !strcmp(x->din_path, "-") && !strcmp(x->dram_path, "-")) {
+		fprintf(err, "tmusim: --export-din and --export-dram cannot both be - (stdout)\n");
+		return -1;
+	}
 	if (x->din_path) {
 		if (cli_output_open(&x->din_out, x->din_path, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: --export-din: %s\n", msg);
@@ -789,13 +793,17 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (close_exports(&x, 1, err) < 0 || commit_set(&set, err) < 0)
 		goto out_free_image;
 	if (!quiet) {
-		cli_report_summary(out, &cfg, res);
-		fprintf(out, "  wrote %s/: %s", cfg.out.dir, wrote);
+		/* an export on stdout keeps stdout to itself */
+		bool on_stdout = (x.din_path && !strcmp(x.din_path, "-")) ||
+				 (x.dram_path && !strcmp(x.dram_path, "-"));
+		FILE *sum = on_stdout ? err : out;
+		cli_report_summary(sum, &cfg, res);
+		fprintf(sum, "  wrote %s/: %s", cfg.out.dir, wrote);
 		if (x.din_path)
-			fprintf(out, "; %s", x.din_path);
+			fprintf(sum, "; %s", strcmp(x.din_path, "-") ? x.din_path : "the L1 requests to stdout");
 		if (x.dram_path)
-			fprintf(out, "; %s", x.dram_path);
-		fprintf(out, " in %.2f s\n", now_seconds() - t0);
+			fprintf(sum, "; %s", strcmp(x.dram_path, "-") ? x.dram_path : "the DRAM requests to stdout");
+		fprintf(sum, " in %.2f s\n", now_seconds() - t0);
 	}
 	rc = 0;
 out_free_image:

@@ -41,7 +41,9 @@ int cli_mem_parse_size(const char *s, uint64_t *bytes)
 {
 	char *end;
 	double v = strtod(s, &end);
-	if (end == s || !(v > 0) || s[0] == '-' || s[0] == '+' || s[0] == ' ')
+	/* decimal only: strtod would also take hex ("0x10") */
+	if (end == s || !(v > 0) || s[0] == '-' || s[0] == '+' || s[0] == ' ' ||
+	    strpbrk(s, "xXpP"))
 		return -1;
 	double mult = 1;
 	switch (*end) {

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <stdatomic.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -53,6 +54,9 @@ void cli_signals_install(void)
 	atomic_store(&commits, 0);
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
+	/* a closed pipe is a write error like any other (the command says so
+	 * and removes its stage), not a silent death */
+	signal(SIGPIPE, SIG_IGN);
 }
 
 bool cli_interrupted(void)
@@ -96,6 +100,41 @@ static int resolve_links(const char *path, char *out, size_t n)
 	return -1;
 }
 
+/* What an output path names: -1 refused (reason in err), 0 a regular or
+ * new file (final gets the file a symlink ends at, *mode its permissions
+ * or -1), 1 a stream (stdout, a FIFO or a character device). */
+static int classify(const char *path, char *final, size_t n, int *mode, char *err, size_t errlen)
+{
+	*mode = -1;
+	if (!strcmp(path, "-"))
+		return 1;
+	if (resolve_links(path, final, n) < 0) {
+		snprintf(err, errlen, "%s: cannot follow the symbolic link (%s)", path,
+			 errno ? strerror(errno) : "path too long");
+		return -1;
+	}
+	struct stat st;
+	if (stat(final, &st) != 0)
+		return 0;
+	const char *what = S_ISDIR(st.st_mode) ? "a folder" : S_ISBLK(st.st_mode) ? "a block device" :
+			   S_ISSOCK(st.st_mode) ? "a socket" : NULL;
+	if (what) {
+		snprintf(err, errlen, "%s: is %s, not a file to write", path, what);
+		return -1;
+	}
+	if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))
+		return 1;
+	*mode = (int)(st.st_mode & 07777);
+	return 0;
+}
+
+bool cli_output_is_stream(const char *path)
+{
+	char final[1100], err[8];
+	int mode;
+	return classify(path, final, sizeof(final), &mode, err, sizeof(err)) == 1;
+}
+
 int cli_output_open(struct cli_output *o, const char *path, char *err, size_t errlen)
 {
 	o->f = NULL;
@@ -105,34 +144,19 @@ int cli_output_open(struct cli_output *o, const char *path, char *err, size_t er
 		snprintf(err, errlen, "%.200s: path too long", path);
 		return -1;
 	}
-	if (!strcmp(path, "-")) {
-		o->f = stdout;
-		o->stream = true;
-		return 0;
-	}
-	if (resolve_links(path, o->final, sizeof(o->final)) < 0) {
-		snprintf(err, errlen, "%s: cannot follow the symbolic link (%s)", path,
-			 errno ? strerror(errno) : "path too long");
+	int mode;
+	int kind = classify(path, o->final, sizeof(o->final), &mode, err, errlen);
+	if (kind < 0)
 		return -1;
-	}
-	struct stat st;
-	if (stat(o->final, &st) == 0) {
-		const char *what = S_ISDIR(st.st_mode) ? "a folder" : S_ISBLK(st.st_mode) ? "a block device" :
-				   S_ISSOCK(st.st_mode) ? "a socket" : NULL;
-		if (what) {
-			snprintf(err, errlen, "%s: is %s, not a file to write", path, what);
+	if (kind == 1) {
+		/* a FIFO blocks here until its reader opens it */
+		o->f = strcmp(path, "-") ? fopen(o->final, "w") : stdout;
+		if (!o->f) {
+			snprintf(err, errlen, "%s: cannot write (%s)", path, strerror(errno));
 			return -1;
 		}
-		if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
-			/* a FIFO blocks here until its reader opens it */
-			o->f = fopen(o->final, "w");
-			if (!o->f) {
-				snprintf(err, errlen, "%s: cannot write (%s)", path, strerror(errno));
-				return -1;
-			}
-			o->stream = true;
-			return 0;
-		}
+		o->stream = true;
+		return 0;
 	}
 	/* a unique temporary name beside the destination: never someone else's
 	 * file, and two runs writing the same output do not share one */
@@ -146,8 +170,12 @@ int cli_output_open(struct cli_output *o, const char *path, char *err, size_t er
 		int fd = open(o->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
 		if (fd < 0 && errno == EEXIST)
 			continue;
+		/* a replaced file keeps its permissions (not its hard links: the
+		 * rename gives the name a new file) */
+		if (fd >= 0 && mode >= 0)
+			(void)fchmod(fd, (mode_t)mode);
 		if (fd < 0 || !(o->f = fdopen(fd, "wb"))) {
-			snprintf(err, errlen, "%s: cannot write (%s)", o->tmp, strerror(errno));
+			snprintf(err, errlen, "%s: cannot write (%s)", path, strerror(errno));
 			if (fd >= 0) {
 				close(fd);
 				remove(o->tmp);
@@ -255,6 +283,7 @@ int cli_output_join(char *buf, size_t n, const char *dir, const char *name)
 #define MANIFEST ".tmusim-manifest"
 #define MANIFEST_MAGIC "tmusim output set 1"
 #define STAGE_PREFIX ".tmusim-stage-"
+#define LOCK ".tmusim-lock"
 
 static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
 {
@@ -277,7 +306,8 @@ void cli_output_remove_tree(const char *path)
 }
 
 /* Reads a manifest's entry names (at most CLI_OUTSET_MAX); -1 if it is
- * missing or not one of ours. */
+ * missing or not one of ours. Only plain names directly in the folder
+ * count; a line too long to be one is skipped whole. */
 static int manifest_read(const char *path, char names[][64], size_t *n)
 {
 	*n = 0;
@@ -289,12 +319,18 @@ static int manifest_read(const char *path, char names[][64], size_t *n)
 	if (fgets(line, sizeof(line), f) && !strncmp(line, MANIFEST_MAGIC, strlen(MANIFEST_MAGIC))) {
 		rc = 0;
 		while (*n < CLI_OUTSET_MAX && fgets(line, sizeof(line), f)) {
-			line[strcspn(line, "\n")] = '\0';
-			/* only plain names directly in the folder */
-			if (!line[0] || strchr(line, '/') || !strcmp(line, ".") || !strcmp(line, "..") ||
-			    strlen(line) >= 64)
+			size_t len = strcspn(line, "\n");
+			if (!line[len] && !feof(f)) {
+				int c;
+				while ((c = fgetc(f)) != EOF && c != '\n')
+					;
 				continue;
-			snprintf(names[(*n)++], 64, "%s", line);
+			}
+			line[len] = '\0';
+			if (!line[0] || strchr(line, '/') || !strcmp(line, ".") || !strcmp(line, "..") ||
+			    len >= 64 || !strcmp(line, MANIFEST) || !strcmp(line, LOCK))
+				continue;
+			memcpy(names[(*n)++], line, len + 1);
 		}
 	}
 	fclose(f);
@@ -309,9 +345,75 @@ static bool listed(char names[][64], size_t n, const char *name)
 	return false;
 }
 
+/* An exclusive flock on dir/.tmusim-lock (created if missing): the fd, or
+ * -1 with a reason. blocking: wait for it; else fail at once if held. */
+static int lock_file(const char *dir, bool blocking, char *err, size_t errlen)
+{
+	char path[2500];
+	snprintf(path, sizeof(path), "%s/" LOCK, dir);
+	int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+	if (fd < 0) {
+		snprintf(err, errlen, "%s: cannot create the lock file (%s)", path, strerror(errno));
+		return -1;
+	}
+	while (flock(fd, LOCK_EX | (blocking ? 0 : LOCK_NB)) != 0) {
+		if (errno == EINTR)
+			continue;
+		snprintf(err, errlen, "%s: %s", dir,
+			 errno == EWOULDBLOCK ? "in use by another tmusim run" : strerror(errno));
+		close(fd);
+		return -1;
+	}
+	return fd;
+}
+
+/* Whether a stage's owner is alive: it holds the lock on the stage's lock
+ * file as long as it runs (a stage is made under the folder's lock, which
+ * the caller holds, so one without a lock file is no one's). */
+static bool stage_in_use(const char *stage)
+{
+	char path[2500];
+	snprintf(path, sizeof(path), "%s/" LOCK, stage);
+	int fd = open(path, O_RDWR | O_CLOEXEC);
+	if (fd < 0)
+		return false;
+	bool busy = flock(fd, LOCK_EX | LOCK_NB) != 0;
+	close(fd);
+	return busy;
+}
+
+/* Every new entry can take its place: a file where a folder is (or a
+ * folder where a file or someone else's folder is) would stop a commit
+ * half-way, so it is refused before the commit starts. */
+static int precheck(const char *dir, const char *stage, char new_names[][64], size_t n_new,
+		    char old_names[][64], size_t n_old, char *err, size_t errlen)
+{
+	for (size_t i = 0; i < n_new; i++) {
+		char from[2400], to[2400];
+		struct stat st, dst;
+		snprintf(from, sizeof(from), "%s/%s", stage, new_names[i]);
+		snprintf(to, sizeof(to), "%s/%s", dir, new_names[i]);
+		if (lstat(from, &st) != 0 || lstat(to, &dst) != 0)
+			continue;
+		bool ours = listed(old_names, n_old, new_names[i]);
+		if (S_ISDIR(dst.st_mode) && (!S_ISDIR(st.st_mode) || !ours)) {
+			snprintf(err, errlen, "%s: a folder that tmusim did not write is in the way; move it "
+				 "or choose another out.dir", to);
+			return -1;
+		}
+		if (S_ISDIR(st.st_mode) && !S_ISDIR(dst.st_mode)) {
+			snprintf(err, errlen, "%s: a file is in the way of tmusim's folder; move it or "
+				 "choose another out.dir", to);
+			return -1;
+		}
+	}
+	return 0;
+}
+
 /* Moves a committed stage (one holding its manifest) into dir: the new
  * entries replace the old, the old set's other entries are removed, the
- * manifest goes last. Safe to repeat after being cut short at any step. */
+ * manifest goes last. Safe to repeat after being cut short at any step.
+ * The caller holds the folder's lock. */
 static int apply_stage(const char *dir, const char *stage, char *err, size_t errlen)
 {
 	char path[2400], from[2400], to[2400];
@@ -331,15 +433,11 @@ static int apply_stage(const char *dir, const char *stage, char *err, size_t err
 		struct stat st, dst;
 		if (lstat(from, &st) != 0)
 			continue;   /* moved by an earlier, interrupted commit */
-		if (S_ISDIR(st.st_mode) && lstat(to, &dst) == 0) {
-			/* a folder cannot be renamed over a full one: the old one
-			 * (ours if listed, else refused) goes first */
-			if (!listed(old_names, n_old, new_names[i])) {
-				snprintf(err, errlen, "%s: exists and was not written by tmusim", to);
-				return -1;
-			}
+		/* a folder cannot be renamed over a full one: tmusim's old one
+		 * goes first (precheck refused anyone else's) */
+		if (S_ISDIR(st.st_mode) && lstat(to, &dst) == 0 && S_ISDIR(dst.st_mode) &&
+		    listed(old_names, n_old, new_names[i]))
 			cli_output_remove_tree(to);
-		}
 		if (rename(from, to) != 0) {
 			snprintf(err, errlen, "%s: cannot move into place (%s)", to, strerror(errno));
 			return -1;
@@ -362,7 +460,8 @@ static int apply_stage(const char *dir, const char *stage, char *err, size_t err
 }
 
 /* Finishes the commits that earlier runs in dir were cut short in, and
- * removes the private stages of processes that are gone. */
+ * removes the private stages that no live run holds. The caller holds the
+ * folder's lock. */
 static int recover(const char *dir, char *err, size_t errlen)
 {
 	DIR *d = opendir(dir);
@@ -376,18 +475,19 @@ static int recover(const char *dir, char *err, size_t errlen)
 		char stage[2400], man[2500];
 		snprintf(stage, sizeof(stage), "%s/%s", dir, e->d_name);
 		snprintf(man, sizeof(man), "%s/" MANIFEST, stage);
-		const char *tail = e->d_name + strlen(STAGE_PREFIX);
-		char *end;
-		long pid = strtol(tail, &end, 10);
-		bool private_stage = end != tail && *end == '\0';
-		bool alive = private_stage && (pid == (long)getpid() || kill((pid_t)pid, 0) == 0 ||
-					       errno == EPERM);
-		if (alive)
+		if (stage_in_use(stage))
 			continue;   /* another run's, in progress */
-		if (access(man, F_OK) == 0)
-			rc = apply_stage(dir, stage, err, errlen);   /* roll forward */
-		else if (private_stage)
+		bool named = !strncmp(e->d_name + strlen(STAGE_PREFIX), "named-", 6);
+		if (access(man, F_OK) == 0) {
+			char why[1600];
+			if (apply_stage(dir, stage, why, sizeof(why)) < 0) {
+				snprintf(err, errlen, "an earlier run's commit in this folder cannot be "
+					 "finished: %s", why);
+				rc = -1;
+			}
+		} else if (!named) {
 			cli_output_remove_tree(stage);   /* never committed */
+		}
 		/* a named stage without a manifest is a sweep to resume: kept */
 	}
 	closedir(d);
@@ -399,31 +499,54 @@ int cli_outset_begin(struct cli_outset *s, const char *dir, const char *persiste
 {
 	s->n = 0;
 	s->open = false;
-	if (snprintf(s->dir, sizeof(s->dir), "%s", dir) >= (int)sizeof(s->dir)) {
+	s->lock = -1;
+	if (snprintf(s->dir, sizeof(s->dir), "%s", dir) >= (int)sizeof(s->dir) ||
+	    (persistent && strlen(persistent) > 40)) {
 		snprintf(err, errlen, "%.200s: path too long", dir);
 		return -1;
 	}
-	if (cli_output_make_dir(dir, err, errlen) < 0 || recover(dir, err, errlen) < 0)
+	if (cli_output_make_dir(dir, err, errlen) < 0)
 		return -1;
-	int w = persistent ? snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "%s", dir, persistent)
-			   : snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "%ld", dir, (long)getpid());
-	if (w < 0 || (size_t)w >= sizeof(s->stage)) {
-		snprintf(err, errlen, "%.200s: path too long", dir);
+	int folder = lock_file(dir, true, err, errlen);
+	if (folder < 0)
 		return -1;
+	int rc = recover(dir, err, errlen);
+	if (rc == 0 && persistent) {
+		snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "named-%s", dir, persistent);
+		if (mkdir(s->stage, 0777) != 0 && errno != EEXIST) {
+			snprintf(err, errlen, "%s: cannot create the staging folder (%s)", s->stage,
+				 strerror(errno));
+			rc = -1;
+		}
+	} else if (rc == 0) {
+		snprintf(s->stage, sizeof(s->stage), "%s/" STAGE_PREFIX "XXXXXX", dir);
+		if (!mkdtemp(s->stage)) {
+			snprintf(err, errlen, "%s: cannot create a staging folder (%s)", dir, strerror(errno));
+			rc = -1;
+		}
 	}
-	if (!persistent)
-		cli_output_remove_tree(s->stage);   /* a stale one of this pid */
-	if (mkdir(s->stage, 0777) != 0 && !(persistent && errno == EEXIST)) {
-		snprintf(err, errlen, "%s: cannot create the staging folder (%s)", s->stage, strerror(errno));
-		return -1;
+	if (rc == 0) {
+		/* held until the set is committed or dropped: tells other runs the
+		 * stage is alive (a named one: that no one else may use it) */
+		s->lock = lock_file(s->stage, false, err, errlen);
+		if (s->lock < 0) {
+			if (persistent)
+				snprintf(err, errlen, "%s: another tmusim %s is writing this folder",
+					 dir, persistent);
+			else
+				cli_output_remove_tree(s->stage);
+			rc = -1;
+		}
 	}
-	s->open = true;
-	return 0;
+	close(folder);
+	s->open = rc == 0;
+	return rc;
 }
 
 int cli_outset_path(struct cli_outset *s, const char *name, char *buf, size_t n)
 {
-	if (strlen(name) >= sizeof(s->names[0]) || strchr(name, '/'))
+	if (strlen(name) >= sizeof(s->names[0]) || strchr(name, '/') || !strcmp(name, MANIFEST) ||
+	    !strcmp(name, LOCK))
 		return -1;
 	if (!listed(s->names, s->n, name)) {
 		if (s->n == CLI_OUTSET_MAX)
@@ -431,6 +554,22 @@ int cli_outset_path(struct cli_outset *s, const char *name, char *buf, size_t n)
 		snprintf(s->names[s->n++], sizeof(s->names[0]), "%s", name);
 	}
 	return cli_output_join(buf, n, s->stage, name);
+}
+
+void cli_outset_clear(struct cli_outset *s)
+{
+	DIR *d = opendir(s->stage);
+	struct dirent *e;
+	while (d && (e = readdir(d))) {
+		if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..") || !strcmp(e->d_name, LOCK))
+			continue;
+		char path[2400];
+		snprintf(path, sizeof(path), "%s/%s", s->stage, e->d_name);
+		cli_output_remove_tree(path);
+	}
+	if (d)
+		closedir(d);
+	s->n = 0;
 }
 
 int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen)
@@ -444,12 +583,27 @@ int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen)
 		snprintf(err, errlen, "%s: interrupted; the folder keeps its previous outputs", s->dir);
 		return -1;
 	}
+	int folder = lock_file(s->dir, true, err, errlen);
+	if (folder < 0) {
+		cli_outset_abort(s);
+		return -1;
+	}
+	char path[1300], old_names[CLI_OUTSET_MAX][64];
+	size_t n_old;
+	snprintf(path, sizeof(path), "%s/" MANIFEST, s->dir);
+	if (manifest_read(path, old_names, &n_old) < 0)
+		n_old = 0;
+	if (precheck(s->dir, s->stage, s->names, s->n, old_names, n_old, err, errlen) < 0) {
+		close(folder);
+		cli_outset_abort(s);
+		return -1;
+	}
 	/* the stage's manifest marks the set complete: from here on the commit
 	 * is finished, by this run or, if it dies, by the next one */
-	char path[1300];
 	struct cli_output o;
 	snprintf(path, sizeof(path), "%s/" MANIFEST, s->stage);
 	if (cli_output_open(&o, path, err, errlen) < 0) {
+		close(folder);
 		cli_outset_abort(s);
 		return -1;
 	}
@@ -459,17 +613,27 @@ int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen)
 	if (fflush(o.f) != 0 || fsync(fileno(o.f)) != 0 || cli_output_commit(&o, err, errlen) < 0) {
 		if (o.f)
 			cli_output_abort(&o);
+		close(folder);
 		cli_outset_abort(s);
 		return -1;
 	}
+	int rc = apply_stage(s->dir, s->stage, err, errlen);
+	close(s->lock);
+	s->lock = -1;
 	s->open = false;
-	return apply_stage(s->dir, s->stage, err, errlen);
+	close(folder);
+	return rc;
 }
 
 void cli_outset_abort(struct cli_outset *s)
 {
-	if (s->open)
+	if (!s->open)
+		return;
+	/* a private stage goes; a named one stays for the next run to resume */
+	if (!strstr(s->stage + strlen(s->dir), STAGE_PREFIX "named-"))
 		cli_output_remove_tree(s->stage);
+	close(s->lock);
+	s->lock = -1;
 	s->open = false;
 }
 

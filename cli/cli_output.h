@@ -36,6 +36,9 @@ struct cli_output {
 /* Opens the output (a temporary file, or the stream). -1 with a reason
  * naming the path. */
 int cli_output_open(struct cli_output *o, const char *path, char *err, size_t errlen);
+/* Whether path names a stream (stdout, a FIFO, a character device), for
+ * outputs that need to seek. Opens nothing (a FIFO is not blocked on). */
+bool cli_output_is_stream(const char *path);
 /* Flushes and closes; renames a temporary file over its destination. On a
  * write error or an interrupt the temporary file is removed and -1 returned
  * with a reason. */
@@ -66,23 +69,31 @@ struct cli_outset {
 	char names[CLI_OUTSET_MAX][64];
 	size_t n;
 	bool open;
+	int lock;                /* the stage's lock, held while the set is open */
 };
 
 /* Makes the folder and finishes or discards what earlier runs left there
  * (commits cut short, stages of dead processes), then makes this run's
- * staging folder. persistent = NULL: a fresh stage private to this process;
+ * staging folder. persistent = NULL: a fresh stage private to this run;
  * otherwise the stage of that name is kept across runs until committed (a
- * sweep resumes in it) and is created if missing. -1 with a reason. */
+ * sweep resumes in it) and is created if missing; only one run at a time
+ * may hold it (-1 "another tmusim NAME is writing this folder"). Commits
+ * and this recovery take the folder's lock (.tmusim-lock, flock), so two
+ * runs never interleave their commits. -1 with a reason. */
 int cli_outset_begin(struct cli_outset *s, const char *dir, const char *persistent,
 		     char *err, size_t errlen);
 /* The path in the stage where entry `name` (a file or a folder directly in
  * the output folder) is to be written; records it as part of the set.
  * -1 if the path does not fit or the set is full. */
 int cli_outset_path(struct cli_outset *s, const char *name, char *buf, size_t n);
+/* Empties the stage (the entries written so far are forgotten). */
+void cli_outset_clear(struct cli_outset *s);
 /* Moves the set into place (see above). Refused (the stage is discarded,
  * the folder keeps its previous set) after an interrupt. -1 with a reason. */
 int cli_outset_commit(struct cli_outset *s, char *err, size_t errlen);
-/* Discards the stage; the folder keeps its previous set. */
+/* Drops the set: a private stage is removed, a named one kept for the
+ * next run to resume; the folder keeps its previous set. No-op when the
+ * set is not open. */
 void cli_outset_abort(struct cli_outset *s);
 /* The entries written so far, joined as "a, b and c" into buf. */
 void cli_outset_list(const struct cli_outset *s, char *buf, size_t n);

@@ -494,11 +494,11 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 	if (res->quality.valid) {
 		const struct cli_quality *q = &res->quality;
 		char v[5][32];
-		fprintf(out, "  quality against the ideal EWA reference: PSNR %s dB, SSIM %s, MSE %s;"
-			" where eccentricity > 16 (%llu px): PSNR %s dB, SSIM %s\n",
-			cli_report_metric(v[0], 32, "%.2f", q->psnr_db), cli_report_metric(v[1], 32, "%.4f", q->ssim),
+		fprintf(out, "  quality against the ideal EWA reference: PSNR %s, SSIM %s, MSE %s;"
+			" where eccentricity > 16 (%llu px): PSNR %s, SSIM %s\n",
+			cli_report_metric(v[0], 32, "%.2f dB", q->psnr_db), cli_report_metric(v[1], 32, "%.4f", q->ssim),
 			cli_report_metric(v[2], 32, "%.3f", q->mse), (unsigned long long)q->hi_pixels,
-			cli_report_metric(v[3], 32, "%.2f", q->hi_psnr_db),
+			cli_report_metric(v[3], 32, "%.2f dB", q->hi_psnr_db),
 			cli_report_metric(v[4], 32, "%.4f", q->hi_ssim));
 	}
 	const struct cli_mem_result *m = &res->mem;

@@ -7,7 +7,9 @@
 #include "cli_sweep.h"
 
 #include <math.h>
+#include <limits.h>
 #include <pthread.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -566,9 +568,9 @@ static int write_sweep_ini(const struct sweep *s, const char *dir, FILE *err)
  * byte (the same keys, values, base configuration and tmusim version): the
  * points whose report is there are done. Otherwise the stage is emptied.
  * Returns the number of points found done, or -1 (reason printed). */
-static long resume_or_clear(struct sweep *s, FILE *err)
+static long resume_or_clear(struct sweep *s, struct cli_outset *set, FILE *err)
 {
-	char path[CLI_PATH_MAX + 240], msg[1400];
+	char path[CLI_PATH_MAX + 240];
 	snprintf(path, sizeof(path), "%s/sweep.ini", s->work);
 	FILE *f = fopen(path, "rb");
 	char *want = sweep_ini_text(s);
@@ -588,11 +590,7 @@ static long resume_or_clear(struct sweep *s, FILE *err)
 	}
 	free(want);
 	if (!same) {
-		cli_output_remove_tree(s->work);
-		if (cli_output_make_dir(s->work, msg, sizeof(msg)) < 0) {
-			fprintf(err, "tmusim: out.dir: %s\n", msg);
-			return -1;
-		}
+		cli_outset_clear(set);
 		return write_sweep_ini(s, s->work, err) ? -1 : 0;
 	}
 	long n_done = 0;
@@ -608,13 +606,23 @@ static long resume_or_clear(struct sweep *s, FILE *err)
 	return n_done;
 }
 
-static int emit_jobs(const struct sweep *s, const char *file, const char *argv0, FILE *out,
-		     FILE *err)
+/* --emit-jobs: the sweep's folder gets a set of its own (sweep.ini,
+ * base.ini and an empty points/, replacing an earlier sweep there whole),
+ * then FILE one command per point, which writes its point (a run's output
+ * set) into DIR/points/NNNN. Paths in the commands are absolute, so they
+ * run from anywhere. */
+static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *file,
+		     const char *argv0, FILE *out, FILE *err)
 {
-	char msg[1400], base[CLI_PATH_MAX + 64];
-	snprintf(base, sizeof(base), "%s/base.ini", s->dir);
+	char msg[1400], path[CLI_PATH_MAX + 240], dir[PATH_MAX], exe[PATH_MAX];
 	struct cli_output o;
-	if (cli_output_open(&o, base, msg, sizeof(msg)) < 0) {
+	if (cli_outset_path(set, "sweep.ini", path, sizeof(path)) < 0 ||
+	    cli_outset_path(set, "points", path, sizeof(path)) < 0 || mkdir(path, 0777) != 0 ||
+	    cli_outset_path(set, "base.ini", path, sizeof(path)) < 0 || !realpath(s->dir, dir)) {
+		fprintf(err, "tmusim: out.dir: %s: cannot prepare the sweep folder\n", s->dir);
+		return EXIT_RUNTIME;
+	}
+	if (cli_output_open(&o, path, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_USAGE;
 	}
@@ -624,14 +632,25 @@ static int emit_jobs(const struct sweep *s, const char *file, const char *argv0,
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;
 	}
+	int rc = write_sweep_ini(s, set->stage, err);
+	if (rc)
+		return rc;
+	if (cli_outset_commit(set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_RUNTIME;
+	}
+	if (!strchr(argv0, '/') || !realpath(argv0, exe))
+		snprintf(exe, sizeof(exe), "%s", argv0);   /* found on PATH */
 	if (cli_output_open(&o, file, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: --emit-jobs: %s\n", msg);
 		return EXIT_USAGE;
 	}
+	char base[PATH_MAX + 16];
+	snprintf(base, sizeof(base), "%s/base.ini", dir);
 	for (size_t p = 0; p < s->n_points; p++) {
-		char pd[CLI_PATH_MAX + 200];
-		point_dir(pd, sizeof(pd), s->dir, p);
-		sh_arg(o.f, argv0);
+		char pd[PATH_MAX + 32];
+		point_dir(pd, sizeof(pd), dir, p);
+		sh_arg(o.f, exe);
 		fputs(" run --quiet --config ", o.f);
 		sh_arg(o.f, base);
 		for (size_t k = 0; k < s->n_keys; k++) {
@@ -648,8 +667,8 @@ static int emit_jobs(const struct sweep *s, const char *file, const char *argv0,
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;
 	}
-	fprintf(out, "wrote %zu jobs to %s (then: tmusim merge %s -o sweep.csv)\n", s->n_points, file,
-		s->dir);
+	fprintf(out, "wrote %zu jobs to %s (then: tmusim merge %s -o %s/sweep.csv)\n", s->n_points,
+		file, s->dir, s->dir);
 	return 0;
 }
 
@@ -709,6 +728,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 	long threads = sysconf(_SC_NPROCESSORS_ONLN);
 	threads = threads < 1 ? 1 : threads > CLI_MAX_THREADS ? CLI_MAX_THREADS : threads;
 	int rc = EXIT_USAGE;
+	struct cli_outset set = { .open = false };
 	if (!s) {
 		fprintf(err, "tmusim: out of memory\n");
 		return EXIT_RUNTIME;
@@ -855,20 +875,16 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		goto out;
 	rc = EXIT_USAGE;
 	if (jobs_file) {
-		/* the jobs write their points into the folder itself, each point a
-		 * run's output set; tmusim merge reads them there */
-		if (cli_output_make_dir(s->dir, msg, sizeof(msg)) < 0) {
+		if (cli_outset_begin(&set, s->dir, NULL, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: out.dir: %s\n", msg);
 			goto out;
 		}
-		if ((rc = write_sweep_ini(s, s->dir, err)) == 0)
-			rc = emit_jobs(s, jobs_file, argv[0], out, err);
+		rc = emit_jobs(s, &set, jobs_file, argv[0], out, err);
 		goto out;
 	}
 	/* The points accumulate in the sweep's stage inside the folder, which
 	 * outlives an interrupt: the same sweep run again resumes there. The
 	 * folder keeps its previous sweep until this one is committed whole. */
-	struct cli_outset set;
 	s->done = calloc(s->n_points, sizeof(*s->done));
 	if (!s->done) {
 		fprintf(err, "tmusim: out of memory\n");
@@ -880,7 +896,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		goto out;
 	}
 	snprintf(s->work, sizeof(s->work), "%s", set.stage);
-	long n_resumed = resume_or_clear(s, err);
+	long n_resumed = resume_or_clear(s, &set, err);
 	if (n_resumed < 0)
 		goto out;
 	if (n_resumed > 0 && !quiet)
@@ -1005,6 +1021,7 @@ out_work:
 	free(w.point_ref);
 	tmu_texture_destroy(tex);
 out:
+	cli_outset_abort(&set);   /* a sweep's stage stays for resuming */
 	free(s->done);
 	free(s->cfg);
 	free(s);

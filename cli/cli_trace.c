@@ -124,16 +124,15 @@ static struct trace_writer *open_out(const char *path, struct cli_output *o,
 				     const struct trace_header *h, FILE *err)
 {
 	char msg[1400];
-	if (cli_output_open(o, path, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim trace: %s\n", msg);
-		return NULL;
-	}
-	if (o->stream && trace_path_is_binary(path)) {
+	if (trace_path_is_binary(path) && cli_output_is_stream(path)) {
 		/* the binary header's record count is patched at the end */
 		fprintf(err, "tmusim trace: %s: a binary trace needs a seekable file (its header's "
 			"record count is written last); stream a text trace instead (a name not "
 			"ending in .tmt)\n", path);
-		cli_output_abort(o);
+		return NULL;
+	}
+	if (cli_output_open(o, path, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim trace: %s\n", msg);
 		return NULL;
 	}
 	struct trace_writer *w = trace_writer_open(o->f, trace_path_is_binary(path), h, msg, sizeof(msg));

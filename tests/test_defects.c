@@ -385,7 +385,7 @@ TEST(quality_not_computable_is_na_and_null)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "8", "--height", "8", "--out",
 			  d, NULL), 0);
 	CHECK_CONTAINS(out, "SSIM n/a, MSE ");
-	CHECK_CONTAINS(out, "(0 px): PSNR n/a dB, SSIM n/a\n");
+	CHECK_CONTAINS(out, "(0 px): PSNR n/a, SSIM n/a\n");
 	reports_of(d, &txt, &json);
 	CHECK_CONTAINS(txt, "\nssim = n/a\nhi_aniso_pixels = 0\nhi_aniso_mse = n/a\nhi_aniso_psnr_db = n/a\nhi_aniso_ssim = n/a\n");
 	CHECK_CONTAINS(json, "\"ssim\": null,");

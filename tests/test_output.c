@@ -337,7 +337,117 @@ TEST(sweep_resumes_and_keeps_the_previous_sweep_until_done)
 	CHECK(test_same_file(a, b));
 	snprintf(a, sizeof(a), "%s/points/0005/report.txt", dir);
 	CHECK(test_file_exists(a));
-	snprintf(a, sizeof(a), "%s/.tmusim-stage-sweep", dir);
+	snprintf(a, sizeof(a), "%s/.tmusim-stage-named-sweep", dir);
 	CHECK(!test_file_exists(a));
 	free(old_csv);
+}
+
+TEST(output_replaced_file_keeps_its_mode_and_fifo_binary_is_refused_at_once)
+{
+	const char *tmp = test_tmpdir("out_mode");
+	char f[1100], fifo[1100];
+	snprintf(f, sizeof(f), "%s/t.trace", tmp);
+	CHECK(test_write_file(f, "old\n", 4));
+	CHECK(chmod(f, 0600) == 0);
+	CHECK_EQ(trace_gen(f), 0);
+	struct stat st;
+	CHECK(stat(f, &st) == 0 && (st.st_mode & 07777) == 0600);
+	/* no reader: refused before the FIFO is opened (opening would block) */
+	snprintf(fifo, sizeof(fifo), "%s/p.tmt", tmp);
+	CHECK(mkfifo(fifo, 0600) == 0);
+	CHECK(trace_gen(fifo) != 0);
+	CHECK_CONTAINS(err, "needs a seekable file");
+}
+
+TEST(output_folder_refuses_what_is_in_the_way_and_is_not_stuck)
+{
+	const char *tmp = test_tmpdir("out_inway");
+	char dir[1100], p[1200], q[1300], before[2000], list[2000];
+	snprintf(dir, sizeof(dir), "%s/o", tmp);
+	CHECK_EQ(small_run(dir, NULL, NULL, NULL), 0);
+	/* the user puts a folder where report.json is */
+	snprintf(p, sizeof(p), "%s/report.json", dir);
+	CHECK(remove(p) == 0 && mkdir(p, 0777) == 0);
+	snprintf(q, sizeof(q), "%s/mine", p);
+	CHECK(test_write_file(q, "x", 1));
+	listing(dir, before, sizeof(before));
+	snprintf(q, sizeof(q), "%s/image.png", dir);
+	size_t len0, len1;
+	char *img0 = test_read_file(q, &len0);
+	CHECK(small_run(dir, "--filter", "aniso4", NULL) != 0);
+	CHECK_CONTAINS(err, "report.json: a folder that tmusim did not write is in the way");
+	listing(dir, list, sizeof(list));
+	CHECK(!strcmp(list, before));
+	char *img1 = test_read_file(q, &len1);
+	CHECK(img0 && img1 && len0 == len1 && !memcmp(img0, img1, len0));   /* the old set */
+	free(img0);
+	free(img1);
+	snprintf(q, sizeof(q), "%s/mine", p);
+	CHECK(test_file_exists(q));   /* the user's file */
+	/* moved out of the way, the next run works */
+	CHECK(remove(q) == 0 && remove(p) == 0);
+	CHECK_EQ(small_run(dir, NULL, NULL, NULL), 0);
+	/* a hand-made manifest line too long to be a name is no name at all */
+	snprintf(p, sizeof(p), "%s/user.txt", dir);
+	CHECK(test_write_file(p, "u", 1));
+	char man[600];
+	int w = snprintf(man, sizeof(man), "tmusim output set 1\n");
+	for (int i = 0; i < 255; i++)
+		man[w++] = 'A';
+	w += snprintf(man + w, sizeof(man) - (size_t)w, "user.txt\n");
+	snprintf(q, sizeof(q), "%s/.tmusim-manifest", dir);
+	CHECK(test_write_file(q, man, (size_t)w));
+	CHECK_EQ(small_run(dir, NULL, NULL, NULL), 0);
+	CHECK(test_file_exists(p));
+}
+
+TEST(output_folder_one_writer_of_a_named_stage)
+{
+	const char *tmp = test_tmpdir("out_lock");
+	char dir[1100], stage[1200], msg[300];
+	snprintf(dir, sizeof(dir), "%s/cut", tmp);
+	/* another sweep holds the folder's sweep stage */
+	struct cli_outset held;
+	if (!CHECK(cli_outset_begin(&held, dir, "sweep", msg, sizeof(msg)) == 0))
+		return;
+	CHECK(sweep(dir, "l1.size_kb=1,4", NULL) != 0);
+	CHECK_CONTAINS(err, "another tmusim sweep is writing this folder");
+	/* a private stage held by a live run is left alone; one whose owner is
+	 * gone (no lock held: a dead process, whatever its number) goes */
+	struct cli_outset live;
+	CHECK(cli_outset_begin(&live, dir, NULL, msg, sizeof(msg)) == 0);
+	snprintf(stage, sizeof(stage), "%s/.tmusim-stage-1", dir);
+	CHECK(mkdir(stage, 0777) == 0);
+	CHECK_EQ(small_run(dir, NULL, NULL, NULL), 0);
+	CHECK(test_file_exists(live.stage));
+	CHECK(!test_file_exists(stage));
+	cli_outset_abort(&live);
+	CHECK(!test_file_exists(live.stage));
+	cli_outset_abort(&held);
+	CHECK(test_file_exists(held.stage));   /* a named stage stays for resuming */
+	CHECK_EQ(sweep(dir, "l1.size_kb=1,4", NULL), 0);
+	CHECK(!test_file_exists(held.stage));
+}
+
+TEST(sweep_emit_jobs_replaces_the_previous_sweep_whole)
+{
+	const char *tmp = test_tmpdir("sweep_jobs");
+	char dir[1100], jobs[1100], p[1200], list[2000];
+	snprintf(dir, sizeof(dir), "%s/s", tmp);
+	snprintf(jobs, sizeof(jobs), "%s/jobs.sh", tmp);
+	CHECK_EQ(sweep(dir, "l1.size_kb=1,4,16", NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--width", "16", "--height",
+			  "12", "--set", "l1.size_kb=2,8", "--out", dir, "--emit-jobs", jobs, (char *)NULL), 0);
+	listing(dir, list, sizeof(list));
+	CHECK(!strcmp(list, "base.ini points sweep.ini"));
+	snprintf(p, sizeof(p), "%s/points", dir);
+	listing(p, list, sizeof(list));
+	CHECK(!strcmp(list, ""));
+	size_t len;
+	char *j = test_read_file(jobs, &len);
+	/* absolute paths: the jobs run from anywhere */
+	CHECK(j && strstr(j, " --config '/") && strstr(j, "/base.ini' "));
+	CHECK(j && strstr(j, " --out '/"));
+	free(j);
+	CHECK_CONTAINS(out, "sweep.csv)");
 }
