@@ -1,7 +1,10 @@
 # tmusim — one top-level Makefile.
 # Targets: all (default: ./tmusim and the static libraries), test, run, asan,
-# bench, docs, clean. Include paths enforce the module dependencies: memsim/ sees only
-# itself, tmu/ sees memsim/, traces/ sees only itself, cli/ and tests/ see all.
+# bench, docs, clean. Include paths enforce the module dependencies: memsim/
+# sees only itself, tmu/ sees memsim/, traces/ sees only itself, sim/ (the
+# simulation layer: configuration, request sources, drivers) sees those
+# three, cli/ (the front end) sees sim/ and below, bench/ sees sim/ and below
+# and links no front-end code; tests/ sees all.
 
 CC       ?= cc
 BUILD    ?= build
@@ -22,6 +25,7 @@ LDLIBS    = -lm -lpthread
 MEMSIM_SRC := $(wildcard memsim/*.c)
 TMU_SRC    := $(wildcard tmu/*.c)
 TRACES_SRC := $(wildcard traces/*.c)
+SIM_SRC    := $(wildcard sim/*.c)
 CLI_SRC    := $(filter-out cli/main.c,$(wildcard cli/*.c))
 TEST_SRC   := $(wildcard tests/*.c)
 
@@ -30,8 +34,10 @@ obj = $(patsubst %.c,$(BUILD)/%.o,$(1))
 LIB_MEMSIM := $(BUILD)/libmemsim.a
 LIB_TMU    := $(BUILD)/libtmu.a
 LIB_TRACES := $(BUILD)/libtraces.a
+LIB_SIM    := $(BUILD)/libsim.a
 LIB_CLI    := $(BUILD)/libtmusim_cli.a
-LIBS_ALL   := $(LIB_CLI) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
+LIBS_MODEL := $(LIB_SIM) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
+LIBS_ALL   := $(LIB_CLI) $(LIBS_MODEL)
 
 BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
 TESTS := $(BUILD)/tmusim_tests
@@ -53,18 +59,22 @@ $(BUILD)/traces/%.o: traces/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -c $< -o $@
+$(BUILD)/sim/%.o: sim/%.c
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -c $< -o $@
 $(BUILD)/cli/%.o: cli/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Isim -Itmu -Imemsim -Itraces -c $< -o $@
 $(BUILD)/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -c $< -o $@
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Isim -Itmu -Imemsim -Itraces -c $< -o $@
 
 $(LIB_MEMSIM): $(call obj,$(MEMSIM_SRC))
 	@mkdir -p $(dir $@)
@@ -73,13 +83,15 @@ $(LIB_TMU): $(call obj,$(TMU_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_TRACES): $(call obj,$(TRACES_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
+$(LIB_SIM): $(call obj,$(SIM_SRC))
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_CLI): $(call obj,$(CLI_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
 
 $(BIN): $(call obj,cli/main.c) $(LIBS_ALL)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
-$(BENCH): $(call obj,bench/bench.c) $(LIBS_ALL)
+$(BENCH): $(call obj,bench/bench.c) $(LIBS_MODEL)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
@@ -115,8 +127,8 @@ fuzz:
 	@for f in $(FUZZERS); do \
 	    echo "  LD      build/fuzz/fuzz_$$f"; \
 	    clang -std=c11 -D_XOPEN_SOURCE=700 -O1 -g -fsanitize=fuzzer,address,undefined \
-	        -Itraces -Itmu -Imemsim -Icli fuzz/fuzz_$$f.c \
-	        build/fuzzlib/libtmusim_cli.a build/fuzzlib/libtmu.a build/fuzzlib/libtraces.a \
+	        -Itraces -Itmu -Imemsim -Isim fuzz/fuzz_$$f.c \
+	        build/fuzzlib/libsim.a build/fuzzlib/libtmu.a build/fuzzlib/libtraces.a \
 	        build/fuzzlib/libmemsim.a -lm -lpthread -o build/fuzz/fuzz_$$f || exit 1; \
 	done
 fuzz-run: fuzz

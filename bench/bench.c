@@ -13,8 +13,8 @@
 #include <sys/resource.h>
 #include <time.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "mem_cache.h"
 
 static double now_s(void)
@@ -44,16 +44,16 @@ static void keep_line(void *ctx, uint64_t addr, uint32_t bytes)
 	l->a[l->n++] = addr;
 }
 
-static int one(const struct cli_config *cfg, const struct tmu_texture *tex, const char *filter,
-	       bool memory, struct cli_sim_opts *opts, struct cli_sim_result *res, double *secs)
+static int one(const struct sim_config *cfg, const struct tmu_texture *tex, const char *filter,
+	       bool memory, struct sim_opts *opts, struct sim_result *res, double *secs)
 {
 	char msg[600];
-	struct cli_config c = *cfg;
-	if (cli_config_set(&c, "sampler.filter", filter, "bench", msg, sizeof(msg)) < 0)
+	struct sim_config c = *cfg;
+	if (sim_config_set(&c, "sampler.filter", filter, "bench", msg, sizeof(msg)) < 0)
 		return -1;
 	c.memory.enabled = memory;
 	double t0 = now_s();
-	int rc = cli_sim_run_opts(&c, NULL, tex, opts, res, msg, sizeof(msg));
+	int rc = sim_run_opts(&c, NULL, tex, opts, res, msg, sizeof(msg));
 	*secs = now_s() - t0;
 	if (rc < 0)
 		fprintf(stderr, "bench: %s: %s\n", filter, msg);
@@ -61,22 +61,22 @@ static int one(const struct cli_config *cfg, const struct tmu_texture *tex, cons
 }
 
 /* Cache-only replay of TMU 0's L1 line stream of the default run (me5). */
-static int replay(const struct cli_config *cfg, const struct tmu_texture *tex)
+static int replay(const struct sim_config *cfg, const struct tmu_texture *tex)
 {
 	char msg[600];
-	struct cli_sim_result res;
+	struct sim_result res;
 	double secs;
 	struct lines l = { 0 };
-	struct cli_sim_opts o = { .line_hook = keep_line, .line_ctx = &l };
+	struct sim_opts o = { .line_hook = keep_line, .line_ctx = &l };
 	if (one(cfg, tex, "me5", true, &o, &res, &secs) < 0)
 		return -1;
 	struct mem_hier_config hc;
-	cli_config_memory(cfg, &hc, msg, sizeof(msg));
+	sim_config_memory(cfg, &hc, msg, sizeof(msg));
 	struct mem_cache *c = mem_cache_create(&hc.l1, "l1", msg, sizeof(msg));
 	if (!c) {
 		fprintf(stderr, "bench: %s\n", msg);
 		free(l.a);
-		cli_sim_result_free(&res);
+		sim_result_free(&res);
 		return -1;
 	}
 	uint64_t f;
@@ -89,27 +89,27 @@ static int replay(const struct cli_config *cfg, const struct tmu_texture *tex)
 	       (unsigned long long)res.mem.l1.misses);
 	mem_cache_destroy(c);
 	free(l.a);
-	cli_sim_result_free(&res);
+	sim_result_free(&res);
 	return 0;
 }
 
 /* The timed mode on the default run, for me5 (the default filter) and for
  * trilinear (fewer ops per simulated cycle). */
-static int timed(const struct cli_config *cfg, const struct tmu_texture *tex)
+static int timed(const struct sim_config *cfg, const struct tmu_texture *tex)
 {
 	static const char *const which[] = { "me5", "trilinear" };
 	for (int f = 0; f < 2; f++) {
-		struct cli_config c = *cfg;
-		struct cli_sim_result res;
+		struct sim_config c = *cfg;
+		struct sim_result res;
 		double secs;
-		c.timing.mode = CLI_MODE_TIMED;
+		c.timing.mode = SIM_MODE_TIMED;
 		if (one(&c, tex, which[f], true, NULL, &res, &secs) < 0)
 			return -1;
 		printf("timed %s: %llu simulated cycles in %.3f s = %.0f cycles/s (%llu skipped), %.0f pixels/s, %.2f ops/cycle\n",
 		       which[f], (unsigned long long)res.timing.r.cycles, secs,
 		       res.timing.r.cycles / secs, (unsigned long long)res.timing.r.skipped_cycles,
 		       res.covered_pixels / secs, (double)res.tmu.ops / (double)res.timing.r.cycles);
-		cli_sim_result_free(&res);
+		sim_result_free(&res);
 	}
 	return 0;
 }
@@ -140,9 +140,9 @@ int main(int argc, char **argv)
 			return 2;
 		}
 	}
-	struct cli_config cfg;
-	cli_config_default(&cfg);
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct sim_config cfg;
+	sim_config_default(&cfg);
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
 	if (!tex) {
 		fprintf(stderr, "bench: %s\n", msg);
 		return 1;
@@ -150,7 +150,7 @@ int main(int argc, char **argv)
 	printf("tmusim bench: default scene %ux%u, texture %s, one thread\n", cfg.scene.width,
 	       cfg.scene.height, cfg.texture.source);
 	printf("%-10s %-9s %9s %14s %14s\n", "filter", "memory", "seconds", "pixels/s", "texel reads/s");
-	struct cli_sim_result res;
+	struct sim_result res;
 	double secs;
 	int rc = 0;
 	for (int f = 0; f < 4 && !rc; f++) {
@@ -163,7 +163,7 @@ int main(int argc, char **argv)
 			}
 			printf("%-10s %-9s %9.3f %14.0f %14.0f\n", parts[f], m ? "hierarchy" : "none", secs,
 			       res.covered_pixels / secs, res.tmu.taps / secs);
-			cli_sim_result_free(&res);
+			sim_result_free(&res);
 		}
 	}
 	if (!rc && wanted(argc, argv, "replay") && replay(&cfg, tex) < 0)

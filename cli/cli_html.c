@@ -32,7 +32,7 @@ static char *slurp(const char *path, size_t *len)
 /* A file of dir, whole (NULL if missing). */
 static char *slurp_in(const char *dir, const char *name, size_t *len)
 {
-	char path[CLI_PATH_MAX + 64];
+	char path[SIM_PATH_MAX + 64];
 	snprintf(path, sizeof(path), "%s/%s", dir, name);
 	return slurp(path, len);
 }
@@ -248,7 +248,7 @@ int cli_html_compare(const char *path, const char *dir, const char *title, char 
 	return finish(&o, err, errlen);
 }
 
-int cli_html_sweep(const char *path, const char *dir, const struct cli_config *cfg, char *err,
+int cli_html_sweep(const char *path, const char *dir, const struct sim_config *cfg, char *err,
 		   size_t errlen)
 {
 	(void)cfg;

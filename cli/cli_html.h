@@ -7,7 +7,7 @@
 
 #include <stddef.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 
 /* From the files of a run's output folder (images, report.txt). */
 int cli_html_run(const char *path, const char *dir, const char *title, char *err, size_t errlen);
@@ -15,7 +15,7 @@ int cli_html_run(const char *path, const char *dir, const char *title, char *err
 int cli_html_compare(const char *path, const char *dir, const char *title, char *err,
 		     size_t errlen);
 /* From a sweep's folder (sweep.csv, sweep.svg, sweep.ini). */
-int cli_html_sweep(const char *path, const char *dir, const struct cli_config *cfg, char *err,
+int cli_html_sweep(const char *path, const char *dir, const struct sim_config *cfg, char *err,
 		   size_t errlen);
 
 #endif

@@ -9,12 +9,12 @@
 #include <math.h>
 #include <pthread.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 #include "cli_draw.h"
 #include "cli_output.h"
 #include "cli_png.h"
 #include "cli_report.h"
-#include "cli_sim.h"
+#include "sim_run.h"
 #include "cli_html.h"
 #include "cli_memory.h"
 #include "cli_svg.h"
@@ -88,12 +88,12 @@ static void usage(FILE *f)
 		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
 		"keys (section.key = default):\n");
-	struct cli_config def;
-	cli_config_default(&def);
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
-		char val[CLI_PATH_MAX + 8];
-		cli_config_key_format(&def, i, val, sizeof(val));
-		fprintf(f, "  %-18s = %-12s %s\n", cli_config_key_name(i), val, cli_config_key_doc(i));
+	struct sim_config def;
+	sim_config_default(&def);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		char val[SIM_PATH_MAX + 8];
+		sim_config_key_format(&def, i, val, sizeof(val));
+		fprintf(f, "  %-18s = %-12s %s\n", sim_config_key_name(i), val, sim_config_key_doc(i));
 	}
 }
 
@@ -104,18 +104,18 @@ static int cmd_keys(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim keys: unknown option '%s' (expected --markdown)\n", argv[2]);
 		return EXIT_USAGE;
 	}
-	struct cli_config def;
-	cli_config_default(&def);
+	struct sim_config def;
+	sim_config_default(&def);
 	if (markdown)
 		fprintf(out, "| key | type | default | meaning |\n|---|---|---|---|\n");
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
-		char val[CLI_PATH_MAX + 8];
-		cli_config_key_format(&def, i, val, sizeof(val));
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		char val[SIM_PATH_MAX + 8];
+		sim_config_key_format(&def, i, val, sizeof(val));
 		if (markdown)
-			fprintf(out, "| `%s` | %s | `%s` | %s |\n", cli_config_key_name(i),
-				cli_config_key_type(i), val, cli_config_key_doc(i));
+			fprintf(out, "| `%s` | %s | `%s` | %s |\n", sim_config_key_name(i),
+				sim_config_key_type(i), val, sim_config_key_doc(i));
 		else
-			fprintf(out, "%s = %s\n", cli_config_key_name(i), val);
+			fprintf(out, "%s = %s\n", sim_config_key_name(i), val);
 	}
 	return 0;
 }
@@ -143,15 +143,15 @@ static int flag_is(const char *arg, const char *flag)
  * errors must say WHERE like every other: docs/config.md). */
 struct origins {
 	size_t n;
-	char (*where)[CLI_PATH_MAX + 32];
+	char (*where)[SIM_PATH_MAX + 32];
 	uint64_t *seq;             /* when it was set (0: never) */
 	uint64_t clock;
-	char (*val)[CLI_PATH_MAX + 8];   /* the values before the step being noted */
+	char (*val)[SIM_PATH_MAX + 8];   /* the values before the step being noted */
 };
 
 static int origins_init(struct origins *o)
 {
-	o->n = cli_config_key_count();
+	o->n = sim_config_key_count();
 	o->clock = 0;
 	o->where = calloc(o->n, sizeof(*o->where));
 	o->seq = calloc(o->n, sizeof(*o->seq));
@@ -176,23 +176,23 @@ static void note_key(void *ctx, const char *key, const char *where)
 {
 	struct origins *o = ctx;
 	for (size_t i = 0; i < o->n; i++)
-		if (strcmp(cli_config_key_name(i), key) == 0)
+		if (strcmp(sim_config_key_name(i), key) == 0)
 			origins_set(o, i, where);
 }
 
 /* Remembers every value before a step ... */
-static void origins_before(struct origins *o, const struct cli_config *cfg)
+static void origins_before(struct origins *o, const struct sim_config *cfg)
 {
 	for (size_t i = 0; i < o->n; i++)
-		cli_config_key_format(cfg, i, o->val[i], sizeof(o->val[i]));
+		sim_config_key_format(cfg, i, o->val[i], sizeof(o->val[i]));
 }
 
 /* ... and gives the keys the step changed its WHERE. */
-static void origins_after(struct origins *o, const struct cli_config *cfg, const char *where)
+static void origins_after(struct origins *o, const struct sim_config *cfg, const char *where)
 {
-	char v[CLI_PATH_MAX + 8];
+	char v[SIM_PATH_MAX + 8];
 	for (size_t i = 0; i < o->n; i++) {
-		cli_config_key_format(cfg, i, v, sizeof(v));
+		sim_config_key_format(cfg, i, v, sizeof(v));
 		if (strcmp(v, o->val[i]) != 0)
 			origins_set(o, i, where);
 	}
@@ -210,7 +210,7 @@ static const char *origin_of(const struct origins *o, const char *msg)
 	for (size_t i = 0; i < o->n; i++) {
 		if (!o->seq[i])
 			continue;
-		const char *k = cli_config_key_name(i);
+		const char *k = sim_config_key_name(i);
 		if (strlen(k) == tl && strncmp(k, msg, tl) == 0)
 			return o->where[i];
 		if (strncmp(k, msg, sl) == 0 && k[sl] == '.' && o->seq[i] > best_seq) {
@@ -225,11 +225,11 @@ static const char *origin_of(const struct origins *o, const char *msg)
 	return best ? best : any ? any : "defaults";
 }
 
-static int parse_options(int argc, char **argv, const struct cli_config *base,
-			 struct cli_config *cfg, int *quiet, struct origins *o, FILE *err)
+static int parse_options(int argc, char **argv, const struct sim_config *base,
+			 struct sim_config *cfg, int *quiet, struct origins *o, FILE *err)
 {
 	char msg[1400];
-	cli_config_default(cfg);
+	sim_config_default(cfg);
 	if (base) {
 		origins_before(o, cfg);
 		*cfg = *base;
@@ -242,7 +242,7 @@ static int parse_options(int argc, char **argv, const struct cli_config *base,
 			if (!v)
 				return EXIT_USAGE;
 			origins_before(o, cfg);
-			if (cli_config_apply_preset(cfg, v, msg, sizeof(msg)) < 0) {
+			if (sim_config_apply_preset(cfg, v, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
@@ -257,7 +257,7 @@ static int parse_options(int argc, char **argv, const struct cli_config *base,
 			const char *v = flag_value(argc, argv, &i, "--config", err);
 			if (!v)
 				return EXIT_USAGE;
-			if (cli_config_load_ini_noted(cfg, v, note_key, o, msg, sizeof(msg)) < 0) {
+			if (sim_config_load_ini_noted(cfg, v, note_key, o, msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
@@ -294,7 +294,7 @@ static int parse_options(int argc, char **argv, const struct cli_config *base,
 			if (!v)
 				return EXIT_USAGE;
 			origins_before(o, cfg);
-			if (cli_config_set_assignment(cfg, v, "--set", msg, sizeof(msg)) < 0) {
+			if (sim_config_set_assignment(cfg, v, "--set", msg, sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				return EXIT_USAGE;
 			}
@@ -313,7 +313,7 @@ static int parse_options(int argc, char **argv, const struct cli_config *base,
 		if (!v)
 			return EXIT_USAGE;
 		origins_before(o, cfg);
-		if (cli_config_set(cfg, shortcuts[k].key, v, shortcuts[k].flag, msg, sizeof(msg)) < 0) {
+		if (sim_config_set(cfg, shortcuts[k].key, v, shortcuts[k].flag, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			return EXIT_USAGE;
 		}
@@ -321,15 +321,15 @@ static int parse_options(int argc, char **argv, const struct cli_config *base,
 	}
 	/* the checks that combine keys: WHERE is where the key they name (or
 	 * its section's latest) was set */
-	if (cli_config_check(cfg, msg, sizeof(msg)) < 0) {
+	if (sim_config_check(cfg, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s: %s\n", origin_of(o, msg), msg);
 		return EXIT_USAGE;
 	}
 	return 0;
 }
 
-int cli_parse_options(int argc, char **argv, const struct cli_config *base,
-		      struct cli_config *cfg, int *quiet, FILE *err)
+int cli_parse_options(int argc, char **argv, const struct sim_config *base,
+		      struct sim_config *cfg, int *quiet, FILE *err)
 {
 	struct origins o;
 	int rc;
@@ -353,11 +353,11 @@ static double now_seconds(void)
 /* Loads the texture and opens the output folder's set (its staging folder),
  * which must be usable before any work starts. NULL (reason printed) on
  * failure. */
-static struct tmu_texture *load_and_prepare(const struct cli_config *cfg, struct cli_outset *set,
+static struct tmu_texture *load_and_prepare(const struct sim_config *cfg, struct cli_outset *set,
 					    FILE *err)
 {
 	char msg[1400];
-	struct tmu_texture *tex = cli_texture_load(&cfg->texture, msg, sizeof(msg));
+	struct tmu_texture *tex = sim_texture_load(&cfg->texture, msg, sizeof(msg));
 	if (!tex) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return NULL;
@@ -383,7 +383,7 @@ static int commit_set(struct cli_outset *set, FILE *err)
 
 /* The peak-memory estimate of run/replay (n_filters 0) or compare against
  * --max-memory, before anything screen- or texture-sized is allocated. */
-static int check_memory(const struct cli_config *cfg, unsigned threads, size_t n_filters,
+static int check_memory(const struct sim_config *cfg, unsigned threads, size_t n_filters,
 			uint64_t limit, FILE *err)
 {
 	char msg[2048];
@@ -398,11 +398,11 @@ static int check_memory(const struct cli_config *cfg, unsigned threads, size_t n
 
 /* One render job for a worker thread. */
 struct render_job {
-	const struct cli_config *cfg;
+	const struct sim_config *cfg;
 	struct tmu_sampler_config smp;
 	const struct tmu_texture *tex;
-	struct cli_sim_result *res;
-	struct cli_sim_opts opts;
+	struct sim_result *res;
+	struct sim_opts opts;
 	int rc;
 	char msg[600];
 };
@@ -410,7 +410,8 @@ struct render_job {
 static void *render_thread(void *arg)
 {
 	struct render_job *j = arg;
-	j->rc = cli_sim_run_opts(j->cfg, &j->smp, j->tex, &j->opts, j->res, j->msg, sizeof(j->msg));
+	j->opts.stop = cli_interrupted_cb;   /* SIGINT/SIGTERM stop every render */
+	j->rc = sim_run_opts(j->cfg, &j->smp, j->tex, &j->opts, j->res, j->msg, sizeof(j->msg));
 	return NULL;
 }
 
@@ -447,7 +448,7 @@ static void ideal_job(struct render_job *j)
 /* Row sources of the heat maps: values computed a row at a time from the
  * results, so no map holds a screen-sized array. */
 struct error_rows {
-	const struct cli_sim_result *a, *ref;
+	const struct sim_result *a, *ref;
 };
 
 /* max channel |a - ref| of pixel i, 8-bit units */
@@ -470,8 +471,8 @@ static void error_row(void *ctx, uint32_t y, double *v)
 }
 
 /* |error| heat map: max channel difference, scaled to its 99.5th percentile. */
-static int write_error_map(const char *path, const struct cli_sim_result *a,
-			   const struct cli_sim_result *ref, char *msg, size_t n)
+static int write_error_map(const char *path, const struct sim_result *a,
+			   const struct sim_result *ref, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
 	struct error_rows e = { a, ref };
@@ -509,7 +510,7 @@ static void count_row(void *ctx, uint32_t y, double *v)
 }
 
 /* A per-pixel count as a heat map, colour bar to the maximum. */
-static int write_count_map(const char *path, const struct cli_sim_result *a,
+static int write_count_map(const char *path, const struct sim_result *a,
 			   const uint32_t *count, const char *label, char *msg, size_t n)
 {
 	size_t np = (size_t)a->width * a->height;
@@ -620,8 +621,8 @@ static int take_export_flags(int argc, char **argv, char **args, int *nargs,
 }
 
 /* Opens the export files (temporary names) and hooks them into job opts. */
-static int open_exports(struct run_exports *x, const struct cli_config *cfg,
-			struct cli_sim_opts *opts, FILE *err)
+static int open_exports(struct run_exports *x, const struct sim_config *cfg,
+			struct sim_opts *opts, FILE *err)
 {
 	char msg[1400];
 	if ((x->din_path || x->dram_path) && !cfg->memory.enabled) {
@@ -651,7 +652,7 @@ static int open_exports(struct run_exports *x, const struct cli_config *cfg,
 		x->dram.e = (struct trace_export){ x->dram_out.f, x->dram_format, 0 };
 		struct mem_hier_config h;
 		x->dram.dram_per_core = 1.0;
-		if (cli_config_memory(cfg, &h, msg, sizeof(msg)) == 0 && h.dram.timing.tck_ns > 0)
+		if (sim_config_memory(cfg, &h, msg, sizeof(msg)) == 0 && h.dram.timing.tck_ns > 0)
 			x->dram.dram_per_core = 1.0 / (h.dram.timing.tck_ns * cfg->timing.core_ghz);
 		opts->burst_hook = export_burst;
 		opts->timed_burst_hook = export_burst_at;
@@ -684,7 +685,7 @@ static int close_exports(struct run_exports *x, int ok, FILE *err)
 /* run, and replay (trace_path: the requests come from that trace). */
 static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FILE *err)
 {
-	struct cli_config cfg;
+	struct sim_config cfg;
 	int quiet = 0;
 	char *args[256];
 	int nargs;
@@ -695,26 +696,26 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
 	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
-	struct cli_config base;
+	struct sim_config base;
 	if (trace_path && (rc = cli_trace_base_config(trace_path, &base, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
 	if (rc || (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
 		return rc;
-	char msg[1400], path[CLI_PATH_MAX + 128];
+	char msg[1400], path[SIM_PATH_MAX + 128];
 	double t0 = now_seconds();
 	struct cli_outset set;
 	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
 	if (!tex)
 		return EXIT_USAGE;
-	struct cli_sim_result *res = calloc(3, sizeof(*res));
+	struct sim_result *res = calloc(3, sizeof(*res));
 	if (!res) {
 		fprintf(err, "tmusim: out of memory\n");
 		cli_outset_abort(&set);
 		tmu_texture_destroy(tex);
 		return EXIT_RUNTIME;
 	}
-	struct cli_sim_result *ref = res + 1, *perfect = res + 2;
+	struct sim_result *ref = res + 1, *perfect = res + 2;
 	/* the image, the ideal reference and (timed) the perfect-memory run,
 	 * concurrently */
 	struct render_job jobs[3] = { { .cfg = &cfg, .smp = cfg.sampler, .tex = tex, .res = res },
@@ -730,7 +731,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	}
 	rc = EXIT_RUNTIME;
 	int njobs = cfg.quality.reference ? 2 : 1;
-	bool eff = cfg.timing.mode == CLI_MODE_TIMED && cfg.timing.efficiency;
+	bool eff = cfg.timing.mode == SIM_MODE_TIMED && cfg.timing.efficiency;
 	if (eff && njobs == 1)
 		jobs[1] = jobs[2];   /* keep the jobs contiguous */
 	int nrun = njobs + (eff ? 1 : 0);
@@ -742,12 +743,12 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		}
 	}
 	if (eff) {
-		const struct cli_sim_result *pr = jobs[nrun - 1].res;
+		const struct sim_result *pr = jobs[nrun - 1].res;
 		res->timing.perfect_cycles = pr->timing.r.cycles;
 		res->timing.efficiency = res->timing.r.cycles ?
 			(double)pr->timing.r.cycles / (double)res->timing.r.cycles : 0.0;
 	}
-	if (njobs == 2 && cli_sim_quality(res, ref) < 0) {
+	if (njobs == 2 && sim_quality(res, ref, cli_interrupted_cb, NULL) < 0) {
 		fprintf(err, "tmusim: interrupted\n");
 		goto out_free_image;
 	}
@@ -779,7 +780,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		}
 	}
 	if (cfg.out.html) {
-		char title[CLI_PATH_MAX + 64];
+		char title[SIM_PATH_MAX + 64];
 		snprintf(title, sizeof(title), "tmusim %s: %s", trace_path ? "replay" : "run",
 			 trace_path ? trace_path : trace_scene_names[cfg.scene.name]);
 		if (cli_outset_path(&set, "index.html", path, sizeof(path)) < 0 ||
@@ -809,9 +810,9 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 out_free_image:
 	cli_outset_abort(&set);
 	close_exports(&x, 0, err);
-	cli_sim_result_free(res);
-	cli_sim_result_free(ref);
-	cli_sim_result_free(perfect);
+	sim_result_free(res);
+	sim_result_free(ref);
+	sim_result_free(perfect);
 	free(res);
 	tmu_texture_destroy(tex);
 	return rc;
@@ -831,7 +832,7 @@ static double mean_of(const struct tmu_hist *h)
 static int write_contact(const char *path, const struct render_job *jobs, size_t n,
 			 const char *const *labels, char *msg, size_t msglen)
 {
-	const struct cli_sim_result *ref = jobs[0].res;
+	const struct sim_result *ref = jobs[0].res;
 	uint32_t w = ref->width, h = ref->height;
 	int cw = w < 192 ? (int)w : 192, ch = h < 64 ? (int)h : 64, zoom = 2;
 	int x0 = (int)w / 2 - cw / 2, y0 = 0;
@@ -875,7 +876,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		}
 		args[nargs++] = argv[i];
 	}
-	struct cli_config cfg;
+	struct sim_config cfg;
 	int quiet = 0;
 	unsigned threads;
 	uint64_t max_memory;
@@ -885,7 +886,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	rc = cli_parse_options(nargs, args, NULL, &cfg, &quiet, err);
 	if (rc)
 		return rc;
-	char msg[1400] = "out.dir: path too long", path[CLI_PATH_MAX + 128];
+	char msg[1400] = "out.dir: path too long", path[SIM_PATH_MAX + 128];
 	/* Parse every spec before any work. */
 	char specs[64][64];
 	struct tmu_sampler_config smp[64];
@@ -915,7 +916,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
 	if (!tex)
 		return EXIT_USAGE;
-	struct cli_sim_result *res = calloc(n + 1, sizeof(*res));
+	struct sim_result *res = calloc(n + 1, sizeof(*res));
 	struct render_job *jobs = calloc(n + 1, sizeof(*jobs));
 	const char *labels[65];
 	rc = EXIT_RUNTIME;
@@ -938,7 +939,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		}
 	}
 	for (size_t i = 1; i <= n; i++) {
-		if (cli_sim_quality(&res[i], &res[0]) < 0) {
+		if (sim_quality(&res[i], &res[0], cli_interrupted_cb, NULL) < 0) {
 			fprintf(err, "tmusim: interrupted\n");
 			goto out_free;
 		}
@@ -959,10 +960,10 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8s %5s %5s | %9s %7s %7s | %6s %7s %7s%s\n",
 			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "cost/px", "p99",
 			"max", "texels/px", "probes", "distinct", "L1 hit", "L1 B/px", "DRAM/px",
-			cfg.timing.mode == CLI_MODE_TIMED ? " | cyc/px" : "");
+			cfg.timing.mode == SIM_MODE_TIMED ? " | cyc/px" : "");
 	for (size_t i = 1; i <= n; i++) {
 		const struct tmu_stats *t = &res[i].tmu;
-		const struct cli_quality *q = &res[i].quality;
+		const struct sim_quality_result *q = &res[i].quality;
 		/* n/a where a figure cannot be computed; an infinite PSNR
 		 * (identical images) as 999 */
 		char qv[11][32];
@@ -978,7 +979,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			(unsigned long long)q->hi_pixels,
 			cli_report_metric(qv[3], 32, "%.6f", isinf(q->hi_psnr_db) ? 999.0 : q->hi_psnr_db),
 			cli_report_metric(qv[4], 32, "%.6f", q->hi_ssim));
-		const struct cli_mem_result *m = &res[i].mem;
+		const struct sim_mem_result *m = &res[i].mem;
 		double px = res[i].covered_pixels ? (double)res[i].covered_pixels : 1.0;
 		double l1_hit = m->l1.accesses ? (double)m->l1.hits / m->l1.accesses : 0.0;
 		double l2_hit = m->l2.accesses ? (double)m->l2.hits / m->l2.accesses : 0.0;
@@ -1027,7 +1028,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	}
 	fprintf(csv.f, "; tmusim %s compare: the base configuration of compare.csv\n; --filters %s\n\n",
 		TMUSIM_VERSION, list);
-	cli_config_write_ini(&cfg, csv.f);
+	sim_config_write_ini(&cfg, csv.f);
 	if (cli_output_commit(&csv, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
@@ -1060,7 +1061,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		free(chart);
 	}
 	if (cfg.out.html) {
-		char title[CLI_PATH_MAX + 64];
+		char title[SIM_PATH_MAX + 64];
 		snprintf(title, sizeof(title), "tmusim compare: %s, %s", trace_scene_names[cfg.scene.name],
 			 cfg.texture.source);
 		if (cli_outset_path(&set, "index.html", path, sizeof(path)) < 0 ||
@@ -1083,7 +1084,7 @@ out_free:
 	cli_outset_abort(&set);
 	if (res)
 		for (size_t i = 0; i <= n; i++)
-			cli_sim_result_free(&res[i]);
+			sim_result_free(&res[i]);
 	free(res);
 	free(jobs);
 	tmu_texture_destroy(tex);
@@ -1136,8 +1137,8 @@ static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 	if (strcmp(cmd, "merge") == 0)
 		return cli_merge_main(argc, argv, out, err);
 	if (strcmp(cmd, "presets") == 0) {
-		for (size_t i = 0; cli_config_preset_name(i); i++)
-			fprintf(out, "%-11s %s\n", cli_config_preset_name(i), cli_config_preset_doc(i));
+		for (size_t i = 0; sim_config_preset_name(i); i++)
+			fprintf(out, "%-11s %s\n", sim_config_preset_name(i), sim_config_preset_doc(i));
 		return 0;
 	}
 	if (strcmp(cmd, "compare") == 0)

@@ -112,7 +112,7 @@ uint32_t cli_mem_result_bpp(bool memory_model, bool timed)
 }
 
 /* Level-0 texels of the texture at most, and bytes of one texel as stored. */
-static uint64_t texture_texels(const struct cli_config *cfg, uint64_t *file_bytes)
+static uint64_t texture_texels(const struct sim_config *cfg, uint64_t *file_bytes)
 {
 	*file_bytes = 0;
 	if (tmu_procedural_is(cfg->texture.source))
@@ -131,14 +131,14 @@ static uint64_t texture_texels(const struct cli_config *cfg, uint64_t *file_byte
 	return texels < most ? texels : most;
 }
 
-static uint64_t chain_bytes(const struct cli_config *cfg, uint64_t texels)
+static uint64_t chain_bytes(const struct sim_config *cfg, uint64_t texels)
 {
-	uint32_t bpp = cfg->texture.format == CLI_TEXFORMAT_R8_UNORM ? 1 : 4;
+	uint32_t bpp = cfg->texture.format == SIM_TEXFORMAT_R8_UNORM ? 1 : 4;
 	/* the mip chain adds at most a third, plus a texel a row and column */
 	return texels * bpp * 4 / 3 + 64 * KIB;
 }
 
-uint64_t cli_mem_texture_bytes(const struct cli_config *cfg)
+uint64_t cli_mem_texture_bytes(const struct sim_config *cfg)
 {
 	uint64_t file;
 	uint64_t texels = texture_texels(cfg, &file);
@@ -150,7 +150,7 @@ uint64_t cli_mem_texture_bytes(const struct cli_config *cfg)
 /* Tag and replacement state of one cache (mem_cache.c): per line the tag,
  * the sector mask, the LRU links and the PLRU byte; per set four words; a
  * hash index of 2-4 slots a line above 16 ways; classify's shadow cache. */
-static uint64_t cache_bytes(const struct cli_cache_config *c)
+static uint64_t cache_bytes(const struct sim_cache_config *c)
 {
 	uint64_t size = (uint64_t)(c->size_kb * 1024.0);
 	if (!c->line_bytes || !size)
@@ -164,7 +164,7 @@ static uint64_t cache_bytes(const struct cli_cache_config *c)
 	return b;
 }
 
-uint64_t cli_mem_sim_bytes(const struct cli_config *cfg, bool memory_model)
+uint64_t cli_mem_sim_bytes(const struct sim_config *cfg, bool memory_model)
 {
 	uint64_t b = SIM_BYTES;
 	if (!memory_model || !cfg->memory.enabled)
@@ -178,7 +178,7 @@ uint64_t cli_mem_sim_bytes(const struct cli_config *cfg, bool memory_model)
 	if (sector)
 		b += 2 * chain_bytes(cfg, texels) / sector * 48;
 	b += (uint64_t)cfg->scene.frames * 2 * 128;   /* per-frame records */
-	if (cfg->timing.mode == CLI_MODE_TIMED) {
+	if (cfg->timing.mode == SIM_MODE_TIMED) {
 		b += TIMED_BYTES;
 		/* requests of other units wait in per-unit queues: at most every
 		 * request of the run, 40 bytes each, twice while a queue grows */
@@ -200,12 +200,12 @@ static void term(struct cli_mem_estimate *e, uint64_t bytes, const char *fmt, ..
 	e->total += bytes;
 }
 
-void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct cli_config *cfg,
+void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct sim_config *cfg,
 			  unsigned threads, size_t n_filters)
 {
 	memset(e, 0, sizeof(*e));
 	uint64_t px = (uint64_t)cfg->scene.width * cfg->scene.height;
-	bool mem = cfg->memory.enabled, timed = mem && cfg->timing.mode == CLI_MODE_TIMED;
+	bool mem = cfg->memory.enabled, timed = mem && cfg->timing.mode == SIM_MODE_TIMED;
 	uint32_t img = cli_mem_result_bpp(mem, timed), ref = cli_mem_result_bpp(false, false);
 	char sizes[120];
 	size_t jobs, model_jobs;   /* results alive at once; simulations with the memory model */
@@ -240,7 +240,7 @@ void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct cli_config *c
 	term(e, BASE_BYTES, "base");
 }
 
-void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct cli_config *cfgs,
+void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct sim_config *cfgs,
 			    size_t n_points, const size_t *ref_of, size_t n_refs, unsigned threads,
 			    bool shared_texture)
 {
@@ -261,8 +261,8 @@ void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct cli_config 
 	uint64_t worst = 0;
 	size_t wp = 0;
 	for (size_t p = 0; p < n_points; p++) {
-		const struct cli_config *c = &cfgs[p];
-		bool mem = c->memory.enabled, timed = mem && c->timing.mode == CLI_MODE_TIMED;
+		const struct sim_config *c = &cfgs[p];
+		bool mem = c->memory.enabled, timed = mem && c->timing.mode == SIM_MODE_TIMED;
 		bool eff = timed && c->timing.efficiency;
 		uint64_t px = (uint64_t)c->scene.width * c->scene.height;
 		uint64_t b = px * cli_mem_result_bpp(mem, timed) * (eff ? 2 : 1) +
@@ -274,7 +274,7 @@ void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct cli_config 
 		}
 	}
 	size_t at_once = threads < n_points ? threads : n_points;
-	const struct cli_config *w = &cfgs[wp];
+	const struct sim_config *w = &cfgs[wp];
 	term(e, refs, "%zu reference%s kept (9 B/pixel)", n_refs, n_refs == 1 ? "" : "s");
 	term(e, at_once * worst, "%zu point%s at once, the largest point %zu: screen %ux%u",
 	     at_once, at_once == 1 ? "" : "s", wp, w->scene.width, w->scene.height);

@@ -19,7 +19,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 
 /* A screen result: image 3 + coverage mask 1 + eccentricity mask 1 + work 4
  * bytes a pixel; + L1 misses 4 with the memory model; + latency 4 timed. */
@@ -51,19 +51,19 @@ int cli_mem_take_flag(int *argc, char **argv, uint64_t *limit, FILE *err);
 /* Bytes per screen pixel of one job's result. */
 uint32_t cli_mem_result_bpp(bool memory_model, bool timed);
 /* The texture, its mip chain and the buffers it is loaded through. */
-uint64_t cli_mem_texture_bytes(const struct cli_config *cfg);
+uint64_t cli_mem_texture_bytes(const struct sim_config *cfg);
 /* One running simulation's model besides its result (caches, tables,
  * queues), for cfg as run with or without the memory model. */
-uint64_t cli_mem_sim_bytes(const struct cli_config *cfg, bool memory_model);
+uint64_t cli_mem_sim_bytes(const struct sim_config *cfg, bool memory_model);
 
 /* run and replay (n_filters = 0) or compare (n_filters filters and the
  * reference), on `threads` render threads. */
-void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct cli_config *cfg,
+void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct sim_config *cfg,
 			  unsigned threads, size_t n_filters);
 /* sweep: the references (ref_of[p] = reference of point p, SIZE_MAX for
  * none; n_refs of them, all kept) and `threads` points at once; with
  * shared_texture one texture for all points, else one per running point. */
-void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct cli_config *cfgs,
+void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct sim_config *cfgs,
 			    size_t n_points, const size_t *ref_of, size_t n_refs, unsigned threads,
 			    bool shared_texture);
 

@@ -64,6 +64,12 @@ bool cli_interrupted(void)
 	return interrupted != 0;
 }
 
+bool cli_interrupted_cb(void *ctx)
+{
+	(void)ctx;
+	return interrupted != 0;
+}
+
 /* Follows a chain of symlinks from path to the name it ends at (which may
  * not exist yet); -1 on a loop or a name too long. */
 static int resolve_links(const char *path, char *out, size_t n)

@@ -52,6 +52,8 @@ void cli_output_abort(struct cli_output *o);
  * cli_signals_install() also clears the flag (one command per call). */
 void cli_signals_install(void);
 bool cli_interrupted(void);
+/* The same as a simulation layer stop callback (sim_opts.stop). */
+bool cli_interrupted_cb(void *ctx);
 
 /* Creates a folder (and its parents) if missing and checks it is writable.
  * Returns 0, or -1 with a reason naming the folder. */

@@ -8,7 +8,7 @@
 
 /* What the texture is in memory: its block format when compressed (bc1,
  * bc3, bc7), else its texel format. */
-static const char *texture_format_label(const struct cli_texture_info *t)
+static const char *texture_format_label(const struct sim_texture_info *t)
 {
 	return t->compression != TMU_COMPRESSION_NONE ? tmu_compression_names[t->compression]
 						      : tmu_format_name(t->format);
@@ -85,9 +85,9 @@ static void cache_items(struct items *it, const char *sec, const struct mem_cach
 	idbl(it, sec, "accesses_per_pixel", ratio(c->accesses, pixels));
 }
 
-static void mem_items(const struct cli_sim_result *res, struct items *it)
+static void mem_items(const struct sim_result *res, struct items *it)
 {
-	const struct cli_mem_result *m = &res->mem;
+	const struct sim_mem_result *m = &res->mem;
 	const struct mem_hier_stats *h = &m->hier;
 	uint64_t px = res->covered_pixels;
 	it->n = 0;
@@ -129,7 +129,7 @@ static void mem_items(const struct cli_sim_result *res, struct items *it)
 		iu(it, "dram", "activates", m->dram.activates);
 		iu(it, "dram", "precharges", m->dram.precharges);
 	}
-	const struct cli_timing_result *tr = &res->timing;
+	const struct sim_timing_result *tr = &res->timing;
 	if (!tr->enabled)
 		return;
 	const struct tmu_timed_result *t = &tr->r;
@@ -266,15 +266,15 @@ static void json_hist(struct jw *w, const char *key, const struct tmu_hist *h)
 	jw_close(w, '}');
 }
 
-int cli_report_write_json(const char *path, const char *command, const struct cli_config *cfg,
-			  const struct cli_sim_result *res, char *err, size_t errlen)
+int cli_report_write_json(const char *path, const char *command, const struct sim_config *cfg,
+			  const struct sim_result *res, char *err, size_t errlen)
 {
 	struct cli_output out;
 	if (cli_output_open(&out, path, err, errlen) < 0)
 		return -1;
 	struct jw w = { out.f, 0, { 0 } };
 	const struct tmu_stats *t = &res->tmu;
-	char val[CLI_PATH_MAX + 8];
+	char val[SIM_PATH_MAX + 8];
 
 	jw_open(&w, NULL, '{');
 	jw_open(&w, "tmusim", '{');
@@ -282,9 +282,9 @@ int cli_report_write_json(const char *path, const char *command, const struct cl
 	jw_text(&w, "command", command);
 	jw_close(&w, '}');
 	jw_open(&w, "config", '{');
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
-		cli_config_key_format(cfg, i, val, sizeof(val));
-		jw_text(&w, cli_config_key_name(i), val);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		sim_config_key_format(cfg, i, val, sizeof(val));
+		jw_text(&w, sim_config_key_name(i), val);
 	}
 	jw_close(&w, '}');
 	jw_open(&w, "texture", '{');
@@ -391,8 +391,8 @@ static void txt_hist(FILE *f, const char *name, const struct tmu_hist *h)
 	fprintf(f, "%s.max = %llu\n", name, (unsigned long long)h->max);
 }
 
-int cli_report_write_txt(const char *path, const char *command, const struct cli_config *cfg,
-			 const struct cli_sim_result *res, char *err, size_t errlen)
+int cli_report_write_txt(const char *path, const char *command, const struct sim_config *cfg,
+			 const struct sim_result *res, char *err, size_t errlen)
 {
 	struct cli_output out;
 	if (cli_output_open(&out, path, err, errlen) < 0)
@@ -401,7 +401,7 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 	const struct tmu_stats *t = &res->tmu;
 	fprintf(f, "; tmusim %s %s report\n", TMUSIM_VERSION, command);
 	fprintf(f, "; resolved configuration: this file is a valid --config ([result.*] sections are ignored)\n\n");
-	cli_config_write_ini(cfg, f);
+	sim_config_write_ini(cfg, f);
 	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\ncompression = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
 		res->texture.source, tmu_format_name(res->texture.format),
 		res->texture.compression != TMU_COMPRESSION_NONE ?
@@ -422,7 +422,7 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 		(unsigned long long)t->distinct_texels, (unsigned long long)t->ewa_cap_hits,
 		res->filter_label);
 	if (res->quality.valid) {
-		const struct cli_quality *q = &res->quality;
+		const struct sim_quality_result *q = &res->quality;
 		char v[6][32];
 		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %s\npsnr_db = %s\nssim = %s\n"
 			"hi_aniso_pixels = %llu\nhi_aniso_mse = %s\nhi_aniso_psnr_db = %s\nhi_aniso_ssim = %s\n",
@@ -466,8 +466,8 @@ int cli_report_write_txt(const char *path, const char *command, const struct cli
 	return cli_output_commit(&out, err, errlen);
 }
 
-void cli_report_summary(FILE *out, const struct cli_config *cfg,
-			const struct cli_sim_result *res)
+void cli_report_summary(FILE *out, const struct sim_config *cfg,
+			const struct sim_result *res)
 {
 	const struct tmu_stats *t = &res->tmu;
 	/* a replay's requests come from its trace, not from the scene keys */
@@ -492,7 +492,7 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 		(unsigned long long)t->hist_cost.max,
 		ratio(t->hist_taps.sum, t->hist_taps.count));
 	if (res->quality.valid) {
-		const struct cli_quality *q = &res->quality;
+		const struct sim_quality_result *q = &res->quality;
 		char v[5][32];
 		fprintf(out, "  quality against the ideal EWA reference: PSNR %s, SSIM %s, MSE %s;"
 			" where eccentricity > 16 (%llu px): PSNR %s, SSIM %s\n",
@@ -501,7 +501,7 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 			cli_report_metric(v[3], 32, "%.2f dB", q->hi_psnr_db),
 			cli_report_metric(v[4], 32, "%.4f", q->hi_ssim));
 	}
-	const struct cli_mem_result *m = &res->mem;
+	const struct sim_mem_result *m = &res->mem;
 	if (m->enabled) {
 		uint64_t px = res->covered_pixels;
 		fprintf(out, "  memory (%s layout, %+.1f%% padding): L1 %u x %g KB hit rate %.4f (per texel %.4f), %.2f B/px in;",
@@ -520,7 +520,7 @@ void cli_report_summary(FILE *out, const struct cli_config *cfg,
 			fprintf(out, ", row hits %.4f", ratio(m->dram.row_hits, m->dram.bursts));
 		fprintf(out, " (uncached %.2f B/px)\n", ratio(m->hier.texel_bytes, px));
 	}
-	const struct cli_timing_result *tr = &res->timing;
+	const struct sim_timing_result *tr = &res->timing;
 	if (tr->enabled) {
 		const struct tmu_timed_result *tt = &tr->r;
 		fprintf(out, "  timed (%s): %llu cycles, %.3f cycles/px, %.2f bilinear ops/cycle, L1 miss latency mean %.1f",

@@ -10,15 +10,15 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 
-int cli_report_write_txt(const char *path, const char *command, const struct cli_config *cfg,
-			 const struct cli_sim_result *res, char *err, size_t errlen);
-int cli_report_write_json(const char *path, const char *command, const struct cli_config *cfg,
-			  const struct cli_sim_result *res, char *err, size_t errlen);
-void cli_report_summary(FILE *out, const struct cli_config *cfg,
-			const struct cli_sim_result *res);
+int cli_report_write_txt(const char *path, const char *command, const struct sim_config *cfg,
+			 const struct sim_result *res, char *err, size_t errlen);
+int cli_report_write_json(const char *path, const char *command, const struct sim_config *cfg,
+			  const struct sim_result *res, char *err, size_t errlen);
+void cli_report_summary(FILE *out, const struct sim_config *cfg,
+			const struct sim_result *res);
 /* A quality figure as text: printf's fmt, "n/a" for a value that could not
  * be computed (NaN: an SSIM window does not fit, no pixel in the subset),
  * "inf" for an infinite PSNR (identical images). Returns buf. */

@@ -19,7 +19,7 @@
 #include "cli_memory.h"
 #include "cli_output.h"
 #include "cli_report.h"
-#include "cli_sim.h"
+#include "sim_run.h"
 #include "cli_svg.h"
 #include "cli_trace.h"
 
@@ -38,15 +38,15 @@ static const char *const metrics[] = {
 #define N_METRICS (sizeof(metrics) / sizeof(metrics[0]))
 
 struct sweep {
-	struct cli_config base;
+	struct sim_config base;
 	size_t n_keys;
 	char key[MAX_KEYS][96];
 	size_t n_val[MAX_KEYS];
 	char val[MAX_KEYS][MAX_VALUES][256];
 	size_t n_points;
-	struct cli_config *cfg;         /* per point */
-	char dir[CLI_PATH_MAX];          /* the output folder */
-	char work[CLI_PATH_MAX + 160];   /* where the points go: the sweep's stage, or dir */
+	struct sim_config *cfg;         /* per point */
+	char dir[SIM_PATH_MAX];          /* the output folder */
+	char work[SIM_PATH_MAX + 160];   /* where the points go: the sweep's stage, or dir */
 	bool *done;                      /* per point: its report is in work (resumed) */
 };
 
@@ -116,7 +116,7 @@ static void report_get(const char *txt, const char *dotted, bool result, char *o
 /* Reads DIR/sweep.ini (keys, points) and every point's report into t. */
 static int merge_dir(const char *dir, struct table *t, FILE *err)
 {
-	char path[CLI_PATH_MAX + 240];
+	char path[SIM_PATH_MAX + 240];
 	size_t len;
 	memset(t, 0, sizeof(*t));
 	snprintf(path, sizeof(path), "%s/sweep.ini", dir);
@@ -155,7 +155,7 @@ static int merge_dir(const char *dir, struct table *t, FILE *err)
 	for (size_t m = 0; m < N_METRICS; m++)
 		snprintf(t->head[1 + n_keys + m], sizeof(t->head[0]), "%s", metrics[m]);
 	for (size_t p = 0; p < n_points; p++) {
-		char pd[CLI_PATH_MAX + 200];
+		char pd[SIM_PATH_MAX + 200];
 		if (point_dir(pd, sizeof(pd), dir, p) < 0)
 			return EXIT_USAGE;
 		snprintf(path, sizeof(path), "%s/report.txt", pd);
@@ -330,21 +330,21 @@ int cli_merge_main(int argc, char **argv, FILE *out, FILE *err)
 /* --- running the points ----------------------------------------------- */
 
 /* The keys the ideal reference depends on (its key: the values joined). */
-static void ref_key(const struct cli_config *cfg, char *buf, size_t n)
+static void ref_key(const struct sim_config *cfg, char *buf, size_t n)
 {
 	static const char *const prefixes[] = { "scene.", "texture.", "sampler.wrap", "sampler.lod_bias",
 						"sampler.mip" };
 	size_t used = 0;
 	buf[0] = '\0';
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
-		const char *k = cli_config_key_name(i);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		const char *k = sim_config_key_name(i);
 		bool want = false;
 		for (size_t p = 0; p < 5; p++)
 			want |= strncmp(k, prefixes[p], strlen(prefixes[p])) == 0;
 		if (!want)
 			continue;
-		char v[CLI_PATH_MAX + 8];
-		cli_config_key_format(cfg, i, v, sizeof(v));
+		char v[SIM_PATH_MAX + 8];
+		sim_config_key_format(cfg, i, v, sizeof(v));
 		int w = snprintf(buf + used, n - used, "%s=%s;", k, v);
 		if (w < 0 || (size_t)w >= n - used)
 			break;
@@ -355,7 +355,7 @@ static void ref_key(const struct cli_config *cfg, char *buf, size_t n)
 struct work {
 	struct sweep *s;
 	const struct tmu_texture *tex;   /* shared when every point uses the base texture */
-	struct cli_sim_result *refs;
+	struct sim_result *refs;
 	size_t n_refs;
 	char (*ref_keys)[2048];
 	size_t *point_ref;
@@ -386,47 +386,48 @@ static void progress(struct work *w)
 
 static int run_point(struct work *w, size_t p, char *msg, size_t n)
 {
-	const struct cli_config *cfg = &w->s->cfg[p];
+	const struct sim_config *cfg = &w->s->cfg[p];
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;
 	if (!tex) {
-		own = cli_texture_load(&cfg->texture, msg, n);
+		own = sim_texture_load(&cfg->texture, msg, n);
 		if (!own)
 			return -1;
 		tex = own;
 	}
-	struct cli_sim_result *res = calloc(1, sizeof(*res));
+	struct sim_result *res = calloc(1, sizeof(*res));
 	int rc = -1;
 	if (!res)
 		goto out;
-	if (cli_sim_run(cfg, NULL, tex, res, msg, n) < 0)
+	struct sim_opts so = { .stop = cli_interrupted_cb };
+	if (sim_run_opts(cfg, NULL, tex, &so, res, msg, n) < 0)
 		goto out;
-	if (w->point_ref[p] != SIZE_MAX && cli_sim_quality(res, &w->refs[w->point_ref[p]]) < 0) {
+	if (w->point_ref[p] != SIZE_MAX && sim_quality(res, &w->refs[w->point_ref[p]], cli_interrupted_cb, NULL) < 0) {
 		snprintf(msg, n, "interrupted");
 		goto out;
 	}
-	if (cfg->timing.mode == CLI_MODE_TIMED && cfg->timing.efficiency) {
+	if (cfg->timing.mode == SIM_MODE_TIMED && cfg->timing.efficiency) {
 		/* as run does: the same point with a perfect memory */
-		struct cli_sim_result *pr = calloc(1, sizeof(*pr));
-		struct cli_sim_opts po = { .perfect_memory = true };
-		if (!pr || cli_sim_run_opts(cfg, NULL, tex, &po, pr, msg, n) < 0) {
+		struct sim_result *pr = calloc(1, sizeof(*pr));
+		struct sim_opts po = { .perfect_memory = true, .stop = cli_interrupted_cb };
+		if (!pr || sim_run_opts(cfg, NULL, tex, &po, pr, msg, n) < 0) {
 			free(pr);
 			goto out;
 		}
 		res->timing.perfect_cycles = pr->timing.r.cycles;
 		res->timing.efficiency = res->timing.r.cycles ?
 			(double)pr->timing.r.cycles / (double)res->timing.r.cycles : 0.0;
-		cli_sim_result_free(pr);
+		sim_result_free(pr);
 		free(pr);
 	}
-	char pd[CLI_PATH_MAX + 200], path[CLI_PATH_MAX + 240];
+	char pd[SIM_PATH_MAX + 200], path[SIM_PATH_MAX + 240];
 	if (point_dir(pd, sizeof(pd), w->s->work, p) < 0 || cli_output_make_dir(pd, msg, n) < 0)
 		goto out;
 	snprintf(path, sizeof(path), "%s/report.txt", pd);
 	rc = cli_report_write_txt(path, "sweep", cfg, res, msg, n);
 out:
 	if (res)
-		cli_sim_result_free(res);
+		sim_result_free(res);
 	free(res);
 	tmu_texture_destroy(own);
 	return rc;
@@ -478,21 +479,21 @@ static void *ref_worker(void *arg)
 	size_t p = 0;
 	while (w->point_ref[p] != j->i)
 		p++;
-	struct cli_config cfg = w->s->cfg[p];
+	struct sim_config cfg = w->s->cfg[p];
 	struct tmu_sampler_config smp = cfg.sampler;
 	smp.filter = TMU_FILTER_EWA_IDEAL;
-	struct cli_sim_opts o = { .no_memory = true };
+	struct sim_opts o = { .no_memory = true, .stop = cli_interrupted_cb };
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;
 	if (!tex) {
-		own = cli_texture_load(&cfg.texture, j->msg, sizeof(j->msg));
+		own = sim_texture_load(&cfg.texture, j->msg, sizeof(j->msg));
 		if (!own) {
 			j->rc = -1;
 			return NULL;
 		}
 		tex = own;
 	}
-	j->rc = cli_sim_run_opts(&cfg, &smp, tex, &o, &w->refs[j->i], j->msg, sizeof(j->msg));
+	j->rc = sim_run_opts(&cfg, &smp, tex, &o, &w->refs[j->i], j->msg, sizeof(j->msg));
 	tmu_texture_destroy(own);
 	return NULL;
 }
@@ -531,7 +532,7 @@ static char *sweep_ini_text(const struct sweep *s)
 		fprintf(f, "\n");
 	}
 	fprintf(f, "points = %zu\n\n", s->n_points);
-	cli_config_write_ini(&s->base, f);
+	sim_config_write_ini(&s->base, f);
 	if (fclose(f) != 0) {
 		free(text);
 		return NULL;
@@ -542,7 +543,7 @@ static char *sweep_ini_text(const struct sweep *s)
 /* Writes sweep.ini into folder dir. */
 static int write_sweep_ini(const struct sweep *s, const char *dir, FILE *err)
 {
-	char path[CLI_PATH_MAX + 240], msg[1400];
+	char path[SIM_PATH_MAX + 240], msg[1400];
 	snprintf(path, sizeof(path), "%s/sweep.ini", dir);
 	char *text = sweep_ini_text(s);
 	struct cli_output o;
@@ -570,7 +571,7 @@ static int write_sweep_ini(const struct sweep *s, const char *dir, FILE *err)
  * Returns the number of points found done, or -1 (reason printed). */
 static long resume_or_clear(struct sweep *s, struct cli_outset *set, FILE *err)
 {
-	char path[CLI_PATH_MAX + 240];
+	char path[SIM_PATH_MAX + 240];
 	snprintf(path, sizeof(path), "%s/sweep.ini", s->work);
 	FILE *f = fopen(path, "rb");
 	char *want = sweep_ini_text(s);
@@ -595,7 +596,7 @@ static long resume_or_clear(struct sweep *s, struct cli_outset *set, FILE *err)
 	}
 	long n_done = 0;
 	for (size_t p = 0; p < s->n_points; p++) {
-		char pd[CLI_PATH_MAX + 200];
+		char pd[SIM_PATH_MAX + 200];
 		if (point_dir(pd, sizeof(pd), s->work, p) == 0 &&
 		    snprintf(path, sizeof(path), "%s/report.txt", pd) < (int)sizeof(path) &&
 		    access(path, F_OK) == 0) {
@@ -614,7 +615,7 @@ static long resume_or_clear(struct sweep *s, struct cli_outset *set, FILE *err)
 static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *file,
 		     const char *argv0, FILE *out, FILE *err)
 {
-	char msg[1400], path[CLI_PATH_MAX + 240], dir[PATH_MAX], exe[PATH_MAX];
+	char msg[1400], path[SIM_PATH_MAX + 240], dir[PATH_MAX], exe[PATH_MAX];
 	struct cli_output o;
 	if (cli_outset_path(set, "sweep.ini", path, sizeof(path)) < 0 ||
 	    cli_outset_path(set, "points", path, sizeof(path)) < 0 || mkdir(path, 0777) != 0 ||
@@ -627,7 +628,7 @@ static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *
 		return EXIT_USAGE;
 	}
 	fprintf(o.f, "; tmusim %s sweep base configuration\n", TMUSIM_VERSION);
-	cli_config_write_ini(&s->base, o.f);
+	sim_config_write_ini(&s->base, o.f);
 	if (cli_output_commit(&o, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;
@@ -857,13 +858,13 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		for (size_t k = 0; k < s->n_keys; k++) {
 			char where[64];
 			snprintf(where, sizeof(where), "--set (sweep point %zu)", p);
-			if (cli_config_set(&s->cfg[p], s->key[k], s->val[k][value_at(s, p, k)], where, msg,
+			if (sim_config_set(&s->cfg[p], s->key[k], s->val[k][value_at(s, p, k)], where, msg,
 					   sizeof(msg)) < 0) {
 				fprintf(err, "tmusim: %s\n", msg);
 				goto out;
 			}
 		}
-		if (cli_config_check(&s->cfg[p], msg, sizeof(msg)) < 0) {
+		if (sim_config_check(&s->cfg[p], msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: sweep point %zu: %s\n", p, msg);
 			goto out;
 		}
@@ -907,7 +908,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 			  .done = (size_t)n_resumed, .resumed = (size_t)n_resumed };
 	struct tmu_texture *tex = NULL;
 	if (same_tex) {
-		tex = cli_texture_load(&s->base.texture, msg, sizeof(msg));
+		tex = sim_texture_load(&s->base.texture, msg, sizeof(msg));
 		if (!tex) {
 			fprintf(err, "tmusim: %s\n", msg);
 			goto out;
@@ -979,7 +980,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 	struct table t;
 	if ((rc = merge_dir(s->work, &t, err)) != 0)
 		goto out_work;
-	char path[CLI_PATH_MAX + 128];
+	char path[SIM_PATH_MAX + 128];
 	cli_outset_path(&set, "sweep.ini", path, sizeof(path));
 	cli_outset_path(&set, "points", path, sizeof(path));
 	cli_outset_path(&set, "sweep.csv", path, sizeof(path));
@@ -1015,7 +1016,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 out_work:
 	if (w.refs)
 		for (size_t r = 0; r < w.n_refs; r++)
-			cli_sim_result_free(&w.refs[r]);
+			sim_result_free(&w.refs[r]);
 	free(w.refs);
 	free(w.ref_keys);
 	free(w.point_ref);

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "cli_output.h"
-#include "cli_sim.h"
+#include "sim_run.h"
 #include "tmu_footprint.h"
 #include "trace_csv.h"
 #include "trace_file.h"
@@ -64,7 +64,7 @@ static int take_flags(int argc, char **argv, char **args, int *nargs, struct tra
 
 /* The header of a trace made from cfg with texture tex: screen, frames,
  * the texture, and the sampler keys as `set` lines. */
-static int make_header(const struct cli_config *cfg, const struct tmu_texture *tex,
+static int make_header(const struct sim_config *cfg, const struct tmu_texture *tex,
 		       struct trace_header *h, FILE *err)
 {
 	trace_header_init(h);
@@ -91,15 +91,15 @@ static int make_header(const struct cli_config *cfg, const struct tmu_texture *t
 	}
 	strcpy(h->tex[0].source, cfg->texture.source);
 	static const char *const prefixes[] = { "sampler.", "ewa.", "feline.", "me." };
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
-		const char *k = cli_config_key_name(i);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		const char *k = sim_config_key_name(i);
 		bool want = false;
 		for (size_t p = 0; p < 4; p++)
 			want |= strncmp(k, prefixes[p], strlen(prefixes[p])) == 0;
 		if (!want)
 			continue;
-		char val[CLI_PATH_MAX + 8], line[CLI_PATH_MAX + 160];
-		cli_config_key_format(cfg, i, val, sizeof(val));
+		char val[SIM_PATH_MAX + 8], line[SIM_PATH_MAX + 160];
+		sim_config_key_format(cfg, i, val, sizeof(val));
 		snprintf(line, sizeof(line), "%s=%s", k, val);
 		if (trace_header_add_set(h, line) < 0) {
 			fprintf(err, "tmusim trace: too many header settings\n");
@@ -199,14 +199,14 @@ static int reader_source(void *ctx, struct trace_record *rec, char *msg, size_t 
 
 /* run-style options, then the texture they name (gen and import write it
  * into the header). Returns 0 or an exit code (message printed). */
-static int options_and_texture(int nargs, char **args, struct cli_config *cfg, int *quiet,
+static int options_and_texture(int nargs, char **args, struct sim_config *cfg, int *quiet,
 			       struct tmu_texture **tex, FILE *err)
 {
 	int rc = cli_parse_options(nargs, args, NULL, cfg, quiet, err);
 	if (rc)
 		return rc;
 	char msg[1400];
-	*tex = cli_texture_load(&cfg->texture, msg, sizeof(msg));
+	*tex = sim_texture_load(&cfg->texture, msg, sizeof(msg));
 	if (!*tex) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_USAGE;
@@ -226,7 +226,7 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim trace gen: needs -o FILE\n");
 		return EXIT_USAGE;
 	}
-	struct cli_config cfg;
+	struct sim_config cfg;
 	struct tmu_texture *tex;
 	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)
 		return rc;
@@ -408,7 +408,7 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 			return EXIT_USAGE;
 		}
 	}
-	struct cli_config cfg;
+	struct sim_config cfg;
 	struct tmu_texture *tex;
 	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)
 		return rc;
@@ -512,7 +512,7 @@ int cli_trace_main(int argc, char **argv, FILE *out, FILE *err)
 	return EXIT_USAGE;
 }
 
-int cli_trace_base_config(const char *path, struct cli_config *cfg, FILE *err)
+int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 {
 	char msg[1400];
 	struct trace_header h;
@@ -524,14 +524,14 @@ int cli_trace_base_config(const char *path, struct cli_config *cfg, FILE *err)
 		fprintf(err, "tmusim: %s: %u textures (replay models one texture)\n", path, h.n_textures);
 		return EXIT_USAGE;
 	}
-	cli_config_default(cfg);
+	sim_config_default(cfg);
 	cfg->scene.width = h.width;
 	cfg->scene.height = h.height;
 	cfg->scene.frames = h.frames;
 	char where[1100];
 	snprintf(where, sizeof(where), "%s: header texture 0", path);
-	if (cli_config_set(cfg, "texture.source", h.tex[0].source, where, msg, sizeof(msg)) < 0 ||
-	    cli_config_set(cfg, "texture.format", h.tex[0].format, where, msg, sizeof(msg)) < 0) {
+	if (sim_config_set(cfg, "texture.source", h.tex[0].source, where, msg, sizeof(msg)) < 0 ||
+	    sim_config_set(cfg, "texture.format", h.tex[0].format, where, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_USAGE;
 	}
@@ -539,7 +539,7 @@ int cli_trace_base_config(const char *path, struct cli_config *cfg, FILE *err)
 		cfg->texture.size = h.tex[0].width;
 	for (uint32_t i = 0; i < h.n_sets; i++) {
 		snprintf(where, sizeof(where), "%s: header set", path);
-		if (cli_config_set_assignment(cfg, h.sets[i], where, msg, sizeof(msg)) < 0) {
+		if (sim_config_set_assignment(cfg, h.sets[i], where, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim: %s\n", msg);
 			return EXIT_USAGE;
 		}

@@ -8,7 +8,7 @@
 
 #include <stdio.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 
 #define EXIT_RUNTIME 1
 #define EXIT_USAGE 2
@@ -26,11 +26,11 @@ int cli_trace_main(int argc, char **argv, FILE *out, FILE *err);
 /* The defaults with a trace header applied (screen, texture, its `set`
  * lines), as the base a replay's options then override. Returns 0 or an
  * exit code (message printed). */
-int cli_trace_base_config(const char *path, struct cli_config *cfg, FILE *err);
+int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err);
 
 /* Parses run-style options (argv[2..]) over base (defaults when NULL).
  * Returns 0 or an exit code (message printed). */
-int cli_parse_options(int argc, char **argv, const struct cli_config *base,
-		      struct cli_config *cfg, int *quiet, FILE *err);
+int cli_parse_options(int argc, char **argv, const struct sim_config *base,
+		      struct sim_config *cfg, int *quiet, FILE *err);
 
 #endif

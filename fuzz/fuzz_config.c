@@ -4,24 +4,24 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	char err[1400];
-	struct cli_config cfg;
-	cli_config_default(&cfg);
-	if (cli_config_parse_ini(&cfg, (const char *)data, size, "fuzz.ini", err, sizeof(err)) == 0)
-		cli_config_check(&cfg, err, sizeof(err));
+	struct sim_config cfg;
+	sim_config_default(&cfg);
+	if (sim_config_parse_ini(&cfg, (const char *)data, size, "fuzz.ini", err, sizeof(err)) == 0)
+		sim_config_check(&cfg, err, sizeof(err));
 	if (size < 512 && !memchr(data, '\n', size) && !memchr(data, '\0', size)) {
 		char line[512];
 		memcpy(line, data, size);
 		line[size] = '\0';
-		cli_config_default(&cfg);
-		if (cli_config_set_assignment(&cfg, line, "--set", err, sizeof(err)) == 0)
-			cli_config_check(&cfg, err, sizeof(err));
+		sim_config_default(&cfg);
+		if (sim_config_set_assignment(&cfg, line, "--set", err, sizeof(err)) == 0)
+			sim_config_check(&cfg, err, sizeof(err));
 	}
 	return 0;
 }

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "tmu_bc.h"
 #include "tmu_dds.h"
 #include "tmu_image.h"
@@ -343,25 +343,25 @@ TEST(compressed_textures_through_the_memory_model)
 {
 	char msg[600];
 	for (int mode = 0; mode < 3; mode++) {
-		struct cli_config cfg;
-		cli_config_default(&cfg);
+		struct sim_config cfg;
+		sim_config_default(&cfg);
 		cfg.scene.width = 96;
 		cfg.scene.height = 64;
 		cfg.sampler.filter = TMU_FILTER_TRILINEAR;
-		CHECK(cli_config_set(&cfg, "texture.format", mode == 1 ? "bc3" : "bc1", "t", msg, sizeof(msg)) == 0);
+		CHECK(sim_config_set(&cfg, "texture.format", mode == 1 ? "bc3" : "bc1", "t", msg, sizeof(msg)) == 0);
 		if (mode == 2)
-			CHECK(cli_config_set(&cfg, "memory.l1_holds", "decoded", "t", msg, sizeof(msg)) == 0);
-		struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-		struct cli_sim_result *r = calloc(2, sizeof(*r));
-		if (!CHECK(tex && r) || !CHECK(cli_sim_run(&cfg, NULL, tex, r, msg, sizeof(msg)) == 0)) {
+			CHECK(sim_config_set(&cfg, "memory.l1_holds", "decoded", "t", msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		struct sim_result *r = calloc(2, sizeof(*r));
+		if (!CHECK(tex && r) || !CHECK(sim_run(&cfg, NULL, tex, r, msg, sizeof(msg)) == 0)) {
 			tmu_texture_destroy(tex);
 			free(r);
 			return;
 		}
-		cfg.texture.format = CLI_TEXFORMAT_AUTO;
-		struct tmu_texture *plain = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-		CHECK(cli_sim_run(&cfg, NULL, plain, &r[1], msg, sizeof(msg)) == 0);
-		const struct cli_mem_result *m = &r->mem, *u = &r[1].mem;
+		cfg.texture.format = SIM_TEXFORMAT_AUTO;
+		struct tmu_texture *plain = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		CHECK(sim_run(&cfg, NULL, plain, &r[1], msg, sizeof(msg)) == 0);
+		const struct sim_mem_result *m = &r->mem, *u = &r[1].mem;
 		unsigned bb = mode == 1 ? 16 : 8;
 		/* layouts address blocks: a 4x4 block of 8 (16) bytes per 64 texel bytes */
 		CHECK_EQ(m->hier.texel_reads, r->tmu.taps);
@@ -380,25 +380,25 @@ TEST(compressed_textures_through_the_memory_model)
 			CHECK(m->dram.bytes * 3 < u->dram.bytes);
 		}
 		for (int i = 0; i < 2; i++)
-			cli_sim_result_free(&r[i]);
+			sim_result_free(&r[i]);
 		free(r);
 		tmu_texture_destroy(tex);
 		tmu_texture_destroy(plain);
 	}
 	/* timed with decode on fill: the same L1 counters and block traffic as
 	 * the functional run, every pixel retired */
-	struct cli_config cfg;
-	cli_config_default(&cfg);
+	struct sim_config cfg;
+	sim_config_default(&cfg);
 	cfg.scene.width = 96;
 	cfg.scene.height = 64;
-	CHECK(cli_config_set(&cfg, "texture.format", "bc1", "t", msg, sizeof(msg)) == 0);
-	cfg.memory.l1_holds = CLI_L1_DECODED;
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	struct cli_sim_result *r = calloc(2, sizeof(*r));
-	if (CHECK(tex && r) && CHECK(cli_sim_run(&cfg, NULL, tex, &r[0], msg, sizeof(msg)) == 0)) {
-		cfg.timing.mode = CLI_MODE_TIMED;
-		CHECK(cli_config_check(&cfg, msg, sizeof(msg)) == 0);
-		if (CHECK(cli_sim_run(&cfg, NULL, tex, &r[1], msg, sizeof(msg)) == 0)) {
+	CHECK(sim_config_set(&cfg, "texture.format", "bc1", "t", msg, sizeof(msg)) == 0);
+	cfg.memory.l1_holds = SIM_L1_DECODED;
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct sim_result *r = calloc(2, sizeof(*r));
+	if (CHECK(tex && r) && CHECK(sim_run(&cfg, NULL, tex, &r[0], msg, sizeof(msg)) == 0)) {
+		cfg.timing.mode = SIM_MODE_TIMED;
+		CHECK(sim_config_check(&cfg, msg, sizeof(msg)) == 0);
+		if (CHECK(sim_run(&cfg, NULL, tex, &r[1], msg, sizeof(msg)) == 0)) {
 			CHECK_EQ(r[1].mem.l1.misses, r[0].mem.l1.misses);
 			CHECK_EQ(r[1].mem.l1.bytes_in, r[0].mem.l1.bytes_in);
 			CHECK_EQ(r[1].mem.hier.l2_bytes_requested, r[0].mem.hier.l2_bytes_requested);
@@ -407,8 +407,8 @@ TEST(compressed_textures_through_the_memory_model)
 		}
 	}
 	if (r) {
-		cli_sim_result_free(&r[0]);
-		cli_sim_result_free(&r[1]);
+		sim_result_free(&r[0]);
+		sim_result_free(&r[1]);
 	}
 	free(r);
 	tmu_texture_destroy(tex);

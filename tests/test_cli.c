@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "test.h"
 
 static char out[1 << 16], err[1 << 14];
@@ -128,8 +128,8 @@ TEST(cli_run_is_deterministic_and_report_is_a_config)
 
 TEST(cli_run_conservation_laws)
 {
-	struct cli_config cfg;
-	cli_config_default(&cfg);
+	struct sim_config cfg;
+	sim_config_default(&cfg);
 	cfg.scene.width = 128;
 	cfg.scene.height = 96;
 	char msg[600];
@@ -139,9 +139,9 @@ TEST(cli_run_conservation_laws)
 		for (int f = 0; f < 3; f++) {
 			cfg.scene.name = (enum trace_scene_kind)sc;
 			cfg.sampler.filter = filters[f];
-			struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-			struct cli_sim_result *res = calloc(1, sizeof(*res));
-			if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
+			struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+			struct sim_result *res = calloc(1, sizeof(*res));
+			if (!CHECK(tex && res) || !CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
 				tmu_texture_destroy(tex);
 				free(res);
 				return;
@@ -164,7 +164,7 @@ TEST(cli_run_conservation_laws)
 				CHECK_EQ(t->taps, 4 * t->requests);
 			if (filters[f] == TMU_FILTER_TRILINEAR)
 				CHECK(t->bilinear_ops >= t->requests && t->bilinear_ops <= 2 * t->requests);
-			cli_sim_result_free(res);
+			sim_result_free(res);
 			free(res);
 			tmu_texture_destroy(tex);
 		}
@@ -291,21 +291,21 @@ TEST(cli_help_and_keys_documented)
 	char *doc = test_read_file("docs/config.md", &len);
 	if (!CHECK(doc != NULL))
 		return;
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		char want[200];
-		snprintf(want, sizeof(want), "`%s`", cli_config_key_name(i));
+		snprintf(want, sizeof(want), "`%s`", sim_config_key_name(i));
 		CHECK_CONTAINS(doc, want);
-		CHECK_CONTAINS(out, cli_config_key_name(i));
+		CHECK_CONTAINS(out, sim_config_key_name(i));
 	}
 	free(doc);
 	/* every key's default round-trips through its own parser */
-	struct cli_config a, b;
-	cli_config_default(&a);
-	cli_config_default(&b);
-	for (size_t i = 0; i < cli_config_key_count(); i++) {
+	struct sim_config a, b;
+	sim_config_default(&a);
+	sim_config_default(&b);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		char val[1100], msg[300];
-		cli_config_key_format(&a, i, val, sizeof(val));
-		CHECK(cli_config_set(&b, cli_config_key_name(i), val, "test", msg, sizeof(msg)) == 0);
+		sim_config_key_format(&a, i, val, sizeof(val));
+		CHECK(sim_config_set(&b, sim_config_key_name(i), val, "test", msg, sizeof(msg)) == 0);
 	}
 	CHECK(memcmp(&a, &b, sizeof(a)) == 0);
 }

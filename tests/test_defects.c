@@ -7,8 +7,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "test.h"
 #include "trace_file.h"
 
@@ -457,16 +457,16 @@ static double value_after(const char *text, const char *key)
 TEST(ewa_cost_has_one_definition)
 {
 	/* in process: workload.png's per-pixel values are the cost histogram's */
-	struct cli_config cfg;
-	cli_config_default(&cfg);
+	struct sim_config cfg;
+	sim_config_default(&cfg);
 	cfg.scene.width = 48;
 	cfg.scene.height = 32;
 	cfg.quality.reference = false;
 	char msg[600];
 	CHECK(tmu_sampler_apply_spec(&cfg.sampler, "ewa", msg, sizeof(msg)) == 0);
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	struct cli_sim_result *res = calloc(1, sizeof(*res));
-	if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct sim_result *res = calloc(1, sizeof(*res));
+	if (!CHECK(tex && res) || !CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
 		tmu_texture_destroy(tex);
 		free(res);
 		return;
@@ -481,7 +481,7 @@ TEST(ewa_cost_has_one_definition)
 	CHECK_EQ(t->hist_cost.count, t->requests);
 	CHECK(t->hist_cost.sum >= t->point_ops / 4 && t->hist_cost.sum <= t->point_ops / 4 + t->requests);
 	double mean = (double)t->hist_cost.sum / (double)t->requests;
-	cli_sim_result_free(res);
+	sim_result_free(res);
 	free(res);
 	tmu_texture_destroy(tex);
 	/* the summary, report.txt, the compare table and compare.csv say the same */

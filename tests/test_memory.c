@@ -11,7 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 #include "cli_memory.h"
 #include "cli_trace.h"
 #include "test.h"
@@ -135,7 +135,7 @@ static uint64_t child_peak_rss(const char *const *args)
 /* The estimate of the configuration the same arguments give. */
 static uint64_t estimate_of(const char *const *args, int n)
 {
-	struct cli_config cfg;
+	struct sim_config cfg;
 	int quiet = 0;
 	if (cli_parse_options(n, (char **)args, NULL, &cfg, &quiet, stderr) != 0)
 		return 0;

@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "mem_cache.h"
 #include "mem_dram.h"
 #include "mem_hier.h"
@@ -576,9 +576,9 @@ TEST(dram_row_outcomes_on_crafted_streams)
 }
 
 /* The conservation laws of a finished run. */
-static void check_mem_laws(const struct cli_sim_result *r)
+static void check_mem_laws(const struct sim_result *r)
 {
-	const struct cli_mem_result *m = &r->mem;
+	const struct sim_mem_result *m = &r->mem;
 	const struct mem_hier_stats *h = &m->hier;
 	CHECK(m->enabled);
 	CHECK_EQ(h->texel_reads, r->tmu.taps);
@@ -625,17 +625,17 @@ TEST(hierarchy_conservation_after_runs)
 	};
 	char msg[600];
 	for (size_t s = 0; s < sizeof(sets) / sizeof(sets[0]); s++) {
-		struct cli_config cfg;
-		cli_config_default(&cfg);
+		struct sim_config cfg;
+		sim_config_default(&cfg);
 		cfg.scene.width = 96;
 		cfg.scene.height = 64;
 		cfg.sampler.filter = s % 2 ? TMU_FILTER_TRILINEAR : TMU_FILTER_ME;
 		for (int k = 0; k < 4 && sets[s][k]; k++)
-			CHECK(cli_config_set_assignment(&cfg, sets[s][k], "test", msg, sizeof(msg)) == 0);
-		CHECK(cli_config_check(&cfg, msg, sizeof(msg)) == 0);
-		struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-		struct cli_sim_result *res = calloc(1, sizeof(*res));
-		if (!CHECK(tex && res) || !CHECK(cli_sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
+			CHECK(sim_config_set_assignment(&cfg, sets[s][k], "test", msg, sizeof(msg)) == 0);
+		CHECK(sim_config_check(&cfg, msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		struct sim_result *res = calloc(1, sizeof(*res));
+		if (!CHECK(tex && res) || !CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
 			fprintf(stderr, "  %s\n", msg);
 			tmu_texture_destroy(tex);
 			free(res);
@@ -644,7 +644,7 @@ TEST(hierarchy_conservation_after_runs)
 		check_mem_laws(res);
 		if (cfg.memory.n_tmus > 1)
 			CHECK(res->mem.l1.bytes_in > res->mem.hier.unique_l1_bytes);
-		cli_sim_result_free(res);
+		sim_result_free(res);
 		free(res);
 		tmu_texture_destroy(tex);
 	}
@@ -687,11 +687,11 @@ TEST(din_export_replays_to_the_same_l1_misses)
 		free(d);
 		return;
 	}
-	struct cli_config cfg;
+	struct sim_config cfg;
 	struct mem_hier_config hc;
 	char msg[300];
-	cli_config_default(&cfg);
-	CHECK(cli_config_memory(&cfg, &hc, msg, sizeof(msg)) == 0);
+	sim_config_default(&cfg);
+	CHECK(sim_config_memory(&cfg, &hc, msg, sizeof(msg)) == 0);
 	struct mem_cache *c = mem_cache_create(&hc.l1, "l1", msg, sizeof(msg));
 	uint64_t lines = 0, f;
 	bool well_formed = true;
@@ -773,13 +773,13 @@ TEST(memory_keys_bad_geometry_is_a_clear_error)
 		CHECK(!test_file_exists(d));
 	}
 	/* and the keys print back what they parse */
-	struct cli_config cfg;
+	struct sim_config cfg;
 	char msg[300], buf[64];
-	cli_config_default(&cfg);
-	CHECK(cli_config_set(&cfg, "l1.ways", "full", "t", msg, sizeof(msg)) == 0);
-	for (size_t k = 0; k < cli_config_key_count(); k++) {
-		if (strcmp(cli_config_key_name(k), "l1.ways") == 0) {
-			cli_config_key_format(&cfg, k, buf, sizeof(buf));
+	sim_config_default(&cfg);
+	CHECK(sim_config_set(&cfg, "l1.ways", "full", "t", msg, sizeof(msg)) == 0);
+	for (size_t k = 0; k < sim_config_key_count(); k++) {
+		if (strcmp(sim_config_key_name(k), "l1.ways") == 0) {
+			sim_config_key_format(&cfg, k, buf, sizeof(buf));
 			CHECK(strcmp(buf, "full") == 0);
 		}
 	}

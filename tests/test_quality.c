@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "test.h"
 #include "tmu_procedural.h"
 #include "tmu_quality.h"
@@ -53,15 +53,15 @@ TEST(ideal_reference_agrees_with_supersampled)
 {
 	/* A moderate scene: the plane at 48x36 with the far cut at 12 world
 	 * units (eccentricity up to ~10), on a smooth noise texture. */
-	struct cli_config cfg;
-	cli_config_default(&cfg);
+	struct sim_config cfg;
+	sim_config_default(&cfg);
 	cfg.scene.width = 48;
 	cfg.scene.height = 36;
 	cfg.scene.far = 12;
 	strcpy(cfg.texture.source, "noise:4");
 	cfg.texture.size = 256;
 	char msg[600];
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
 	if (!CHECK(tex))
 		return;
 	struct tmu_sampler_config smp = cfg.sampler;

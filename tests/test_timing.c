@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
-#include "cli_sim.h"
+#include "sim_config.h"
+#include "sim_run.h"
 #include "mem_dsched.h"
 #include "mem_hier.h"
 #include "tmu_pipe.h"
@@ -215,29 +215,29 @@ TEST(pipeline_full_fifo_stalls_producer_each_cycle)
 static void timed_vs_functional(const char *filter, unsigned n_tmus, bool l2)
 {
 	char msg[600];
-	struct cli_config cfg;
-	cli_config_default(&cfg);
+	struct sim_config cfg;
+	sim_config_default(&cfg);
 	cfg.scene.width = 96;
 	cfg.scene.height = 64;
-	CHECK(cli_config_set(&cfg, "sampler.filter", filter, "t", msg, sizeof(msg)) == 0);
+	CHECK(sim_config_set(&cfg, "sampler.filter", filter, "t", msg, sizeof(msg)) == 0);
 	cfg.memory.n_tmus = n_tmus;
 	if (!l2)
 		cfg.l2.size_kb = 0;
-	struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-	struct cli_sim_result *res = calloc(3, sizeof(*res));
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct sim_result *res = calloc(3, sizeof(*res));
 	if (!CHECK(tex && res)) {
 		tmu_texture_destroy(tex);
 		free(res);
 		return;
 	}
-	CHECK(cli_sim_run(&cfg, NULL, tex, &res[0], msg, sizeof(msg)) == 0);
-	cfg.timing.mode = CLI_MODE_TIMED;
-	CHECK(cli_config_check(&cfg, msg, sizeof(msg)) == 0);
-	if (!CHECK(cli_sim_run(&cfg, NULL, tex, &res[1], msg, sizeof(msg)) == 0))
+	CHECK(sim_run(&cfg, NULL, tex, &res[0], msg, sizeof(msg)) == 0);
+	cfg.timing.mode = SIM_MODE_TIMED;
+	CHECK(sim_config_check(&cfg, msg, sizeof(msg)) == 0);
+	if (!CHECK(sim_run(&cfg, NULL, tex, &res[1], msg, sizeof(msg)) == 0))
 		fprintf(stderr, "  %s\n", msg);
-	struct cli_sim_opts perfect = { .perfect_memory = true };
-	CHECK(cli_sim_run_opts(&cfg, NULL, tex, &perfect, &res[2], msg, sizeof(msg)) == 0);
-	const struct cli_sim_result *f = &res[0], *t = &res[1];
+	struct sim_opts perfect = { .perfect_memory = true };
+	CHECK(sim_run_opts(&cfg, NULL, tex, &perfect, &res[2], msg, sizeof(msg)) == 0);
+	const struct sim_result *f = &res[0], *t = &res[1];
 	size_t np = (size_t)f->width * f->height;
 	/* the image is the functional image */
 	CHECK(t->image && memcmp(f->image, t->image, np * 3) == 0);
@@ -269,22 +269,22 @@ static void timed_vs_functional(const char *filter, unsigned n_tmus, bool l2)
 	CHECK_EQ(t->timing.r.pipe.hist_miss_latency.count + t->timing.r.pipe.l1_hits_in_flight +
 		 t->timing.r.pipe.hist_hit_latency.count, t->mem.l1.accesses);
 	/* deterministic: the same run again gives the same cycles and stalls */
-	struct cli_sim_result *again = calloc(1, sizeof(*again));
-	if (CHECK(again) && CHECK(cli_sim_run(&cfg, NULL, tex, again, msg, sizeof(msg)) == 0)) {
+	struct sim_result *again = calloc(1, sizeof(*again));
+	if (CHECK(again) && CHECK(sim_run(&cfg, NULL, tex, again, msg, sizeof(msg)) == 0)) {
 		CHECK_EQ(again->timing.r.cycles, t->timing.r.cycles);
 		CHECK(memcmp(again->timing.r.pipe.stall, t->timing.r.pipe.stall,
 			     sizeof(t->timing.r.pipe.stall)) == 0);
 		CHECK_EQ(again->timing.r.dram.row_hits, t->timing.r.dram.row_hits);
 	}
 	if (again)
-		cli_sim_result_free(again);
+		sim_result_free(again);
 	free(again);
 	/* a perfect memory is never slower, and is the analytic count when the
 	 * sequencer is the bottleneck */
 	CHECK(res[2].timing.r.cycles <= t->timing.r.cycles);
 	CHECK(res[2].timing.r.cycles >= res[2].timing.r.pipe.analytic_cycles);
 	for (int i = 0; i < 3; i++)
-		cli_sim_result_free(&res[i]);
+		sim_result_free(&res[i]);
 	free(res);
 	tmu_texture_destroy(tex);
 }
@@ -304,17 +304,17 @@ TEST(perfect_memory_cycles_equal_the_analytic_count)
 	static const char *const filters[] = { "bilinear", "trilinear", "aniso16", "me5", "ewa" };
 	char msg[600];
 	for (int i = 0; i < 5; i++) {
-		struct cli_config cfg;
-		cli_config_default(&cfg);
+		struct sim_config cfg;
+		sim_config_default(&cfg);
 		cfg.scene.width = 96;
 		cfg.scene.height = 64;
-		cfg.timing.mode = CLI_MODE_TIMED;
+		cfg.timing.mode = SIM_MODE_TIMED;
 		cfg.timing.tags_per_clock = 64;
-		CHECK(cli_config_set(&cfg, "sampler.filter", filters[i], "t", msg, sizeof(msg)) == 0);
-		struct tmu_texture *tex = cli_texture_load(&cfg.texture, msg, sizeof(msg));
-		struct cli_sim_result *res = calloc(1, sizeof(*res));
-		struct cli_sim_opts perfect = { .perfect_memory = true };
-		if (!CHECK(tex && res && cli_sim_run_opts(&cfg, NULL, tex, &perfect, res, msg,
+		CHECK(sim_config_set(&cfg, "sampler.filter", filters[i], "t", msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		struct sim_result *res = calloc(1, sizeof(*res));
+		struct sim_opts perfect = { .perfect_memory = true };
+		if (!CHECK(tex && res && sim_run_opts(&cfg, NULL, tex, &perfect, res, msg,
 							  sizeof(msg)) == 0)) {
 			tmu_texture_destroy(tex);
 			free(res);
@@ -325,7 +325,7 @@ TEST(perfect_memory_cycles_equal_the_analytic_count)
 			 cfg.timing.filter_latency + 4);
 		/* and the analytic count is the workload: at least the bilinear ops / 4 */
 		CHECK(r->pipe.analytic_cycles * 4 >= res->tmu.bilinear_ops);
-		cli_sim_result_free(res);
+		sim_result_free(res);
 		free(res);
 		tmu_texture_destroy(tex);
 	}

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 #include "trace_file.h"
 #include "test.h"
 

@@ -1,5 +1,5 @@
 /*
- * cli_config.h — the resolved configuration of a run and its keys.
+ * sim_config.h — the resolved configuration of a run and its keys.
  *
  * One table of keys (section.key = field name) drives parsing of INI files and
  * --set, the echo of the resolved configuration at the top of every report,
@@ -7,8 +7,8 @@
  * Precedence: defaults, then --config files in order, then --set and the
  * shortcut flags in command-line order.
  */
-#ifndef CLI_CONFIG_H
-#define CLI_CONFIG_H
+#ifndef SIM_CONFIG_H
+#define SIM_CONFIG_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -22,57 +22,57 @@
 #include "trace_order.h"
 #include "trace_scene.h"
 
-#define CLI_PATH_MAX 1024
+#define SIM_PATH_MAX 1024
 
 /* texture.format: "auto" picks rgba8_srgb for colour and procedural
  * textures and r8_unorm for P5 grey files. */
-enum cli_texformat {
-	CLI_TEXFORMAT_AUTO,
-	CLI_TEXFORMAT_R8_UNORM,
-	CLI_TEXFORMAT_RGBA8_UNORM,
-	CLI_TEXFORMAT_RGBA8_SRGB,
-	CLI_TEXFORMAT_BC1,          /* compressed by tmusim's encoders (sRGB colour) */
-	CLI_TEXFORMAT_BC3,
-	CLI_TEXFORMAT_BC7,
-	CLI_TEXFORMAT_COUNT
+enum sim_texformat {
+	SIM_TEXFORMAT_AUTO,
+	SIM_TEXFORMAT_R8_UNORM,
+	SIM_TEXFORMAT_RGBA8_UNORM,
+	SIM_TEXFORMAT_RGBA8_SRGB,
+	SIM_TEXFORMAT_BC1,          /* compressed by tmusim's encoders (sRGB colour) */
+	SIM_TEXFORMAT_BC3,
+	SIM_TEXFORMAT_BC7,
+	SIM_TEXFORMAT_COUNT
 };
 
-struct cli_texture_config {
-	char source[CLI_PATH_MAX];  /* procedural spec or netpbm file path */
+struct sim_texture_config {
+	char source[SIM_PATH_MAX];  /* procedural spec or netpbm file path */
 	uint32_t size;              /* procedural textures: texels per side */
-	enum cli_texformat format;
+	enum sim_texformat format;
 };
 
-struct cli_out_config {
-	char dir[CLI_PATH_MAX];     /* output folder */
+struct sim_out_config {
+	char dir[SIM_PATH_MAX];     /* output folder */
 	bool images;                /* run: write the PNG images (false: reports only) */
 	bool html;                  /* run, compare, sweep: also write index.html */
 	char preset[32];            /* the preset applied (informative: the keys hold its values) */
 };
 
 /* memory.*: the hierarchy as a whole. */
-struct cli_memory_config {
+struct sim_memory_config {
 	bool enabled;               /* false: no memory model (filtering only) */
 	uint32_t n_tmus;            /* texture units, each with a private L1 */
 	uint32_t tmu_tile;          /* screen tiles of this side go round-robin to the units */
-	int issue;                  /* enum cli_issue: the order ops reach the L1 */
-	int l1_holds;               /* enum cli_l1_holds: compressed blocks or decoded texels */
+	int issue;                  /* enum sim_issue: the order ops reach the L1 */
+	int l1_holds;               /* enum sim_l1_holds: compressed blocks or decoded texels */
 };
 
 /* memory.l1_holds, for block-compressed textures: the L1 caches the
  * compressed blocks (decode after the cache) or decoded RGBA8 texels
  * (decode on fill: the L2 and DRAM still hold blocks). */
-enum cli_l1_holds { CLI_L1_COMPRESSED, CLI_L1_DECODED, CLI_L1_HOLDS_COUNT };
+enum sim_l1_holds { SIM_L1_COMPRESSED, SIM_L1_DECODED, SIM_L1_HOLDS_COUNT };
 
 /* memory.issue: quad = lane-interleaved as the sequencer issues (both modes);
  * pixel = each pixel's ops in turn (functional mode only). */
-enum cli_issue { CLI_ISSUE_QUAD, CLI_ISSUE_PIXEL, CLI_ISSUE_COUNT };
+enum sim_issue { SIM_ISSUE_QUAD, SIM_ISSUE_PIXEL, SIM_ISSUE_COUNT };
 
-enum cli_mode { CLI_MODE_FUNCTIONAL, CLI_MODE_TIMED, CLI_MODE_COUNT };
+enum sim_mode { SIM_MODE_FUNCTIONAL, SIM_MODE_TIMED, SIM_MODE_COUNT };
 
 /* timing.*: the timed pipeline (tmu_pipe_config without n_tmus). */
-struct cli_timing_config {
-	int mode;                   /* enum cli_mode */
+struct sim_timing_config {
+	int mode;                   /* enum sim_mode */
 	double core_ghz;
 	uint32_t quads_per_clock, bilinear_ops_per_clock, tags_per_clock;
 	uint32_t l1_hit_latency, filter_latency;
@@ -85,7 +85,7 @@ struct cli_timing_config {
 };
 
 /* l1.*, l2.*: one cache level as keyed; converted to mem_cache_config. */
-struct cli_cache_config {
+struct sim_cache_config {
 	double size_kb;             /* KB (1024 B); may be fractional (0.5 = 512 B); l2: 0 = no L2 */
 	uint32_t line_bytes;
 	uint32_t ways;              /* 0 = fully associative ("full") */
@@ -99,7 +99,7 @@ struct cli_cache_config {
 };
 
 /* dram.*: the system fields; the device fields come from the preset. */
-struct cli_dram_config {
+struct sim_dram_config {
 	int preset;                 /* enum mem_dram_preset */
 	uint32_t channels;
 	int page_policy;            /* enum mem_page_policy */
@@ -111,72 +111,72 @@ struct cli_dram_config {
 };
 
 /* quality.*: the reference render. */
-struct cli_quality_config {
+struct sim_quality_config {
 	bool reference;             /* render the ideal EWA reference and measure against it */
 };
 
-struct cli_config {
+struct sim_config {
 	struct trace_scene_config scene;
 	struct trace_order_config raster;
 	struct tmu_sampler_config sampler;
-	struct cli_texture_config texture;
-	struct cli_out_config out;
-	struct cli_quality_config quality;
-	struct cli_memory_config memory;
+	struct sim_texture_config texture;
+	struct sim_out_config out;
+	struct sim_quality_config quality;
+	struct sim_memory_config memory;
 	struct mem_layout_config layout;
-	struct cli_cache_config l1, l2;
-	struct cli_dram_config dram;
-	struct cli_timing_config timing;
+	struct sim_cache_config l1, l2;
+	struct sim_dram_config dram;
+	struct sim_timing_config timing;
 };
 
-void cli_config_default(struct cli_config *cfg);
+void sim_config_default(struct sim_config *cfg);
 /* The memory hierarchy the keys describe. Returns 0, or -1 naming the key. */
-int cli_config_memory(const struct cli_config *cfg, struct mem_hier_config *out,
+int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *out,
 		      char *err, size_t errlen);
 /* The pipeline the keys describe. */
-void cli_config_pipe(const struct cli_config *cfg, struct tmu_pipe_config *out);
+void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *out);
 /* Whole-configuration check after parsing; err names the key. */
-int cli_config_check(const struct cli_config *cfg, char *err, size_t errlen);
+int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen);
 
 /*
  * Sets one key from its text value. `where` prefixes errors ("--set",
  * "run.ini:12"). Errors read: where: section.key: problem (got X, expected Y).
  */
-int cli_config_set(struct cli_config *cfg, const char *key, const char *value,
+int sim_config_set(struct sim_config *cfg, const char *key, const char *value,
 		   const char *where, char *err, size_t errlen);
 /* Parses "section.key=value" (as given to --set). */
-int cli_config_set_assignment(struct cli_config *cfg, const char *assignment,
+int sim_config_set_assignment(struct sim_config *cfg, const char *assignment,
 			      const char *where, char *err, size_t errlen);
 /* Reads an INI file: [section] headers, key = value lines, ';' and '#'
  * comments (whole lines, or after whitespace); [result.*] sections (as in a
  * report.txt) are skipped, so a report is a valid configuration. */
-int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen);
+int sim_config_load_ini(struct sim_config *cfg, const char *path, char *err, size_t errlen);
 /* The same on text held in memory; `name` is used in messages. */
-int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
+int sim_config_parse_ini(struct sim_config *cfg, const char *text, size_t len,
 			 const char *name, char *err, size_t errlen);
-/* cli_config_load_ini, telling note(ctx, key, "FILE:LINE") of every key set
+/* sim_config_load_ini, telling note(ctx, key, "FILE:LINE") of every key set
  * (the front end keeps where each key came from, for the checks that
  * combine keys). */
-typedef void (*cli_config_note_fn)(void *ctx, const char *key, const char *where);
-int cli_config_load_ini_noted(struct cli_config *cfg, const char *path, cli_config_note_fn note,
+typedef void (*sim_config_note_fn)(void *ctx, const char *key, const char *where);
+int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_config_note_fn note,
 			      void *ctx, char *err, size_t errlen);
 
 /* Applies a named preset's assignments. Returns 0, or -1 with a reason
  * listing the presets. */
-int cli_config_apply_preset(struct cli_config *cfg, const char *name, char *err, size_t errlen);
+int sim_config_apply_preset(struct sim_config *cfg, const char *name, char *err, size_t errlen);
 /* Preset i's name and its one-line description (NULL past the end). */
-const char *cli_config_preset_name(size_t i);
-const char *cli_config_preset_doc(size_t i);
+const char *sim_config_preset_name(size_t i);
+const char *sim_config_preset_doc(size_t i);
 
 /* Number of keys, and the name, type, default and doc of key i. */
-size_t cli_config_key_count(void);
-const char *cli_config_key_name(size_t i);
-const char *cli_config_key_doc(size_t i);
-const char *cli_config_key_type(size_t i);   /* "int", "float", "enum a|b", "string" */
-/* Formats key i's value in cfg (round-trips through cli_config_set). */
-void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, size_t n);
+size_t sim_config_key_count(void);
+const char *sim_config_key_name(size_t i);
+const char *sim_config_key_doc(size_t i);
+const char *sim_config_key_type(size_t i);   /* "int", "float", "enum a|b", "string" */
+/* Formats key i's value in cfg (round-trips through sim_config_set). */
+void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, size_t n);
 
 /* Writes the configuration as INI sections (report.txt, --config files). */
-void cli_config_write_ini(const struct cli_config *cfg, FILE *f);
+void sim_config_write_ini(const struct sim_config *cfg, FILE *f);
 
 #endif

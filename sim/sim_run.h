@@ -1,28 +1,28 @@
 /*
- * cli_sim.h — the functional simulation loop shared by the commands: a
+ * sim_run.h — the functional simulation loop shared by the commands: a
  * stream of requests through a texture unit into an image and counters.
  */
-#ifndef CLI_SIM_H
-#define CLI_SIM_H
+#ifndef SIM_RUN_H
+#define SIM_RUN_H
 
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
-#include "cli_config.h"
+#include "sim_config.h"
 #include "mem_hier.h"
 #include "tmu_stats.h"
 #include "tmu_texture.h"
 
-struct cli_texture_info {
-	char source[CLI_PATH_MAX];
+struct sim_texture_info {
+	char source[SIM_PATH_MAX];
 	enum tmu_format format;          /* the texel format (of the decoded texels when compressed) */
 	enum tmu_compression compression;/* TMU_COMPRESSION_NONE, or the block format in memory */
 	uint32_t width, height;
 	unsigned levels;
 };
 
-struct cli_quality {
+struct sim_quality_result {
 	bool valid;                  /* a reference was rendered */
 	double mse, psnr_db, ssim;   /* against the ideal EWA reference, textured pixels */
 	uint64_t hi_pixels;          /* pixels whose footprint eccentricity exceeds 16 */
@@ -30,7 +30,7 @@ struct cli_quality {
 };
 
 /* The memory model's counters after a run. */
-struct cli_mem_result {
+struct sim_mem_result {
 	bool enabled;
 	struct mem_hier_config cfg;      /* as resolved from the keys */
 	uint64_t layout_bytes;           /* span of the laid-out texture, padding included */
@@ -48,7 +48,7 @@ struct cli_mem_result {
 };
 
 /* The timed pipeline's results (timing.mode = timed). */
-struct cli_timing_result {
+struct sim_timing_result {
 	bool enabled;
 	bool perfect_memory;             /* this run assumed a perfect memory */
 	struct tmu_timed_result r;
@@ -59,7 +59,7 @@ struct cli_timing_result {
 
 /* Optional extras of a run: memory export hooks (TMU 0's L1 line stream and
  * the DRAM burst stream, in order). */
-struct cli_sim_opts {
+struct sim_opts {
 	bool no_memory;                  /* skip the memory model whatever the keys say */
 	bool perfect_memory;             /* timed mode: every line at the hit latency */
 	const char *trace_path;          /* replay: requests from this trace, not the scene */
@@ -68,9 +68,13 @@ struct cli_sim_opts {
 	mem_dram_burst_fn burst_hook;
 	void *burst_ctx;
 	mem_dram_timed_burst_fn timed_burst_hook;   /* timed mode: the controller's bursts (burst_ctx) */
+	bool (*stop)(void *ctx);         /* polled every 64 requests and every row of the
+					  * screen passes; true stops the run with "interrupted"
+					  * (a front end's SIGINT flag); NULL: never */
+	void *stop_ctx;
 };
 
-struct cli_sim_result {
+struct sim_result {
 	uint32_t width, height;      /* screen */
 	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
 	uint8_t *mask;               /* width * height: 1 where a request was made */
@@ -81,33 +85,35 @@ struct cli_sim_result {
 	uint32_t *misses;            /* width * height: L1 misses (NULL without memory model) */
 	uint32_t *latency;           /* width * height: timed mode, setup to done cycles (else NULL) */
 	struct tmu_stats tmu;
-	struct cli_mem_result mem;
-	struct cli_timing_result timing;
+	struct sim_mem_result mem;
+	struct sim_timing_result timing;
 	double core_ghz;             /* timing.core_ghz of the run */
-	struct cli_texture_info texture;
+	struct sim_texture_info texture;
 	char filter_label[64];
 	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
-	struct cli_quality quality;
+	struct sim_quality_result quality;
 };
 
 /* Loads or generates the texture named by the configuration (with its mip
  * chain). NULL with a reason naming the file or spec. */
-struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
+struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
 				     char *err, size_t errlen);
 
 /* Renders the configured scene with the given sampler (cfg->sampler when
  * NULL). Returns 0, or -1 with a reason. The result's arrays are owned by
- * the caller (cli_sim_result_free). */
-int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
-		const struct tmu_texture *tex, struct cli_sim_result *res,
+ * the caller (sim_result_free). */
+int sim_run(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
+		const struct tmu_texture *tex, struct sim_result *res,
 		char *err, size_t errlen);
 /* The same with options (opts may be NULL). */
-int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
-		     const struct tmu_texture *tex, const struct cli_sim_opts *opts,
-		     struct cli_sim_result *res, char *err, size_t errlen);
+int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
+		     const struct tmu_texture *tex, const struct sim_opts *opts,
+		     struct sim_result *res, char *err, size_t errlen);
 /* Fills res->quality against a reference result of the same scene. Returns
- * -1 if SIGINT/SIGTERM stopped it (the figures are then meaningless), else 0. */
-int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref);
-void cli_sim_result_free(struct cli_sim_result *res);
+ * -1 if stop (polled once a row; may be NULL) stopped it (the figures are
+ * then meaningless), else 0. */
+int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
+		void *stop_ctx);
+void sim_result_free(struct sim_result *res);
 
 #endif

@@ -1,5 +1,5 @@
-/* cli_sim.c — texture loading and the functional render loop. */
-#include "cli_sim.h"
+/* sim_run.c — texture loading and the render loop (functional and timed drivers). */
+#include "sim_run.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -8,7 +8,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli_output.h"
 #include "mem_layout.h"
 #include "tmu_dds.h"
 #include "tmu_image.h"
@@ -20,23 +19,23 @@
 #include "trace_file.h"
 #include "trace_scene.h"
 
-static enum tmu_format resolve_format(enum cli_texformat f, unsigned channels)
+static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 {
 	switch (f) {
-	case CLI_TEXFORMAT_R8_UNORM: return TMU_FORMAT_R8_UNORM;
-	case CLI_TEXFORMAT_RGBA8_UNORM: return TMU_FORMAT_RGBA8_UNORM;
-	case CLI_TEXFORMAT_RGBA8_SRGB: return TMU_FORMAT_RGBA8_SRGB;
-	case CLI_TEXFORMAT_BC1:
-	case CLI_TEXFORMAT_BC3:
-	case CLI_TEXFORMAT_BC7: return TMU_FORMAT_RGBA8_SRGB;
+	case SIM_TEXFORMAT_R8_UNORM: return TMU_FORMAT_R8_UNORM;
+	case SIM_TEXFORMAT_RGBA8_UNORM: return TMU_FORMAT_RGBA8_UNORM;
+	case SIM_TEXFORMAT_RGBA8_SRGB: return TMU_FORMAT_RGBA8_SRGB;
+	case SIM_TEXFORMAT_BC1:
+	case SIM_TEXFORMAT_BC3:
+	case SIM_TEXFORMAT_BC7: return TMU_FORMAT_RGBA8_SRGB;
 	default: return channels == 1 ? TMU_FORMAT_R8_UNORM : TMU_FORMAT_RGBA8_SRGB;
 	}
 }
 
-static enum tmu_compression compression_of(enum cli_texformat f)
+static enum tmu_compression compression_of(enum sim_texformat f)
 {
-	return f == CLI_TEXFORMAT_BC1 ? TMU_COMPRESSION_BC1 : f == CLI_TEXFORMAT_BC3 ? TMU_COMPRESSION_BC3 :
-	       f == CLI_TEXFORMAT_BC7 ? TMU_COMPRESSION_BC7 : TMU_COMPRESSION_NONE;
+	return f == SIM_TEXFORMAT_BC1 ? TMU_COMPRESSION_BC1 : f == SIM_TEXFORMAT_BC3 ? TMU_COMPRESSION_BC3 :
+	       f == SIM_TEXFORMAT_BC7 ? TMU_COMPRESSION_BC7 : TMU_COMPRESSION_NONE;
 }
 
 static bool is_dds(const char *path)
@@ -46,9 +45,9 @@ static bool is_dds(const char *path)
 }
 
 /* The texture as loaded, then compressed when texture.format asks. */
-static struct tmu_texture *load_plain(const struct cli_texture_config *cfg, char *err, size_t errlen);
+static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, char *err, size_t errlen);
 
-struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
+struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
 				     char *err, size_t errlen)
 {
 	char why[512];
@@ -58,7 +57,7 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 		return NULL;
 	}
 	if (is_dds(cfg->source)) {
-		if (cfg->format != CLI_TEXFORMAT_AUTO) {
+		if (cfg->format != SIM_TEXFORMAT_AUTO) {
 			snprintf(err, errlen, "texture.format: a DDS file keeps its own format (expected auto)");
 			return NULL;
 		}
@@ -77,7 +76,7 @@ struct tmu_texture *cli_texture_load(const struct cli_texture_config *cfg,
 	return t;
 }
 
-static struct tmu_texture *load_plain(const struct cli_texture_config *cfg, char *err, size_t errlen)
+static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, char *err, size_t errlen)
 {
 	char why[512];
 	if (tmu_procedural_is(cfg->source)) {
@@ -105,11 +104,11 @@ static struct tmu_texture *load_plain(const struct cli_texture_config *cfg, char
 	return t;
 }
 
-int cli_sim_run(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
-		const struct tmu_texture *tex, struct cli_sim_result *res,
+int sim_run(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
+		const struct tmu_texture *tex, struct sim_result *res,
 		char *err, size_t errlen)
 {
-	return cli_sim_run_opts(cfg, smp, tex, NULL, res, err, errlen);
+	return sim_run_opts(cfg, smp, tex, NULL, res, err, errlen);
 }
 
 /* The memory side of a run: layout and hierarchy, or nothing. */
@@ -122,15 +121,15 @@ struct sim_mem {
 	uint32_t tiles_x, tile;
 };
 
-static int sim_mem_open(struct sim_mem *m, const struct cli_config *cfg,
-			const struct tmu_texture *tex, const struct cli_sim_opts *opts,
-			struct cli_sim_result *res, char *err, size_t errlen)
+static int sim_mem_open(struct sim_mem *m, const struct sim_config *cfg,
+			const struct tmu_texture *tex, const struct sim_opts *opts,
+			struct sim_result *res, char *err, size_t errlen)
 {
 	memset(m, 0, sizeof(*m));
 	if (!cfg->memory.enabled || (opts && opts->no_memory))
 		return 0;
-	m->decoded = tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == CLI_L1_DECODED;
-	if (cli_config_memory(cfg, &res->mem.cfg, err, errlen) < 0 ||
+	m->decoded = tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == SIM_L1_DECODED;
+	if (sim_config_memory(cfg, &res->mem.cfg, err, errlen) < 0 ||
 	    tmu_mem_layout(&m->layout, &cfg->layout, tex, !m->decoded, err, errlen) < 0 ||
 	    (m->decoded && tmu_mem_layout(&m->fill_layout, &cfg->layout, tex, true, err, errlen) < 0) ||
 	    mem_layout_sep_init(&m->sep, &m->layout, err, errlen) < 0 ||
@@ -169,11 +168,11 @@ static unsigned sim_mem_tmu(const struct sim_mem *m, uint32_t x, uint32_t y, uin
 	return (unsigned)(tile % n_tmus);
 }
 
-static int sim_mem_close(struct sim_mem *m, struct cli_sim_result *res, char *err, size_t errlen)
+static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, size_t errlen)
 {
 	if (!m->hier)
 		return 0;
-	struct cli_mem_result *r = &res->mem;
+	struct sim_mem_result *r = &res->mem;
 	r->hier = *mem_hier_stats(m->hier);
 	mem_hier_l1_total(m->hier, &r->l1);
 	if (mem_hier_l2(m->hier))
@@ -226,10 +225,10 @@ struct rqueue {
 };
 
 struct sim {
-	const struct cli_config *cfg;
+	const struct sim_config *cfg;
 	const struct tmu_texture *tex;
 	struct tmu_unit *unit;
-	struct cli_sim_result *res;
+	struct sim_result *res;
 	struct sim_mem mem;
 	bool srgb;
 	struct trace_scene_stream st;
@@ -239,6 +238,8 @@ struct sim {
 	struct qbuf *qb;
 	struct rqueue *q;
 	unsigned flush_tmu;
+	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
+	void *stop_ctx;
 	char *err;
 	size_t errlen;
 };
@@ -246,7 +247,7 @@ struct sim {
 /* The next request of the run: 1, 0 at the end, -1 (err written). */
 static int sim_next(struct sim *s, struct trace_record *rec)
 {
-	if ((++s->polls & 63) == 0 && cli_interrupted()) {
+	if ((++s->polls & 63) == 0 && s->stop && s->stop(s->stop_ctx)) {
 		snprintf(s->err, s->errlen, "interrupted");
 		s->failed = true;
 		return -1;
@@ -262,7 +263,7 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 /* Filters one request into the image; returns its plan, NULL on failure. */
 static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec)
 {
-	struct cli_sim_result *res = s->res;
+	struct sim_result *res = s->res;
 	struct tmu_request req = { rec->s, rec->t, rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy,
 				   rec->frame };
 	float rgba[4];
@@ -354,7 +355,7 @@ static int run_functional(struct sim *s)
 {
 	struct trace_record rec;
 	struct sim_mem *m = &s->mem;
-	bool quad = s->cfg->memory.issue == CLI_ISSUE_QUAD;
+	bool quad = s->cfg->memory.issue == SIM_ISSUE_QUAD;
 	int got;
 	while ((got = sim_next(s, &rec)) > 0) {
 		const struct tmu_plan *plan = sim_pixel(s, &rec);
@@ -475,7 +476,7 @@ static void timed_retire(void *ctx, uint32_t id, uint32_t accesses, uint32_t mis
 static int run_timed(struct sim *s, bool perfect)
 {
 	struct tmu_pipe_config pc;
-	cli_config_pipe(s->cfg, &pc);
+	sim_config_pipe(s->cfg, &pc);
 	pc.perfect_memory = perfect;
 	pc.fill_bytes = s->mem.decoded ? s->mem.fill_layout.elem_bytes : 0;
 	s->res->timing.enabled = true;
@@ -494,15 +495,16 @@ static int run_timed(struct sim *s, bool perfect)
 	return 0;
 }
 
-int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_config *smp,
-		     const struct tmu_texture *tex, const struct cli_sim_opts *opts,
-		     struct cli_sim_result *res, char *err, size_t errlen)
+int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
+		     const struct tmu_texture *tex, const struct sim_opts *opts,
+		     struct sim_result *res, char *err, size_t errlen)
 {
 	memset(res, 0, sizeof(*res));
 	if (!smp)
 		smp = &cfg->sampler;
 	uint32_t w = cfg->scene.width, h = cfg->scene.height;
-	struct sim s = { .cfg = cfg, .tex = tex, .res = res, .err = err, .errlen = errlen };
+	struct sim s = { .cfg = cfg, .tex = tex, .res = res, .err = err, .errlen = errlen,
+			 .stop = opts ? opts->stop : NULL, .stop_ctx = opts ? opts->stop_ctx : NULL };
 	err[0] = '\0';
 	s.unit = tmu_unit_create(smp, tex, err, errlen);
 	if (!s.unit)
@@ -512,7 +514,7 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 		tmu_unit_destroy(s.unit);
 		return -1;
 	}
-	bool timed = s.mem.hier && cfg->timing.mode == CLI_MODE_TIMED;
+	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->width = w;
 	res->height = h;
@@ -536,7 +538,7 @@ int cli_sim_run_opts(const struct cli_config *cfg, const struct tmu_sampler_conf
 		goto out;
 	}
 	for (uint32_t y = 0; y < h; y++) {
-		if (cli_interrupted()) {
+		if (s.stop && s.stop(s.stop_ctx)) {
 			snprintf(err, errlen, "interrupted");
 			goto out;
 		}
@@ -581,11 +583,11 @@ out:
 	free(s.qb);
 	free(s.q);
 	if (rc < 0)
-		cli_sim_result_free(res);
+		sim_result_free(res);
 	return rc;
 }
 
-void cli_sim_result_free(struct cli_sim_result *res)
+void sim_result_free(struct sim_result *res)
 {
 	free(res->image);
 	free(res->mask);
@@ -604,18 +606,13 @@ void cli_sim_result_free(struct cli_sim_result *res)
 	res->work = NULL;
 }
 
-static bool stop_on_signal(void *ctx)
-{
-	(void)ctx;
-	return cli_interrupted();
-}
-
-int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref)
+int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
+		void *stop_ctx)
 {
 	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
 	 * subset without pixels, or no SSIM window inside the image over a
 	 * pixel of the subset (the library's value below -1) */
-	struct cli_quality *q = &res->quality;
+	struct sim_quality_result *q = &res->quality;
 	q->valid = true;
 	uint64_t n = 0, hi = 0;
 	for (size_t i = 0; i < (size_t)res->width * res->height; i++) {
@@ -627,7 +624,7 @@ int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref
 		q->mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
 		q->psnr_db = tmu_quality_psnr(q->mse);
 		q->ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
-						res->height, stop_on_signal, NULL);
+						res->height, stop, stop_ctx);
 		q->ssim = q->ssim >= -1 ? q->ssim : NAN;
 	}
 	q->hi_pixels = hi;
@@ -636,8 +633,8 @@ int cli_sim_quality(struct cli_sim_result *res, const struct cli_sim_result *ref
 		q->hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
 		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
 		q->hi_ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
-						   res->height, stop_on_signal, NULL);
+						   res->height, stop, stop_ctx);
 		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
 	}
-	return cli_interrupted() ? -1 : 0;
+	return stop && stop(stop_ctx) ? -1 : 0;
 }

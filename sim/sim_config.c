@@ -1,7 +1,7 @@
 /*
- * cli_config.c — the key table, value parsing, INI reading and echo.
+ * sim_config.c — the key table, value parsing, INI reading and echo.
  */
-#include "cli_config.h"
+#include "sim_config.h"
 
 #include "tmu_texture.h"
 
@@ -25,12 +25,12 @@ struct key {
 	const char *doc;
 };
 
-static const char *const issue_names[CLI_ISSUE_COUNT] = { "quad", "pixel" };
-static const char *const mode_names[CLI_MODE_COUNT] = { "functional", "timed" };
+static const char *const issue_names[SIM_ISSUE_COUNT] = { "quad", "pixel" };
+static const char *const mode_names[SIM_MODE_COUNT] = { "functional", "timed" };
 
-static const char *const l1_holds_names[CLI_L1_HOLDS_COUNT] = { "compressed", "decoded" };
+static const char *const l1_holds_names[SIM_L1_HOLDS_COUNT] = { "compressed", "decoded" };
 
-static const char *const texformat_names[CLI_TEXFORMAT_COUNT] = {
+static const char *const texformat_names[SIM_TEXFORMAT_COUNT] = {
 	"auto", "r8_unorm", "rgba8_unorm", "rgba8_srgb", "bc1", "bc3", "bc7",
 };
 
@@ -39,7 +39,7 @@ _Static_assert(sizeof(enum tmu_filter) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum trace_scene_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_layout_kind) == sizeof(int), "enum size");
 
-#define F(field) offsetof(struct cli_config, field)
+#define F(field) offsetof(struct sim_config, field)
 #define ENUMK(n, field, arr, cnt, doc) { n, K_ENUM, F(field), 0, 0, arr, cnt, 0, doc }
 
 static const struct key keys[] = {
@@ -64,11 +64,11 @@ static const struct key keys[] = {
 	  "pixel order: scanline, tiled (NxN tiles, 2x2 quads inside), morton, hilbert, tilemorton (tiles in Z-order); ':N' also sets raster.tile" },
 	{ "raster.tile", K_U32, F(raster.tile), 2, 256, NULL, 0, 0,
 	  "tile side of the tiled order, pixels, even" },
-	{ "texture.source", K_STRING, F(texture.source), 0, 0, NULL, 0, CLI_PATH_MAX,
+	{ "texture.source", K_STRING, F(texture.source), 0, 0, NULL, 0, SIM_PATH_MAX,
 	  "checker[:N], grid[:N], mipcolors, noise[:SEED], or a .pgm/.ppm/.pam file" },
 	{ "texture.size", K_U32, F(texture.size), 1, TMU_MAX_DIM, NULL, 0, 0,
 	  "procedural textures: texels per side" },
-	ENUMK("texture.format", texture.format, texformat_names, CLI_TEXFORMAT_COUNT,
+	ENUMK("texture.format", texture.format, texformat_names, SIM_TEXFORMAT_COUNT,
 	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files, or a DDS file's own; bc1, bc3, bc7 compress with tmusim's encoders"),
 	{ "sampler.filter", K_FILTER, F(sampler), 0, 0, tmu_filter_names, TMU_FILTER_COUNT, 0,
 	  "texture filter: nearest, bilinear, trilinear, anisoN, ewa, ewa_ideal, felineN, meN, with ':'-options (docs/filters.md)" },
@@ -106,7 +106,7 @@ static const struct key keys[] = {
 	  "multi-ellipse: probe half-length per unit minor radius; 0 = max_aniso/2" },
 	ENUMK("me.variant", sampler.me.variant, tmu_me_variant_names, TMU_ME_VARIANT_COUNT,
 	      "multi-ellipse: standard, demo (the authors' shader), spatial, temporal"),
-	{ "out.dir", K_STRING, F(out.dir), 0, 0, NULL, 0, CLI_PATH_MAX,
+	{ "out.dir", K_STRING, F(out.dir), 0, 0, NULL, 0, SIM_PATH_MAX,
 	  "output folder (created if missing)" },
 	{ "out.images", K_BOOL, F(out.images), 0, 0, NULL, 0, 0,
 	  "run: write the PNG images (false: reports only, as sweep points do)" },
@@ -122,9 +122,9 @@ static const struct key keys[] = {
 	  "texture units, each with a private L1, sharing the L2" },
 	{ "memory.tmu_tile", K_U32, F(memory.tmu_tile), 1, 4096, NULL, 0, 0,
 	  "side of the screen tiles dealt round-robin to the texture units, pixels" },
-	ENUMK("memory.issue", memory.issue, issue_names, CLI_ISSUE_COUNT,
+	ENUMK("memory.issue", memory.issue, issue_names, SIM_ISSUE_COUNT,
 	      "order the ops reach the L1: quad (the 4 lanes of a quad interleaved, as the sequencer issues) or pixel (functional mode only)"),
-	ENUMK("memory.l1_holds", memory.l1_holds, l1_holds_names, CLI_L1_HOLDS_COUNT,
+	ENUMK("memory.l1_holds", memory.l1_holds, l1_holds_names, SIM_L1_HOLDS_COUNT,
 	      "block-compressed textures: the L1 holds compressed blocks (decode after the cache) or decoded texels (decode on fill)"),
 	ENUMK("layout.kind", layout.kind, mem_layout_kind_names, MEM_LAYOUT_KIND_COUNT,
 	      "texture memory layout (docs/memory.md)"),
@@ -184,7 +184,7 @@ static const struct key keys[] = {
 	{ "dram.fixed_latency_ns", K_DOUBLE, F(dram.fixed_latency_ns), 0, 1e6, NULL, 0, 0,
 	  "fixed preset: latency of every request, ns (timed model)" },
 #undef CACHE_KEYS
-	ENUMK("timing.mode", timing.mode, mode_names, CLI_MODE_COUNT,
+	ENUMK("timing.mode", timing.mode, mode_names, SIM_MODE_COUNT,
 	      "functional (counters) or timed (the cycle-approximate pipeline; docs/timing.md)"),
 	{ "timing.core_ghz", K_DOUBLE, F(timing.core_ghz), 0.01, 100, NULL, 0, 0,
 	  "core clock, GHz (DRAM timings convert to core cycles)" },
@@ -230,7 +230,7 @@ static const struct key keys[] = {
 
 #define NKEYS (sizeof(keys) / sizeof(keys[0]))
 
-void cli_config_default(struct cli_config *cfg)
+void sim_config_default(struct sim_config *cfg)
 {
 	memset(cfg, 0, sizeof(*cfg));
 	trace_scene_config_default(&cfg->scene);
@@ -238,7 +238,7 @@ void cli_config_default(struct cli_config *cfg)
 	tmu_sampler_config_default(&cfg->sampler);
 	strcpy(cfg->texture.source, "checker:16");
 	cfg->texture.size = 512;
-	cfg->texture.format = CLI_TEXFORMAT_AUTO;
+	cfg->texture.format = SIM_TEXFORMAT_AUTO;
 	strcpy(cfg->out.dir, "out");
 	cfg->out.images = true;
 	cfg->out.html = false;
@@ -246,8 +246,8 @@ void cli_config_default(struct cli_config *cfg)
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;
 	struct tmu_pipe_config pc = tmu_pipe_config_default();
-	cfg->timing = (struct cli_timing_config){
-		.mode = CLI_MODE_FUNCTIONAL, .core_ghz = pc.core_ghz,
+	cfg->timing = (struct sim_timing_config){
+		.mode = SIM_MODE_FUNCTIONAL, .core_ghz = pc.core_ghz,
 		.quads_per_clock = pc.quads_per_clock,
 		.bilinear_ops_per_clock = pc.bilinear_ops_per_clock,
 		.tags_per_clock = pc.tags_per_clock, .l1_hit_latency = pc.l1_hit_latency,
@@ -264,7 +264,7 @@ void cli_config_default(struct cli_config *cfg)
 	cfg->memory.tmu_tile = 8;
 	cfg->layout = mem_layout_config_default();
 	const struct mem_cache_config *src[2] = { &h.l1, &h.l2 };
-	struct cli_cache_config *dst[2] = { &cfg->l1, &cfg->l2 };
+	struct sim_cache_config *dst[2] = { &cfg->l1, &cfg->l2 };
 	for (int i = 0; i < 2; i++) {
 		dst[i]->size_kb = (double)src[i]->size_bytes / 1024.0;
 		dst[i]->line_bytes = src[i]->line_bytes;
@@ -288,7 +288,7 @@ void cli_config_default(struct cli_config *cfg)
 	cfg->dram.fixed_latency_ns = h.dram.fixed_latency_ns;
 }
 
-static int cache_from_keys(const struct cli_cache_config *k, const char *name,
+static int cache_from_keys(const struct sim_cache_config *k, const char *name,
 			   struct mem_cache_config *c, char *err, size_t errlen)
 {
 	double bytes = k->size_kb * 1024.0;
@@ -311,9 +311,9 @@ static int cache_from_keys(const struct cli_cache_config *k, const char *name,
 	return 0;
 }
 
-void cli_config_pipe(const struct cli_config *cfg, struct tmu_pipe_config *o)
+void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *o)
 {
-	const struct cli_timing_config *t = &cfg->timing;
+	const struct sim_timing_config *t = &cfg->timing;
 	*o = tmu_pipe_config_default();
 	o->n_tmus = cfg->memory.n_tmus;
 	o->core_ghz = t->core_ghz;
@@ -337,7 +337,7 @@ void cli_config_pipe(const struct cli_config *cfg, struct tmu_pipe_config *o)
 	o->max_cycles = (uint64_t)t->max_mcycles * 1000000u;
 }
 
-int cli_config_memory(const struct cli_config *cfg, struct mem_hier_config *h,
+int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,
 		      char *err, size_t errlen)
 {
 	*h = mem_hier_config_default();
@@ -360,7 +360,7 @@ int cli_config_memory(const struct cli_config *cfg, struct mem_hier_config *h,
 	return mem_hier_config_check(h, err, errlen);
 }
 
-int cli_config_check(const struct cli_config *cfg, char *err, size_t errlen)
+int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 {
 	if (trace_scene_config_check(&cfg->scene, err, errlen) < 0 ||
 	    trace_order_config_check(&cfg->raster, err, errlen) < 0 ||
@@ -375,19 +375,19 @@ int cli_config_check(const struct cli_config *cfg, char *err, size_t errlen)
 		return -1;
 	}
 	struct mem_hier_config h;
-	if (cli_config_memory(cfg, &h, err, errlen) < 0 ||
+	if (sim_config_memory(cfg, &h, err, errlen) < 0 ||
 	    mem_layout_config_check(&cfg->layout, err, errlen) < 0)
 		return -1;
-	if (cfg->timing.mode == CLI_MODE_TIMED) {
+	if (cfg->timing.mode == SIM_MODE_TIMED) {
 		struct tmu_pipe_config pc;
-		cli_config_pipe(cfg, &pc);
+		sim_config_pipe(cfg, &pc);
 		if (tmu_pipe_config_check(&pc, err, errlen) < 0)
 			return -1;
 		if (!cfg->memory.enabled) {
 			snprintf(err, errlen, "timing.mode: timed needs memory.enabled = true");
 			return -1;
 		}
-		if (cfg->memory.issue != CLI_ISSUE_QUAD) {
+		if (cfg->memory.issue != SIM_ISSUE_QUAD) {
 			snprintf(err, errlen, "memory.issue: timed mode issues in quad order (got pixel, expected quad)");
 			return -1;
 		}
@@ -458,7 +458,7 @@ static int parse_enum(const struct key *k, const char *v, int *out)
 	return -1;
 }
 
-int cli_config_set(struct cli_config *cfg, const char *name, const char *value,
+int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 		   const char *where, char *err, size_t errlen)
 {
 	const struct key *k = find_key(name);
@@ -543,7 +543,7 @@ int cli_config_set(struct cli_config *cfg, const char *name, const char *value,
 	return -1;
 }
 
-int cli_config_set_assignment(struct cli_config *cfg, const char *assignment,
+int sim_config_set_assignment(struct sim_config *cfg, const char *assignment,
 			      const char *where, char *err, size_t errlen)
 {
 	const char *eq = strchr(assignment, '=');
@@ -560,7 +560,7 @@ int cli_config_set_assignment(struct cli_config *cfg, const char *assignment,
 	}
 	memcpy(name, assignment, n);
 	name[n] = '\0';
-	return cli_config_set(cfg, name, eq + 1, where, err, errlen);
+	return sim_config_set(cfg, name, eq + 1, where, err, errlen);
 }
 
 static char *trim(char *s)
@@ -584,17 +584,17 @@ static void cut_comment(char *s)
 	}
 }
 
-static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
-		     cli_config_note_fn note, void *ctx, char *err, size_t errlen);
+static int parse_ini(struct sim_config *cfg, const char *text, size_t len, const char *name,
+		     sim_config_note_fn note, void *ctx, char *err, size_t errlen);
 
-int cli_config_parse_ini(struct cli_config *cfg, const char *text, size_t len,
+int sim_config_parse_ini(struct sim_config *cfg, const char *text, size_t len,
 			 const char *name, char *err, size_t errlen)
 {
 	return parse_ini(cfg, text, len, name, NULL, NULL, err, errlen);
 }
 
-static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const char *name,
-		     cli_config_note_fn note, void *ctx, char *err, size_t errlen)
+static int parse_ini(struct sim_config *cfg, const char *text, size_t len, const char *name,
+		     sim_config_note_fn note, void *ctx, char *err, size_t errlen)
 {
 	char section[64] = "";
 	bool skip = false;
@@ -608,7 +608,7 @@ static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const
 		while (end < len && text[end] != '\n')
 			end++;
 		lineno++;
-		char line[2048], where[CLI_PATH_MAX + 32];
+		char line[2048], where[SIM_PATH_MAX + 32];
 		snprintf(where, sizeof(where), "%s:%u", name, lineno);
 		if (end - pos >= sizeof(line)) {
 			snprintf(err, errlen, "%s: line too long (limit %zu bytes)", where,
@@ -658,7 +658,7 @@ static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const
 			snprintf(err, errlen, "%s: key too long", where);
 			return -1;
 		}
-		if (cli_config_set(cfg, full, v, where, err, errlen) < 0)
+		if (sim_config_set(cfg, full, v, where, err, errlen) < 0)
 			return -1;
 		if (note)
 			note(ctx, full, where);
@@ -666,12 +666,12 @@ static int parse_ini(struct cli_config *cfg, const char *text, size_t len, const
 	return 0;
 }
 
-int cli_config_load_ini(struct cli_config *cfg, const char *path, char *err, size_t errlen)
+int sim_config_load_ini(struct sim_config *cfg, const char *path, char *err, size_t errlen)
 {
-	return cli_config_load_ini_noted(cfg, path, NULL, NULL, err, errlen);
+	return sim_config_load_ini_noted(cfg, path, NULL, NULL, err, errlen);
 }
 
-int cli_config_load_ini_noted(struct cli_config *cfg, const char *path, cli_config_note_fn note,
+int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_config_note_fn note,
 			      void *ctx, char *err, size_t errlen)
 {
 	FILE *f = fopen(path, "rb");
@@ -713,22 +713,22 @@ out_close:
 	return rc;
 }
 
-size_t cli_config_key_count(void)
+size_t sim_config_key_count(void)
 {
 	return NKEYS;
 }
 
-const char *cli_config_key_name(size_t i)
+const char *sim_config_key_name(size_t i)
 {
 	return i < NKEYS ? keys[i].name : NULL;
 }
 
-const char *cli_config_key_doc(size_t i)
+const char *sim_config_key_doc(size_t i)
 {
 	return i < NKEYS ? keys[i].doc : NULL;
 }
 
-const char *cli_config_key_type(size_t i)
+const char *sim_config_key_type(size_t i)
 {
 	if (i >= NKEYS)
 		return NULL;
@@ -750,7 +750,7 @@ static void format_double(double v, char *buf, size_t n)
 		snprintf(buf, n, "%.17g", v);
 }
 
-void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, size_t n)
+void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, size_t n)
 {
 	const struct key *k = &keys[i];
 	const char *field = (const char *)cfg + k->off;
@@ -785,7 +785,7 @@ void cli_config_key_format(const struct cli_config *cfg, size_t i, char *buf, si
 	}
 }
 
-void cli_config_write_ini(const struct cli_config *cfg, FILE *f)
+void sim_config_write_ini(const struct sim_config *cfg, FILE *f)
 {
 	char cur[64] = "";
 	for (size_t i = 0; i < NKEYS; i++) {
@@ -796,8 +796,8 @@ void cli_config_write_ini(const struct cli_config *cfg, FILE *f)
 			cur[sl] = '\0';
 			fprintf(f, "%s[%s]\n", i ? "\n" : "", cur);
 		}
-		char val[CLI_PATH_MAX + 8];
-		cli_config_key_format(cfg, i, val, sizeof(val));
+		char val[SIM_PATH_MAX + 8];
+		sim_config_key_format(cfg, i, val, sizeof(val));
 		fprintf(f, "%s = %s\n", dot + 1, val);
 	}
 }
@@ -846,17 +846,17 @@ static const struct preset presets[] = {
 };
 #define NPRESETS (sizeof(presets) / sizeof(presets[0]))
 
-const char *cli_config_preset_name(size_t i)
+const char *sim_config_preset_name(size_t i)
 {
 	return i < NPRESETS ? presets[i].name : NULL;
 }
 
-const char *cli_config_preset_doc(size_t i)
+const char *sim_config_preset_doc(size_t i)
 {
 	return i < NPRESETS ? presets[i].doc : NULL;
 }
 
-int cli_config_apply_preset(struct cli_config *cfg, const char *name, char *err, size_t errlen)
+int sim_config_apply_preset(struct sim_config *cfg, const char *name, char *err, size_t errlen)
 {
 	for (size_t i = 0; i < NPRESETS; i++) {
 		if (strcmp(name, presets[i].name) != 0)
@@ -864,7 +864,7 @@ int cli_config_apply_preset(struct cli_config *cfg, const char *name, char *err,
 		char where[64];
 		snprintf(where, sizeof(where), "preset %s", name);
 		for (const char *const *a = presets[i].sets; *a; a++)
-			if (cli_config_set_assignment(cfg, *a, where, err, errlen) < 0)
+			if (sim_config_set_assignment(cfg, *a, where, err, errlen) < 0)
 				return -1;
 		snprintf(cfg->out.preset, sizeof(cfg->out.preset), "%s", name);
 		return 0;
