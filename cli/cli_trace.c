@@ -90,13 +90,9 @@ static int make_header(const struct sim_config *cfg, const struct tmu_texture *t
 		return EXIT_USAGE;
 	}
 	strcpy(h->tex[0].source, cfg->texture.source);
-	static const char *const prefixes[] = { "sampler.", "ewa.", "feline.", "me." };
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		const char *k = sim_config_key_name(i);
-		bool want = false;
-		for (size_t p = 0; p < 4; p++)
-			want |= strncmp(k, prefixes[p], strlen(prefixes[p])) == 0;
-		if (!want)
+		if (!sim_config_key_is_sampler(i))
 			continue;
 		char val[SIM_PATH_MAX + 8], line[SIM_PATH_MAX + 160];
 		sim_config_key_format(cfg, i, val, sizeof(val));

@@ -718,6 +718,12 @@ size_t sim_config_key_count(void)
 	return NKEYS;
 }
 
+bool sim_config_key_is_sampler(size_t i)
+{
+	size_t lo = offsetof(struct sim_config, sampler);
+	return i < NKEYS && keys[i].off >= lo && keys[i].off < lo + sizeof(struct tmu_sampler_config);
+}
+
 const char *sim_config_key_name(size_t i)
 {
 	return i < NKEYS ? keys[i].name : NULL;

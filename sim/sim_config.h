@@ -171,6 +171,11 @@ const char *sim_config_preset_doc(size_t i);
 /* Number of keys, and the name, type, default and doc of key i. */
 size_t sim_config_key_count(void);
 const char *sim_config_key_name(size_t i);
+/* Whether key i sets a field of the sampler state (sim_config.sampler: the
+ * filter and every filter's own keys): the keys a trace's requests were
+ * made with, which trace headers carry. Derived from where the field
+ * lies, so a new filter key is included without a list to update. */
+bool sim_config_key_is_sampler(size_t i);
 const char *sim_config_key_doc(size_t i);
 const char *sim_config_key_type(size_t i);   /* "int", "float", "enum a|b", "string" */
 /* Formats key i's value in cfg (round-trips through sim_config_set). */

@@ -279,3 +279,34 @@ TEST(trace_import_refuses_options_it_would_overwrite)
 			  "docs/examples/dump.csv", "-o", tr, "--screen", "200x100", (char *)NULL), 0);
 	CHECK_CONTAINS(out, "screen 200x100");
 }
+
+TEST(trace_header_carries_every_sampler_key)
+{
+	char tr[1200];
+	snprintf(tr, sizeof(tr), "%s/h.trace", test_tmpdir("trace_header_keys"));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--width",
+			  "4", "--height", "4", "-o", tr, (char *)NULL), 0);
+	size_t len;
+	char *t = test_read_file(tr, &len);
+	if (!CHECK(t != NULL))
+		return;
+	size_t n_sets = 0, n_sampler = 0;
+	for (const char *p = t; (p = strstr(p, "\nset ")); p++)
+		n_sets++;
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		const char *k = sim_config_key_name(i);
+		bool sampler_section = !strncmp(k, "sampler.", 8) || !strncmp(k, "ewa.", 4) ||
+				       !strncmp(k, "feline.", 7) || !strncmp(k, "me.", 3);
+		/* the filters' own sections all live in the sampler state */
+		CHECK(sampler_section == sim_config_key_is_sampler(i));
+		if (!sim_config_key_is_sampler(i))
+			continue;
+		n_sampler++;
+		char line[128];
+		snprintf(line, sizeof(line), "\nset %s=", k);
+		CHECK_CONTAINS(t, line);
+	}
+	CHECK_EQ(n_sets, n_sampler);
+	CHECK(n_sampler >= 15);
+	free(t);
+}
