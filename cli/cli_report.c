@@ -45,6 +45,8 @@ struct item {
 struct items {
 	struct item v[MAX_ITEMS];
 	int n;
+	char stall_keys[TMU_STALL_COUNT][48];   /* the keys' text lives with the items:
+						 * reports are built on several threads */
 };
 
 static void iu(struct items *it, const char *sec, const char *key, uint64_t u)
@@ -151,9 +153,8 @@ static void mem_items(const struct sim_result *res, struct items *it)
 	iu(it, "timing", "warps", p->warps);
 	iu(it, "timing", "l1_hits_in_flight", p->l1_hits_in_flight);
 	for (int i = 0; i < TMU_STALL_COUNT; i++) {
-		static char names[TMU_STALL_COUNT][48];
-		snprintf(names[i], sizeof(names[i]), "stall_%s", tmu_stall_names[i]);
-		iu(it, "timing", names[i], p->stall[i]);
+		snprintf(it->stall_keys[i], sizeof(it->stall_keys[i]), "stall_%s", tmu_stall_names[i]);
+		iu(it, "timing", it->stall_keys[i], p->stall[i]);
 	}
 	idbl(it, "timing", "l1_miss_latency_mean", ratio(p->hist_miss_latency.sum, p->hist_miss_latency.count));
 	iu(it, "timing", "l1_miss_latency_p50", tmu_hist_quantile(&p->hist_miss_latency, 0.5));
