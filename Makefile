@@ -44,7 +44,7 @@ TESTS := $(BUILD)/tmusim_tests
 
 BENCH := $(BUILD)/tmusim_bench
 
-.PHONY: all test run asan clean docs bench fuzz fuzz-run
+.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens
 all: $(BIN) $(LIBS_ALL)
 
 $(BUILD)/memsim/%.o: memsim/%.c
@@ -102,6 +102,12 @@ $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
 # and write only below $(BUILD)/testtmp.
 test: $(TESTS) $(BIN)
 	TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) ./$(TESTS)
+
+# Rewrites tests/golden from the current binary (a deliberate change to what
+# the model computes; its commit says why the numbers moved).
+goldens: $(TESTS) $(BIN)
+	TMUSIM_GOLDEN_WRITE=1 TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) \
+	    ./$(TESTS) golden_runs_reproduce_stored_results
 
 # Speed of the simulator (docs/performance.md); wall-clock, so not a test.
 # `make bench PARTS="me5 timed"` runs only those parts.

@@ -44,8 +44,10 @@ static uint64_t fnv1a(const unsigned char *p, size_t n)
 	return h;
 }
 
-/* report.txt without the lines that name the version or the folder, then
- * the image's hash; NULL if a file is missing. Caller frees. */
+/* report.txt's results (from its first [result.*] section on: the echo of
+ * the configuration above them is left out, so a new key does not rewrite
+ * every golden), then the image's hash; NULL if a file is missing. Caller
+ * frees. */
 static char *digest(const char *dir)
 {
 	char path[1200];
@@ -57,11 +59,13 @@ static char *digest(const char *dir)
 	char *out = rep && img ? malloc(n + 64) : NULL;
 	if (out) {
 		size_t k = 0;
+		bool results = false;
 		for (char *line = rep, *next; line && *line; line = next) {
 			next = strchr(line, '\n');
 			size_t len = next ? (size_t)(next - line) + 1 : strlen(line);
 			next = next ? next + 1 : NULL;
-			if (strncmp(line, "; tmusim ", 9) == 0 || strncmp(line, "dir = ", 6) == 0)
+			results |= strncmp(line, "[result.", 8) == 0;
+			if (!results)
 				continue;
 			memcpy(out + k, line, len);
 			k += len;
