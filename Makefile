@@ -38,14 +38,20 @@ LIB_SIM    := $(BUILD)/libsim.a
 LIB_CLI    := $(BUILD)/libtmusim_cli.a
 LIBS_MODEL := $(LIB_SIM) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
 LIBS_ALL   := $(LIB_CLI) $(LIBS_MODEL)
+# The public library: every model object (no front end) in one archive.
+LIB_TMUSIM := $(BUILD)/libtmusim.a
+MODEL_OBJ  := $(call obj,$(SIM_SRC) $(TMU_SRC) $(TRACES_SRC) $(MEMSIM_SRC))
+# The headers an embedder sees (the modules' internal ones stay behind).
+PUBLIC_H   := include/tmusim.h $(filter-out %_int.h,$(wildcard sim/*.h tmu/*.h memsim/*.h traces/*.h))
+PREFIX     ?= /usr/local
 
 BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
 TESTS := $(BUILD)/tmusim_tests
 
 BENCH := $(BUILD)/tmusim_bench
 
-.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens
-all: $(BIN) $(LIBS_ALL)
+.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens install examples
+all: $(BIN) $(LIBS_ALL) $(LIB_TMUSIM)
 
 $(BUILD)/memsim/%.o: memsim/%.c
 	@mkdir -p $(dir $@)
@@ -85,6 +91,8 @@ $(LIB_TRACES): $(call obj,$(TRACES_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_SIM): $(call obj,$(SIM_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
+$(LIB_TMUSIM): $(MODEL_OBJ)
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_CLI): $(call obj,$(CLI_SRC))
 	$(Q)rm -f $@ && ar rcs $@ $^
 
@@ -98,9 +106,35 @@ $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+# make install PREFIX=DIR: the tmusim binary, libtmusim.a, the public headers
+# (in include/tmusim/, found by -I$PREFIX/include/tmusim) and tmusim.pc.
+install: $(BIN) $(LIB_TMUSIM)
+	@mkdir -p $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	    $(DESTDIR)$(PREFIX)/include/tmusim
+	cp $(BIN) $(DESTDIR)$(PREFIX)/bin/tmusim
+	cp $(LIB_TMUSIM) $(DESTDIR)$(PREFIX)/lib/libtmusim.a
+	cp $(PUBLIC_H) $(DESTDIR)$(PREFIX)/include/tmusim/
+	@printf 'prefix=%s\nincludedir=$${prefix}/include/tmusim\nlibdir=$${prefix}/lib\n\nName: tmusim\nDescription: cycle-approximate model of a GPU texture mapping unit\nVersion: %s\nCflags: -I$${includedir}\nLibs: -L$${libdir} -ltmusim -lm -lpthread\n' \
+	    '$(PREFIX)' '$(VERSION)' > $(DESTDIR)$(PREFIX)/lib/pkgconfig/tmusim.pc
+
+# The examples, built against an installed copy (in $(BUILD)/prefix) and
+# nothing else: its header, its library and its pkg-config file.
+EXAMPLE_PREFIX := $(abspath $(BUILD))/prefix
+EXAMPLES := $(patsubst examples/%.c,$(BUILD)/examples/%,$(wildcard examples/*.c))
+$(BUILD)/examples/%: examples/%.c $(LIB_TMUSIM) $(PUBLIC_H) $(BIN)
+	@$(MAKE) -s install PREFIX=$(EXAMPLE_PREFIX) >/dev/null
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"
+	$(Q)pc="env PKG_CONFIG_PATH=$(EXAMPLE_PREFIX)/lib/pkgconfig pkg-config"; \
+	cflags=$$($$pc --cflags tmusim 2>/dev/null || echo -I$(EXAMPLE_PREFIX)/include/tmusim); \
+	libs=$$($$pc --libs tmusim 2>/dev/null || echo -L$(EXAMPLE_PREFIX)/lib -ltmusim -lm -lpthread); \
+	$(CC) $(CSTD) $(WARN) $(OPT) $(SAN) -D_XOPEN_SOURCE=700 $$cflags $< $$libs -o $@
+examples: $(EXAMPLES)
+
 # The tests run from the top level: they read tests/data and textures/
 # and write only below $(BUILD)/testtmp.
-test: $(TESTS) $(BIN)
+test: $(TESTS) $(BIN) $(EXAMPLES)
+	@for e in $(EXAMPLES); do ./$$e || { echo "example $$e failed"; exit 1; }; done
 	TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) ./$(TESTS)
 
 # Rewrites tests/golden from the current binary (a deliberate change to what
