@@ -34,13 +34,15 @@ static double ratio(uint64_t a, uint64_t b)
 
 struct item {
 	const char *section, *key;
-	char kind;              /* 'u' u64, 'd' double, 's' string */
+	char kind;              /* 'u' u64, 'd' double (NaN: n/a, null), 's' string,
+				 * 'h' histogram (mean, p50, p99, max; JSON: and its bins) */
 	uint64_t u;
 	double d;
 	const char *s;
+	const struct tmu_hist *h;
 };
 
-#define MAX_ITEMS 160
+#define MAX_ITEMS 256
 
 struct items {
 	struct item v[MAX_ITEMS];
@@ -52,19 +54,25 @@ struct items {
 static void iu(struct items *it, const char *sec, const char *key, uint64_t u)
 {
 	if (it->n < MAX_ITEMS)
-		it->v[it->n++] = (struct item){ sec, key, 'u', u, 0, NULL };
+		it->v[it->n++] = (struct item){ sec, key, 'u', u, 0, NULL, NULL };
 }
 
 static void idbl(struct items *it, const char *sec, const char *key, double d)
 {
 	if (it->n < MAX_ITEMS)
-		it->v[it->n++] = (struct item){ sec, key, 'd', 0, d, NULL };
+		it->v[it->n++] = (struct item){ sec, key, 'd', 0, d, NULL, NULL };
 }
 
 static void istr(struct items *it, const char *sec, const char *key, const char *str)
 {
 	if (it->n < MAX_ITEMS)
-		it->v[it->n++] = (struct item){ sec, key, 's', 0, 0, str };
+		it->v[it->n++] = (struct item){ sec, key, 's', 0, 0, str, NULL };
+}
+
+static void ihist(struct items *it, const char *sec, const char *key, const struct tmu_hist *h)
+{
+	if (it->n < MAX_ITEMS)
+		it->v[it->n++] = (struct item){ sec, key, 'h', 0, 0, NULL, h };
 }
 
 static void cache_items(struct items *it, const char *sec, const struct mem_cache_stats *c,
@@ -92,7 +100,6 @@ static void mem_items(const struct sim_result *res, struct items *it)
 	const struct sim_mem_result *m = &res->mem;
 	const struct mem_hier_stats *h = &m->hier;
 	uint64_t px = res->covered_pixels;
-	it->n = 0;
 	if (!m->enabled)
 		return;
 	iu(it, "layout", "bytes", m->layout_bytes);
@@ -177,6 +184,56 @@ static void mem_items(const struct sim_result *res, struct items *it)
 }
 
 /* --- JSON emitter ------------------------------------------------------- */
+
+/* Every [result.*] section of a report, in order: one description that
+ * both report.txt and report.json are written from. */
+static void result_items(const struct sim_result *res, struct items *it)
+{
+	const struct tmu_stats *t = &res->tmu;
+	it->n = 0;
+	istr(it, "texture", "source", res->texture.source);
+	istr(it, "texture", "format", tmu_format_name(res->texture.format));
+	istr(it, "texture", "compression", res->texture.compression != TMU_COMPRESSION_NONE ?
+	     tmu_compression_names[res->texture.compression] : "none");
+	iu(it, "texture", "width", res->texture.width);
+	iu(it, "texture", "height", res->texture.height);
+	iu(it, "texture", "levels", res->texture.levels);
+	iu(it, "screen", "width", res->width);
+	iu(it, "screen", "height", res->height);
+	iu(it, "screen", "pixels", res->screen_pixels);
+	iu(it, "screen", "covered_pixels", res->covered_pixels);
+	iu(it, "tmu", "pixels", res->covered_pixels);
+	iu(it, "tmu", "requests", t->requests);
+	iu(it, "tmu", "bad_requests", t->bad_requests);
+	iu(it, "tmu", "probes", t->probes);
+	iu(it, "tmu", "samples", t->samples);
+	iu(it, "tmu", "ops", t->ops);
+	iu(it, "tmu", "bilinear_ops", t->bilinear_ops);
+	iu(it, "tmu", "point_ops", t->point_ops);
+	iu(it, "tmu", "taps", t->taps);
+	iu(it, "tmu", "texel_reads", t->taps);
+	iu(it, "tmu", "distinct_texels", t->distinct_texels);
+	iu(it, "tmu", "ewa_cap_hits", t->ewa_cap_hits);
+	istr(it, "tmu", "filter", res->filter_label);
+	if (res->quality.valid) {
+		const struct sim_quality_result *q = &res->quality;
+		istr(it, "quality", "reference", "ewa_ideal");
+		idbl(it, "quality", "mse", q->mse);
+		idbl(it, "quality", "psnr_db", q->psnr_db);
+		idbl(it, "quality", "ssim", q->ssim);
+		iu(it, "quality", "hi_aniso_pixels", q->hi_pixels);
+		idbl(it, "quality", "hi_aniso_mse", q->hi_mse);
+		idbl(it, "quality", "hi_aniso_psnr_db", q->hi_psnr_db);
+		idbl(it, "quality", "hi_aniso_ssim", q->hi_ssim);
+	}
+	ihist(it, "workload", "bilinear_ops_per_pixel", &t->hist_bilinear);
+	ihist(it, "workload", "texel_reads_per_pixel", &t->hist_taps);
+	ihist(it, "workload", "cost_per_pixel", &t->hist_cost);
+	idbl(it, "workload", "probes_per_pixel", ratio(t->probes, t->requests));
+	idbl(it, "workload", "samples_per_pixel", ratio(t->samples, t->requests));
+	idbl(it, "workload", "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
+	mem_items(res, it);
+}
 
 struct jw {
 	FILE *f;
@@ -274,7 +331,6 @@ int cli_report_write_json(const char *path, const char *command, const struct si
 	if (cli_output_open(&out, path, err, errlen) < 0)
 		return -1;
 	struct jw w = { out.f, 0, { 0 } };
-	const struct tmu_stats *t = &res->tmu;
 	char val[SIM_PATH_MAX + 8];
 
 	jw_open(&w, NULL, '{');
@@ -288,72 +344,25 @@ int cli_report_write_json(const char *path, const char *command, const struct si
 		jw_text(&w, sim_config_key_name(i), val);
 	}
 	jw_close(&w, '}');
-	jw_open(&w, "texture", '{');
-	jw_text(&w, "source", res->texture.source);
-	jw_text(&w, "format", tmu_format_name(res->texture.format));
-	jw_text(&w, "compression", res->texture.compression != TMU_COMPRESSION_NONE ?
-		tmu_compression_names[res->texture.compression] : "none");
-	jw_u64(&w, "width", res->texture.width);
-	jw_u64(&w, "height", res->texture.height);
-	jw_u64(&w, "levels", res->texture.levels);
-	jw_close(&w, '}');
-	jw_open(&w, "screen", '{');
-	jw_u64(&w, "width", res->width);
-	jw_u64(&w, "height", res->height);
-	jw_u64(&w, "pixels", res->screen_pixels);
-	jw_u64(&w, "covered_pixels", res->covered_pixels);
-	jw_close(&w, '}');
-	jw_open(&w, "tmu", '{');
-	jw_u64(&w, "pixels", res->covered_pixels);
-	jw_u64(&w, "requests", t->requests);
-	jw_u64(&w, "bad_requests", t->bad_requests);
-	jw_u64(&w, "probes", t->probes);
-	jw_u64(&w, "samples", t->samples);
-	jw_u64(&w, "ops", t->ops);
-	jw_u64(&w, "bilinear_ops", t->bilinear_ops);
-	jw_u64(&w, "point_ops", t->point_ops);
-	jw_u64(&w, "taps", t->taps);
-	jw_u64(&w, "texel_reads", t->taps);
-	jw_u64(&w, "distinct_texels", t->distinct_texels);
-	jw_u64(&w, "ewa_cap_hits", t->ewa_cap_hits);
-	jw_text(&w, "filter", res->filter_label);
-	jw_close(&w, '}');
-	if (res->quality.valid) {
-		jw_open(&w, "quality", '{');
-		jw_text(&w, "reference", "ewa_ideal");
-		jw_num(&w, "mse", res->quality.mse);
-		jw_num(&w, "psnr_db", res->quality.psnr_db);
-		jw_num(&w, "ssim", res->quality.ssim);
-		jw_u64(&w, "hi_aniso_pixels", res->quality.hi_pixels);
-		jw_num(&w, "hi_aniso_mse", res->quality.hi_mse);
-		jw_num(&w, "hi_aniso_psnr_db", res->quality.hi_psnr_db);
-		jw_num(&w, "hi_aniso_ssim", res->quality.hi_ssim);
-		jw_close(&w, '}');
-	}
-	jw_open(&w, "workload", '{');
-	json_hist(&w, "bilinear_ops_per_pixel", &t->hist_bilinear);
-	json_hist(&w, "texel_reads_per_pixel", &t->hist_taps);
-	json_hist(&w, "cost_per_pixel", &t->hist_cost);
-	jw_num(&w, "probes_per_pixel", ratio(t->probes, t->requests));
-	jw_num(&w, "samples_per_pixel", ratio(t->samples, t->requests));
-	jw_num(&w, "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
-	jw_close(&w, '}');
-	struct items it;
-	mem_items(res, &it);
-	for (int i = 0; i < it.n; i++) {
-		if (i == 0 || strcmp(it.v[i].section, it.v[i - 1].section) != 0) {
+	struct items items, *it = &items;
+	result_items(res, it);
+	for (int i = 0; i < it->n; i++) {
+		const struct item *v = &it->v[i];
+		if (i == 0 || strcmp(v->section, it->v[i - 1].section) != 0) {
 			if (i)
 				jw_close(&w, '}');
-			jw_open(&w, it.v[i].section, '{');
+			jw_open(&w, v->section, '{');
 		}
-		if (it.v[i].kind == 'u')
-			jw_u64(&w, it.v[i].key, it.v[i].u);
-		else if (it.v[i].kind == 'd')
-			jw_num(&w, it.v[i].key, it.v[i].d);
+		if (v->kind == 'u')
+			jw_u64(&w, v->key, v->u);
+		else if (v->kind == 'd')
+			jw_num(&w, v->key, v->d);
+		else if (v->kind == 'h')
+			json_hist(&w, v->key, v->h);
 		else
-			jw_text(&w, it.v[i].key, it.v[i].s);
+			jw_text(&w, v->key, v->s);
 	}
-	if (it.n)
+	if (it->n)
 		jw_close(&w, '}');
 	if (res->timing.enabled) {
 		jw_open(&w, "timing_histograms", '{');
@@ -399,58 +408,24 @@ int cli_report_write_txt(const char *path, const char *command, const struct sim
 	if (cli_output_open(&out, path, err, errlen) < 0)
 		return -1;
 	FILE *f = out.f;
-	const struct tmu_stats *t = &res->tmu;
 	fprintf(f, "; tmusim %s %s report\n", TMUSIM_VERSION, command);
 	fprintf(f, "; resolved configuration: this file is a valid --config ([result.*] sections are ignored)\n\n");
 	sim_config_write_ini(cfg, f);
-	fprintf(f, "\n[result.texture]\nsource = %s\nformat = %s\ncompression = %s\nwidth = %u\nheight = %u\nlevels = %u\n",
-		res->texture.source, tmu_format_name(res->texture.format),
-		res->texture.compression != TMU_COMPRESSION_NONE ?
-		tmu_compression_names[res->texture.compression] : "none", res->texture.width,
-		res->texture.height, res->texture.levels);
-	fprintf(f, "\n[result.screen]\nwidth = %u\nheight = %u\npixels = %llu\ncovered_pixels = %llu\n",
-		res->width, res->height, (unsigned long long)res->screen_pixels,
-		(unsigned long long)res->covered_pixels);
-	fprintf(f, "\n[result.tmu]\npixels = %llu\nrequests = %llu\nbad_requests = %llu\n"
-		"probes = %llu\nsamples = %llu\nops = %llu\nbilinear_ops = %llu\n"
-		"point_ops = %llu\ntaps = %llu\ntexel_reads = %llu\ndistinct_texels = %llu\n"
-		"ewa_cap_hits = %llu\nfilter = %s\n",
-		(unsigned long long)res->covered_pixels, (unsigned long long)t->requests,
-		(unsigned long long)t->bad_requests, (unsigned long long)t->probes,
-		(unsigned long long)t->samples, (unsigned long long)t->ops,
-		(unsigned long long)t->bilinear_ops, (unsigned long long)t->point_ops,
-		(unsigned long long)t->taps, (unsigned long long)t->taps,
-		(unsigned long long)t->distinct_texels, (unsigned long long)t->ewa_cap_hits,
-		res->filter_label);
-	if (res->quality.valid) {
-		const struct sim_quality_result *q = &res->quality;
-		char v[6][32];
-		fprintf(f, "\n[result.quality]\nreference = ewa_ideal\nmse = %s\npsnr_db = %s\nssim = %s\n"
-			"hi_aniso_pixels = %llu\nhi_aniso_mse = %s\nhi_aniso_psnr_db = %s\nhi_aniso_ssim = %s\n",
-			cli_report_metric(v[0], 32, "%.6f", q->mse), cli_report_metric(v[1], 32, "%.6f", q->psnr_db),
-			cli_report_metric(v[2], 32, "%.6f", q->ssim), (unsigned long long)q->hi_pixels,
-			cli_report_metric(v[3], 32, "%.6f", q->hi_mse),
-			cli_report_metric(v[4], 32, "%.6f", q->hi_psnr_db),
-			cli_report_metric(v[5], 32, "%.6f", q->hi_ssim));
-	}
-	fprintf(f, "\n[result.workload]\n");
-	txt_hist(f, "bilinear_ops_per_pixel", &t->hist_bilinear);
-	txt_hist(f, "texel_reads_per_pixel", &t->hist_taps);
-	txt_hist(f, "cost_per_pixel", &t->hist_cost);
-	fprintf(f, "probes_per_pixel = %.6f\nsamples_per_pixel = %.6f\ndistinct_texels_per_pixel = %.6f\n",
-		ratio(t->probes, t->requests), ratio(t->samples, t->requests),
-		ratio(t->distinct_texels, t->requests));
-	struct items it;
-	mem_items(res, &it);
-	for (int i = 0; i < it.n; i++) {
-		if (i == 0 || strcmp(it.v[i].section, it.v[i - 1].section) != 0)
-			fprintf(f, "\n[result.%s]\n", it.v[i].section);
-		if (it.v[i].kind == 'u')
-			fprintf(f, "%s = %llu\n", it.v[i].key, (unsigned long long)it.v[i].u);
-		else if (it.v[i].kind == 'd')
-			fprintf(f, "%s = %.6f\n", it.v[i].key, it.v[i].d);
+	struct items items, *it = &items;
+	result_items(res, it);
+	for (int i = 0; i < it->n; i++) {
+		const struct item *v = &it->v[i];
+		char num[64];
+		if (i == 0 || strcmp(v->section, it->v[i - 1].section) != 0)
+			fprintf(f, "\n[result.%s]\n", v->section);
+		if (v->kind == 'u')
+			fprintf(f, "%s = %llu\n", v->key, (unsigned long long)v->u);
+		else if (v->kind == 'd')
+			fprintf(f, "%s = %s\n", v->key, cli_report_metric(num, sizeof(num), "%.6f", v->d));
+		else if (v->kind == 'h')
+			txt_hist(f, v->key, v->h);
 		else
-			fprintf(f, "%s = %s\n", it.v[i].key, it.v[i].s);
+			fprintf(f, "%s = %s\n", v->key, v->s);
 	}
 	if (res->mem.n_frames > 1) {
 		fprintf(f, "\n[result.frames]\n");
