@@ -15,7 +15,7 @@
 
 #include "mem_hier.h"
 #include "mem_layout.h"
-#include "tmu_pipe.h"
+#include "tmu_op.h"
 #include "tmu_plan.h"
 #include "tmu_texture.h"
 

@@ -33,6 +33,7 @@
 
 #include "mem_hier.h"
 #include "mem_timed.h"
+#include "tmu_op.h"
 #include "tmu_stats.h"
 
 enum tmu_miss_path { TMU_MISS_PREFETCH, TMU_MISS_BLOCKING, TMU_MISS_PATH_COUNT };
@@ -66,25 +67,6 @@ struct tmu_pipe_config {
 
 struct tmu_pipe_config tmu_pipe_config_default(void);
 int tmu_pipe_config_check(const struct tmu_pipe_config *cfg, char *err, size_t errlen);
-
-/* One op as the pipeline sees it: the element addresses of its texels. */
-struct tmu_pipe_op {
-	uint64_t addr[4];
-	uint64_t fill[4];              /* decode-on-fill: each texel's block address */
-	uint8_t count;                 /* 4 bilinear, 1 point */
-};
-
-/* One pixel (request): its ops in plan order. */
-struct tmu_pipe_pixel {
-	uint32_t id;                   /* the caller's (handed back at retire) */
-	uint32_t n_ops;
-	const struct tmu_pipe_op *ops; /* valid until the next source call */
-	/* The pipeline's own buffer for this pixel's ops (buf_cap entries):
-	 * a source may write the ops there, growing it with realloc (and
-	 * updating buf and buf_cap), and point ops at it, which saves a copy. */
-	struct tmu_pipe_op *buf;
-	uint32_t buf_cap;
-};
 
 /*
  * The request stream of unit `tmu`: fills *px and returns 1, returns 0 at the
@@ -126,16 +108,6 @@ struct tmu_pipe_stats {
 	struct tmu_hist hist_hit_latency;  /* L1 hit: tag check to data, cycles */
 	uint64_t analytic_cycles;          /* sum over quads of their sequencer cost */
 };
-
-/*
- * The order the sequencer issues the ops of a quad of n (1..4) pixels: cycle
- * by cycle, lane by lane, each lane up to bops/4 bilinear ops (a point op a
- * quarter of one). Calls fn(ctx, lane, op index) in that order and returns
- * the quad's cycles. Functional mode uses it so both modes present the L1
- * the same stream.
- */
-uint32_t tmu_pipe_quad_order(const struct tmu_pipe_pixel *px, unsigned n, uint32_t bops,
-			     void (*fn)(void *ctx, unsigned lane, uint32_t op), void *ctx);
 
 struct tmu_timed_result {
 	uint64_t cycles;                   /* first setup to last retire, + 1 */

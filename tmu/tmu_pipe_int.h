@@ -172,17 +172,6 @@ static inline void wake_at(struct tmu_pipe *p, uint64_t t)
 		p->wake = t;
 }
 
-/* Quarter-op cost of an op: a bilinear op 4, a point op 1. */
-static inline uint32_t op_cost(const struct tmu_pipe_op *o)
-{
-	return o->count == 4 ? 4 : 1;
-}
-
-/* Ops lane p issues in one cycle from cursor[p]: advances end[p]; returns
- * the total number of ops. Shared with the functional quad order. */
-uint32_t tmu_pipe_quad_cycle(const struct tmu_pipe_op *const *ops, const uint32_t *n_ops,
-			     unsigned n, uint32_t bops, const uint32_t *cursor, uint32_t *end);
-
 /* The lines-in-flight map (tmu_pipe_tag.c). */
 void tmu_pipe_flight_add(struct tmu_pipe *p, uint64_t line, uint32_t slot);
 void tmu_pipe_flight_del(struct tmu_pipe *p, uint64_t line);
