@@ -1,15 +1,25 @@
 /*
  * tmu_pipe.c — the timed pipeline's driver: configuration, FIFOs, the
- * units stepped in lockstep (last stage first), memory responses routed
- * back, idle cycles skipped to the next event.
+ * units stepped in lockstep (last stage first), memory-port responses
+ * routed back, idle cycles skipped to the next event; the steppable object
+ * (tmu_pipe_create / step / run_until) and tmu_timed_run on top of it.
  */
 #include "tmu_pipe_int.h"
 
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 const char *const tmu_miss_path_names[TMU_MISS_PATH_COUNT] = { "prefetch", "blocking" };
+
+const char *const tmu_pipe_stage_names[TMU_STAGE_COUNT] = {
+	"setup", "seq", "addr", "tag", "miss", "data", "filter", "retire",
+};
+
+const char *const tmu_pipe_event_names[TMU_EV_COUNT] = {
+	"setup", "issue", "addr", "tag", "send", "fill", "read", "filter", "retire",
+};
 
 const char *const tmu_stall_names[TMU_STALL_COUNT] = {
 	"setup_quad_fifo_full", "setup_warps_in_flight", "seq_op_fifo_full",
@@ -98,11 +108,39 @@ int tmu_pipe_config_check(const struct tmu_pipe_config *c, char *err, size_t err
 	return 0;
 }
 
-static void unit_free(struct tmu_pipe *p)
+uint32_t tmu_pipe_op_pool_size(const struct tmu_pipe_config *c)
+{
+	/* an op is in exactly one of the op FIFOs from issue to filter (the
+	 * stages work on their input FIFO's head in place): seq_out and tag_in
+	 * (op_fifo each), frag, filt */
+	return 2 * c->op_fifo + c->fragment_fifo + c->filter_fifo;
+}
+
+struct tmu_pipe {
+	struct tmu_pipe_config cfg;     /* the units point at this copy */
+	struct tmu_pipe_io io;
+	struct tmu_pipe_unit *u;
+	struct mem_timed *mt;           /* the built-in memory, owned; NULL otherwise */
+	struct tmu_mem_port builtin;
+	const struct tmu_mem_port *port;   /* NULL with perfect memory */
+	uint64_t now;                   /* the next cycle a step simulates */
+	uint64_t resume;                /* cycles before it are known idle (UINT64_MAX:
+	                                   waiting for pushed input) */
+	uint64_t cycles, skipped, answered;
+	bool done, failed, input_ended;
+	char err[512];
+};
+
+static void unit_free(struct tmu_pipe_unit *p)
 {
 	if (p->bufs)
 		for (uint32_t i = 0; i < p->n_bufs; i++)
 			free(p->bufs[i]);
+	if (p->inq)
+		for (uint32_t i = 0; i < p->inq_cap; i++)
+			for (unsigned l = 0; l < 4; l++)
+				free(p->inq[i].px[l].buf);
+	free(p->inq);
 	free(p->bufs);
 	free(p->buf_cap);
 	free(p->px);
@@ -119,21 +157,30 @@ static void unit_free(struct tmu_pipe *p)
 	ring_free(&p->filt);
 }
 
-static int unit_init(struct tmu_pipe *p, const struct tmu_pipe_config *c, unsigned id,
-		     struct mem_hier *h, struct mem_timed *mt, uint32_t eb,
-		     tmu_pipe_source_fn src, tmu_pipe_retire_fn on_retire, void *ctx)
+static int unit_init(struct tmu_pipe_unit *p, const struct tmu_pipe_config *c, unsigned id,
+		     const struct tmu_pipe_io *io, const struct tmu_mem_port *port)
 {
 	memset(p, 0, sizeof(*p));
 	p->cfg = c;
 	p->id = id;
-	p->h = h;
-	p->mt = mt;
-	p->elem_bytes = eb;
-	p->l1_line = mem_hier_cfg(h)->l1.line_bytes;
-	p->l1_sector = mem_hier_l1_sector_bytes(h);
-	p->src = src;
-	p->on_retire = on_retire;
-	p->ctx = ctx;
+	p->h = io->hier;
+	p->port = port;
+	p->elem_bytes = io->elem_bytes;
+	p->l1_line = mem_hier_cfg(io->hier)->l1.line_bytes;
+	p->l1_sector = mem_hier_l1_sector_bytes(io->hier);
+	p->src = io->source;
+	p->on_retire = io->on_retire;
+	p->ctx = io->ctx;
+	p->trace = io->trace;
+	p->trace_ctx = io->trace_ctx;
+	p->trace_from = io->trace_from;
+	p->trace_to = io->trace_to;
+	if (!io->source) {
+		p->inq_cap = io->input_quads ? io->input_quads : c->quads_per_clock;
+		p->inq = calloc(p->inq_cap, sizeof(*p->inq));
+		if (!p->inq)
+			return -1;
+	}
 	p->px_cap = c->warps_in_flight * c->warp_pixels;
 	p->px = calloc(p->px_cap, sizeof(*p->px));
 	p->px_mask = (p->px_cap & (p->px_cap - 1)) ? 0 : p->px_cap - 1;
@@ -156,19 +203,18 @@ static int unit_init(struct tmu_pipe *p, const struct tmu_pipe_config *c, unsign
 	    ring_init(&p->reqs, sizeof(struct miss_req), c->request_fifo) < 0 ||
 	    ring_init(&p->filt, sizeof(uint32_t), c->filter_fifo) < 0)
 		return -1;
-	/* at most every op FIFO full at once */
-	uint32_t n = 2 * c->op_fifo + c->fragment_fifo + c->filter_fifo;
+	uint32_t n = tmu_pipe_op_pool_size(c);
 	p->pool = calloc(n, sizeof(*p->pool));
 	p->free_ops = calloc(n, sizeof(*p->free_ops));
 	if (!p->pool || !p->free_ops)
 		return -1;
 	for (uint32_t i = 0; i < n; i++)
 		p->free_ops[i] = n - 1 - i;
-	p->n_free = n;
+	p->n_free = p->pool_size = n;
 	return 0;
 }
 
-static bool unit_done(const struct tmu_pipe *p)
+static bool unit_done(const struct tmu_pipe_unit *p)
 {
 	return p->src_done && p->px_retired == p->px_setup && !p->seq_active &&
 	       ring_empty(&p->quads) && ring_empty(&p->seq_out) && ring_empty(&p->tag_in) &&
@@ -176,7 +222,7 @@ static bool unit_done(const struct tmu_pipe *p)
 	       p->rob_used == 0;
 }
 
-static void unit_step(struct tmu_pipe *p, uint64_t now)
+static void unit_step(struct tmu_pipe_unit *p, uint64_t now)
 {
 	p->progress = false;
 	p->wake = UINT64_MAX;
@@ -189,6 +235,15 @@ static void unit_step(struct tmu_pipe *p, uint64_t now)
 	tmu_pipe_addr_step(p, now);
 	tmu_pipe_seq_step(p, now);
 	tmu_pipe_setup_step(p, now);
+}
+
+void tmu_pipe_trace_emit(struct tmu_pipe_unit *p, uint64_t now, enum tmu_pipe_stage stage,
+			 enum tmu_pipe_event ev, uint64_t op, uint32_t pixel, uint64_t arg)
+{
+	if (now < p->trace_from || now >= p->trace_to)
+		return;
+	struct tmu_pipe_trace_event e = { now, p->id, stage, ev, op, pixel, arg };
+	p->trace(p->trace_ctx, &e);
 }
 
 static void add_stats(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b)
@@ -211,118 +266,365 @@ static void add_stats(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b)
 		a->analytic_cycles = b->analytic_cycles;   /* the units run in parallel */
 }
 
+struct tmu_pipe_io tmu_pipe_io_default(void)
+{
+	struct tmu_pipe_io io;
+	memset(&io, 0, sizeof(io));
+	io.trace_to = UINT64_MAX;
+	return io;
+}
+
+static int fail(struct tmu_pipe *p, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(p->err, sizeof(p->err), fmt, ap);
+	va_end(ap);
+	p->failed = true;
+	return -1;
+}
+
+void tmu_pipe_destroy(struct tmu_pipe *p)
+{
+	if (!p)
+		return;
+	if (p->u)
+		for (unsigned k = 0; k < p->cfg.n_tmus; k++)
+			unit_free(&p->u[k]);
+	free(p->u);
+	mem_timed_destroy(p->mt);
+	free(p);
+}
+
+struct tmu_pipe *tmu_pipe_create(const struct tmu_pipe_config *cfg, const struct tmu_pipe_io *io,
+				 char *err, size_t errlen)
+{
+	if (tmu_pipe_config_check(cfg, err, errlen) < 0)
+		return NULL;
+	if (!io || !io->hier) {
+		snprintf(err, errlen, "timing: no memory hierarchy (tmu_pipe_io.hier)");
+		return NULL;
+	}
+	if (cfg->n_tmus != mem_hier_cfg(io->hier)->n_tmus) {
+		snprintf(err, errlen, "timing: %u units but the hierarchy has %u L1s", cfg->n_tmus,
+			 mem_hier_cfg(io->hier)->n_tmus);
+		return NULL;
+	}
+	if (io->elem_bytes == 0) {
+		snprintf(err, errlen, "timing: tmu_pipe_io.elem_bytes is 0");
+		return NULL;
+	}
+	if (io->port && !tmu_mem_port_valid(io->port)) {
+		snprintf(err, errlen, "timing: the memory port lacks can_accept, send, tick or pop");
+		return NULL;
+	}
+	if (!io->source && io->input_quads > 4096) {
+		snprintf(err, errlen, "timing: tmu_pipe_io.input_quads over 4096 (got %u)", io->input_quads);
+		return NULL;
+	}
+	struct tmu_pipe *p = calloc(1, sizeof(*p));
+	if (!p) {
+		snprintf(err, errlen, "timing: out of memory");
+		return NULL;
+	}
+	p->cfg = *cfg;
+	p->io = *io;
+	p->u = calloc(cfg->n_tmus, sizeof(*p->u));
+	if (!p->u) {
+		snprintf(err, errlen, "timing: out of memory");
+		tmu_pipe_destroy(p);
+		return NULL;
+	}
+	if (!cfg->perfect_memory) {
+		if (io->port) {
+			p->port = io->port;
+		} else {
+			struct mem_timed_config mc = { cfg->l2_latency, cfg->l2_banks, cfg->core_ghz };
+			p->mt = mem_timed_create(io->hier, &mc, err, errlen);
+			if (!p->mt) {
+				tmu_pipe_destroy(p);
+				return NULL;
+			}
+			p->builtin = tmu_mem_port_timed(p->mt);
+			p->port = &p->builtin;
+		}
+	}
+	for (unsigned i = 0; i < cfg->n_tmus; i++) {
+		if (unit_init(&p->u[i], &p->cfg, i, io, p->port) < 0) {
+			snprintf(err, errlen, "timing: out of memory for the pipeline state");
+			tmu_pipe_destroy(p);
+			return NULL;
+		}
+	}
+	return p;
+}
+
+/* Adds n cycles in which the stages stay as the last step left them: their
+ * stalls go on. */
+static void idle_cycles(struct tmu_pipe *p, uint64_t n)
+{
+	for (unsigned k = 0; k < p->cfg.n_tmus; k++)
+		for (uint32_t m = p->u[k].stalled; m; m &= m - 1)
+			p->u[k].st.stall[__builtin_ctz(m)] += n;
+	p->skipped += n;
+	p->now += n;
+}
+
+static int check_limit(struct tmu_pipe *p)
+{
+	if (p->cfg.max_cycles && p->now > p->cfg.max_cycles)
+		return fail(p, "timing: stopped at the cycle limit (%llu cycles)",
+			    (unsigned long long)p->cfg.max_cycles);
+	return 0;
+}
+
+/* Routes the port's answers at cycle now into the reorder buffers. */
+static int take_responses(struct tmu_pipe *p, uint64_t now)
+{
+	const struct tmu_mem_port *port = p->port;
+	if (port->tick(port->ctx, now) < 0)
+		return fail(p, "timing: out of memory in the memory model (the memory port failed at cycle %llu)",
+			    (unsigned long long)now);
+	struct tmu_mem_resp r;
+	while (port->pop(port->ctx, now, &r)) {
+		unsigned unit = (unsigned)(r.tag >> 32);
+		uint32_t slot = (uint32_t)r.tag;
+		struct rob_slot *s = unit < p->cfg.n_tmus && slot < p->cfg.reorder_buffer ?
+					     &p->u[unit].rob[slot] : NULL;
+		if (!s || !s->used || !s->runs_left)
+			return fail(p, "timing: the memory port answered tag %#llx at cycle %llu, which no request is waiting for",
+				    (unsigned long long)r.tag, (unsigned long long)now);
+		if (r.cycle > now)
+			return fail(p, "timing: the memory port answered at cycle %llu with data for the later cycle %llu",
+				    (unsigned long long)now, (unsigned long long)r.cycle);
+		s->runs_left--;
+		if (r.cycle > s->ready)
+			s->ready = r.cycle;
+		p->answered++;
+		PIPE_TRACE(&p->u[unit], now, TMU_STAGE_MISS, TMU_EV_FILL, s->op, s->pixel_id, r.cycle);
+	}
+	return 0;
+}
+
+/* Simulates cycle p->now and moves on. */
+static int sim_cycle(struct tmu_pipe *p)
+{
+	const struct tmu_pipe_config *cfg = &p->cfg;
+	uint64_t now = p->now;
+	if (p->port && take_responses(p, now) < 0)
+		return -1;
+	bool progress = false, done = true;
+	uint64_t wake = UINT64_MAX;
+	/* round-robin priority at the shared L2: a different unit first
+	 * each cycle */
+	unsigned first = cfg->n_tmus == 1 ? 0 : (unsigned)(now % cfg->n_tmus);
+	for (unsigned k = 0; k < cfg->n_tmus; k++) {
+		unsigned at = first + k;
+		struct tmu_pipe_unit *u = &p->u[at < cfg->n_tmus ? at : at - cfg->n_tmus];
+		unit_step(u, now);
+		if (u->failed) {
+			if (u->why)
+				return fail(p, "timing: unit %u failed at cycle %llu (%s)", u->id,
+					    (unsigned long long)now, u->why);
+			return fail(p, "timing: unit %u failed at cycle %llu (out of memory or a source error)",
+				    u->id, (unsigned long long)now);
+		}
+		progress |= u->progress;
+		wake = u->wake < wake ? u->wake : wake;
+	}
+	for (unsigned k = 0; k < cfg->n_tmus; k++)
+		done &= unit_done(&p->u[k]);
+	/* this cycle's stalls */
+	for (unsigned k = 0; k < cfg->n_tmus; k++)
+		for (uint32_t m = p->u[k].stalled; m; m &= m - 1)
+			p->u[k].st.stall[__builtin_ctz(m)]++;
+	p->now = now + 1;
+	if (done && tmu_pipe_port_sent(p) == p->answered) {
+		p->cycles = now + 1;
+		p->done = true;
+		return 0;
+	}
+	if (!progress) {
+		uint64_t e = UINT64_MAX;
+		if (p->port)
+			e = p->port->next_event ? p->port->next_event(p->port->ctx, now) : now + 1;
+		e = wake < e ? wake : e;
+		if (e == UINT64_MAX) {
+			if (!p->io.source && !p->input_ended)
+				p->resume = UINT64_MAX;    /* only the host can move it */
+			else
+				return fail(p, "timing: deadlock at cycle %llu (no stage can move and no event is pending)",
+					    (unsigned long long)now);
+		} else if (e > p->now) {
+			p->resume = e;
+		}
+	}
+	return check_limit(p);
+}
+
+int tmu_pipe_step(struct tmu_pipe *p)
+{
+	if (p->failed)
+		return -1;
+	if (p->done)
+		return 0;
+	if (p->now < p->resume) {
+		idle_cycles(p, 1);
+		return check_limit(p);
+	}
+	return sim_cycle(p);
+}
+
+int tmu_pipe_run_until(struct tmu_pipe *p, uint64_t cycle)
+{
+	while (!p->failed && !p->done && p->now < cycle) {
+		if (p->now < p->resume) {
+			if (p->resume == UINT64_MAX && cycle == UINT64_MAX)
+				return fail(p, "timing: run_until(UINT64_MAX) while the pipeline waits for pushed input that never comes (call tmu_pipe_end_input)");
+			idle_cycles(p, (p->resume < cycle ? p->resume : cycle) - p->now);
+			if (check_limit(p) < 0)
+				return -1;
+			continue;
+		}
+		if (sim_cycle(p) < 0)
+			return -1;
+	}
+	return p->failed ? -1 : 0;
+}
+
+uint64_t tmu_pipe_now(const struct tmu_pipe *p)
+{
+	return p->now;
+}
+
+uint64_t tmu_pipe_next_event(const struct tmu_pipe *p)
+{
+	if (p->done || p->failed)
+		return UINT64_MAX;
+	return p->now < p->resume ? p->resume : p->now;
+}
+
+bool tmu_pipe_done(const struct tmu_pipe *p)
+{
+	return p->done;
+}
+
+const char *tmu_pipe_error(const struct tmu_pipe *p)
+{
+	return p->err;
+}
+
+bool tmu_pipe_can_push(const struct tmu_pipe *p, unsigned unit)
+{
+	if (p->io.source || p->input_ended || p->failed || unit >= p->cfg.n_tmus)
+		return false;
+	return p->u[unit].inq_n < p->u[unit].inq_cap;
+}
+
+int tmu_pipe_push_quad(struct tmu_pipe *p, unsigned unit, const struct tmu_pipe_pixel *px,
+		       unsigned n)
+{
+	if (n < 1 || n > 4 || !tmu_pipe_can_push(p, unit))
+		return -1;
+	struct tmu_pipe_unit *u = &p->u[unit];
+	uint32_t at = u->inq_head + u->inq_n;
+	if (at >= u->inq_cap)
+		at -= u->inq_cap;
+	struct in_quad *q = &u->inq[at];
+	for (unsigned l = 0; l < n; l++) {
+		struct tmu_pipe_pixel *d = &q->px[l];
+		if (px[l].n_ops > d->buf_cap) {
+			struct tmu_pipe_op *b = realloc(d->buf, px[l].n_ops * sizeof(*b));
+			if (!b)
+				return -1;
+			d->buf = b;
+			d->buf_cap = px[l].n_ops;
+		}
+		if (px[l].n_ops)
+			memcpy(d->buf, px[l].ops, px[l].n_ops * sizeof(*d->buf));
+		d->id = px[l].id;
+		d->n_ops = px[l].n_ops;
+		d->ops = d->buf;
+	}
+	q->n = n;
+	u->inq_n++;
+	p->resume = p->now;    /* setup has something to do */
+	return 0;
+}
+
+void tmu_pipe_end_input(struct tmu_pipe *p)
+{
+	p->input_ended = true;
+	for (unsigned k = 0; k < p->cfg.n_tmus; k++)
+		p->u[k].input_ended = true;
+	p->resume = p->now;
+}
+
+void tmu_pipe_set_trace(struct tmu_pipe *p, tmu_pipe_trace_fn fn, void *ctx, uint64_t from,
+			uint64_t to)
+{
+	p->io.trace = fn;
+	p->io.trace_ctx = ctx;
+	p->io.trace_from = from;
+	p->io.trace_to = to;
+	for (unsigned k = 0; k < p->cfg.n_tmus; k++) {
+		p->u[k].trace = fn;
+		p->u[k].trace_ctx = ctx;
+		p->u[k].trace_from = from;
+		p->u[k].trace_to = to;
+	}
+}
+
+uint64_t tmu_pipe_port_sent(const struct tmu_pipe *p)
+{
+	uint64_t n = 0;
+	for (unsigned k = 0; k < p->cfg.n_tmus; k++)
+		n += p->u[k].sent;
+	return n;
+}
+
+uint64_t tmu_pipe_port_answered(const struct tmu_pipe *p)
+{
+	return p->answered;
+}
+
+void tmu_pipe_result(const struct tmu_pipe *p, struct tmu_timed_result *out)
+{
+	memset(out, 0, sizeof(*out));
+	out->cycles = p->done ? p->cycles : p->now;
+	out->skipped_cycles = p->skipped;
+	for (unsigned k = 0; k < p->cfg.n_tmus; k++) {
+		struct tmu_pipe_stats st = p->u[k].st;
+		tmu_hist_add_n(&st.hist_hit_latency, p->cfg.l1_hit_latency, p->u[k].plain_hits);
+		add_stats(&out->pipe, &st);
+	}
+	if (p->mt) {
+		out->dram = *mem_dsched_stats(mem_timed_dram(p->mt));
+		out->l2 = *mem_timed_stats(p->mt);
+		out->dram_timing = *mem_dsched_timing(mem_timed_dram(p->mt));
+	}
+}
+
 int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_t elem_bytes,
 		  tmu_pipe_source_fn src, tmu_pipe_retire_fn on_retire, void *ctx,
 		  struct tmu_timed_result *out, char *err, size_t errlen)
 {
 	memset(out, 0, sizeof(*out));
-	if (tmu_pipe_config_check(cfg, err, errlen) < 0)
+	struct tmu_pipe_io io = tmu_pipe_io_default();
+	io.hier = h;
+	io.elem_bytes = elem_bytes;
+	io.source = src;
+	io.on_retire = on_retire;
+	io.ctx = ctx;
+	struct tmu_pipe *p = tmu_pipe_create(cfg, &io, err, errlen);
+	if (!p)
 		return -1;
-	if (cfg->n_tmus != mem_hier_cfg(h)->n_tmus) {
-		snprintf(err, errlen, "timing: %u units but the hierarchy has %u L1s", cfg->n_tmus,
-			 mem_hier_cfg(h)->n_tmus);
+	if (tmu_pipe_run_until(p, UINT64_MAX) < 0) {
+		snprintf(err, errlen, "%s", tmu_pipe_error(p));
+		tmu_pipe_destroy(p);
 		return -1;
 	}
-	int rc = -1;
-	struct mem_timed *mt = NULL;
-	struct tmu_pipe *u = calloc(cfg->n_tmus, sizeof(*u));
-	if (!u) {
-		snprintf(err, errlen, "timing: out of memory");
-		return -1;
-	}
-	if (!cfg->perfect_memory) {
-		struct mem_timed_config mc = { cfg->l2_latency, cfg->l2_banks, cfg->core_ghz };
-		mt = mem_timed_create(h, &mc, err, errlen);
-		if (!mt)
-			goto out_free;
-	}
-	for (unsigned i = 0; i < cfg->n_tmus; i++) {
-		if (unit_init(&u[i], cfg, i, h, mt, elem_bytes, src, on_retire, ctx) < 0) {
-			snprintf(err, errlen, "timing: out of memory for the pipeline state");
-			goto out_free;
-		}
-	}
-	uint64_t now = 0;
-	for (;;) {
-		if (mt) {
-			mem_timed_step(mt, now);
-			struct mem_timed_resp r;
-			while (mem_timed_pop(mt, now, &r)) {
-				struct tmu_pipe *p = &u[r.tag >> 32];
-				struct rob_slot *s = &p->rob[(uint32_t)r.tag];
-				s->runs_left--;
-				if (r.cycle > s->ready)
-					s->ready = r.cycle;
-			}
-		}
-		bool progress = false, done = true;
-		uint64_t wake = UINT64_MAX;
-		/* round-robin priority at the shared L2: a different unit first
-		 * each cycle */
-		unsigned first = cfg->n_tmus == 1 ? 0 : (unsigned)(now % cfg->n_tmus);
-		for (unsigned k = 0; k < cfg->n_tmus; k++) {
-			unsigned at = first + k;
-			struct tmu_pipe *p = &u[at < cfg->n_tmus ? at : at - cfg->n_tmus];
-			unit_step(p, now);
-			if (p->failed) {
-				snprintf(err, errlen, "timing: unit %u failed at cycle %llu (out of memory or a source error)",
-					 p->id, (unsigned long long)now);
-				goto out_free;
-			}
-			progress |= p->progress;
-			wake = p->wake < wake ? p->wake : wake;
-		}
-		for (unsigned k = 0; k < cfg->n_tmus; k++)
-			done &= unit_done(&u[k]);
-		if (mt && mem_timed_failed(mt)) {
-			snprintf(err, errlen, "timing: out of memory in the memory model");
-			goto out_free;
-		}
-		if (done && (!mt || mem_timed_pending(mt) == 0)) {
-			out->cycles = now + 1;
-			for (unsigned k = 0; k < cfg->n_tmus; k++)
-				for (uint32_t m = u[k].stalled; m; m &= m - 1)
-					u[k].st.stall[__builtin_ctz(m)]++;
-			break;
-		}
-		uint64_t next = now + 1;
-		if (!progress) {
-			uint64_t e = mt ? mem_timed_next_event(mt, now) : UINT64_MAX;
-			e = wake < e ? wake : e;
-			if (e == UINT64_MAX) {
-				snprintf(err, errlen, "timing: deadlock at cycle %llu (no stage can move and no event is pending)",
-					 (unsigned long long)now);
-				goto out_free;
-			}
-			if (e > next) {
-				out->skipped_cycles += e - next;
-				next = e;
-			}
-		}
-		for (unsigned k = 0; k < cfg->n_tmus; k++)
-			for (uint32_t m = u[k].stalled; m; m &= m - 1)
-				u[k].st.stall[__builtin_ctz(m)] += next - now;
-		now = next;
-		if (cfg->max_cycles && now > cfg->max_cycles) {
-			snprintf(err, errlen, "timing: stopped at the cycle limit (%llu cycles)",
-				 (unsigned long long)cfg->max_cycles);
-			goto out_free;
-		}
-	}
-	for (unsigned k = 0; k < cfg->n_tmus; k++) {
-		tmu_hist_add_n(&u[k].st.hist_hit_latency, cfg->l1_hit_latency, u[k].plain_hits);
-		add_stats(&out->pipe, &u[k].st);
-	}
-	if (mt) {
-		out->dram = *mem_dsched_stats(mem_timed_dram(mt));
-		out->l2 = *mem_timed_stats(mt);
-		out->dram_timing = *mem_dsched_timing(mem_timed_dram(mt));
-	}
-	rc = 0;
-out_free:
-	for (unsigned k = 0; k < cfg->n_tmus; k++)
-		unit_free(&u[k]);
-	free(u);
-	mem_timed_destroy(mt);
-	return rc;
+	tmu_pipe_result(p, out);
+	tmu_pipe_destroy(p);
+	return 0;
 }

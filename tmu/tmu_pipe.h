@@ -33,6 +33,7 @@
 
 #include "mem_hier.h"
 #include "mem_timed.h"
+#include "tmu_mem_port.h"
 #include "tmu_op.h"
 #include "tmu_stats.h"
 
@@ -119,10 +120,135 @@ struct tmu_timed_result {
 };
 
 /*
+ * The steppable pipeline. Life cycle: tmu_pipe_create(cfg, io) -> (feed
+ * requests, tmu_pipe_step / tmu_pipe_run_until) until tmu_pipe_done ->
+ * tmu_pipe_result -> tmu_pipe_destroy. Time starts at cycle 0;
+ * tmu_pipe_now() is the next cycle a step simulates. One object is used by
+ * one thread at a time (no shared state between objects besides what io
+ * points at: the hierarchy and the port's context).
+ *
+ * Requests come one of two ways (io.source):
+ *   - a source callback (tmu_pipe_source_fn): setup pulls the next pixel of a
+ *     unit's stream when it has room, and a 0 ends that unit's stream; this
+ *     is what tmu_timed_run uses;
+ *   - pushed by the host (io.source == NULL): tmu_pipe_can_push(p, unit) says
+ *     whether unit's input takes a quad now, tmu_pipe_push_quad copies a quad
+ *     of 1..4 pixels (their ops) in; setup takes up to quads_per_clock quads a
+ *     cycle from there. tmu_pipe_end_input() says no more will come; until
+ *     then an empty input is not the end (tmu_pipe_next_event is UINT64_MAX
+ *     while the pipeline waits on the host alone).
+ * Either way on_retire (may be NULL) reports each pixel as it retires.
+ */
+
+enum tmu_pipe_stage {
+	TMU_STAGE_SETUP, TMU_STAGE_SEQ, TMU_STAGE_ADDR, TMU_STAGE_TAG, TMU_STAGE_MISS,
+	TMU_STAGE_DATA, TMU_STAGE_FILTER, TMU_STAGE_RETIRE, TMU_STAGE_COUNT
+};
+extern const char *const tmu_pipe_stage_names[TMU_STAGE_COUNT];
+
+enum tmu_pipe_event {
+	TMU_EV_SETUP,         /* a pixel set up (op: UINT64_MAX) */
+	TMU_EV_ISSUE,         /* the sequencer issued the op */
+	TMU_EV_ADDR,          /* the op passed the address stage */
+	TMU_EV_TAG,           /* the op's lines looked up; arg: its L1 misses */
+	TMU_EV_SEND,          /* a fill request sent to the port; arg: its address */
+	TMU_EV_FILL,          /* a fill answer back; arg: the cycle it says */
+	TMU_EV_READ,          /* the op read the data array */
+	TMU_EV_FILTER,        /* the op filtered */
+	TMU_EV_RETIRE,        /* a pixel retired (op: UINT64_MAX) */
+	TMU_EV_COUNT
+};
+extern const char *const tmu_pipe_event_names[TMU_EV_COUNT];
+
+struct tmu_pipe_trace_event {
+	uint64_t cycle;
+	unsigned unit;
+	enum tmu_pipe_stage stage;
+	enum tmu_pipe_event event;
+	uint64_t op;          /* the unit's op number, from 0 in issue order; UINT64_MAX
+	                         for pixel events and for fills of a line whose op is gone */
+	uint32_t pixel;       /* the caller's pixel id */
+	uint64_t arg;         /* per event, above */
+};
+typedef void (*tmu_pipe_trace_fn)(void *ctx, const struct tmu_pipe_trace_event *ev);
+
+/* What a pipeline is connected to. */
+struct tmu_pipe_io {
+	struct mem_hier *hier;         /* the functional L1s (n_tmus of them) and L2, shared
+	                                  with functional mode; borrowed, not owned */
+	uint32_t elem_bytes;           /* bytes per texel element of the ops' addresses */
+	tmu_pipe_source_fn source;     /* NULL: the host pushes quads */
+	tmu_pipe_retire_fn on_retire;  /* may be NULL */
+	void *ctx;                     /* for source and on_retire */
+	/* The memory below the L1s: NULL creates the built-in timed L2 and DRAM
+	 * (mem_timed on hier) unless cfg.perfect_memory; else borrowed, and used
+	 * only when !cfg.perfect_memory. */
+	const struct tmu_mem_port *port;
+	uint32_t input_quads;          /* pushed quads a unit buffers; 0 = quads_per_clock */
+	tmu_pipe_trace_fn trace;       /* per-op event trace, NULL = off */
+	void *trace_ctx;
+	uint64_t trace_from, trace_to; /* only events with cycle in [from, to) */
+};
+
+/* Everything zero/NULL, the trace window all cycles. */
+struct tmu_pipe_io tmu_pipe_io_default(void);
+
+struct tmu_pipe;
+
+/* Checks cfg and io; returns the pipeline at cycle 0, or NULL with a reason. */
+struct tmu_pipe *tmu_pipe_create(const struct tmu_pipe_config *cfg, const struct tmu_pipe_io *io,
+				 char *err, size_t errlen);
+void tmu_pipe_destroy(struct tmu_pipe *p);
+
+/* Simulates cycle tmu_pipe_now() and moves on by one. A cycle the pipeline
+ * knows to be idle (before tmu_pipe_next_event) only counts its stalls.
+ * Returns 0 (also once done: then nothing happens), or -1 after an error
+ * (tmu_pipe_error; every later call returns -1 too). */
+int tmu_pipe_step(struct tmu_pipe *p);
+/* Steps until done or tmu_pipe_now() >= cycle, jumping over idle cycles.
+ * Returns 0 or -1 as tmu_pipe_step. */
+int tmu_pipe_run_until(struct tmu_pipe *p, uint64_t cycle);
+uint64_t tmu_pipe_now(const struct tmu_pipe *p);
+/* The next cycle >= tmu_pipe_now() at which anything can happen (stepping the
+ * cycles before it changes nothing but stall counters); UINT64_MAX when done,
+ * failed, or waiting only for pushed input. */
+uint64_t tmu_pipe_next_event(const struct tmu_pipe *p);
+/* Every unit's stream ended, every pixel retired, every send answered. */
+bool tmu_pipe_done(const struct tmu_pipe *p);
+/* The reason of the first error, "" if none. */
+const char *tmu_pipe_error(const struct tmu_pipe *p);
+
+/* Pushed input (io.source == NULL). can_push: whether unit's input has room
+ * for a quad. push_quad: copies n (1..4) pixels and their ops; returns 0, or
+ * -1 (no room, input ended, a source given, bad unit or n, out of memory; not
+ * an error of the pipeline). end_input: no more pushes, for every unit. */
+bool tmu_pipe_can_push(const struct tmu_pipe *p, unsigned unit);
+int tmu_pipe_push_quad(struct tmu_pipe *p, unsigned unit, const struct tmu_pipe_pixel *px,
+		       unsigned n);
+void tmu_pipe_end_input(struct tmu_pipe *p);
+
+/* Replaces the trace callback and window (fn NULL: off). */
+void tmu_pipe_set_trace(struct tmu_pipe *p, tmu_pipe_trace_fn fn, void *ctx, uint64_t from,
+			uint64_t to);
+
+/* Fill requests sent to the memory port and answers taken from it so far. */
+uint64_t tmu_pipe_port_sent(const struct tmu_pipe *p);
+uint64_t tmu_pipe_port_answered(const struct tmu_pipe *p);
+
+/* The results so far (final once done): cycles (= tmu_pipe_now() once done),
+ * the units' statistics summed, and the built-in memory's (zero with a port
+ * of the caller's or perfect memory). */
+void tmu_pipe_result(const struct tmu_pipe *p, struct tmu_timed_result *out);
+
+/* Ops a unit can hold at once: every op FIFO full (the sequencer's pool). */
+uint32_t tmu_pipe_op_pool_size(const struct tmu_pipe_config *cfg);
+
+/*
  * Runs the units over their streams until every pixel retired, with the
- * hierarchy h (functional caches and counters, shared with functional mode).
- * elem_bytes: bytes per texel element; on_retire may be NULL. Returns 0, or
- * -1 with a reason.
+ * hierarchy h (functional caches and counters, shared with functional mode)
+ * and the built-in timed L2 and DRAM: tmu_pipe_create + tmu_pipe_run_until
+ * + tmu_pipe_result. elem_bytes: bytes per texel element; on_retire may be
+ * NULL. Returns 0, or -1 with a reason.
  */
 int tmu_timed_run(const struct tmu_pipe_config *cfg, struct mem_hier *h, uint32_t elem_bytes,
 		  tmu_pipe_source_fn src, tmu_pipe_retire_fn on_retire, void *ctx,

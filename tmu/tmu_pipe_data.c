@@ -9,7 +9,7 @@
 
 /* True if every line of op is there at cycle now; else wake at the
  * earliest known arrival. */
-static bool op_ready(struct tmu_pipe *p, const struct pop *op, uint64_t now)
+static bool op_ready(struct tmu_pipe_unit *p, const struct pop *op, uint64_t now)
 {
 	uint64_t t = op->ready;
 	bool known = true;
@@ -29,7 +29,7 @@ static bool op_ready(struct tmu_pipe *p, const struct pop *op, uint64_t now)
 	return false;
 }
 
-static void free_slots(struct tmu_pipe *p, const struct pop *op)
+static void free_slots(struct tmu_pipe_unit *p, const struct pop *op)
 {
 	for (unsigned i = 0; i < op->n_own; i++) {
 		struct rob_slot *r = &p->rob[op->own[i]];
@@ -41,7 +41,7 @@ static void free_slots(struct tmu_pipe *p, const struct pop *op)
 	}
 }
 
-void tmu_pipe_data_step(struct tmu_pipe *p, uint64_t now)
+void tmu_pipe_data_step(struct tmu_pipe_unit *p, uint64_t now)
 {
 	uint32_t budget = 4 * p->cfg->bilinear_ops_per_clock;
 	bool conflict = false;
@@ -68,6 +68,7 @@ void tmu_pipe_data_step(struct tmu_pipe *p, uint64_t now)
 		if (op->cost_left)
 			break;
 		free_slots(p, op);
+		PIPE_TRACE(p, now, TMU_STAGE_DATA, TMU_EV_READ, op->seq, p->px[op->pixel].id, 0);
 		ring_push(&p->filt, &id);
 		ring_pop(&p->frag);
 	}

@@ -6,7 +6,7 @@
  */
 #include "tmu_pipe_int.h"
 
-void tmu_pipe_filter_step(struct tmu_pipe *p, uint64_t now)
+void tmu_pipe_filter_step(struct tmu_pipe_unit *p, uint64_t now)
 {
 	uint32_t budget = 4 * p->cfg->bilinear_ops_per_clock;
 	while (!ring_empty(&p->filt)) {
@@ -19,6 +19,7 @@ void tmu_pipe_filter_step(struct tmu_pipe *p, uint64_t now)
 		struct pix *x = &p->px[op->pixel];
 		if (--x->ops_left == 0)
 			x->done_cycle = now + p->cfg->filter_latency;
+		PIPE_TRACE(p, now, TMU_STAGE_FILTER, TMU_EV_FILTER, op->seq, x->id, 0);
 		ring_pop(&p->filt);
 		p->free_ops[p->n_free++] = id;
 		p->progress = true;

@@ -57,6 +57,7 @@ struct pop {
 	uint8_t n_wait, n_own;
 	uint64_t addr[4];
 	uint64_t fill[4];         /* decode on fill: each texel's block */
+	uint64_t seq;             /* the unit's op number (the event trace's op id) */
 	uint64_t ready;           /* data ready, as far as known: hits, tag + hit latency */
 	uint64_t tag_cycle;
 	uint32_t wait[4], wait_gen[4];   /* reorder-buffer slots the op needs */
@@ -72,6 +73,8 @@ struct rob_slot {
 	uint32_t runs_left;       /* fill requests not yet answered */
 	uint64_t ready;           /* latest answer */
 	uint64_t tag_cycle;
+	uint64_t op;              /* the op that missed: its number and pixel (the trace's) */
+	uint32_t pixel_id;
 };
 
 /* A miss waiting for the miss handler. */
@@ -96,16 +99,32 @@ struct quad {
 	uint32_t n;               /* 1..4 */
 };
 
-struct tmu_pipe {
+/* A quad pushed by the host, waiting for setup; its ops in buf (owned). */
+struct in_quad {
+	uint32_t n;
+	struct tmu_pipe_pixel px[4];
+};
+
+struct tmu_pipe_unit {
 	const struct tmu_pipe_config *cfg;
 	unsigned id;
 	struct mem_hier *h;
-	struct mem_timed *mt;
+	const struct tmu_mem_port *port;   /* NULL with perfect memory */
 	uint32_t elem_bytes, l1_line, l1_sector;
 	tmu_pipe_source_fn src;
 	tmu_pipe_retire_fn on_retire;
 	void *ctx;
 	bool src_done, failed;
+	const char *why;          /* the failure, when not the source's or out of memory */
+	/* pushed input (src == NULL): a ring of quads */
+	struct in_quad *inq;
+	uint32_t inq_cap, inq_head, inq_n;
+	bool input_ended;
+	uint64_t sent;            /* requests sent to the port */
+	uint64_t next_op;         /* op numbers issued */
+	tmu_pipe_trace_fn trace;  /* NULL: no trace (the only cost when off) */
+	void *trace_ctx;
+	uint64_t trace_from, trace_to;
 
 	struct pix *px;           /* ring of pixel slots, indexed seq % px_cap */
 	uint32_t px_cap;
@@ -121,7 +140,7 @@ struct tmu_pipe {
 	 * their indices, so moving an op between stages copies 4 bytes */
 	struct ring quads, seq_out, tag_in, frag, reqs, filt;
 	struct pop *pool;
-	uint32_t *free_ops, n_free;
+	uint32_t *free_ops, n_free, pool_size;   /* pool_size = tmu_pipe_op_pool_size() */
 
 	/* sequencer */
 	bool seq_active;
@@ -151,39 +170,49 @@ struct tmu_pipe {
 };
 
 /* The slot of pixel sequence number seq. */
-static inline uint32_t pix_index(const struct tmu_pipe *p, uint64_t seq)
+static inline uint32_t pix_index(const struct tmu_pipe_unit *p, uint64_t seq)
 {
 	return (uint32_t)(p->px_mask ? seq & p->px_mask : seq % p->px_cap);
 }
 
-static inline struct pix *pix_at(struct tmu_pipe *p, uint64_t seq)
+static inline struct pix *pix_at(struct tmu_pipe_unit *p, uint64_t seq)
 {
 	return &p->px[pix_index(p, seq)];
 }
 
-static inline void stall(struct tmu_pipe *p, enum tmu_stall why)
+static inline void stall(struct tmu_pipe_unit *p, enum tmu_stall why)
 {
 	p->stalled |= 1u << why;
 }
 
-static inline void wake_at(struct tmu_pipe *p, uint64_t t)
+static inline void wake_at(struct tmu_pipe_unit *p, uint64_t t)
 {
 	if (t < p->wake)
 		p->wake = t;
 }
 
-/* The lines-in-flight map (tmu_pipe_tag.c). */
-void tmu_pipe_flight_add(struct tmu_pipe *p, uint64_t line, uint32_t slot);
-void tmu_pipe_flight_del(struct tmu_pipe *p, uint64_t line);
-uint32_t tmu_pipe_flight_find(const struct tmu_pipe *p, uint64_t line);
+/* Emits one trace event if it falls into the window (tmu_pipe.c). */
+void tmu_pipe_trace_emit(struct tmu_pipe_unit *p, uint64_t now, enum tmu_pipe_stage stage,
+			 enum tmu_pipe_event ev, uint64_t op, uint32_t pixel, uint64_t arg);
+/* The event trace's call sites: nothing but a NULL check when it is off. */
+#define PIPE_TRACE(p, now, stage, ev, op, pixel, arg)                                   \
+	do {                                                                            \
+		if ((p)->trace)                                                         \
+			tmu_pipe_trace_emit((p), (now), (stage), (ev), (op), (pixel), (arg)); \
+	} while (0)
 
-void tmu_pipe_setup_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_addr_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_miss_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_data_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_filter_step(struct tmu_pipe *p, uint64_t now);
-void tmu_pipe_retire_step(struct tmu_pipe *p, uint64_t now);
+/* The lines-in-flight map (tmu_pipe_tag.c). */
+void tmu_pipe_flight_add(struct tmu_pipe_unit *p, uint64_t line, uint32_t slot);
+void tmu_pipe_flight_del(struct tmu_pipe_unit *p, uint64_t line);
+uint32_t tmu_pipe_flight_find(const struct tmu_pipe_unit *p, uint64_t line);
+
+void tmu_pipe_setup_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_seq_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_addr_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_tag_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_miss_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_data_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_filter_step(struct tmu_pipe_unit *p, uint64_t now);
+void tmu_pipe_retire_step(struct tmu_pipe_unit *p, uint64_t now);
 
 #endif

@@ -6,7 +6,7 @@
  */
 #include "tmu_pipe_int.h"
 
-void tmu_pipe_retire_step(struct tmu_pipe *p, uint64_t now)
+void tmu_pipe_retire_step(struct tmu_pipe_unit *p, uint64_t now)
 {
 	uint64_t first = p->px_retired, wp = p->cfg->warp_pixels;
 	if (first == p->px_setup)
@@ -33,6 +33,10 @@ void tmu_pipe_retire_step(struct tmu_pipe *p, uint64_t now)
 		}
 		any_done = true;
 	}
+	if (p->trace)
+		for (uint64_t s = first; s < end; s++)
+			PIPE_TRACE(p, now, TMU_STAGE_RETIRE, TMU_EV_RETIRE, UINT64_MAX,
+				   pix_at(p, s)->id, 0);
 	if (p->on_retire)
 		for (uint64_t s = first; s < end; s++) {
 			const struct pix *x = pix_at(p, s);

@@ -10,7 +10,7 @@
 #include <string.h>
 
 /* Notes the active quad's lanes (their op lists and counts). */
-static void lanes_of(struct tmu_pipe *p)
+static void lanes_of(struct tmu_pipe_unit *p)
 {
 	for (unsigned l = 0; l < 4; l++) {
 		p->seq_ops[l] = NULL;
@@ -23,9 +23,8 @@ static void lanes_of(struct tmu_pipe *p)
 	}
 }
 
-void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
+void tmu_pipe_seq_step(struct tmu_pipe_unit *p, uint64_t now)
 {
-	(void)now;
 	const struct tmu_pipe_op *const *ops = p->seq_ops;
 	const uint32_t *n_ops = p->seq_n_ops;
 	uint32_t end[4];
@@ -64,12 +63,21 @@ void tmu_pipe_seq_step(struct tmu_pipe *p, uint64_t now)
 		stall(p, TMU_STALL_SEQ_OP_FIFO);
 		return;
 	}
+	/* the pool holds every op FIFO full at once (tmu_pipe_op_pool_size), so
+	 * the room check above covers the pops below; an error if it did not */
+	if (p->n_free < count) {
+		p->why = "op pool exhausted: ops in flight beyond tmu_pipe_op_pool_size";
+		p->failed = true;
+		return;
+	}
 	for (unsigned l = 0; l < p->seq_q.n; l++) {
 		for (uint32_t i = p->seq_cursor[l]; i < end[l]; i++) {
 			const struct tmu_pipe_op *o = &ops[l][i];
-			uint32_t id = p->free_ops[--p->n_free];   /* the FIFO room check covers it */
+			uint32_t id = p->free_ops[--p->n_free];
 			struct pop *op = &p->pool[id];
 			op->pixel = pix_index(p, p->seq_q.first + l);
+			op->seq = p->next_op++;
+			PIPE_TRACE(p, now, TMU_STAGE_SEQ, TMU_EV_ISSUE, op->seq, p->px[op->pixel].id, 0);
 			op->count = o->count;
 			op->cost_left = 0;
 			if (o->count == 4)

@@ -10,7 +10,7 @@
 
 /* Takes a source pixel into its slot; its ops into the slot's op buffer
  * unless the source wrote them there. Returns 0 or -1 (out of memory). */
-static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint64_t now)
+static int take_pixel(struct tmu_pipe_unit *p, const struct tmu_pipe_pixel *in, uint64_t now)
 {
 	struct pix *x = pix_at(p, p->px_setup);
 	uint32_t b = (uint32_t)(p->px_setup & (p->n_bufs - 1));
@@ -36,11 +36,53 @@ static int take_pixel(struct tmu_pipe *p, const struct tmu_pipe_pixel *in, uint6
 	x->ops_left = in->n_ops;
 	x->done_cycle = now;
 	p->px_setup++;
+	PIPE_TRACE(p, now, TMU_STAGE_SETUP, TMU_EV_SETUP, UINT64_MAX, in->id, 0);
 	return 0;
 }
 
-void tmu_pipe_setup_step(struct tmu_pipe *p, uint64_t now)
+/* Setup from the quads the host pushed (no source). */
+static void setup_pushed(struct tmu_pipe_unit *p, uint64_t now)
 {
+	for (uint32_t q = 0; q < p->cfg->quads_per_clock && !p->src_done; q++) {
+		if (!p->inq_n) {
+			if (p->input_ended)
+				p->src_done = true;
+			return;
+		}
+		if (ring_full(&p->quads)) {
+			stall(p, TMU_STALL_SETUP_QUAD_FIFO);
+			return;
+		}
+		if (p->px_setup + 4 - p->px_retired > p->px_cap) {
+			stall(p, TMU_STALL_SETUP_WARPS);
+			return;
+		}
+		const struct in_quad *iq = &p->inq[p->inq_head];
+		struct quad quad = { p->px_setup, 0 };
+		for (uint32_t l = 0; l < iq->n; l++) {
+			uint32_t b = (uint32_t)(p->px_setup & (p->n_bufs - 1));
+			struct tmu_pipe_pixel in = { iq->px[l].id, iq->px[l].n_ops, iq->px[l].buf,
+						     p->bufs[b], p->buf_cap[b] };
+			if (take_pixel(p, &in, now) < 0) {
+				p->failed = true;
+				return;
+			}
+			quad.n++;
+		}
+		if (++p->inq_head == p->inq_cap)
+			p->inq_head = 0;
+		p->inq_n--;
+		ring_push(&p->quads, &quad);
+		p->progress = true;
+	}
+}
+
+void tmu_pipe_setup_step(struct tmu_pipe_unit *p, uint64_t now)
+{
+	if (!p->src) {
+		setup_pushed(p, now);
+		return;
+	}
 	for (uint32_t q = 0; q < p->cfg->quads_per_clock && !p->src_done; q++) {
 		if (ring_full(&p->quads)) {
 			stall(p, TMU_STALL_SETUP_QUAD_FIFO);

@@ -11,7 +11,7 @@
 
 #include <string.h>
 
-static inline uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop *op)
+static inline uint32_t distinct_lines(const struct tmu_pipe_unit *p, const struct pop *op)
 {
 	uint64_t seen[4];
 	uint32_t n = 0;
@@ -32,12 +32,12 @@ static inline uint32_t distinct_lines(const struct tmu_pipe *p, const struct pop
 	return n;
 }
 
-static inline uint32_t home(const struct tmu_pipe *p, uint64_t key)
+static inline uint32_t home(const struct tmu_pipe_unit *p, uint64_t key)
 {
 	return (uint32_t)((key * 0x9e3779b97f4a7c15ull) >> 40) & p->fl_mask;
 }
 
-void tmu_pipe_flight_add(struct tmu_pipe *p, uint64_t line, uint32_t slot)
+void tmu_pipe_flight_add(struct tmu_pipe_unit *p, uint64_t line, uint32_t slot)
 {
 	uint32_t i = home(p, line + 1);
 	while (p->fl_key[i])
@@ -46,7 +46,7 @@ void tmu_pipe_flight_add(struct tmu_pipe *p, uint64_t line, uint32_t slot)
 	p->fl_slot[i] = slot;
 }
 
-uint32_t tmu_pipe_flight_find(const struct tmu_pipe *p, uint64_t line)
+uint32_t tmu_pipe_flight_find(const struct tmu_pipe_unit *p, uint64_t line)
 {
 	if (!p->rob_used)
 		return PIPE_NONE;
@@ -57,7 +57,7 @@ uint32_t tmu_pipe_flight_find(const struct tmu_pipe *p, uint64_t line)
 }
 
 /* Linear-probing delete with backward shift. */
-void tmu_pipe_flight_del(struct tmu_pipe *p, uint64_t line)
+void tmu_pipe_flight_del(struct tmu_pipe_unit *p, uint64_t line)
 {
 	uint32_t i = home(p, line + 1);
 	while (p->fl_key[i] != line + 1)
@@ -77,7 +77,7 @@ void tmu_pipe_flight_del(struct tmu_pipe *p, uint64_t line)
 	p->fl_key[i] = 0;
 }
 
-static uint32_t alloc_slot(struct tmu_pipe *p)
+static uint32_t alloc_slot(struct tmu_pipe_unit *p)
 {
 	for (uint32_t i = 0; i < p->cfg->reorder_buffer; i++) {
 		if (!p->rob[i].used) {
@@ -101,7 +101,7 @@ static uint32_t runs_of(uint64_t m)
 	return n;
 }
 
-void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
+void tmu_pipe_tag_step(struct tmu_pipe_unit *p, uint64_t now)
 {
 	const struct tmu_pipe_config *c = p->cfg;
 	if (p->tag_hold) {
@@ -146,6 +146,7 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 		op->tag_cycle = now;
 		op->ready = now + c->l1_hit_latency;
 		op->n_wait = op->n_own = 0;
+		uint32_t misses_before = p->px[op->pixel].l1_misses;
 		p->st.l1_lines += lk.n_lines;
 		p->px[op->pixel].l1_accesses += lk.n_lines;
 		for (unsigned j = 0; j < lk.n_lines; j++) {
@@ -156,6 +157,8 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 				r->runs_left = runs_of(lk.fetch[j]);
 				r->ready = 0;
 				r->tag_cycle = now;
+				r->op = op->seq;
+				r->pixel_id = p->px[op->pixel].id;
 				struct miss_req m = { s, lk.line[j], lk.fetch[j], { 0 }, 0, 0 };
 				if (c->fill_bytes) {
 					/* decode on fill: the distinct blocks of the op's
@@ -194,6 +197,8 @@ void tmu_pipe_tag_step(struct tmu_pipe *p, uint64_t now)
 				p->plain_hits++;   /* into hist_hit_latency at the end */
 			}
 		}
+		PIPE_TRACE(p, now, TMU_STAGE_TAG, TMU_EV_TAG, op->seq, p->px[op->pixel].id,
+			   p->px[op->pixel].l1_misses - misses_before);
 		ring_push(&p->frag, &id);
 		ring_pop(&p->tag_in);
 		p->progress = true;
