@@ -1,5 +1,5 @@
 # tmusim — one top-level Makefile.
-# Targets: all (default: ./tmusim and the static libraries), test, run, asan,
+# Targets: all (default: ./tmusim and the static libraries), test, examples, run, asan,
 # bench, docs, clean. Include paths enforce the module dependencies: memsim/ sees only
 # itself, tmu/ sees memsim/, traces/ sees only itself, cli/ and tests/ see all.
 
@@ -90,6 +90,22 @@ $(TESTS): $(call obj,$(TEST_SRC)) $(LIBS_ALL)
 # and write only below $(BUILD)/testtmp.
 test: $(TESTS) $(BIN)
 	TMUSIM_TEST_TMP=$(BUILD)/testtmp TMUSIM_TEST_BIN=./$(BIN) ./$(TESTS)
+
+# examples/: programs that embed the libraries, built against the static
+# libraries alone; `make test` builds and runs them first (exit status 0).
+EXAMPLES := $(BUILD)/examples/embed_pipe
+.PHONY: examples examples-run
+examples: $(EXAMPLES)
+$(BUILD)/examples/%.o: examples/%.c
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -Itraces -c $< -o $@
+$(BUILD)/examples/embed_pipe: $(call obj,examples/embed_pipe.c) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+examples-run: $(EXAMPLES)
+	./$(BUILD)/examples/embed_pipe
+test: examples-run
 
 # Speed of the simulator (docs/performance.md); wall-clock, so not a test.
 # `make bench PARTS="me5 timed"` runs only those parts.
