@@ -45,8 +45,10 @@ static void setup_pushed(struct tmu_pipe_unit *p, uint64_t now)
 {
 	for (uint32_t q = 0; q < p->cfg->quads_per_clock && !p->src_done; q++) {
 		if (!p->inq_n) {
-			if (p->input_ended)
+			if (p->input_ended) {
 				p->src_done = true;
+				p->progress = true;   /* retire may now close a partial warp */
+			}
 			return;
 		}
 		if (ring_full(&p->quads)) {
