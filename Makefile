@@ -1,6 +1,6 @@
 # tmusim — one top-level Makefile.
-# Targets: all (default: ./tmusim and the static libraries), test, run, asan,
-# bench, docs, clean. Include paths enforce the module dependencies: memsim/
+# Targets: all (default: ./tmusim and the static libraries), test, examples,
+# install, goldens, run, asan, bench, docs, clean. Include paths enforce the module dependencies: memsim/
 # sees only itself, tmu/ sees memsim/, traces/ sees only itself, sim/ (the
 # simulation layer: configuration, request sources, drivers) sees those
 # three, cli/ (the front end) sees sim/ and below, bench/ sees sim/ and below

@@ -27,6 +27,10 @@
 #include "sim_run.h"
 
 #include "tmu_footprint.h"
+#include "tmu_format.h"
+#include "tmu_mem.h"
+#include "tmu_mem_port.h"
+#include "tmu_op.h"
 #include "tmu_pipe.h"
 #include "tmu_procedural.h"
 #include "tmu_quality.h"
