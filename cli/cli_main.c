@@ -653,7 +653,7 @@ static int open_exports(struct run_exports *x, const struct sim_config *cfg,
 		struct mem_hier_config h;
 		x->dram.dram_per_core = 1.0;
 		if (sim_config_memory(cfg, &h, msg, sizeof(msg)) == 0 && h.dram.timing.tck_ns > 0)
-			x->dram.dram_per_core = 1.0 / (h.dram.timing.tck_ns * cfg->timing.core_ghz);
+			x->dram.dram_per_core = 1.0 / (h.dram.timing.tck_ns * cfg->timing.pipe.core_ghz);
 		opts->burst_hook = export_burst;
 		opts->timed_burst_hook = export_burst_at;
 		opts->burst_ctx = &x->dram;

@@ -500,7 +500,7 @@ void cli_report_summary(FILE *out, const struct sim_config *cfg,
 	if (tr->enabled) {
 		const struct tmu_timed_result *tt = &tr->r;
 		fprintf(out, "  timed (%s): %llu cycles, %.3f cycles/px, %.2f bilinear ops/cycle, L1 miss latency mean %.1f",
-			tr->perfect_memory ? "perfect memory" : tmu_miss_path_names[cfg->timing.miss_path],
+			tr->perfect_memory ? "perfect memory" : tmu_miss_path_names[cfg->timing.pipe.miss_path],
 			(unsigned long long)tt->cycles, ratio(tt->cycles, res->covered_pixels),
 			ratio(tt->pipe.bilinear_ops, tt->cycles),
 			ratio(tt->pipe.hist_miss_latency.sum, tt->pipe.hist_miss_latency.count));

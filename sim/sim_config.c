@@ -12,7 +12,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS };
+/* K_MEGA: an integer count of millions kept as a uint64_t in units */
+enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA };
 
 struct key {
 	const char *name;
@@ -38,6 +39,7 @@ static const char *const texformat_names[SIM_TEXFORMAT_COUNT] = {
 _Static_assert(sizeof(enum tmu_filter) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum trace_scene_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_layout_kind) == sizeof(int), "enum size");
+_Static_assert(sizeof(enum tmu_miss_path) == sizeof(int), "enum size");
 
 #define F(field) offsetof(struct sim_config, field)
 #define ENUMK(n, field, arr, cnt, doc) { n, K_ENUM, F(field), 0, 0, arr, cnt, 0, doc }
@@ -186,43 +188,43 @@ static const struct key keys[] = {
 #undef CACHE_KEYS
 	ENUMK("timing.mode", timing.mode, mode_names, SIM_MODE_COUNT,
 	      "functional (counters) or timed (the cycle-approximate pipeline; docs/timing.md)"),
-	{ "timing.core_ghz", K_DOUBLE, F(timing.core_ghz), 0.01, 100, NULL, 0, 0,
+	{ "timing.core_ghz", K_DOUBLE, F(timing.pipe.core_ghz), 0.01, 100, NULL, 0, 0,
 	  "core clock, GHz (DRAM timings convert to core cycles)" },
-	{ "timing.quads_per_clock", K_U32, F(timing.quads_per_clock), 1, 16, NULL, 0, 0,
+	{ "timing.quads_per_clock", K_U32, F(timing.pipe.quads_per_clock), 1, 16, NULL, 0, 0,
 	  "setup: quads taken per cycle" },
-	{ "timing.bilinear_ops_per_clock", K_U32, F(timing.bilinear_ops_per_clock), 4, 16, NULL, 0, 0,
+	{ "timing.bilinear_ops_per_clock", K_U32, F(timing.pipe.bilinear_ops_per_clock), 4, 16, NULL, 0, 0,
 	  "per unit: 4, 8 or 16 (four lanes, each bilinear_ops_per_clock / 4 ops per cycle)" },
-	{ "timing.tags_per_clock", K_U32, F(timing.tags_per_clock), 1, 64, NULL, 0, 0,
+	{ "timing.tags_per_clock", K_U32, F(timing.pipe.tags_per_clock), 1, 64, NULL, 0, 0,
 	  "L1 tag lookups per cycle" },
-	{ "timing.l1_hit_latency", K_U32, F(timing.l1_hit_latency), 1, 1000, NULL, 0, 0,
+	{ "timing.l1_hit_latency", K_U32, F(timing.pipe.l1_hit_latency), 1, 1000, NULL, 0, 0,
 	  "cycles from tag check to data on an L1 hit" },
-	{ "timing.filter_latency", K_U32, F(timing.filter_latency), 0, 1000, NULL, 0, 0,
+	{ "timing.filter_latency", K_U32, F(timing.pipe.filter_latency), 0, 1000, NULL, 0, 0,
 	  "cycles from a pixel's last filtered op to the pixel done" },
-	ENUMK("timing.miss_path", timing.miss_path, tmu_miss_path_names, TMU_MISS_PATH_COUNT,
+	ENUMK("timing.miss_path", timing.pipe.miss_path, tmu_miss_path_names, TMU_MISS_PATH_COUNT,
 	      "prefetch (tags ahead, fragment FIFO, reorder buffer: Igehy et al. 1998) or blocking"),
-	{ "timing.quad_fifo", K_U32, F(timing.quad_fifo), 1, 4096, NULL, 0, 0,
+	{ "timing.quad_fifo", K_U32, F(timing.pipe.quad_fifo), 1, 4096, NULL, 0, 0,
 	  "setup -> sequencer FIFO, quads" },
-	{ "timing.op_fifo", K_U32, F(timing.op_fifo), 4, 65536, NULL, 0, 0,
+	{ "timing.op_fifo", K_U32, F(timing.pipe.op_fifo), 4, 65536, NULL, 0, 0,
 	  "sequencer -> address and address -> tag FIFOs, ops each" },
-	{ "timing.fragment_fifo", K_U32, F(timing.fragment_fifo), 1, 65536, NULL, 0, 0,
+	{ "timing.fragment_fifo", K_U32, F(timing.pipe.fragment_fifo), 1, 65536, NULL, 0, 0,
 	  "tag -> data FIFO (ops waiting for their lines), ops" },
-	{ "timing.request_fifo", K_U32, F(timing.request_fifo), 4, 65536, NULL, 0, 0,
+	{ "timing.request_fifo", K_U32, F(timing.pipe.request_fifo), 4, 65536, NULL, 0, 0,
 	  "tag -> miss handler FIFO, misses" },
-	{ "timing.reorder_buffer", K_U32, F(timing.reorder_buffer), 4, 65536, NULL, 0, 0,
+	{ "timing.reorder_buffer", K_U32, F(timing.pipe.reorder_buffer), 4, 65536, NULL, 0, 0,
 	  "L1 lines in flight per unit" },
-	{ "timing.misses_per_clock", K_U32, F(timing.misses_per_clock), 1, 64, NULL, 0, 0,
+	{ "timing.misses_per_clock", K_U32, F(timing.pipe.misses_per_clock), 1, 64, NULL, 0, 0,
 	  "fill requests the miss handler sends per cycle" },
-	{ "timing.filter_fifo", K_U32, F(timing.filter_fifo), 1, 65536, NULL, 0, 0,
+	{ "timing.filter_fifo", K_U32, F(timing.pipe.filter_fifo), 1, 65536, NULL, 0, 0,
 	  "data -> filter FIFO, ops" },
-	{ "timing.warp_pixels", K_U32, F(timing.warp_pixels), 4, 4096, NULL, 0, 0,
+	{ "timing.warp_pixels", K_U32, F(timing.pipe.warp_pixels), 4, 4096, NULL, 0, 0,
 	  "pixels that retire together (multiple of 4)" },
-	{ "timing.warps_in_flight", K_U32, F(timing.warps_in_flight), 1, 4096, NULL, 0, 0,
+	{ "timing.warps_in_flight", K_U32, F(timing.pipe.warps_in_flight), 1, 4096, NULL, 0, 0,
 	  "warps between setup and retire, per unit" },
-	{ "timing.l2_hit_latency", K_U32, F(timing.l2_hit_latency), 0, 100000, NULL, 0, 0,
+	{ "timing.l2_hit_latency", K_U32, F(timing.pipe.l2_hit_latency), 0, 100000, NULL, 0, 0,
 	  "L2 hit latency, core cycles (request to data)" },
-	{ "timing.l2_banks", K_U32, F(timing.l2_banks), 1, 64, NULL, 0, 0,
+	{ "timing.l2_banks", K_U32, F(timing.pipe.l2_banks), 1, 64, NULL, 0, 0,
 	  "L2 banks: requests accepted per cycle, one per bank (power of two)" },
-	{ "timing.max_mcycles", K_U32, F(timing.max_mcycles), 0, 1000000, NULL, 0, 0,
+	{ "timing.max_mcycles", K_MEGA, F(timing.pipe.max_cycles), 0, 1000000, NULL, 0, 0,
 	  "stop with an error after this many million cycles; 0 = no limit" },
 	{ "timing.efficiency", K_BOOL, F(timing.efficiency), 0, 0, NULL, 0, 0,
 	  "run: also run with a perfect memory and report timing.efficiency" },
@@ -245,19 +247,8 @@ void sim_config_default(struct sim_config *cfg)
 	strcpy(cfg->out.preset, "default");
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;
-	struct tmu_pipe_config pc = tmu_pipe_config_default();
 	cfg->timing = (struct sim_timing_config){
-		.mode = SIM_MODE_FUNCTIONAL, .core_ghz = pc.core_ghz,
-		.quads_per_clock = pc.quads_per_clock,
-		.bilinear_ops_per_clock = pc.bilinear_ops_per_clock,
-		.tags_per_clock = pc.tags_per_clock, .l1_hit_latency = pc.l1_hit_latency,
-		.filter_latency = pc.filter_latency, .miss_path = (int)pc.miss_path,
-		.quad_fifo = pc.quad_fifo, .op_fifo = pc.op_fifo,
-		.fragment_fifo = pc.fragment_fifo, .request_fifo = pc.request_fifo,
-		.reorder_buffer = pc.reorder_buffer, .misses_per_clock = pc.misses_per_clock,
-		.filter_fifo = pc.filter_fifo, .warp_pixels = pc.warp_pixels,
-		.warps_in_flight = pc.warps_in_flight, .l2_hit_latency = pc.l2_latency,
-		.l2_banks = pc.l2_banks, .max_mcycles = 0, .efficiency = true,
+		.mode = SIM_MODE_FUNCTIONAL, .efficiency = true, .pipe = tmu_pipe_config_default(),
 	};
 	cfg->memory.enabled = true;
 	cfg->memory.n_tmus = h.n_tmus;
@@ -313,28 +304,8 @@ static int cache_from_keys(const struct sim_cache_config *k, const char *name,
 
 void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *o)
 {
-	const struct sim_timing_config *t = &cfg->timing;
-	*o = tmu_pipe_config_default();
+	*o = cfg->timing.pipe;
 	o->n_tmus = cfg->memory.n_tmus;
-	o->core_ghz = t->core_ghz;
-	o->quads_per_clock = t->quads_per_clock;
-	o->bilinear_ops_per_clock = t->bilinear_ops_per_clock;
-	o->tags_per_clock = t->tags_per_clock;
-	o->l1_hit_latency = t->l1_hit_latency;
-	o->filter_latency = t->filter_latency;
-	o->miss_path = (enum tmu_miss_path)t->miss_path;
-	o->quad_fifo = t->quad_fifo;
-	o->op_fifo = t->op_fifo;
-	o->fragment_fifo = t->fragment_fifo;
-	o->request_fifo = t->request_fifo;
-	o->reorder_buffer = t->reorder_buffer;
-	o->misses_per_clock = t->misses_per_clock;
-	o->filter_fifo = t->filter_fifo;
-	o->warp_pixels = t->warp_pixels;
-	o->warps_in_flight = t->warps_in_flight;
-	o->l2_latency = t->l2_hit_latency;
-	o->l2_banks = t->l2_banks;
-	o->max_cycles = (uint64_t)t->max_mcycles * 1000000u;
 }
 
 int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,
@@ -360,6 +331,33 @@ int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,
 	return mem_hier_config_check(h, err, errlen);
 }
 
+/* A library's error names its config struct's field ("quads_per_clock:
+ * ..."); the key that sets that field (a row whose field lies at
+ * base + the field's offset, found by name within [base, base + size))
+ * names it for the user ("timing.quads_per_clock: ..."). Fields no key
+ * sets are named by their section-less name. */
+static void name_field(char *err, size_t errlen, size_t base, size_t size)
+{
+	size_t len = strcspn(err, ": ");
+	if (err[len] != ':')
+		return;
+	for (size_t i = 0; i < NKEYS; i++) {
+		const char *dot = strrchr(keys[i].name, '.');
+		if (keys[i].off < base || keys[i].off >= base + size || !dot ||
+		    strlen(dot + 1) != len || strncmp(dot + 1, err, len) != 0)
+			continue;
+		char msg[1400];
+		snprintf(msg, sizeof(msg), "%.*s%s", (int)(dot - keys[i].name + 1), keys[i].name, err);
+		snprintf(err, errlen, "%s", msg);
+		return;
+	}
+	if (!strncmp(err, "n_tmus:", 7)) {
+		char msg[1400];
+		snprintf(msg, sizeof(msg), "memory.%s", err);
+		snprintf(err, errlen, "%s", msg);
+	}
+}
+
 int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 {
 	if (trace_scene_config_check(&cfg->scene, err, errlen) < 0 ||
@@ -381,8 +379,11 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 	if (cfg->timing.mode == SIM_MODE_TIMED) {
 		struct tmu_pipe_config pc;
 		sim_config_pipe(cfg, &pc);
-		if (tmu_pipe_config_check(&pc, err, errlen) < 0)
+		if (tmu_pipe_config_check(&pc, err, errlen) < 0) {
+			name_field(err, errlen, offsetof(struct sim_config, timing.pipe),
+				   sizeof(struct tmu_pipe_config));
 			return -1;
+		}
 		if (!cfg->memory.enabled) {
 			snprintf(err, errlen, "timing.mode: timed needs memory.enabled = true");
 			return -1;
@@ -391,8 +392,9 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 			snprintf(err, errlen, "memory.issue: timed mode issues in quad order (got pixel, expected quad)");
 			return -1;
 		}
-		if (cfg->timing.l2_banks & (cfg->timing.l2_banks - 1)) {
-			snprintf(err, errlen, "timing.l2_banks: not a power of two (got %u)", cfg->timing.l2_banks);
+		if (cfg->timing.pipe.l2_banks & (cfg->timing.pipe.l2_banks - 1)) {
+			snprintf(err, errlen, "timing.l2_banks: not a power of two (got %u)",
+				 cfg->timing.pipe.l2_banks);
 			return -1;
 		}
 	}
@@ -474,6 +476,15 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 			return 0;
 		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
 		break;
+	case K_MEGA: {
+		uint32_t m;
+		if (parse_u32(value, k->lo, k->hi, &m) == 0) {
+			*(uint64_t *)field = (uint64_t)m * 1000000u;
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
+		break;
+	}
 	case K_DOUBLE:
 		if (parse_double(value, k->lo, k->hi, (double *)field) == 0)
 			return 0;
@@ -740,6 +751,7 @@ const char *sim_config_key_type(size_t i)
 		return NULL;
 	switch (keys[i].type) {
 	case K_U32: return "int";
+	case K_MEGA: return "int";
 	case K_WAYS: return "int|full";
 	case K_DOUBLE: return "float";
 	case K_STRING: return "string";
@@ -764,6 +776,9 @@ void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, si
 	switch (k->type) {
 	case K_U32:
 		snprintf(buf, n, "%u", *(const uint32_t *)field);
+		break;
+	case K_MEGA:
+		snprintf(buf, n, "%llu", (unsigned long long)(*(const uint64_t *)field / 1000000u));
 		break;
 	case K_WAYS:
 		if (*(const uint32_t *)field)

@@ -70,18 +70,14 @@ enum sim_issue { SIM_ISSUE_QUAD, SIM_ISSUE_PIXEL, SIM_ISSUE_COUNT };
 
 enum sim_mode { SIM_MODE_FUNCTIONAL, SIM_MODE_TIMED, SIM_MODE_COUNT };
 
-/* timing.*: the timed pipeline (tmu_pipe_config without n_tmus). */
+/* timing.*: the mode, and the timed pipeline's own configuration: each
+ * timing.NAME key sets pipe.NAME (max_mcycles sets pipe.max_cycles in
+ * millions); pipe.n_tmus comes from memory.n_tmus, pipe.perfect_memory and
+ * pipe.fill_bytes from the run. */
 struct sim_timing_config {
 	int mode;                   /* enum sim_mode */
-	double core_ghz;
-	uint32_t quads_per_clock, bilinear_ops_per_clock, tags_per_clock;
-	uint32_t l1_hit_latency, filter_latency;
-	int miss_path;              /* enum tmu_miss_path */
-	uint32_t quad_fifo, op_fifo, fragment_fifo, request_fifo, reorder_buffer;
-	uint32_t misses_per_clock, filter_fifo, warp_pixels, warps_in_flight;
-	uint32_t l2_hit_latency, l2_banks;
-	uint32_t max_mcycles;       /* stop with an error after this many million cycles; 0 = never */
 	bool efficiency;            /* also run with a perfect memory for timing.efficiency */
+	struct tmu_pipe_config pipe;
 };
 
 /* l1.*, l2.*: one cache level as keyed; converted to mem_cache_config. */

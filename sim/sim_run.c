@@ -316,7 +316,7 @@ static void quad_flush(struct sim *s, unsigned tmu)
 	s->flush_tmu = tmu;
 	/* a quad's traffic counts in the frame of its first pixel */
 	mem_hier_begin_frame(s->mem.hier, q->frame[0]);
-	uint32_t bops = s->cfg->timing.bilinear_ops_per_clock;
+	uint32_t bops = s->cfg->timing.pipe.bilinear_ops_per_clock;
 	bool point = false;
 	uint32_t most = 0;
 	for (unsigned l = 0; l < q->n; l++) {
@@ -487,7 +487,8 @@ static int run_timed(struct sim *s, bool perfect)
 		/* a source failure has already written s->err */
 		if (strstr(why, "the cycle limit"))
 			snprintf(s->err, s->errlen, "timing.max_mcycles: stopped after %u million cycles "
-				 "(raise timing.max_mcycles, or 0 for no limit)", s->cfg->timing.max_mcycles);
+				 "(raise timing.max_mcycles, or 0 for no limit)",
+				 (unsigned)(s->cfg->timing.pipe.max_cycles / 1000000u));
 		else if (!strstr(why, "source error") || !s->err[0])
 			snprintf(s->err, s->errlen, "%s", why);
 		return -1;
@@ -519,7 +520,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	res->width = w;
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;
-	res->core_ghz = cfg->timing.core_ghz;
+	res->core_ghz = cfg->timing.pipe.core_ghz;
 	res->image = malloc((size_t)w * h * 3);
 	res->mask = calloc((size_t)w * h, 1);
 	res->hi_mask = calloc((size_t)w * h, 1);

@@ -159,7 +159,7 @@ TEST(pipeline_exact_latencies)
 	h = hier(true, 32);
 	CHECK(tmu_timed_run(&pc, h, 4, crafted_src, NULL, &c, &r, msg, sizeof(msg)) == 0);
 	const struct mem_dram_core_timing *t = &r.dram_timing;
-	uint64_t miss = 1 + pc.l2_latency + t->trcd + t->cl + t->burst;
+	uint64_t miss = 1 + pc.l2_hit_latency + t->trcd + t->cl + t->burst;
 	CHECK_EQ(r.pipe.hist_miss_latency.count, 1);
 	CHECK_EQ(r.pipe.hist_miss_latency.max, miss);
 	CHECK_EQ(r.cycles, 1 + miss + pc.filter_latency + 4);
@@ -309,7 +309,7 @@ TEST(perfect_memory_cycles_equal_the_analytic_count)
 		cfg.scene.width = 96;
 		cfg.scene.height = 64;
 		cfg.timing.mode = SIM_MODE_TIMED;
-		cfg.timing.tags_per_clock = 64;
+		cfg.timing.pipe.tags_per_clock = 64;
 		CHECK(sim_config_set(&cfg, "sampler.filter", filters[i], "t", msg, sizeof(msg)) == 0);
 		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
 		struct sim_result *res = calloc(1, sizeof(*res));
@@ -321,12 +321,44 @@ TEST(perfect_memory_cycles_equal_the_analytic_count)
 			return;
 		}
 		const struct tmu_timed_result *r = &res->timing.r;
-		CHECK_EQ(r->cycles, r->pipe.analytic_cycles + cfg.timing.l1_hit_latency +
-			 cfg.timing.filter_latency + 4);
+		CHECK_EQ(r->cycles, r->pipe.analytic_cycles + cfg.timing.pipe.l1_hit_latency +
+			 cfg.timing.pipe.filter_latency + 4);
 		/* and the analytic count is the workload: at least the bilinear ops / 4 */
 		CHECK(r->pipe.analytic_cycles * 4 >= res->tmu.bilinear_ops);
 		sim_result_free(res);
 		free(res);
 		tmu_texture_destroy(tex);
 	}
+}
+
+TEST(pipeline_keys_set_the_library_fields_and_errors_name_keys)
+{
+	struct sim_config cfg;
+	char err[1400];
+	sim_config_default(&cfg);
+	/* every timing key writes the pipeline's own field */
+	CHECK(sim_config_set(&cfg, "timing.quad_fifo", "7", "test", err, sizeof(err)) == 0);
+	CHECK(sim_config_set(&cfg, "timing.l2_hit_latency", "77", "test", err, sizeof(err)) == 0);
+	CHECK(sim_config_set(&cfg, "timing.max_mcycles", "3", "test", err, sizeof(err)) == 0);
+	CHECK(sim_config_set(&cfg, "memory.n_tmus", "2", "test", err, sizeof(err)) == 0);
+	struct tmu_pipe_config pc;
+	sim_config_pipe(&cfg, &pc);
+	CHECK_EQ(pc.quad_fifo, 7);
+	CHECK_EQ(pc.l2_hit_latency, 77);
+	CHECK_EQ(pc.max_cycles, 3000000);
+	CHECK_EQ(pc.n_tmus, 2);
+	/* the library names its field; the configuration model names the key */
+	pc.warp_pixels = 6;
+	CHECK(tmu_pipe_config_check(&pc, err, sizeof(err)) < 0);
+	CHECK(strncmp(err, "warp_pixels: ", 13) == 0);
+	CHECK(sim_config_set(&cfg, "timing.mode", "timed", "test", err, sizeof(err)) == 0);
+	CHECK(sim_config_set(&cfg, "timing.warp_pixels", "6", "test", err, sizeof(err)) == 0);
+	CHECK(sim_config_check(&cfg, err, sizeof(err)) < 0);
+	CHECK(strncmp(err, "timing.warp_pixels: not a multiple of 4", 39) == 0);
+	char v[64];
+	for (size_t i = 0; i < sim_config_key_count(); i++)
+		if (!strcmp(sim_config_key_name(i), "timing.max_mcycles")) {
+			sim_config_key_format(&cfg, i, v, sizeof(v));
+			CHECK(!strcmp(v, "3"));
+		}
 }

@@ -55,7 +55,7 @@ struct tmu_pipe_config tmu_pipe_config_default(void)
 		.miss_path = TMU_MISS_PREFETCH, .quad_fifo = 4, .op_fifo = 16,
 		.fragment_fifo = 128, .request_fifo = 8, .reorder_buffer = 128,
 		.misses_per_clock = 1, .filter_fifo = 16, .warp_pixels = 32,
-		.warps_in_flight = 16, .l2_latency = 120, .l2_banks = 8, .core_ghz = 1.0,
+		.warps_in_flight = 16, .l2_hit_latency = 120, .l2_banks = 8, .core_ghz = 1.0,
 		.perfect_memory = false, .max_cycles = 0,
 	};
 	return c;
@@ -64,20 +64,20 @@ struct tmu_pipe_config tmu_pipe_config_default(void)
 int tmu_pipe_config_check(const struct tmu_pipe_config *c, char *err, size_t errlen)
 {
 	struct { const char *name; uint32_t v, lo, hi; } r[] = {
-		{ "memory.n_tmus", c->n_tmus, 1, MEM_HIER_MAX_TMUS },
-		{ "timing.quads_per_clock", c->quads_per_clock, 1, 16 },
-		{ "timing.tags_per_clock", c->tags_per_clock, 1, 64 },
-		{ "timing.l1_hit_latency", c->l1_hit_latency, 1, 1000 },
-		{ "timing.filter_latency", c->filter_latency, 0, 1000 },
-		{ "timing.quad_fifo", c->quad_fifo, 1, 4096 },
-		{ "timing.op_fifo", c->op_fifo, 4, 65536 },
-		{ "timing.fragment_fifo", c->fragment_fifo, 1, 65536 },
-		{ "timing.request_fifo", c->request_fifo, 4, 65536 },
-		{ "timing.reorder_buffer", c->reorder_buffer, 4, 65536 },
-		{ "timing.misses_per_clock", c->misses_per_clock, 1, 64 },
-		{ "timing.filter_fifo", c->filter_fifo, 1, 65536 },
-		{ "timing.warps_in_flight", c->warps_in_flight, 1, 4096 },
-		{ "timing.l2_hit_latency", c->l2_latency, 0, 100000 },
+		{ "n_tmus", c->n_tmus, 1, MEM_HIER_MAX_TMUS },
+		{ "quads_per_clock", c->quads_per_clock, 1, 16 },
+		{ "tags_per_clock", c->tags_per_clock, 1, 64 },
+		{ "l1_hit_latency", c->l1_hit_latency, 1, 1000 },
+		{ "filter_latency", c->filter_latency, 0, 1000 },
+		{ "quad_fifo", c->quad_fifo, 1, 4096 },
+		{ "op_fifo", c->op_fifo, 4, 65536 },
+		{ "fragment_fifo", c->fragment_fifo, 1, 65536 },
+		{ "request_fifo", c->request_fifo, 4, 65536 },
+		{ "reorder_buffer", c->reorder_buffer, 4, 65536 },
+		{ "misses_per_clock", c->misses_per_clock, 1, 64 },
+		{ "filter_fifo", c->filter_fifo, 1, 65536 },
+		{ "warps_in_flight", c->warps_in_flight, 1, 4096 },
+		{ "l2_hit_latency", c->l2_hit_latency, 0, 100000 },
 	};
 	for (size_t i = 0; i < sizeof(r) / sizeof(r[0]); i++) {
 		if (r[i].v < r[i].lo || r[i].v > r[i].hi) {
@@ -88,20 +88,20 @@ int tmu_pipe_config_check(const struct tmu_pipe_config *c, char *err, size_t err
 	}
 	uint32_t b = c->bilinear_ops_per_clock;
 	if (b != 4 && b != 8 && b != 16) {
-		snprintf(err, errlen, "timing.bilinear_ops_per_clock: not 4, 8 or 16 (got %u; four lanes issue bilinear_ops_per_clock / 4 ops each)", b);
+		snprintf(err, errlen, "bilinear_ops_per_clock: not 4, 8 or 16 (got %u; four lanes issue bilinear_ops_per_clock / 4 ops each)", b);
 		return -1;
 	}
 	if (c->warp_pixels < 4 || c->warp_pixels > 4096 || c->warp_pixels % 4) {
-		snprintf(err, errlen, "timing.warp_pixels: not a multiple of 4 in 4..4096 (got %u)",
+		snprintf(err, errlen, "warp_pixels: not a multiple of 4 in 4..4096 (got %u)",
 			 c->warp_pixels);
 		return -1;
 	}
 	if ((unsigned)c->miss_path >= TMU_MISS_PATH_COUNT) {
-		snprintf(err, errlen, "timing.miss_path: unknown");
+		snprintf(err, errlen, "miss_path: unknown");
 		return -1;
 	}
 	if ((uint64_t)c->warps_in_flight * c->warp_pixels > (1u << 20)) {
-		snprintf(err, errlen, "timing.warps_in_flight: x warp_pixels over 2^20 pixels in flight (got %u x %u)",
+		snprintf(err, errlen, "warps_in_flight: x warp_pixels over 2^20 pixels in flight (got %u x %u)",
 			 c->warps_in_flight, c->warp_pixels);
 		return -1;
 	}
@@ -339,7 +339,7 @@ struct tmu_pipe *tmu_pipe_create(const struct tmu_pipe_config *cfg, const struct
 		if (io->port) {
 			p->port = io->port;
 		} else {
-			struct mem_timed_config mc = { cfg->l2_latency, cfg->l2_banks, cfg->core_ghz };
+			struct mem_timed_config mc = { cfg->l2_hit_latency, cfg->l2_banks, cfg->core_ghz };
 			p->mt = mem_timed_create(io->hier, &mc, err, errlen);
 			if (!p->mt) {
 				tmu_pipe_destroy(p);

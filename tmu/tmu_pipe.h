@@ -57,7 +57,7 @@ struct tmu_pipe_config {
 	uint32_t filter_fifo;          /* data -> filter, ops */
 	uint32_t warp_pixels;          /* pixels that retire together, multiple of 4 */
 	uint32_t warps_in_flight;      /* warps between setup and retire */
-	uint32_t l2_latency, l2_banks; /* the timed L2 */
+	uint32_t l2_hit_latency, l2_banks; /* the timed L2 */
 	double core_ghz;
 	bool perfect_memory;           /* every line arrives at the hit latency */
 	uint32_t fill_bytes;           /* decode on fill: ops carry block addresses (fill[]) and
@@ -67,6 +67,8 @@ struct tmu_pipe_config {
 };
 
 struct tmu_pipe_config tmu_pipe_config_default(void);
+/* Errors name the field ("quads_per_clock: out of range (...)"); a front end
+ * maps fields to its own key names (sim_config does, through its key table). */
 int tmu_pipe_config_check(const struct tmu_pipe_config *cfg, char *err, size_t errlen);
 
 /*
