@@ -8,7 +8,9 @@
 #include <string.h>
 
 const char *const mem_layout_kind_names[MEM_LAYOUT_KIND_COUNT] = {
-	"linear", "blocked", "6d", "morton", "ytile", "blocklinear",
+#define MEM_LAYOUT_NAME(id, name) name,
+	MEM_LAYOUT_KINDS(MEM_LAYOUT_NAME)
+#undef MEM_LAYOUT_NAME
 };
 
 const char *mem_layout_kind_name(enum mem_layout_kind k)
@@ -83,6 +85,167 @@ static inline uint64_t spread_bits(uint32_t v)
 	return x;
 }
 
+/*
+ * The layout table. Each row places a level (its geometry in the level
+ * record and its span in bytes, from the level's size in elements w x h and
+ * the element's bytes eb) and gives the byte offset of element (x, y) from the
+ * level's base. `separable` says the offset is a term in x plus a term in y
+ * (mem_layout_sep tabulates them); `elem_pow2_max`, when set, is the largest
+ * element the kind holds, a power of two.
+ */
+struct layout_row {
+	uint64_t (*place)(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			  uint64_t h, uint64_t eb);
+	uint64_t (*offset)(const struct mem_layout *l, const struct mem_layout_level *v,
+			   uint32_t x, uint32_t y);
+	bool separable;
+	uint32_t elem_pow2_max;
+};
+
+static uint64_t place_linear(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			     uint64_t h, uint64_t eb)
+{
+	uint64_t pitch = mem_ceil_div(w * eb, l->cfg.pitch_align) * l->cfg.pitch_align;
+	v->row_units = (uint32_t)pitch;
+	v->rows = (uint32_t)h;
+	return pitch * h;
+}
+
+static uint64_t offset_linear(const struct mem_layout *l, const struct mem_layout_level *v,
+			      uint32_t x, uint32_t y)
+{
+	return (uint64_t)y * v->row_units + x * (uint64_t)l->elem_bytes;
+}
+
+/* blocked and xorblock */
+static uint64_t place_blocked(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			      uint64_t h, uint64_t eb)
+{
+	const struct mem_layout_config *c = &l->cfg;
+	v->row_units = (uint32_t)mem_ceil_div(w, c->block_w);
+	v->rows = (uint32_t)mem_ceil_div(h, c->block_h);
+	return (uint64_t)v->row_units * v->rows * c->block_w * c->block_h * eb;
+}
+
+static uint64_t offset_blocked(const struct mem_layout *l, const struct mem_layout_level *v,
+			       uint32_t x, uint32_t y)
+{
+	uint32_t bw = l->bw_shift, bh = l->bh_shift;
+	uint64_t blk = (uint64_t)(y >> bh) * v->row_units + (x >> bw);
+	uint64_t in = ((uint64_t)(y & ((1u << bh) - 1)) << bw) + (x & ((1u << bw) - 1));
+	return ((blk << (bw + bh)) + in) * l->elem_bytes;
+}
+
+static uint64_t place_6d(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			 uint64_t h, uint64_t eb)
+{
+	const struct mem_layout_config *c = &l->cfg;
+	uint64_t bpr = mem_ceil_div(w, c->block_w), brows = mem_ceil_div(h, c->block_h);
+	v->row_units = (uint32_t)mem_ceil_div(bpr, c->super_w);
+	v->rows = (uint32_t)mem_ceil_div(brows, c->super_h);
+	return (uint64_t)v->row_units * v->rows * c->super_w * c->super_h * c->block_w *
+	       c->block_h * eb;
+}
+
+static uint64_t offset_6d(const struct mem_layout *l, const struct mem_layout_level *v,
+			  uint32_t x, uint32_t y)
+{
+	uint32_t bw = l->bw_shift, bh = l->bh_shift, sw = l->sw_shift, sh = l->sh_shift;
+	uint32_t bx = x >> bw, by = y >> bh;
+	uint64_t sup = (uint64_t)(by >> sh) * v->row_units + (bx >> sw);
+	uint64_t blk = (sup << (sw + sh)) + ((uint64_t)(by & ((1u << sh) - 1)) << sw) +
+		       (bx & ((1u << sw) - 1));
+	uint64_t in = ((uint64_t)(y & ((1u << bh) - 1)) << bw) + (x & ((1u << bw) - 1));
+	return ((blk << (bw + bh)) + in) * l->elem_bytes;
+}
+
+static uint64_t place_morton(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			     uint64_t h, uint64_t eb)
+{
+	(void)l;
+	uint64_t pw = mem_next_pow2(w), ph = mem_next_pow2(h);
+	v->shift = mem_log2(pw < ph ? pw : ph);
+	v->x_major = pw > ph;
+	return pw * ph * eb;
+}
+
+static uint64_t offset_morton(const struct mem_layout *l, const struct mem_layout_level *v,
+			      uint32_t x, uint32_t y)
+{
+	uint32_t m = v->shift, mask = (1u << m) - 1;
+	uint64_t idx = spread_bits(x & mask) | (spread_bits(y & mask) << 1);
+	uint64_t hi = v->x_major ? x >> m : y >> m;
+	return ((hi << (2 * m)) | idx) * l->elem_bytes;
+}
+
+static uint64_t place_ytile(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			    uint64_t h, uint64_t eb)
+{
+	(void)l;
+	v->row_units = (uint32_t)mem_ceil_div(w * eb, 128);
+	v->rows = (uint32_t)mem_ceil_div(h, 32);
+	return (uint64_t)v->row_units * v->rows * 4096;
+}
+
+static uint64_t offset_ytile(const struct mem_layout *l, const struct mem_layout_level *v,
+			     uint32_t x, uint32_t y)
+{
+	uint64_t xb = (uint64_t)x * l->elem_bytes;
+	uint64_t tile = (uint64_t)(y >> 5) * v->row_units + (xb >> 7);
+	uint64_t in = ((xb & 127) >> 4) * 512 + (uint64_t)(y & 31) * 16 + (xb & 15);
+	return tile * 4096 + in;
+}
+
+static uint64_t place_blocklinear(const struct mem_layout *l, struct mem_layout_level *v,
+				  uint64_t w, uint64_t h, uint64_t eb)
+{
+	uint32_t gs = mem_log2(l->cfg.gob_blocks);
+	uint32_t need = mem_log2(mem_next_pow2(mem_ceil_div(h, 8)));
+	v->shift = gs < need ? gs : need;
+	v->row_units = (uint32_t)mem_ceil_div(w * eb, 64);
+	v->rows = (uint32_t)mem_ceil_div(h, 8u << v->shift);
+	return (uint64_t)v->row_units * v->rows * (512u << v->shift);
+}
+
+static uint64_t offset_blocklinear(const struct mem_layout *l, const struct mem_layout_level *v,
+				   uint32_t x, uint32_t y)
+{
+	uint64_t xb = (uint64_t)x * l->elem_bytes;
+	uint32_t gs = v->shift;
+	uint64_t blk = (uint64_t)(y >> (3 + gs)) * v->row_units + (xb >> 6);
+	uint64_t gob = (blk << gs) + ((y >> 3) & ((1u << gs) - 1));
+	uint64_t in = ((xb & 63) >> 5) << 8 | (uint64_t)((y & 7) >> 1) << 6 |
+		      ((xb & 31) >> 4) << 5 | (uint64_t)(y & 1) << 4 | (xb & 15);
+	return gob * 512 + in;
+}
+
+/* blocked placement; inside a block, column i of row j is stored at column
+ * i XOR ((2 j) mod block_w) of that row */
+static uint64_t offset_xorblock(const struct mem_layout *l, const struct mem_layout_level *v,
+				uint32_t x, uint32_t y)
+{
+	uint32_t bw = l->bw_shift, bh = l->bh_shift, wmask = (1u << bw) - 1;
+	uint64_t blk = (uint64_t)(y >> bh) * v->row_units + (x >> bw);
+	uint32_t j = y & ((1u << bh) - 1), i = (x & wmask) ^ ((j << 1) & wmask);
+	uint64_t in = ((uint64_t)j << bw) + i;
+	return ((blk << (bw + bh)) + in) * l->elem_bytes;
+}
+
+static const struct layout_row layout_rows[MEM_LAYOUT_KIND_COUNT] = {
+	[MEM_LAYOUT_LINEAR]      = { place_linear, offset_linear, true, 0 },
+	[MEM_LAYOUT_BLOCKED]     = { place_blocked, offset_blocked, true, 0 },
+	[MEM_LAYOUT_6D]          = { place_6d, offset_6d, true, 0 },
+	[MEM_LAYOUT_MORTON]      = { place_morton, offset_morton, true, 0 },
+	[MEM_LAYOUT_YTILE]       = { place_ytile, offset_ytile, true, 16 },
+	[MEM_LAYOUT_BLOCKLINEAR] = { place_blocklinear, offset_blocklinear, true, 16 },
+	[MEM_LAYOUT_XORBLOCK]    = { place_blocked, offset_xorblock, false, 0 },
+};
+
+bool mem_layout_kind_separable(enum mem_layout_kind k)
+{
+	return (unsigned)k < MEM_LAYOUT_KIND_COUNT && layout_rows[k].separable;
+}
+
 int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 		    unsigned levels, const uint32_t *widths, const uint32_t *heights,
 		    uint32_t elem_bytes, uint32_t elem_w, uint32_t elem_h,
@@ -102,8 +265,8 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 			 elem_w, elem_h, elem_bytes);
 		return -1;
 	}
-	if ((cfg->kind == MEM_LAYOUT_YTILE || cfg->kind == MEM_LAYOUT_BLOCKLINEAR) &&
-	    (!mem_is_pow2(elem_bytes) || elem_bytes > 16)) {
+	const struct layout_row *row = &layout_rows[cfg->kind];
+	if (row->elem_pow2_max && (!mem_is_pow2(elem_bytes) || elem_bytes > row->elem_pow2_max)) {
 		snprintf(err, errlen, "layout.kind: %s needs elements of 1, 2, 4, 8 or 16 bytes (got %u)",
 			 mem_layout_kind_name(cfg->kind), elem_bytes);
 		return -1;
@@ -127,54 +290,10 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 			return -1;
 		}
 		uint64_t w = mem_ceil_div(widths[k], elem_w), h = mem_ceil_div(heights[k], elem_h);
-		uint64_t eb = elem_bytes, span = 0;
+		uint64_t eb = elem_bytes;
 		v->width = (uint32_t)w;
 		v->height = (uint32_t)h;
-		switch (cfg->kind) {
-		case MEM_LAYOUT_LINEAR: {
-			uint64_t pitch = mem_ceil_div(w * eb, cfg->pitch_align) * cfg->pitch_align;
-			v->row_units = (uint32_t)pitch;
-			v->rows = (uint32_t)h;
-			span = pitch * h;
-			break;
-		}
-		case MEM_LAYOUT_BLOCKED:
-			v->row_units = (uint32_t)mem_ceil_div(w, cfg->block_w);
-			v->rows = (uint32_t)mem_ceil_div(h, cfg->block_h);
-			span = (uint64_t)v->row_units * v->rows * cfg->block_w * cfg->block_h * eb;
-			break;
-		case MEM_LAYOUT_6D: {
-			uint64_t bpr = mem_ceil_div(w, cfg->block_w), brows = mem_ceil_div(h, cfg->block_h);
-			v->row_units = (uint32_t)mem_ceil_div(bpr, cfg->super_w);
-			v->rows = (uint32_t)mem_ceil_div(brows, cfg->super_h);
-			span = (uint64_t)v->row_units * v->rows * cfg->super_w * cfg->super_h *
-			       cfg->block_w * cfg->block_h * eb;
-			break;
-		}
-		case MEM_LAYOUT_MORTON: {
-			uint64_t pw = mem_next_pow2(w), ph = mem_next_pow2(h);
-			v->shift = mem_log2(pw < ph ? pw : ph);
-			v->x_major = pw > ph;
-			span = pw * ph * eb;
-			break;
-		}
-		case MEM_LAYOUT_YTILE:
-			v->row_units = (uint32_t)mem_ceil_div(w * eb, 128);
-			v->rows = (uint32_t)mem_ceil_div(h, 32);
-			span = (uint64_t)v->row_units * v->rows * 4096;
-			break;
-		case MEM_LAYOUT_BLOCKLINEAR: {
-			uint32_t gs = mem_log2(cfg->gob_blocks);
-			uint32_t need = mem_log2(mem_next_pow2(mem_ceil_div(h, 8)));
-			v->shift = gs < need ? gs : need;
-			v->row_units = (uint32_t)mem_ceil_div(w * eb, 64);
-			v->rows = (uint32_t)mem_ceil_div(h, 8u << v->shift);
-			span = (uint64_t)v->row_units * v->rows * (512u << v->shift);
-			break;
-		}
-		default:
-			break;
-		}
+		uint64_t span = row->place(l, v, w, h, eb);
 		at = mem_ceil_div(at, cfg->level_align) * cfg->level_align;
 		if (at > UINT64_MAX - span) {
 			snprintf(err, errlen, "layout: the texture does not fit a 64-bit address space from layout.base");
@@ -192,51 +311,8 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 uint64_t mem_layout_addr(const struct mem_layout *l, unsigned level, uint32_t x, uint32_t y)
 {
 	const struct mem_layout_level *v = &l->lvl[level];
-	uint64_t eb = l->elem_bytes;
-	x >>= l->elem_wshift;
-	y >>= l->elem_hshift;
-	switch (l->cfg.kind) {
-	case MEM_LAYOUT_LINEAR:
-		return v->base + (uint64_t)y * v->row_units + x * eb;
-	case MEM_LAYOUT_BLOCKED: {
-		uint32_t bw = l->bw_shift, bh = l->bh_shift;
-		uint64_t blk = (uint64_t)(y >> bh) * v->row_units + (x >> bw);
-		uint64_t in = ((uint64_t)(y & ((1u << bh) - 1)) << bw) + (x & ((1u << bw) - 1));
-		return v->base + ((blk << (bw + bh)) + in) * eb;
-	}
-	case MEM_LAYOUT_6D: {
-		uint32_t bw = l->bw_shift, bh = l->bh_shift, sw = l->sw_shift, sh = l->sh_shift;
-		uint32_t bx = x >> bw, by = y >> bh;
-		uint64_t sup = (uint64_t)(by >> sh) * v->row_units + (bx >> sw);
-		uint64_t blk = (sup << (sw + sh)) + ((uint64_t)(by & ((1u << sh) - 1)) << sw) +
-			       (bx & ((1u << sw) - 1));
-		uint64_t in = ((uint64_t)(y & ((1u << bh) - 1)) << bw) + (x & ((1u << bw) - 1));
-		return v->base + ((blk << (bw + bh)) + in) * eb;
-	}
-	case MEM_LAYOUT_MORTON: {
-		uint32_t m = v->shift, mask = (1u << m) - 1;
-		uint64_t idx = spread_bits(x & mask) | (spread_bits(y & mask) << 1);
-		uint64_t hi = v->x_major ? x >> m : y >> m;
-		return v->base + ((hi << (2 * m)) | idx) * eb;
-	}
-	case MEM_LAYOUT_YTILE: {
-		uint64_t xb = (uint64_t)x * eb;
-		uint64_t tile = (uint64_t)(y >> 5) * v->row_units + (xb >> 7);
-		uint64_t in = ((xb & 127) >> 4) * 512 + (uint64_t)(y & 31) * 16 + (xb & 15);
-		return v->base + tile * 4096 + in;
-	}
-	case MEM_LAYOUT_BLOCKLINEAR: {
-		uint64_t xb = (uint64_t)x * eb;
-		uint32_t gs = v->shift;
-		uint64_t blk = (uint64_t)(y >> (3 + gs)) * v->row_units + (xb >> 6);
-		uint64_t gob = (blk << gs) + ((y >> 3) & ((1u << gs) - 1));
-		uint64_t in = ((xb & 63) >> 5) << 8 | (uint64_t)((y & 7) >> 1) << 6 |
-			      ((xb & 31) >> 4) << 5 | (uint64_t)(y & 1) << 4 | (xb & 15);
-		return v->base + gob * 512 + in;
-	}
-	default:
-		return 0;
-	}
+	return v->base + layout_rows[l->cfg.kind].offset(l, v, x >> l->elem_wshift,
+							 y >> l->elem_hshift);
 }
 
 double mem_layout_padding(const struct mem_layout *l)
@@ -250,18 +326,22 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 			size_t errlen)
 {
 	memset(t, 0, sizeof(*t));
+	t->layout = *l;
+	t->levels = l->levels;
+	t->separable = mem_layout_kind_separable(l->cfg.kind);
 	size_t total = 0;
 	for (unsigned k = 0; k < l->levels; k++) {
 		t->width[k] = l->lvl[k].width << l->elem_wshift;
 		t->height[k] = l->lvl[k].height << l->elem_hshift;
 		total += (size_t)t->width[k] + t->height[k];
 	}
+	if (!t->separable)
+		return 0;
 	t->store = malloc(total * sizeof(*t->store));
 	if (!t->store) {
 		snprintf(err, errlen, "layout: out of memory for the address tables (%zu entries)", total);
 		return -1;
 	}
-	t->levels = l->levels;
 	uint64_t *at = t->store;
 	for (unsigned k = 0; k < l->levels; k++) {
 		uint64_t origin = mem_layout_addr(l, k, 0, 0);

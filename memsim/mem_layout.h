@@ -21,6 +21,10 @@
  *                16 B x 2 rows swizzled inside), blocks of 1 x gob_blocks GOBs
  *                stacked vertically, block height shrunk for short levels
  *                as drivers do
+ *   xorblock     blocked, with each element's column inside its block XORed
+ *                with its row shifted left by one (mod block_w): a 2x2 quad
+ *                lands on four distinct words mod 4, as GPUs swizzle to
+ *                spread banks; not separable (docs/memory.md gives the formula)
  * Leaves out: 3D and array slices, bank/channel swizzles applied by real
  * memory controllers (the DRAM model maps addresses itself).
  * References: Hakura & Gupta, ISCA 1997; Intel PRM "Memory Views / Tiling";
@@ -29,18 +33,26 @@
 #ifndef MEM_LAYOUT_H
 #define MEM_LAYOUT_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
 #define MEM_LAYOUT_MAX_LEVELS 16
 
+/*
+ * The kinds, one row each: the enum value and the key name (layout.kind).
+ * Each kind's placement and address function are its row in mem_layout.c's
+ * table; a new layout is one line here plus its row there (docs/memory.md,
+ * "Layouts").
+ */
+#define MEM_LAYOUT_KINDS(X)                                                     \
+	X(LINEAR, "linear") X(BLOCKED, "blocked") X(6D, "6d") X(MORTON, "morton")  \
+	X(YTILE, "ytile") X(BLOCKLINEAR, "blocklinear") X(XORBLOCK, "xorblock")
+
 enum mem_layout_kind {
-	MEM_LAYOUT_LINEAR,
-	MEM_LAYOUT_BLOCKED,
-	MEM_LAYOUT_6D,
-	MEM_LAYOUT_MORTON,
-	MEM_LAYOUT_YTILE,
-	MEM_LAYOUT_BLOCKLINEAR,
+#define MEM_LAYOUT_ENUM(id, name) MEM_LAYOUT_##id,
+	MEM_LAYOUT_KINDS(MEM_LAYOUT_ENUM)
+#undef MEM_LAYOUT_ENUM
 	MEM_LAYOUT_KIND_COUNT
 };
 
@@ -103,19 +115,27 @@ uint64_t mem_layout_addr(const struct mem_layout *l, unsigned level, uint32_t x,
 /* Padding overhead: (end - base) / data_bytes - 1, a fraction >= 0. */
 double mem_layout_padding(const struct mem_layout *l);
 
+/* Whether a kind's address is separable (see mem_layout_sep). */
+bool mem_layout_kind_separable(enum mem_layout_kind k);
+
 /*
- * Every layout here is separable: the byte address of texel (x, y) of level k
- * is col[k][x] + row[k][y] (row includes the level's base), because each
- * layout's address is a sum of terms that each depend on x alone or on y
- * alone. The tables hold the two parts in texel coordinates, so a hot loop's
- * address is two loads and an add. They are built from mem_layout_addr, and
- * tests/test_memsim.c checks the sum against it at every texel of every kind.
+ * The hot path's addresses. For a separable kind the byte address of texel
+ * (x, y) of level k is col[k][x] + row[k][y] (row includes the level's base),
+ * because the layout's address is a sum of terms that each depend on x alone
+ * or on y alone. The tables hold the two parts in texel coordinates, so a hot
+ * loop's address is two loads and an add. They are built from
+ * mem_layout_addr, and tests/test_memsim.c checks the sum against it at every
+ * texel of every separable kind. A kind that is not separable (xorblock) has
+ * no tables (col and row are NULL, separable is false): mem_layout_sep_addr
+ * calls the general address function on the copy of the layout kept here.
  */
 struct mem_layout_sep {
 	unsigned levels;
+	bool separable;
 	uint32_t width[MEM_LAYOUT_MAX_LEVELS], height[MEM_LAYOUT_MAX_LEVELS]; /* texels */
 	const uint64_t *col[MEM_LAYOUT_MAX_LEVELS], *row[MEM_LAYOUT_MAX_LEVELS];
 	uint64_t *store;
+	struct mem_layout layout; /* the general path */
 };
 
 /* Tabulates layout l; returns 0, or -1 (out of memory) with a reason. */
@@ -126,6 +146,8 @@ void mem_layout_sep_free(struct mem_layout_sep *t);
 static inline uint64_t mem_layout_sep_addr(const struct mem_layout_sep *t, unsigned level,
 					   uint32_t x, uint32_t y)
 {
+	if (__builtin_expect(!t->separable, 0))
+		return mem_layout_addr(&t->layout, level, x, y);
 	return t->col[level][x] + t->row[level][y];
 }
 

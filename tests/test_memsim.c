@@ -121,6 +121,9 @@ TEST(layout_tables_equal_the_address_function)
 						   sizeof(msg)) == 0) ||
 			    !CHECK(mem_layout_sep_init(&t, &l, msg, sizeof(msg)) == 0))
 				continue;
+			/* a kind without tables answers through the general function */
+			CHECK(t.separable == mem_layout_kind_separable(c.kind));
+			CHECK(t.separable == (t.col[0] != NULL && t.row[0] != NULL));
 			uint64_t bad = 0;
 			for (unsigned k = 0; k < 3; k++) {
 				CHECK(t.width[k] >= w[k] && t.height[k] >= h[k]);
@@ -205,6 +208,60 @@ TEST(layout_known_addresses_and_padding)
 	c = mem_layout_config_default();
 	c.kind = MEM_LAYOUT_YTILE;
 	CHECK(mem_layout_init(&l, &c, 1, w, h, 3, 1, 1, msg, sizeof(msg)) < 0);
+}
+
+TEST(layout_xorblock_swizzle_addresses_and_not_separable)
+{
+	struct mem_layout_config c = mem_layout_config_default();
+	struct mem_layout l;
+	char msg[300];
+	uint32_t w[1] = { 16 }, h[1] = { 16 };
+	c.kind = MEM_LAYOUT_XORBLOCK;
+	CHECK(!mem_layout_kind_separable(MEM_LAYOUT_XORBLOCK));
+	CHECK(mem_layout_kind_separable(MEM_LAYOUT_BLOCKED));
+	CHECK(mem_layout_init(&l, &c, 1, w, h, 4, 1, 1, msg, sizeof(msg)) == 0);
+	/* 4x4 blocks of 4 B: column i of row j at i ^ (2j mod 4) */
+	CHECK_EQ(mem_layout_addr(&l, 0, 0, 0), 0);
+	CHECK_EQ(mem_layout_addr(&l, 0, 1, 0), 4);
+	CHECK_EQ(mem_layout_addr(&l, 0, 0, 1), 24);        /* row 1: column 0 stored at 2 */
+	CHECK_EQ(mem_layout_addr(&l, 0, 1, 1), 28);
+	CHECK_EQ(mem_layout_addr(&l, 0, 2, 1), 16);
+	CHECK_EQ(mem_layout_addr(&l, 0, 0, 2), 32);        /* row 2: no swap */
+	CHECK_EQ(mem_layout_addr(&l, 0, 0, 3), 56);
+	CHECK_EQ(mem_layout_addr(&l, 0, 4, 0), 64);        /* next block, as blocked */
+	CHECK_EQ(mem_layout_addr(&l, 0, 0, 4), 4 * 64);
+	CHECK_NEAR(mem_layout_padding(&l), 0.0, 0);
+	/* not separable: a sum col[x] + row[y] would give a(0,0) + a(2,1) == a(0,1) + a(2,0) */
+	CHECK(mem_layout_addr(&l, 0, 0, 0) + mem_layout_addr(&l, 0, 2, 1) !=
+	      mem_layout_addr(&l, 0, 0, 1) + mem_layout_addr(&l, 0, 2, 0));
+	/* every 2x2 quad inside a block reads four distinct words mod 4 (four
+	 * banks of 4 B, linear map); blocked repeats two */
+	unsigned xor_spread = 0, blocked_spread = 0;
+	for (int kind = 0; kind < 2; kind++) {
+		c.kind = kind ? MEM_LAYOUT_BLOCKED : MEM_LAYOUT_XORBLOCK;
+		CHECK(mem_layout_init(&l, &c, 1, w, h, 4, 1, 1, msg, sizeof(msg)) == 0);
+		for (uint32_t y = 0; y < 3; y++)
+			for (uint32_t x = 0; x < 3; x++) {
+				unsigned seen = 0;
+				for (unsigned q = 0; q < 4; q++)
+					seen |= 1u << ((mem_layout_addr(&l, 0, x + (q & 1), y + (q >> 1)) /
+							4) % 4);
+				if (seen == 15)
+					*(kind ? &blocked_spread : &xor_spread) += 1;
+			}
+	}
+	CHECK_EQ(xor_spread, 9);
+	CHECK_EQ(blocked_spread, 0);
+	/* the hot path's table falls back to the general function */
+	c.kind = MEM_LAYOUT_XORBLOCK;
+	uint32_t mw[2] = { 13, 6 }, mh[2] = { 9, 4 };
+	CHECK(mem_layout_init(&l, &c, 2, mw, mh, 4, 1, 1, msg, sizeof(msg)) == 0);
+	struct mem_layout_sep t;
+	CHECK(mem_layout_sep_init(&t, &l, msg, sizeof(msg)) == 0);
+	CHECK(!t.separable && t.col[0] == NULL && t.store == NULL);
+	CHECK_EQ(mem_layout_sep_addr(&t, 1, 5, 3), mem_layout_addr(&l, 1, 5, 3));
+	CHECK_EQ(mem_layout_sep_addr(&t, 0, 1, 1), l.lvl[0].base + 28);
+	mem_layout_sep_free(&t);
 }
 
 static struct mem_cache_config one_set(uint32_t ways, enum mem_repl repl)
@@ -622,6 +679,7 @@ TEST(hierarchy_conservation_after_runs)
 		{ "layout.kind=ytile", "l1.repl=plru", "dram.page_policy=close", NULL },
 		{ "layout.kind=blocklinear", "l1.repl=random", "dram.preset=fixed", NULL },
 		{ "layout.kind=6d", "l1.size_kb=0.5", "l1.ways=2", "l2.sector_bytes=0" },
+		{ "layout.kind=xorblock", "l1.bank_map=linear", "memory.n_tmus=2", NULL },
 	};
 	char msg[600];
 	for (size_t s = 0; s < sizeof(sets) / sizeof(sets[0]); s++) {
@@ -782,5 +840,45 @@ TEST(memory_keys_bad_geometry_is_a_clear_error)
 			cli_config_key_format(&cfg, k, buf, sizeof(buf));
 			CHECK(strcmp(buf, "full") == 0);
 		}
+	}
+}
+
+/* The swizzled layout through the whole model, functional and timed: the same
+ * lines as blocked (the swizzle stays inside a 64 B block = one L1 line), so
+ * the same L1 and DRAM counts, and fewer bank conflicts with the linear bank
+ * map, which is what the swizzle is for. */
+TEST(layout_xorblock_runs_through_the_model)
+{
+	const char *kinds[2] = { "layout.kind=blocked", "layout.kind=xorblock" };
+	const char *echo[2] = { "\nkind = blocked\n", "\nkind = xorblock\n" };
+	const char *modes[2] = { "functional", "timed" };
+	for (int m = 0; m < 2; m++) {
+		uint64_t conflicts[2] = { 0, 0 }, misses[2] = { 0, 0 }, bursts[2] = { 0, 0 };
+		for (int k = 0; k < 2; k++) {
+			char dir[1100], rep[1200];
+			snprintf(dir, sizeof(dir), "%s", test_tmpdir("xorblock_run"));
+			snprintf(rep, sizeof(rep), "%s/report.txt", dir);
+			int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width",
+					  "96", "--height", "64", "--mode", modes[m], "--out", dir, "--set",
+					  kinds[k], "--set", "l1.bank_map=linear", "--set",
+					  "quality.reference=false", NULL);
+			if (!CHECK_EQ(rc, 0))
+				fprintf(stderr, "  %s\n", err);
+			size_t len;
+			char *txt = test_read_file(rep, &len);
+			if (!CHECK(txt))
+				return;
+			CHECK(strstr(txt, echo[k]) != NULL);
+			conflicts[k] = report_value(txt, "[result.memory]", "bank_conflict_ops");
+			misses[k] = report_value(txt, "[result.l1]", "misses");
+			bursts[k] = report_value(txt, "[result.dram]", "bursts");
+			if (m == 1)
+				CHECK(report_value(txt, "[result.timing]", "cycles") != UINT64_MAX);
+			free(txt);
+		}
+		CHECK(conflicts[0] != UINT64_MAX && conflicts[0] > 0);
+		CHECK(conflicts[1] < conflicts[0]);
+		CHECK_EQ(misses[1], misses[0]);
+		CHECK_EQ(bursts[1], bursts[0]);
 	}
 }

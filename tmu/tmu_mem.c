@@ -65,7 +65,7 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 		const struct tmu_tap *t = &p->taps[op->first];
 		struct tmu_pipe_op *o = &(*buf)[i];
 		o->count = (uint8_t)op->count;
-		if (op->count == 4 && !fill) {
+		if (op->count == 4 && !fill && l->separable) {
 			/* a bilinear quad: (x0,y0) (x1,y0) (x0,y1) (x1,y1), two columns and two rows */
 			unsigned k = t[0].level;
 			uint64_t c0 = l->col[k][t[0].x], c1 = l->col[k][t[1].x];
