@@ -143,6 +143,15 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 			size_t errlen);
 void mem_layout_sep_free(struct mem_layout_sep *t);
 
+/* The tables' sum alone: only for a separable t (a loop that checked
+ * t->separable once, and wants no call in its body). */
+static inline uint64_t mem_layout_sep_table_addr(const struct mem_layout_sep *t, unsigned level,
+						 uint32_t x, uint32_t y)
+{
+	return t->col[level][x] + t->row[level][y];
+}
+
+/* Any layout: the tables' sum, or the address function when not separable. */
 static inline uint64_t mem_layout_sep_addr(const struct mem_layout_sep *t, unsigned level,
 					   uint32_t x, uint32_t y)
 {

@@ -60,12 +60,27 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 		*buf = n;
 		*cap = ncap;
 	}
+	if (!l->separable || (fill && !fill->separable)) {
+		/* no col + row tables (an XOR swizzle): every address from the layout */
+		for (uint32_t i = 0; i < p->n_ops; i++) {
+			const struct tmu_op *op = &p->ops[i];
+			const struct tmu_tap *t = &p->taps[op->first];
+			struct tmu_pipe_op *o = &(*buf)[i];
+			o->count = (uint8_t)op->count;
+			for (unsigned k = 0; k < op->count; k++) {
+				o->addr[k] = mem_layout_sep_addr(l, t[k].level, t[k].x, t[k].y);
+				if (fill)
+					o->fill[k] = mem_layout_sep_addr(fill, t[k].level, t[k].x, t[k].y);
+			}
+		}
+		return p->n_ops;
+	}
 	for (uint32_t i = 0; i < p->n_ops; i++) {
 		const struct tmu_op *op = &p->ops[i];
 		const struct tmu_tap *t = &p->taps[op->first];
 		struct tmu_pipe_op *o = &(*buf)[i];
 		o->count = (uint8_t)op->count;
-		if (op->count == 4 && !fill && l->separable) {
+		if (op->count == 4 && !fill) {
 			/* a bilinear quad: (x0,y0) (x1,y0) (x0,y1) (x1,y1), two columns and two rows */
 			unsigned k = t[0].level;
 			uint64_t c0 = l->col[k][t[0].x], c1 = l->col[k][t[1].x];
@@ -77,9 +92,9 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 			continue;
 		}
 		for (unsigned k = 0; k < op->count; k++) {
-			o->addr[k] = mem_layout_sep_addr(l, t[k].level, t[k].x, t[k].y);
+			o->addr[k] = mem_layout_sep_table_addr(l, t[k].level, t[k].x, t[k].y);
 			if (fill)
-				o->fill[k] = mem_layout_sep_addr(fill, t[k].level, t[k].x, t[k].y);
+				o->fill[k] = mem_layout_sep_table_addr(fill, t[k].level, t[k].x, t[k].y);
 		}
 	}
 	return p->n_ops;
