@@ -8,7 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *const mem_repl_names[MEM_REPL_COUNT] = { "lru", "fifo", "random", "plru" };
+const char *const mem_repl_names[MEM_REPL_COUNT] = {
+#define MEM_REPL_NAME(id, name) name,
+	MEM_REPL_POLICIES(MEM_REPL_NAME)
+#undef MEM_REPL_NAME
+};
 const char *const mem_bank_map_names[MEM_BANK_MAP_COUNT] = { "linear", "xor" };
 const char *const mem_set_hash_names[MEM_SET_HASH_COUNT] = { "mod", "xor" };
 
@@ -81,8 +85,9 @@ int mem_cache_config_check(const struct mem_cache_config *c, const char *p,
 			 p, (unsigned long long)(lines / c->ways));
 		return -1;
 	}
-	if (c->repl == MEM_REPL_PLRU && !mem_is_pow2(c->ways)) {
-		snprintf(err, errlen, "%s.ways: tree-PLRU needs a power of two (got %u)", p, c->ways);
+	if (mem_repl_policies[c->repl].pow2_ways && !mem_is_pow2(c->ways)) {
+		snprintf(err, errlen, "%s.ways: %s needs a power of two (got %u)", p,
+			 mem_repl_policies[c->repl].pow2_ways, c->ways);
 		return -1;
 	}
 	if (!mem_is_pow2(c->sector_bytes) || c->sector_bytes > c->line_bytes ||
@@ -119,8 +124,7 @@ void mem_cache_destroy(struct mem_cache *c)
 	free(c->head);
 	free(c->tail);
 	free(c->filled);
-	free(c->fifo);
-	free(c->plru);
+	free(c->rstate);
 	free(c->hkey);
 	free(c->hslot);
 	mem_set_free(&c->seen);
@@ -132,8 +136,7 @@ void mem_cache_reset(struct mem_cache *c)
 	memset(c->tag, 0, c->lines * sizeof(*c->tag));
 	memset(c->valid, 0, c->lines * sizeof(*c->valid));
 	memset(c->filled, 0, c->sets * sizeof(*c->filled));
-	memset(c->fifo, 0, c->sets * sizeof(*c->fifo));
-	memset(c->plru, 0, c->lines);
+	memset(c->rstate, 0, c->sets * c->rstride);
 	for (uint64_t s = 0; s < c->sets; s++)
 		c->head[s] = c->tail[s] = NONE;
 	if (c->hkey)
@@ -158,7 +161,10 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	c->lines = cfg->size_bytes / cfg->line_bytes;
 	c->sets = c->lines / cfg->ways;
 	c->sets_pow2 = mem_is_pow2(c->sets);
-	c->mru_fast = cfg->repl == MEM_REPL_LRU && !cfg->classify;
+	c->pol = &mem_repl_policies[cfg->repl];
+	c->lru = cfg->repl == MEM_REPL_LRU;
+	c->rstride = c->pol->set_bytes + (uint64_t)c->pol->way_bytes * cfg->ways;
+	c->mru_fast = c->lru && !cfg->classify;
 	c->mru_inline = c->mru_fast && c->sets_pow2 && cfg->set_hash == MEM_SET_MOD;
 	c->set_mask = c->sets - 1;
 	c->set_bits = mem_log2(c->sets);
@@ -172,13 +178,13 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	c->valid = calloc(c->lines, sizeof(*c->valid));
 	c->prev = calloc(c->lines, sizeof(*c->prev));
 	c->next = calloc(c->lines, sizeof(*c->next));
-	c->plru = calloc(c->lines, 1);
 	c->head = calloc(c->sets, sizeof(*c->head));
 	c->tail = calloc(c->sets, sizeof(*c->tail));
 	c->filled = calloc(c->sets, sizeof(*c->filled));
-	c->fifo = calloc(c->sets, sizeof(*c->fifo));
-	if (!c->tag || !c->valid || !c->prev || !c->next || !c->plru || !c->head ||
-	    !c->tail || !c->filled || !c->fifo)
+	uint64_t rbytes = c->sets * c->rstride;
+	c->rstate = calloc(rbytes ? rbytes : 1, 1);
+	if (!c->tag || !c->valid || !c->prev || !c->next || !c->head || !c->tail ||
+	    !c->filled || !c->rstate)
 		goto out_free;
 	if (c->ways > SCAN_WAYS_MAX) {
 		c->hbits = mem_log2(c->lines) + 1;
@@ -268,91 +274,6 @@ static inline uint64_t find_way(const struct mem_cache *c, uint64_t set, uint64_
 	return NONE;
 }
 
-static inline void lru_unlink(struct mem_cache *c, uint64_t set, uint32_t w)
-{
-	uint64_t base = set * c->ways;
-	uint32_t p = c->prev[base + w], n = c->next[base + w];
-	if (p != NONE)
-		c->next[base + p] = n;
-	else
-		c->head[set] = n;
-	if (n != NONE)
-		c->prev[base + n] = p;
-	else
-		c->tail[set] = p;
-}
-
-static inline void lru_push_head(struct mem_cache *c, uint64_t set, uint32_t w)
-{
-	uint64_t base = set * c->ways;
-	uint32_t h = c->head[set];
-	c->prev[base + w] = NONE;
-	c->next[base + w] = h;
-	if (h != NONE)
-		c->prev[base + h] = w;
-	else
-		c->tail[set] = w;
-	c->head[set] = w;
-}
-
-static void plru_touch(struct mem_cache *c, uint64_t set, uint32_t w)
-{
-	uint8_t *t = c->plru + set * c->ways;
-	uint32_t depth = mem_log2(c->ways), node = 1;
-	for (uint32_t d = 0; d < depth; d++) {
-		uint32_t bit = (w >> (depth - 1 - d)) & 1;
-		t[node] = (uint8_t)!bit;   /* the victim pointer turns away from w */
-		node = 2 * node + bit;
-	}
-}
-
-static uint32_t plru_victim(const struct mem_cache *c, uint64_t set)
-{
-	const uint8_t *t = c->plru + set * c->ways;
-	uint32_t depth = mem_log2(c->ways), node = 1, w = 0;
-	for (uint32_t d = 0; d < depth; d++) {
-		uint32_t b = t[node];
-		w = 2 * w + b;
-		node = 2 * node + b;
-	}
-	return w;
-}
-
-static inline void touch(struct mem_cache *c, uint64_t set, uint32_t w)
-{
-	if (c->cfg.repl == MEM_REPL_LRU) {
-		if (c->head[set] != w) {
-			lru_unlink(c, set, w);
-			lru_push_head(c, set, w);
-		}
-	} else if (c->cfg.repl == MEM_REPL_PLRU) {
-		plru_touch(c, set, w);
-	}
-}
-
-static uint32_t pick_victim(struct mem_cache *c, uint64_t set)
-{
-	switch (c->cfg.repl) {
-	case MEM_REPL_LRU:
-		return c->tail[set];
-	case MEM_REPL_FIFO: {
-		uint32_t w = c->fifo[set];
-		c->fifo[set] = w + 1 == c->ways ? 0 : w + 1;
-		return w;
-	}
-	case MEM_REPL_RANDOM: {
-		/* xorshift64* (Vigna 2016) */
-		c->rng ^= c->rng >> 12;
-		c->rng ^= c->rng << 25;
-		c->rng ^= c->rng >> 27;
-		return (uint32_t)(((c->rng * 0x2545f4914f6cdd1dull) >> 32) % c->ways);
-	}
-	case MEM_REPL_PLRU:
-	default:
-		return plru_victim(c, set);
-	}
-}
-
 static inline uint64_t set_of(const struct mem_cache *c, uint64_t lineno)
 {
 	if (c->cfg.set_hash == MEM_SET_XOR && c->set_bits) {
@@ -392,7 +313,10 @@ bool mem_cache_access(struct mem_cache *c, uint64_t addr, uint64_t sectors, uint
 	if (g != NONE) {
 		uint32_t w = (uint32_t)(g - set * c->ways);
 		uint64_t miss = sectors & ~c->valid[g];
-		touch(c, set, w);
+		if (c->lru)
+			mem_lru_hit(c, set, w);
+		else if (c->pol->hit)
+			c->pol->hit(c, set, w);
 		if (!miss) {
 			c->st.hits++;
 			*fetch = 0;
@@ -421,25 +345,26 @@ bool mem_cache_access(struct mem_cache *c, uint64_t addr, uint64_t sectors, uint
 	uint32_t w;
 	if (c->filled[set] < c->ways) {
 		w = c->filled[set]++;
-		if (c->cfg.repl == MEM_REPL_LRU)
-			lru_push_head(c, set, w);
 	} else {
-		w = pick_victim(c, set);
+		if (c->lru) {
+			w = c->tail[set];
+			mem_lru_unlink(c, set, w);
+		} else {
+			w = c->pol->victim(c, set);
+		}
 		c->st.evictions++;
 		if (c->hkey)
 			hash_delete(c, c->tag[set * c->ways + w]);
-		if (c->cfg.repl == MEM_REPL_LRU) {
-			lru_unlink(c, set, w);
-			lru_push_head(c, set, w);
-		}
 	}
+	if (c->lru)
+		mem_lru_push_head(c, set, w);
+	else if (c->pol->fill)
+		c->pol->fill(c, set, w);
 	g = set * c->ways + w;
 	c->tag[g] = key;
 	c->valid[g] = sectors;
 	if (c->hkey)
 		hash_insert(c, key, g);
-	if (c->cfg.repl == MEM_REPL_PLRU)
-		plru_touch(c, set, w);
 	uint64_t n = (uint64_t)__builtin_popcountll(sectors);
 	c->st.sectors_in += n;
 	c->st.bytes_in += n << c->sector_shift;

@@ -28,11 +28,18 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/*
+ * Replacement policies, one row each: the enum value and the key name
+ * (l1.repl, l2.repl). The policy itself (per-set state, on-hit, victim
+ * choice, on-fill) is its row in memsim/mem_repl.c; a new policy is one line
+ * here plus its row there (docs/memory.md, "Caches").
+ */
+#define MEM_REPL_POLICIES(X) X(LRU, "lru") X(FIFO, "fifo") X(RANDOM, "random") X(PLRU, "plru")
+
 enum mem_repl {
-	MEM_REPL_LRU,
-	MEM_REPL_FIFO,
-	MEM_REPL_RANDOM,
-	MEM_REPL_PLRU,
+#define MEM_REPL_ENUM(id, name) MEM_REPL_##id,
+	MEM_REPL_POLICIES(MEM_REPL_ENUM)
+#undef MEM_REPL_ENUM
 	MEM_REPL_COUNT
 };
 

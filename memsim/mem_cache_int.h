@@ -29,11 +29,13 @@ struct mem_cache {
 	uint64_t all_sectors;     /* mask of every sector of a line */
 	uint64_t *tag;            /* per way: line number + 1, 0 = invalid */
 	uint64_t *valid;          /* per way: present sectors */
+	bool lru;                 /* the LRU policy: its list is handled inline */
+	const struct mem_repl_policy *pol; /* the policy's row */
 	uint32_t *prev, *next;    /* per way: LRU list (MRU at head) */
 	uint32_t *head, *tail;    /* per set */
 	uint32_t *filled;         /* per set: ways ever filled (invalid ways first) */
-	uint32_t *fifo;           /* per set: next FIFO victim */
-	uint8_t *plru;            /* per set: ways tree nodes (index 1..ways-1) */
+	uint8_t *rstate;          /* per set: the policy's state, rstride bytes, zeroed by reset */
+	uint64_t rstride;
 	uint64_t *hkey;           /* hash index: line number + 1, 0 = empty */
 	uint64_t *hslot;          /* hash index: global way index */
 	uint64_t hmask;
@@ -43,6 +45,73 @@ struct mem_cache {
 	struct mem_set seen;      /* classify: line numbers ever accessed */
 	struct mem_cache_stats st;
 };
+
+/*
+ * A replacement policy: one row of mem_repl_policies (memsim/mem_repl.c),
+ * indexed by enum mem_repl. Its per-set state is set_bytes + way_bytes * ways
+ * bytes at mem_repl_state(c, set), zero after a reset. The cache calls
+ *   hit(c, set, w)     on every access that finds the line in way w (a sector
+ *                      miss included), may be NULL;
+ *   victim(c, set)     when the set is full and a line is missing: the way to
+ *                      replace (it may update the state, e.g. FIFO's pointer);
+ *   fill(c, set, w)    after a missing line is placed in way w (an invalid
+ *                      way, or the victim), may be NULL.
+ * Invalid ways are filled first, in order, without asking the policy.
+ * pow2_ways names the policy in the error when it needs a power-of-two
+ * associativity (NULL when any associativity works). LRU's list (prev, next,
+ * head, tail) is the cache's own, because the hierarchy's inline hit check
+ * reads it; its row uses the same helpers as the cache's direct path.
+ */
+struct mem_repl_policy {
+	uint32_t set_bytes, way_bytes;
+	const char *pow2_ways;
+	void (*hit)(struct mem_cache *c, uint64_t set, uint32_t w);
+	uint32_t (*victim)(struct mem_cache *c, uint64_t set);
+	void (*fill)(struct mem_cache *c, uint64_t set, uint32_t w);
+};
+
+extern const struct mem_repl_policy mem_repl_policies[MEM_REPL_COUNT];
+
+static inline uint8_t *mem_repl_state(struct mem_cache *c, uint64_t set)
+{
+	return c->rstate + set * c->rstride;
+}
+
+static inline void mem_lru_unlink(struct mem_cache *c, uint64_t set, uint32_t w)
+{
+	uint64_t base = set * c->ways;
+	uint32_t p = c->prev[base + w], n = c->next[base + w];
+	if (p != NONE)
+		c->next[base + p] = n;
+	else
+		c->head[set] = n;
+	if (n != NONE)
+		c->prev[base + n] = p;
+	else
+		c->tail[set] = p;
+}
+
+static inline void mem_lru_push_head(struct mem_cache *c, uint64_t set, uint32_t w)
+{
+	uint64_t base = set * c->ways;
+	uint32_t h = c->head[set];
+	c->prev[base + w] = NONE;
+	c->next[base + w] = h;
+	if (h != NONE)
+		c->prev[base + h] = w;
+	else
+		c->tail[set] = w;
+	c->head[set] = w;
+}
+
+/* LRU hit: the way moves to the head unless it is there. */
+static inline void mem_lru_hit(struct mem_cache *c, uint64_t set, uint32_t w)
+{
+	if (c->head[set] != w) {
+		mem_lru_unlink(c, set, w);
+		mem_lru_push_head(c, set, w);
+	}
+}
 
 /*
  * A hit on the most recently used line of its set, counted as mem_cache_access

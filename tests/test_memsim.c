@@ -337,6 +337,52 @@ TEST(cache_replacement_policies_exact_on_crafted_streams)
 	CHECK(m[0] != m[2]);
 }
 
+/* The policy table: every row can choose a victim, names round-trip, and a
+ * policy's state is per set: a 2-set cache fed two interleaved streams (one
+ * per set) misses exactly as two one-set caches fed each stream alone. */
+TEST(cache_policy_rows_keep_their_state_per_set)
+{
+	char msg[300];
+	for (int r = 0; r < MEM_REPL_COUNT; r++) {
+		CHECK(mem_repl_names[r] != NULL);
+		CHECK_EQ(mem_repl_parse(mem_repl_name((enum mem_repl)r)), r);
+	}
+	CHECK_EQ(mem_repl_parse("nope"), (uint64_t)-1);
+	static const char *const streams[2] = { "ABCDAEABFAGBCDHEAB", "DCBAEDFDBAGHBBCAEF" };
+	for (int r = 0; r < MEM_REPL_COUNT; r++) {
+		struct mem_cache_config one = one_set(4, (enum mem_repl)r);
+		struct mem_cache_config two = one;
+		two.size_bytes *= 2;
+		struct mem_cache *c2 = mem_cache_create(&two, "l1", msg, sizeof(msg));
+		if (!CHECK(c2))
+			continue;
+		uint64_t alone = 0, f;
+		for (int s = 0; s < 2; s++) {
+			struct mem_cache *c1 = mem_cache_create(&one, "l1", msg, sizeof(msg));
+			if (!CHECK(c1))
+				continue;
+			/* the random policy's stream is shared by the sets: only the
+			 * first set's stream is compared for it */
+			if (r != MEM_REPL_RANDOM || s == 0)
+				alone += run_stream(c1, streams[s]);
+			mem_cache_destroy(c1);
+		}
+		uint64_t miss[2] = { 0, 0 };
+		for (size_t i = 0; streams[0][i]; i++)
+			for (int s = 0; s < 2; s++) {
+				if (r == MEM_REPL_RANDOM && s == 1)
+					continue;
+				/* line L of set s: line number 2 L + s */
+				uint64_t line = 2 * (uint64_t)(streams[s][i] - 'A') + (uint64_t)s;
+				miss[s] += !mem_cache_access(c2, line * 64, 0, &f);
+			}
+		if (!CHECK_EQ(miss[0] + miss[1], alone))
+			printf("    policy %s\n", mem_repl_name((enum mem_repl)r));
+		CHECK(mem_cache_stats(c2)->evictions > 0);
+		mem_cache_destroy(c2);
+	}
+}
+
 TEST(cache_fully_associative_lru_matches_stack_distance)
 {
 	/* 256 lines, fully associative (the hash-indexed path), against a
@@ -880,5 +926,21 @@ TEST(layout_xorblock_runs_through_the_model)
 		CHECK(conflicts[1] < conflicts[0]);
 		CHECK_EQ(misses[1], misses[0]);
 		CHECK_EQ(bursts[1], bursts[0]);
+		/* a compressed texture with an L1 of decoded texels: both address
+		 * streams (blocks and decoded fill) through the general path */
+		char dir[1100], rep[1200];
+		snprintf(dir, sizeof(dir), "%s", test_tmpdir("xorblock_run"));
+		snprintf(rep, sizeof(rep), "%s/report.txt", dir);
+		int rc = test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "96",
+				  "--height", "64", "--mode", modes[m], "--out", dir, "--set",
+				  "layout.kind=xorblock", "--set", "texture.format=bc1", "--set",
+				  "memory.l1_holds=decoded", "--set", "quality.reference=false", NULL);
+		if (!CHECK_EQ(rc, 0))
+			fprintf(stderr, "  %s\n", err);
+		size_t len;
+		char *txt = test_read_file(rep, &len);
+		CHECK(txt && report_value(txt, "[result.l1]", "misses") > 0 &&
+		      report_value(txt, "[result.dram]", "bursts") > 0);
+		free(txt);
 	}
 }
