@@ -61,35 +61,42 @@ int mem_dram_sched_parse(const char *s)
 }
 
 /*
- * Device table. tCK, BL, banks, CL, tRCD, tRP, tRAS and bytes per burst are
- * docs/memory.md's. tCCD, tRRD and tFAW: hbm2 from DRAMsim3's HBM2_8Gb_x128,
- * gddr5 from its GDDR5_8Gb_x32; gddr6 reuses the gddr5 values and lpddr4
- * uses tCCD = BL/2, tRRD = 10 ns, tFAW = 40 ns (choices, docs/decisions.md).
- * Row bytes: 2 KB pages, 1 KB for an HBM2 pseudo channel.
+ * Device table, one row per preset. tCK, BL, banks, CL, tRCD, tRP, tRAS and
+ * bytes per burst are docs/memory.md's. tCCD, tRRD and tFAW: hbm2 from
+ * DRAMsim3's HBM2_8Gb_x128, gddr5 from its GDDR5_8Gb_x32; gddr6 reuses the
+ * gddr5 values and lpddr4 uses tCCD = BL/2, tRRD = 10 ns, tFAW = 40 ns
+ * (choices, docs/decisions.md). Row bytes: 2 KB pages, 1 KB for an HBM2
+ * pseudo channel. memsim/devices/ holds the banked rows as device files.
  */
-struct preset_row {
-	double tck_ns;
-	uint32_t bl, groups, banks, cl, trcd, trp, tras, burst_bytes;
-	uint32_t tccd_s, tccd_l, trrd_s, trrd_l, tfaw, row_bytes, rows;
-};
+#define DEV(tck, bl_, groups, banks, cl_, trcd_, trp_, tras_, burst, tccds, tccdl, trrds,  \
+	    trrdl, tfaw_, rowb, rows_)                                                     \
+	{ .tck_ns = tck, .bl = bl_, .bank_groups = groups, .banks_per_group = banks,      \
+	  .rows = rows_, .row_bytes = rowb, .burst_bytes = burst, .cl = cl_, .trcd = trcd_, \
+	  .trp = trp_, .tras = tras_, .tccd_s = tccds, .tccd_l = tccdl, .trrd_s = trrds,   \
+	  .trrd_l = trrdl, .tfaw = tfaw_ }
 
-static const struct preset_row presets[MEM_DRAM_PRESET_COUNT] = {
-	[MEM_DRAM_GDDR6]  = { 0.66, 16, 4, 4, 24, 24, 24, 54, 32, 2, 3, 10, 10, 40, 2048, 16384 },
-	[MEM_DRAM_GDDR5]  = { 0.667, 8, 4, 4, 24, 24, 24, 56, 32, 2, 3, 10, 10, 40, 2048, 16384 },
-	[MEM_DRAM_LPDDR4] = { 0.83, 16, 2, 4, 17, 15, 15, 32, 32, 8, 8, 12, 12, 48, 2048, 16384 },
-	[MEM_DRAM_HBM2]   = { 1.0, 4, 4, 4, 14, 14, 14, 34, 32, 1, 2, 4, 6, 30, 1024, 32768 },
+static const struct mem_dram_device presets[MEM_DRAM_PRESET_COUNT] = {
+	/*                   tCK    BL  BG  B  CL tRCD tRP tRAS burst CCD_S/L RRD_S/L FAW row B  rows */
+	[MEM_DRAM_GDDR6]  = DEV(0.66, 16, 4, 4, 24, 24, 24, 54, 32, 2, 3, 10, 10, 40, 2048, 16384),
+	[MEM_DRAM_GDDR5]  = DEV(0.667, 8, 4, 4, 24, 24, 24, 56, 32, 2, 3, 10, 10, 40, 2048, 16384),
+	[MEM_DRAM_LPDDR4] = DEV(0.83, 16, 2, 4, 17, 15, 15, 32, 32, 8, 8, 12, 12, 48, 2048, 16384),
+	[MEM_DRAM_HBM2]   = DEV(1.0, 4, 4, 4, 14, 14, 14, 34, 32, 1, 2, 4, 6, 30, 1024, 32768),
 	/* fixed and perfect: no banks are modelled; the geometry only maps
 	 * addresses for the export. */
-	[MEM_DRAM_FIXED]  = { 1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384 },
-	[MEM_DRAM_PERFECT] = { 1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384 },
+	[MEM_DRAM_FIXED]  = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384),
+	[MEM_DRAM_PERFECT] = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384),
 };
+#undef DEV
 
-void mem_dram_apply_preset(struct mem_dram_config *c, enum mem_dram_preset p)
+const struct mem_dram_device *mem_dram_preset_device(enum mem_dram_preset p)
 {
-	const struct preset_row *r = &presets[p];
-	c->preset = p;
-	c->bank_groups = r->groups;
-	c->banks_per_group = r->banks;
+	return (unsigned)p < MEM_DRAM_PRESET_COUNT ? &presets[p] : NULL;
+}
+
+void mem_dram_apply_device(struct mem_dram_config *c, const struct mem_dram_device *r)
+{
+	c->bank_groups = r->bank_groups;
+	c->banks_per_group = r->banks_per_group;
 	c->rows = r->rows;
 	c->row_bytes = r->row_bytes;
 	c->burst_bytes = r->burst_bytes;
@@ -99,6 +106,12 @@ void mem_dram_apply_preset(struct mem_dram_config *c, enum mem_dram_preset p)
 		.trrd_s = r->trrd_s, .trrd_l = r->trrd_l, .tfaw = r->tfaw,
 		.burst_cycles = r->bl / 2,
 	};
+}
+
+void mem_dram_apply_preset(struct mem_dram_config *c, enum mem_dram_preset p)
+{
+	c->preset = p;
+	mem_dram_apply_device(c, &presets[p]);
 	if (p == MEM_DRAM_PERFECT)
 		c->fixed_latency_ns = 0.0;
 }

@@ -52,6 +52,25 @@ struct mem_dram_timing {
 	uint32_t burst_cycles;    /* data-bus cycles per burst (BL / 2, DDR) */
 };
 
+/*
+ * A DRAM device: the fields a preset or a device file gives (the system
+ * fields, channels, interleave, policy, queue, are the config's own). The
+ * built-in presets are rows of one table of these (mem_dram_preset_device);
+ * mem_dram_device_load reads one from a device file (docs/memory.md, "Device
+ * files"; memsim/devices/ ships the banked presets as files).
+ */
+struct mem_dram_device {
+	double tck_ns;            /* DRAM command clock period */
+	uint32_t bl;              /* burst length in beats (data-bus cycles = BL / 2) */
+	uint32_t bank_groups;     /* per channel, power of two */
+	uint32_t banks_per_group; /* power of two */
+	uint32_t rows;            /* rows per bank, power of two */
+	uint32_t row_bytes;       /* page size per bank, power of two */
+	uint32_t burst_bytes;     /* bytes per burst, power of two */
+	uint32_t cl, trcd, trp, tras;
+	uint32_t tccd_s, tccd_l, trrd_s, trrd_l, tfaw;
+};
+
 struct mem_dram_config {
 	enum mem_dram_preset preset;
 	uint32_t channels;        /* power of two, 1..64 */
@@ -102,6 +121,25 @@ struct mem_dram_config mem_dram_config_default(void);
  * keeping the system fields (channels, interleave, policy, queue). */
 void mem_dram_apply_preset(struct mem_dram_config *cfg, enum mem_dram_preset p);
 int mem_dram_config_check(const struct mem_dram_config *cfg, char *err, size_t errlen);
+
+/* The device row of a preset (fixed and perfect: the geometry that maps
+ * addresses for the export, zero timings). */
+const struct mem_dram_device *mem_dram_preset_device(enum mem_dram_preset p);
+/* Replaces the device fields of cfg (banks, rows, row and burst bytes, the
+ * timing table) by dev's, keeping cfg->preset and the system fields. With a
+ * banked preset in cfg->preset (not fixed or perfect) the result models dev;
+ * mem_dram_apply_preset(cfg, p) is this with p's row, plus cfg->preset = p. */
+void mem_dram_apply_device(struct mem_dram_config *cfg, const struct mem_dram_device *dev);
+/*
+ * Reads a device file: `key = value` lines (docs/memory.md, "Device files").
+ * Returns 0, or -1 with "PATH:LINE: key: problem (got X, expected Y)" (no
+ * LINE for a problem of the whole file: unreadable, empty, a required key
+ * missing). *dev is written only on success.
+ */
+int mem_dram_device_load(const char *path, struct mem_dram_device *dev, char *err, size_t errlen);
+/* The same for a text in memory; `name` stands for PATH in messages. */
+int mem_dram_device_parse(const char *text, const char *name, struct mem_dram_device *dev,
+			  char *err, size_t errlen);
 
 struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, size_t errlen);
 void mem_dram_destroy(struct mem_dram *d);
