@@ -141,9 +141,10 @@ TEST(dram_device_files_equal_the_presets)
 	CHECK(mem_dram_device_load("memsim/devices/hbm2.ini", &dev, msg, sizeof(msg)) == 0);
 	mem_dram_apply_device(&b, &dev);
 	struct mem_dsched_stats ta, tb;
-	uint64_t suma, sumb, lasta, lastb;
-	CHECK(run_timed(&a, &ta, &suma, &lasta) && run_timed(&b, &tb, &sumb, &lastb));
-	CHECK(lasta != lastb);
+	uint64_t suma = 0, sumb = 0, lasta = 0, lastb = 0;
+	CHECK(run_timed(&a, &ta, &suma, &lasta));
+	CHECK(run_timed(&b, &tb, &sumb, &lastb));
+	CHECK(lasta != lastb && suma != sumb);
 }
 
 /* Parses a text; returns the message (static) or "" on success. */
