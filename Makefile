@@ -121,8 +121,11 @@ install: $(BIN) $(LIB_TMUSIM)
 # nothing else: its header, its library and its pkg-config file.
 EXAMPLE_PREFIX := $(abspath $(BUILD))/prefix
 EXAMPLES := $(patsubst examples/%.c,$(BUILD)/examples/%,$(wildcard examples/*.c))
-$(BUILD)/examples/%: examples/%.c $(LIB_TMUSIM) $(PUBLIC_H) $(BIN)
+# one installation for all examples (a stamp: never two copies at once)
+$(EXAMPLE_PREFIX)/installed.stamp: $(LIB_TMUSIM) $(PUBLIC_H) $(BIN)
 	@$(MAKE) -s install PREFIX=$(EXAMPLE_PREFIX) >/dev/null
+	@touch $@
+$(BUILD)/examples/%: examples/%.c $(EXAMPLE_PREFIX)/installed.stamp
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
 	$(Q)pc="env PKG_CONFIG_PATH=$(EXAMPLE_PREFIX)/lib/pkgconfig pkg-config"; \

@@ -19,7 +19,7 @@ struct key {
 	const char *name;
 	enum ktype type;
 	size_t off;
-	double lo, hi;              /* K_U32, K_DOUBLE: inclusive range */
+	double lo, hi;              /* K_U32, K_DOUBLE: inclusive range; K_STRING: lo < 0 = may be empty */
 	const char *const *names;   /* K_ENUM, K_ORDER */
 	int count;
 	size_t size;                /* K_STRING: buffer size */
@@ -185,6 +185,8 @@ static const struct key keys[] = {
 	  "request queue entries per channel (timed model)" },
 	{ "dram.fixed_latency_ns", K_DOUBLE, F(dram.fixed_latency_ns), 0, 1e6, NULL, 0, 0,
 	  "fixed preset: latency of every request, ns (timed model)" },
+	{ "dram.device_file", K_STRING, F(dram.device_file), -1, 0, NULL, 0, SIM_PATH_MAX,
+	  "a DRAM device file (key = value per device field; memsim/devices/*.ini, docs/memory.md) whose fields replace the preset's; empty = the preset's own" },
 #undef CACHE_KEYS
 	ENUMK("timing.mode", timing.mode, mode_names, SIM_MODE_COUNT,
 	      "functional (counters) or timed (the cycle-approximate pipeline; docs/timing.md)"),
@@ -319,6 +321,21 @@ int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,
 	if (h->l2_enabled && cache_from_keys(&cfg->l2, "l2", &h->l2, err, errlen) < 0)
 		return -1;
 	mem_dram_apply_preset(&h->dram, (enum mem_dram_preset)cfg->dram.preset);
+	if (cfg->dram.device_file[0]) {
+		if (cfg->dram.preset == MEM_DRAM_FIXED || cfg->dram.preset == MEM_DRAM_PERFECT) {
+			snprintf(err, errlen, "dram.device_file: the %s preset has no banks to describe "
+				 "(expected a banked preset: gddr6, gddr5, lpddr4, hbm2)",
+				 cfg->dram.preset == MEM_DRAM_FIXED ? "fixed" : "perfect");
+			return -1;
+		}
+		struct mem_dram_device dev;
+		char why[1200];
+		if (mem_dram_device_load(cfg->dram.device_file, &dev, why, sizeof(why)) < 0) {
+			snprintf(err, errlen, "dram.device_file: %s", why);
+			return -1;
+		}
+		mem_dram_apply_device(&h->dram, &dev);
+	}
 	h->dram.channels = cfg->dram.channels;
 	h->dram.page_policy = (enum mem_page_policy)cfg->dram.page_policy;
 	h->dram.bank_xor = cfg->dram.bank_xor;
@@ -540,12 +557,12 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 		break;
 	}
 	default: {
-		size_t len = strlen(value);
-		if (len > 0 && len < k->size) {
+		size_t len = strlen(value), min = k->lo < 0 ? 0 : 1;
+		if (len >= min && len < k->size) {
 			memcpy(field, value, len + 1);
 			return 0;
 		}
-		snprintf(expect, sizeof(expect), "1..%zu characters", k->size - 1);
+		snprintf(expect, sizeof(expect), "%zu..%zu characters", min, k->size - 1);
 		break;
 	}
 	}

@@ -104,6 +104,7 @@ struct sim_dram_config {
 	int sched;                  /* enum mem_dram_sched */
 	uint32_t queue_depth;
 	double fixed_latency_ns;
+	char device_file[SIM_PATH_MAX];   /* a device file replacing the preset's device fields; "" = none */
 };
 
 /* quality.*: the reference render. */

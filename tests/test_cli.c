@@ -309,3 +309,68 @@ TEST(cli_help_and_keys_documented)
 	}
 	CHECK(memcmp(&a, &b, sizeof(a)) == 0);
 }
+
+/* The [result.*] part of DIR/report.txt (NULL if missing); caller frees. */
+static char *results_of(const char *dir)
+{
+	char path[1200];
+	size_t n;
+	snprintf(path, sizeof(path), "%s/report.txt", dir);
+	char *t = test_read_file(path, &n);
+	char *r = t ? strstr(t, "\n[result.") : NULL;
+	char *copy = r ? strdup(r) : NULL;
+	free(t);
+	/* without [result.dram]'s preset line, which names the preset keyed */
+	char *p = copy ? strstr(copy, "\npreset = ") : NULL;
+	if (p) {
+		char *end = strchr(p + 1, '\n');
+		memmove(p, end ? end : p + strlen(p), strlen(end ? end : p + strlen(p)) + 1);
+	}
+	return copy;
+}
+
+TEST(dram_device_file_key_equals_its_preset)
+{
+	const char *tmp = test_tmpdir("cli_dram_dev");
+	static const char *const cases[][3] = {
+		/* preset run, file run's preset, device file */
+		{ "gddr6", "gddr6", "memsim/devices/gddr6.ini" },
+		{ "hbm2", "gddr6", "memsim/devices/hbm2.ini" },
+		{ "lpddr4", "hbm2", "memsim/devices/lpddr4.ini" },
+	};
+	for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
+		for (int timed = 0; timed < 2; timed++) {
+			char a[1100], b[1100], p1[64], p2[64], dev[1200];
+			snprintf(a, sizeof(a), "%s/a", tmp);
+			snprintf(b, sizeof(b), "%s/b", tmp);
+			snprintf(p1, sizeof(p1), "dram.preset=%s", cases[c][0]);
+			snprintf(p2, sizeof(p2), "dram.preset=%s", cases[c][1]);
+			snprintf(dev, sizeof(dev), "dram.device_file=%s", cases[c][2]);
+			const char *mode = timed ? "timing.mode=timed" : "timing.mode=functional";
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width",
+					  "48", "--height", "32", "--set", p1, "--set", mode, "--out", a,
+					  (char *)NULL), 0);
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width",
+					  "48", "--height", "32", "--set", p2, "--set", dev, "--set", mode,
+					  "--out", b, (char *)NULL), 0);
+			char *ra = results_of(a), *rb = results_of(b);
+			CHECK(ra && rb && strcmp(ra, rb) == 0);
+			free(ra);
+			free(rb);
+		}
+	}
+	/* a bad file and an unbanked preset: errors naming the key */
+	char bad[1100];
+	snprintf(bad, sizeof(bad), "%s/bad.ini", tmp);
+	CHECK(test_write_file(bad, "tCK_ns = fast\n", 14));
+	char set[1200];
+	snprintf(set, sizeof(set), "dram.device_file=%s", bad);
+	CHECK(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--set", set, "--out",
+		       tmp, (char *)NULL) != 0);
+	CHECK_CONTAINS(err, "dram.device_file: ");
+	CHECK_CONTAINS(err, "bad.ini:1: ");
+	CHECK(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--set",
+		       "dram.preset=fixed", "--set", "dram.device_file=memsim/devices/gddr6.ini",
+		       "--out", tmp, (char *)NULL) != 0);
+	CHECK_CONTAINS(err, "dram.device_file: the fixed preset has no banks");
+}
