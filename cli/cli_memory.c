@@ -150,9 +150,9 @@ uint64_t cli_mem_texture_bytes(const struct sim_config *cfg)
 /* Tag and replacement state of one cache (mem_cache.c): per line the tag,
  * the sector mask, the LRU links and the PLRU byte; per set four words; a
  * hash index of 2-4 slots a line above 16 ways; classify's shadow cache. */
-static uint64_t cache_bytes(const struct sim_cache_config *c)
+static uint64_t cache_bytes(const struct mem_cache_config *c)
 {
-	uint64_t size = (uint64_t)(c->size_kb * 1024.0);
+	uint64_t size = c->size_bytes;
 	if (!c->line_bytes || !size)
 		return 0;
 	uint64_t lines = size / c->line_bytes;
@@ -169,12 +169,12 @@ uint64_t cli_mem_sim_bytes(const struct sim_config *cfg, bool memory_model)
 	uint64_t b = SIM_BYTES;
 	if (!memory_model || !cfg->memory.enabled)
 		return b;
-	b += cfg->memory.n_tmus * cache_bytes(&cfg->l1) + cache_bytes(&cfg->l2);
+	b += cfg->memory.n_tmus * cache_bytes(&cfg->mem.l1) + cache_bytes(&cfg->mem.l2);
 	/* the set of L1 sectors ever filled: at most every sector of the
 	 * laid-out texture (layout padding at most doubles it), 8 bytes a
 	 * slot, at most 4 slots an entry and 6 while it grows */
 	uint64_t file, texels = texture_texels(cfg, &file);
-	uint32_t sector = cfg->l1.sector_bytes ? cfg->l1.sector_bytes : cfg->l1.line_bytes;
+	uint32_t sector = cfg->mem.l1.sector_bytes ? cfg->mem.l1.sector_bytes : cfg->mem.l1.line_bytes;
 	if (sector)
 		b += 2 * chain_bytes(cfg, texels) / sector * 48;
 	b += (uint64_t)cfg->scene.frames * 2 * 128;   /* per-frame records */

@@ -13,7 +13,10 @@
 #include <sys/stat.h>
 
 /* K_MEGA: an integer count of millions kept as a uint64_t in units */
-enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA };
+/* K_KB: kilobytes (fractions allowed) kept as a whole uint64_t of bytes; K_U64:
+ * an integer kept as a uint64_t */
+enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA, K_KB,
+	     K_U64 };
 
 struct key {
 	const char *name;
@@ -40,6 +43,10 @@ _Static_assert(sizeof(enum tmu_filter) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum trace_scene_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_layout_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum tmu_miss_path) == sizeof(int), "enum size");
+_Static_assert(sizeof(enum mem_repl) == sizeof(int) && sizeof(enum mem_set_hash) == sizeof(int) &&
+	       sizeof(enum mem_bank_map) == sizeof(int) && sizeof(enum mem_dram_preset) == sizeof(int) &&
+	       sizeof(enum mem_page_policy) == sizeof(int) && sizeof(enum mem_dram_sched) == sizeof(int),
+	       "enum size");
 
 #define F(field) offsetof(struct sim_config, field)
 #define ENUMK(n, field, arr, cnt, doc) { n, K_ENUM, F(field), 0, 0, arr, cnt, 0, doc }
@@ -145,47 +152,47 @@ static const struct key keys[] = {
 	{ "layout.level_align", K_U32, F(layout.level_align), 1, 1 << 30, NULL, 0, 0,
 	  "each mip level starts at a multiple of this, bytes (power of two)" },
 #define CACHE_KEYS(L, what)                                                              \
-	{ #L ".size_kb", K_DOUBLE, F(L.size_kb), 0, 4194304, NULL, 0, 0,                \
+	{ #L ".size_kb", K_KB, F(mem.L.size_bytes), 0, 4194304, NULL, 0, 0,                \
 	  what " capacity, KB (fractions allowed: 0.5 = 512 B)" },                         \
-	{ #L ".line_bytes", K_U32, F(L.line_bytes), 4, 4096, NULL, 0, 0,                 \
+	{ #L ".line_bytes", K_U32, F(mem.L.line_bytes), 4, 4096, NULL, 0, 0,                 \
 	  what " line size, bytes (power of two)" },                                        \
-	{ #L ".ways", K_WAYS, F(L.ways), 1, 1 << 24, NULL, 0, 0,                          \
+	{ #L ".ways", K_WAYS, F(mem.L.ways), 1, 1 << 24, NULL, 0, 0,                          \
 	  what " associativity: ways per set, or full" },                                  \
-	ENUMK(#L ".repl", L.repl, mem_repl_names, MEM_REPL_COUNT,                         \
+	ENUMK(#L ".repl", mem.L.repl, mem_repl_names, MEM_REPL_COUNT,                         \
 	      what " replacement: lru, fifo, random (seeded), plru (tree)"),               \
-	ENUMK(#L ".set_hash", L.set_hash, mem_set_hash_names, MEM_SET_HASH_COUNT,            \
+	ENUMK(#L ".set_hash", mem.L.set_hash, mem_set_hash_names, MEM_SET_HASH_COUNT,            \
 	      what " set index: mod (line number mod sets) or xor (all line-number bits folded)"), \
-	{ #L ".sector_bytes", K_U32, F(L.sector_bytes), 0, 4096, NULL, 0, 0,              \
+	{ #L ".sector_bytes", K_U32, F(mem.L.sector_bytes), 0, 4096, NULL, 0, 0,              \
 	  what " sector size, bytes (a miss fetches only touched sectors); 0 = whole line" }, \
-	{ #L ".classify", K_BOOL, F(L.classify), 0, 0, NULL, 0, 0,                       \
+	{ #L ".classify", K_BOOL, F(mem.L.classify), 0, 0, NULL, 0, 0,                       \
 	  what " count cold / capacity / conflict misses (shadow fully associative LRU)" }, \
-	{ #L ".seed", K_U32, F(L.seed), 0, UINT32_MAX, NULL, 0, 0,                        \
+	{ #L ".seed", K_U64, F(mem.L.seed), 0, UINT32_MAX, NULL, 0, 0,                        \
 	  what " seed of random replacement" }
 	CACHE_KEYS(l1, "L1 (per texture unit):"),
-	{ "l1.banks", K_U32, F(l1.banks), 1, 64, NULL, 0, 0,
+	{ "l1.banks", K_U32, F(mem.l1.banks), 1, 64, NULL, 0, 0,
 	  "L1 data-array banks (power of two); conflicts counted per op" },
-	{ "l1.bank_bytes", K_U32, F(l1.bank_bytes), 1, 4096, NULL, 0, 0,
+	{ "l1.bank_bytes", K_U32, F(mem.l1.bank_bytes), 1, 4096, NULL, 0, 0,
 	  "L1 bank word width, bytes (power of two)" },
-	ENUMK("l1.bank_map", l1.bank_map, mem_bank_map_names, MEM_BANK_MAP_COUNT,
+	ENUMK("l1.bank_map", mem.l1.bank_map, mem_bank_map_names, MEM_BANK_MAP_COUNT,
 	      "L1 bank of a word: linear (word mod banks) or xor (a 2x2 quad of a 4-wide block hits 4 banks)"),
 	CACHE_KEYS(l2, "L2 (shared):"),
-	ENUMK("dram.preset", dram.preset, mem_dram_preset_names, MEM_DRAM_PRESET_COUNT,
+	ENUMK("dram.preset", mem.dram.preset, mem_dram_preset_names, MEM_DRAM_PRESET_COUNT,
 	      "DRAM device: banks, burst and timing table (docs/memory.md)"),
-	{ "dram.channels", K_U32, F(dram.channels), 1, 64, NULL, 0, 0,
+	{ "dram.channels", K_U32, F(mem.dram.channels), 1, 64, NULL, 0, 0,
 	  "DRAM channels (power of two)" },
-	ENUMK("dram.page_policy", dram.page_policy, mem_page_policy_names, MEM_PAGE_POLICY_COUNT,
+	ENUMK("dram.page_policy", mem.dram.page_policy, mem_page_policy_names, MEM_PAGE_POLICY_COUNT,
 	      "open (row stays open) or close (precharge after each access)"),
-	{ "dram.bank_xor", K_BOOL, F(dram.bank_xor), 0, 0, NULL, 0, 0,
+	{ "dram.bank_xor", K_BOOL, F(mem.dram.bank_xor), 0, 0, NULL, 0, 0,
 	  "XOR the bank index with the low row bits" },
-	{ "dram.interleave_bytes", K_U32, F(dram.interleave_bytes), 4, 1 << 20, NULL, 0, 0,
+	{ "dram.interleave_bytes", K_U32, F(mem.dram.interleave_bytes), 4, 1 << 20, NULL, 0, 0,
 	  "channel interleave granularity, bytes (power of two, at least a burst)" },
-	ENUMK("dram.sched", dram.sched, mem_dram_sched_names, MEM_SCHED_COUNT,
+	ENUMK("dram.sched", mem.dram.sched, mem_dram_sched_names, MEM_SCHED_COUNT,
 	      "request scheduling of the timed model: frfcfs or fifo"),
-	{ "dram.queue_depth", K_U32, F(dram.queue_depth), 1, 4096, NULL, 0, 0,
+	{ "dram.queue_depth", K_U32, F(mem.dram.queue_depth), 1, 4096, NULL, 0, 0,
 	  "request queue entries per channel (timed model)" },
-	{ "dram.fixed_latency_ns", K_DOUBLE, F(dram.fixed_latency_ns), 0, 1e6, NULL, 0, 0,
+	{ "dram.fixed_latency_ns", K_DOUBLE, F(mem.dram.fixed_latency_ns), 0, 1e6, NULL, 0, 0,
 	  "fixed preset: latency of every request, ns (timed model)" },
-	{ "dram.device_file", K_STRING, F(dram.device_file), -1, 0, NULL, 0, SIM_PATH_MAX,
+	{ "dram.device_file", K_STRING, F(dram_device_file), -1, 0, NULL, 0, SIM_PATH_MAX,
 	  "a DRAM device file (key = value per device field; memsim/devices/*.ini, docs/memory.md) whose fields replace the preset's; empty = the preset's own" },
 #undef CACHE_KEYS
 	ENUMK("timing.mode", timing.mode, mode_names, SIM_MODE_COUNT,
@@ -256,51 +263,26 @@ void sim_config_default(struct sim_config *cfg)
 	cfg->memory.n_tmus = h.n_tmus;
 	cfg->memory.tmu_tile = 8;
 	cfg->layout = mem_layout_config_default();
-	const struct mem_cache_config *src[2] = { &h.l1, &h.l2 };
-	struct sim_cache_config *dst[2] = { &cfg->l1, &cfg->l2 };
-	for (int i = 0; i < 2; i++) {
-		dst[i]->size_kb = (double)src[i]->size_bytes / 1024.0;
-		dst[i]->line_bytes = src[i]->line_bytes;
-		dst[i]->ways = src[i]->ways;
-		dst[i]->repl = (int)src[i]->repl;
-		dst[i]->set_hash = (int)src[i]->set_hash;
-		dst[i]->sector_bytes = src[i]->sector_bytes == src[i]->line_bytes ? 0 : src[i]->sector_bytes;
-		dst[i]->banks = src[i]->banks;
-		dst[i]->bank_bytes = src[i]->bank_bytes;
-		dst[i]->bank_map = (int)src[i]->bank_map;
-		dst[i]->classify = src[i]->classify;
-		dst[i]->seed = (uint32_t)src[i]->seed;
-	}
-	cfg->dram.preset = (int)h.dram.preset;
-	cfg->dram.channels = h.dram.channels;
-	cfg->dram.page_policy = (int)h.dram.page_policy;
-	cfg->dram.bank_xor = h.dram.bank_xor;
-	cfg->dram.interleave_bytes = h.dram.interleave_bytes;
-	cfg->dram.sched = (int)h.dram.sched;
-	cfg->dram.queue_depth = h.dram.queue_depth;
-	cfg->dram.fixed_latency_ns = h.dram.fixed_latency_ns;
+	cfg->mem = h;
+	/* in the keys' terms: a sector as large as the line is "0" */
+	if (cfg->mem.l1.sector_bytes == cfg->mem.l1.line_bytes)
+		cfg->mem.l1.sector_bytes = 0;
+	if (cfg->mem.l2.sector_bytes == cfg->mem.l2.line_bytes)
+		cfg->mem.l2.sector_bytes = 0;
 }
 
-static int cache_from_keys(const struct sim_cache_config *k, const char *name,
-			   struct mem_cache_config *c, char *err, size_t errlen)
+/* A cache level as its keys describe it, resolved: ways 0 = fully
+ * associative, sector_bytes 0 = the whole line. */
+static int resolve_cache(struct mem_cache_config *c, const char *name, char *err, size_t errlen)
 {
-	double bytes = k->size_kb * 1024.0;
-	if (bytes < 1 || bytes != (double)(uint64_t)bytes) {
-		snprintf(err, errlen, "%s.size_kb: not a whole number of bytes (got %g KB = %g B)",
-			 name, k->size_kb, bytes);
+	if (c->size_bytes < 1) {
+		snprintf(err, errlen, "%s.size_kb: not a whole number of bytes (got 0 KB = 0 B)", name);
 		return -1;
 	}
-	c->size_bytes = (uint64_t)bytes;
-	c->line_bytes = k->line_bytes;
-	c->ways = k->ways ? k->ways : (uint32_t)(c->size_bytes / (k->line_bytes ? k->line_bytes : 1));
-	c->repl = (enum mem_repl)k->repl;
-	c->set_hash = (enum mem_set_hash)k->set_hash;
-	c->sector_bytes = k->sector_bytes ? k->sector_bytes : k->line_bytes;
-	c->banks = k->banks;
-	c->bank_bytes = k->bank_bytes;
-	c->bank_map = (enum mem_bank_map)k->bank_map;
-	c->classify = k->classify;
-	c->seed = k->seed;
+	if (!c->ways)
+		c->ways = (uint32_t)(c->size_bytes / (c->line_bytes ? c->line_bytes : 1));
+	if (!c->sector_bytes)
+		c->sector_bytes = c->line_bytes;
 	return 0;
 }
 
@@ -313,38 +295,39 @@ void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *o)
 int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,
 		      char *err, size_t errlen)
 {
-	*h = mem_hier_config_default();
+	*h = cfg->mem;
 	h->n_tmus = cfg->memory.n_tmus;
-	if (cache_from_keys(&cfg->l1, "l1", &h->l1, err, errlen) < 0)
+	if (resolve_cache(&h->l1, "l1", err, errlen) < 0)
 		return -1;
-	h->l2_enabled = cfg->l2.size_kb > 0;
-	if (h->l2_enabled && cache_from_keys(&cfg->l2, "l2", &h->l2, err, errlen) < 0)
+	h->l2_enabled = h->l2.size_bytes > 0;
+	if (h->l2_enabled && resolve_cache(&h->l2, "l2", err, errlen) < 0)
 		return -1;
-	mem_dram_apply_preset(&h->dram, (enum mem_dram_preset)cfg->dram.preset);
-	if (cfg->dram.device_file[0]) {
-		if (cfg->dram.preset == MEM_DRAM_FIXED || cfg->dram.preset == MEM_DRAM_PERFECT) {
+	/* the device fields: the preset's, or a device file's over it */
+	struct mem_dram_config sys = h->dram;
+	mem_dram_apply_preset(&h->dram, sys.preset);
+	if (cfg->dram_device_file[0]) {
+		if (sys.preset == MEM_DRAM_FIXED || sys.preset == MEM_DRAM_PERFECT) {
 			snprintf(err, errlen, "dram.device_file: the %s preset has no banks to describe "
 				 "(expected a banked preset: gddr6, gddr5, lpddr4, hbm2)",
-				 cfg->dram.preset == MEM_DRAM_FIXED ? "fixed" : "perfect");
+				 sys.preset == MEM_DRAM_FIXED ? "fixed" : "perfect");
 			return -1;
 		}
 		struct mem_dram_device dev;
 		char why[1200];
-		if (mem_dram_device_load(cfg->dram.device_file, &dev, why, sizeof(why)) < 0) {
+		if (mem_dram_device_load(cfg->dram_device_file, &dev, why, sizeof(why)) < 0) {
 			snprintf(err, errlen, "dram.device_file: %s", why);
 			return -1;
 		}
 		mem_dram_apply_device(&h->dram, &dev);
 	}
-	h->dram.channels = cfg->dram.channels;
-	h->dram.page_policy = (enum mem_page_policy)cfg->dram.page_policy;
-	h->dram.bank_xor = cfg->dram.bank_xor;
-	h->dram.interleave_bytes = cfg->dram.interleave_bytes;
-	h->dram.sched = (enum mem_dram_sched)cfg->dram.sched;
-	h->dram.queue_depth = cfg->dram.queue_depth;
-	h->dram.fixed_latency_ns = cfg->dram.fixed_latency_ns;
-	if (cfg->dram.preset == MEM_DRAM_PERFECT)
-		h->dram.fixed_latency_ns = 0;
+	/* the system fields are the keys' */
+	h->dram.channels = sys.channels;
+	h->dram.page_policy = sys.page_policy;
+	h->dram.bank_xor = sys.bank_xor;
+	h->dram.interleave_bytes = sys.interleave_bytes;
+	h->dram.sched = sys.sched;
+	h->dram.queue_depth = sys.queue_depth;
+	h->dram.fixed_latency_ns = sys.preset == MEM_DRAM_PERFECT ? 0 : sys.fixed_latency_ns;
 	return mem_hier_config_check(h, err, errlen);
 }
 
@@ -497,6 +480,30 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 		uint32_t m;
 		if (parse_u32(value, k->lo, k->hi, &m) == 0) {
 			*(uint64_t *)field = (uint64_t)m * 1000000u;
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
+		break;
+	}
+	case K_KB: {
+		double kb;
+		if (parse_double(value, k->lo, k->hi, &kb) == 0) {
+			double bytes = kb * 1024.0;
+			if (bytes != (double)(uint64_t)bytes) {
+				snprintf(err, errlen, "%s: %s: not a whole number of bytes (got %g KB = %g B)",
+					 where, name, kb, bytes);
+				return -1;
+			}
+			*(uint64_t *)field = (uint64_t)bytes;
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "a finite number %g..%g", k->lo, k->hi);
+		break;
+	}
+	case K_U64: {
+		uint32_t v;
+		if (parse_u32(value, k->lo, k->hi, &v) == 0) {
+			*(uint64_t *)field = v;
 			return 0;
 		}
 		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
@@ -769,6 +776,8 @@ const char *sim_config_key_type(size_t i)
 	switch (keys[i].type) {
 	case K_U32: return "int";
 	case K_MEGA: return "int";
+	case K_U64: return "int";
+	case K_KB: return "float";
 	case K_WAYS: return "int|full";
 	case K_DOUBLE: return "float";
 	case K_STRING: return "string";
@@ -796,6 +805,12 @@ void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, si
 		break;
 	case K_MEGA:
 		snprintf(buf, n, "%llu", (unsigned long long)(*(const uint64_t *)field / 1000000u));
+		break;
+	case K_U64:
+		snprintf(buf, n, "%llu", (unsigned long long)*(const uint64_t *)field);
+		break;
+	case K_KB:
+		format_double((double)*(const uint64_t *)field / 1024.0, buf, n);
 		break;
 	case K_WAYS:
 		if (*(const uint32_t *)field)

@@ -80,32 +80,6 @@ struct sim_timing_config {
 	struct tmu_pipe_config pipe;
 };
 
-/* l1.*, l2.*: one cache level as keyed; converted to mem_cache_config. */
-struct sim_cache_config {
-	double size_kb;             /* KB (1024 B); may be fractional (0.5 = 512 B); l2: 0 = no L2 */
-	uint32_t line_bytes;
-	uint32_t ways;              /* 0 = fully associative ("full") */
-	int repl;                   /* enum mem_repl */
-	int set_hash;               /* enum mem_set_hash */
-	uint32_t sector_bytes;      /* 0 = unsectored (one sector per line) */
-	uint32_t banks, bank_bytes;
-	int bank_map;               /* enum mem_bank_map */
-	bool classify;
-	uint32_t seed;
-};
-
-/* dram.*: the system fields; the device fields come from the preset. */
-struct sim_dram_config {
-	int preset;                 /* enum mem_dram_preset */
-	uint32_t channels;
-	int page_policy;            /* enum mem_page_policy */
-	bool bank_xor;
-	uint32_t interleave_bytes;
-	int sched;                  /* enum mem_dram_sched */
-	uint32_t queue_depth;
-	double fixed_latency_ns;
-	char device_file[SIM_PATH_MAX];   /* a device file replacing the preset's device fields; "" = none */
-};
 
 /* quality.*: the reference render. */
 struct sim_quality_config {
@@ -121,8 +95,14 @@ struct sim_config {
 	struct sim_quality_config quality;
 	struct sim_memory_config memory;
 	struct mem_layout_config layout;
-	struct sim_cache_config l1, l2;
-	struct sim_dram_config dram;
+	/* The memory model's own configuration: every l1.*, l2.* and dram.* key
+	 * row points at its field here (l1.size_kb at mem.l1.size_bytes, in KB).
+	 * What a key spells differently, sim_config_memory resolves: ways 0
+	 * ("full") = fully associative, sector_bytes 0 = the whole line,
+	 * l2.size_kb 0 = no L2, n_tmus from memory.n_tmus, the device fields
+	 * from dram.preset (and dram.device_file). */
+	struct mem_hier_config mem;
+	char dram_device_file[SIM_PATH_MAX]; /* a device file replacing the preset's device fields; "" = none */
 	struct sim_timing_config timing;
 };
 

@@ -222,7 +222,7 @@ static void timed_vs_functional(const char *filter, unsigned n_tmus, bool l2)
 	CHECK(sim_config_set(&cfg, "sampler.filter", filter, "t", msg, sizeof(msg)) == 0);
 	cfg.memory.n_tmus = n_tmus;
 	if (!l2)
-		cfg.l2.size_kb = 0;
+		cfg.mem.l2.size_bytes = 0;
 	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
 	struct sim_result *res = calloc(3, sizeof(*res));
 	if (!CHECK(tex && res)) {
