@@ -1109,50 +1109,80 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 	return rc && cli_interrupted() ? 130 : rc;
 }
 
+static int cmd_replay(int argc, char **argv, FILE *out, FILE *err)
+{
+	if (argc < 3 || argv[2][0] == '-') {
+		fprintf(err, "tmusim replay: needs a trace file (tmusim replay FILE [options])\n");
+		return EXIT_USAGE;
+	}
+	char *args[256];
+	int n = 0;
+	for (int i = 0; i < argc && n < 255; i++)
+		if (i != 2)
+			args[n++] = argv[i];
+	return cmd_run(n, args, argv[2], out, err);
+}
+
+static int cmd_run_scene(int argc, char **argv, FILE *out, FILE *err)
+{
+	return cmd_run(argc, argv, NULL, out, err);
+}
+
+static int cmd_presets(int argc, char **argv, FILE *out, FILE *err)
+{
+	(void)argc;
+	(void)argv;
+	(void)err;
+	for (size_t i = 0; sim_config_preset_name(i); i++)
+		fprintf(out, "%-11s %s\n", sim_config_preset_name(i), sim_config_preset_doc(i));
+	return 0;
+}
+
+static int cmd_version(int argc, char **argv, FILE *out, FILE *err)
+{
+	(void)argc;
+	(void)argv;
+	(void)err;
+	fprintf(out, "tmusim %s\n", TMUSIM_VERSION);
+	return 0;
+}
+
+static int cmd_help(int argc, char **argv, FILE *out, FILE *err)
+{
+	(void)argc;
+	(void)argv;
+	(void)err;
+	usage(out);
+	return 0;
+}
+
+/* The commands: one row each (a name and its aliases, and the function). */
+static const struct command {
+	const char *names[3];
+	int (*fn)(int argc, char **argv, FILE *out, FILE *err);
+} commands[] = {
+	{ { "run" }, cmd_run_scene },
+	{ { "compare" }, cmd_compare },
+	{ { "replay" }, cmd_replay },
+	{ { "trace" }, cli_trace_main },
+	{ { "sweep" }, cli_sweep_main },
+	{ { "merge" }, cli_merge_main },
+	{ { "presets" }, cmd_presets },
+	{ { "keys" }, cmd_keys },
+	{ { "version", "--version" }, cmd_version },
+	{ { "help", "--help", "-h" }, cmd_help },
+};
+
 static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 {
 	if (argc < 2) {
 		usage(err);
 		return EXIT_USAGE;
 	}
-	const char *cmd = argv[1];
-	if (strcmp(cmd, "run") == 0)
-		return cmd_run(argc, argv, NULL, out, err);
-	if (strcmp(cmd, "replay") == 0) {
-		if (argc < 3 || argv[2][0] == '-') {
-			fprintf(err, "tmusim replay: needs a trace file (tmusim replay FILE [options])\n");
-			return EXIT_USAGE;
-		}
-		char *args[256];
-		int n = 0;
-		for (int i = 0; i < argc && n < 255; i++)
-			if (i != 2)
-				args[n++] = argv[i];
-		return cmd_run(n, args, argv[2], out, err);
-	}
-	if (strcmp(cmd, "trace") == 0)
-		return cli_trace_main(argc, argv, out, err);
-	if (strcmp(cmd, "sweep") == 0)
-		return cli_sweep_main(argc, argv, out, err);
-	if (strcmp(cmd, "merge") == 0)
-		return cli_merge_main(argc, argv, out, err);
-	if (strcmp(cmd, "presets") == 0) {
-		for (size_t i = 0; sim_config_preset_name(i); i++)
-			fprintf(out, "%-11s %s\n", sim_config_preset_name(i), sim_config_preset_doc(i));
-		return 0;
-	}
-	if (strcmp(cmd, "compare") == 0)
-		return cmd_compare(argc, argv, out, err);
-	if (strcmp(cmd, "keys") == 0)
-		return cmd_keys(argc, argv, out, err);
-	if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
-		fprintf(out, "tmusim %s\n", TMUSIM_VERSION);
-		return 0;
-	}
-	if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
-		usage(out);
-		return 0;
-	}
-	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, sweep, merge, presets, keys, version or help)\n", cmd);
+	for (size_t c = 0; c < sizeof(commands) / sizeof(commands[0]); c++)
+		for (size_t a = 0; a < 3 && commands[c].names[a]; a++)
+			if (!strcmp(argv[1], commands[c].names[a]))
+				return commands[c].fn(argc, argv, out, err);
+	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, sweep, merge, presets, keys, version or help)\n", argv[1]);
 	return EXIT_USAGE;
 }
