@@ -472,14 +472,14 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 	char *field = (char *)cfg + k->off;
 	switch (k->type) {
 	case K_U32:
-		if (parse_u32(value, k->lo, k->hi, (uint32_t *)field) == 0)
-			return 0;
-		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
-		break;
-	case K_MEGA: {
-		uint32_t m;
-		if (parse_u32(value, k->lo, k->hi, &m) == 0) {
-			*(uint64_t *)field = (uint64_t)m * 1000000u;
+	case K_MEGA:
+	case K_U64: {
+		uint32_t v;
+		if (parse_u32(value, k->lo, k->hi, &v) == 0) {
+			if (k->type == K_U32)
+				*(uint32_t *)field = v;
+			else   /* a count of millions, or a plain integer, in a uint64_t */
+				*(uint64_t *)field = (uint64_t)v * (k->type == K_MEGA ? 1000000u : 1u);
 			return 0;
 		}
 		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
@@ -498,15 +498,6 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 			return 0;
 		}
 		snprintf(expect, sizeof(expect), "a finite number %g..%g", k->lo, k->hi);
-		break;
-	}
-	case K_U64: {
-		uint32_t v;
-		if (parse_u32(value, k->lo, k->hi, &v) == 0) {
-			*(uint64_t *)field = v;
-			return 0;
-		}
-		snprintf(expect, sizeof(expect), "an integer %.0f..%.0f", k->lo, k->hi);
 		break;
 	}
 	case K_DOUBLE:
