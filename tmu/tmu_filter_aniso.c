@@ -5,6 +5,8 @@
  * lambda = log2(Pmax/N), each weighted 1/N.
  */
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
 
 #include "tmu_filters.h"
 
@@ -64,8 +66,77 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 	tmu_plan_trilinear_line(plan, tex, smp, lambda, s, t, ds, dt, n, (float)(weight / n), probe);
 }
 
-void tmu_plan_aniso_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			   double s, double t, struct tmu_plan *plan)
+static void tmu_plan_aniso_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+				  double s, double t, struct tmu_plan *plan)
 {
 	tmu_plan_aniso_grad(ctx, s, t, fp->ux, fp->vx, fp->uy, fp->vy, 1.0, plan);
 }
+
+bool tmu_aniso_option(struct tmu_sampler_config *cfg, const char *opt)
+{
+	int v;
+	if (strcmp(opt, "pow2") == 0) {
+		cfg->aniso_pow2 = true;
+		return true;
+	}
+	if ((v = tmu_name_find(tmu_aniso_lod_names, TMU_ANISO_LOD_COUNT, opt)) >= 0) {
+		cfg->aniso_lod = (enum tmu_aniso_lod)v;
+		return true;
+	}
+	return false;
+}
+
+static void aniso_defaults(struct tmu_sampler_config *cfg)
+{
+	cfg->max_aniso = 16;
+	cfg->aniso_pow2 = false;
+	cfg->aniso_lod = TMU_ANISO_LOD_EXT;
+}
+
+static int aniso_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
+{
+	if (cfg->max_aniso < 1 || cfg->max_aniso > 16) {
+		snprintf(err, errlen, "sampler.max_aniso: out of range (got %u, expected 1..16)",
+			 cfg->max_aniso);
+		return -1;
+	}
+	if ((unsigned)cfg->aniso_lod >= TMU_ANISO_LOD_COUNT) {
+		snprintf(err, errlen, "sampler: unknown enum value");
+		return -1;
+	}
+	return 0;
+}
+
+static void aniso_count(struct tmu_sampler_config *cfg, unsigned n)
+{
+	cfg->max_aniso = n;
+}
+
+static void aniso_label(const struct tmu_sampler_config *cfg, char *buf, size_t n)
+{
+	snprintf(buf, n, "aniso%u%s%s", cfg->max_aniso, cfg->aniso_pow2 ? ":pow2" : "",
+		 cfg->aniso_lod == TMU_ANISO_LOD_EIGEN ? ":eigen" : "");
+}
+
+#define OFF(field) offsetof(struct tmu_sampler_config, field)
+/* The hardware probe's keys: the multi-ellipse filter uses them too. */
+static const struct tmu_filter_key aniso_keys[] = {
+	{ "sampler.max_aniso", TMU_KEY_U32, OFF(max_aniso), 1, 16, NULL, 0,
+	  "hardware probe: largest tap count (A_hw of the multi-ellipse filter)" },
+	{ "sampler.aniso_pow2", TMU_KEY_BOOL, OFF(aniso_pow2), 0, 0, NULL, 0,
+	  "hardware probe: round the tap count up to a power of two" },
+	{ "sampler.aniso_lod", TMU_KEY_ENUM, OFF(aniso_lod), 0, 0, tmu_aniso_lod_names,
+	  TMU_ANISO_LOD_COUNT,
+	  "hardware probe LOD: ext (EXT spec, longer derivative) or eigen (ellipse radii)" },
+};
+
+const struct tmu_filter_row tmu_filter_row_aniso = {
+	.plan = tmu_plan_aniso_filter,
+	.defaults = aniso_defaults,
+	.check = aniso_check,
+	.count = aniso_count,
+	.option = tmu_aniso_option,
+	.label = aniso_label,
+	.keys = aniso_keys,
+	.n_keys = sizeof(aniso_keys) / sizeof(aniso_keys[0]),
+};

@@ -30,26 +30,32 @@ static unsigned select_level(const struct tmu_plan_ctx *ctx, const struct tmu_fo
 	return tmu_level_nearest(tmu_lod_isotropic(fp, ctx->smp->lod_bias), ctx->tex->levels);
 }
 
-void tmu_plan_nearest(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-		      double s, double t, struct tmu_plan *plan)
+static void tmu_plan_nearest(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			     double s, double t, struct tmu_plan *plan)
 {
 	plan->n_probes = 1;
 	plan->n_samples = 1;
 	tmu_plan_point(plan, ctx->tex, ctx->smp, select_level(ctx, fp), s, t, 1.0f, 0);
 }
 
-void tmu_plan_bilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			      double s, double t, struct tmu_plan *plan)
+static void tmu_plan_bilinear_filter(const struct tmu_plan_ctx *ctx,
+				     const struct tmu_footprint *fp, double s, double t, struct tmu_plan *plan)
 {
 	plan->n_probes = 1;
 	plan->n_samples = 1;
 	tmu_plan_bilinear(plan, ctx->tex, ctx->smp, select_level(ctx, fp), s, t, 1.0f, 0);
 }
 
-void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			       double s, double t, struct tmu_plan *plan)
+static void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx,
+				      const struct tmu_footprint *fp, double s, double t, struct tmu_plan *plan)
 {
 	plan->n_probes = 1;
 	tmu_plan_trilinear(plan, ctx->tex, ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias),
 			   s, t, 1.0f, 0);
 }
+
+/* The isotropic filters' keys (sampler.mip, sampler.lod_bias) are the
+ * sampler's own, not theirs. */
+const struct tmu_filter_row tmu_filter_row_nearest = { .plan = tmu_plan_nearest };
+const struct tmu_filter_row tmu_filter_row_bilinear = { .plan = tmu_plan_bilinear_filter };
+const struct tmu_filter_row tmu_filter_row_trilinear = { .plan = tmu_plan_trilinear_filter };

@@ -13,6 +13,8 @@
  */
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
+#include <string.h>
 
 #include "tmu_filters.h"
 
@@ -154,8 +156,8 @@ static unsigned apply_cap(const struct tmu_plan_ctx *ctx, const struct tmu_footp
 	return k;
 }
 
-void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			 double s, double t, struct tmu_plan *plan)
+static void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+				double s, double t, struct tmu_plan *plan)
 {
 	const struct tmu_sampler_config *smp = ctx->smp;
 	double top = ctx->tex->levels - 1;
@@ -182,8 +184,8 @@ void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footpr
 		ewa_level(ctx, fp, k1, s, t, f, smp->ewa.weights, plan);
 }
 
-void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			double s, double t, struct tmu_plan *plan)
+static void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			       double s, double t, struct tmu_plan *plan)
 {
 	/* level max(0, floor(log2(R_minor / 2))): the minor axis spans at least
 	 * two texels of the level. Exact weights, no clamp, no cap (but the hard
@@ -196,3 +198,75 @@ void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footpri
 	k = apply_cap(ctx, fp, k, s, t, 0, plan);
 	ewa_level(ctx, fp, k, s, t, 1.0, TMU_EWA_WEIGHTS_EXACT, plan);
 }
+
+static void ewa_defaults(struct tmu_sampler_config *cfg)
+{
+	cfg->ewa.weights = TMU_EWA_WEIGHTS_TABLE;
+	cfg->ewa.level = TMU_EWA_LEVEL_MESA;
+	cfg->ewa.levels = 1;
+	cfg->ewa.max_texels = 0;
+	cfg->ewa.max_aniso = 16.0;
+}
+
+static int ewa_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
+{
+	if ((unsigned)cfg->ewa.weights >= TMU_EWA_WEIGHTS_COUNT ||
+	    (unsigned)cfg->ewa.level >= TMU_EWA_LEVEL_COUNT) {
+		snprintf(err, errlen, "sampler: unknown enum value");
+		return -1;
+	}
+	if (cfg->ewa.levels < 1 || cfg->ewa.levels > 2) {
+		snprintf(err, errlen, "ewa.levels: out of range (got %u, expected 1 or 2)", cfg->ewa.levels);
+		return -1;
+	}
+	if (!(cfg->ewa.max_aniso >= 1.0 && cfg->ewa.max_aniso <= 1e6)) {
+		snprintf(err, errlen, "ewa.max_aniso: out of range (got %g, expected 1..1e6)",
+			 cfg->ewa.max_aniso);
+		return -1;
+	}
+	return 0;
+}
+
+static bool ewa_option(struct tmu_sampler_config *cfg, const char *opt)
+{
+	int v;
+	if ((v = tmu_name_find(tmu_ewa_weights_names, TMU_EWA_WEIGHTS_COUNT, opt)) >= 0) {
+		cfg->ewa.weights = (enum tmu_ewa_weights)v;
+		return true;
+	}
+	if ((v = tmu_name_find(tmu_ewa_level_names, TMU_EWA_LEVEL_COUNT, opt)) >= 0) {
+		cfg->ewa.level = (enum tmu_ewa_level)v;
+		return true;
+	}
+	if (strcmp(opt, "1") == 0 || strcmp(opt, "2") == 0) {
+		cfg->ewa.levels = (unsigned)(opt[0] - '0');
+		return true;
+	}
+	return false;
+}
+
+#define OFF(field) offsetof(struct tmu_sampler_config, field)
+static const struct tmu_filter_key ewa_keys[] = {
+	{ "ewa.weights", TMU_KEY_ENUM, OFF(ewa.weights), 0, 0, tmu_ewa_weights_names,
+	  TMU_EWA_WEIGHTS_COUNT, "EWA Gaussian: table (1024 entries, Mesa) or exact" },
+	{ "ewa.level", TMU_KEY_ENUM, OFF(ewa.level), 0, 0, tmu_ewa_level_names, TMU_EWA_LEVEL_COUNT,
+	  "EWA level choice: mesa (EXT Pmin) or eigen (R_minor), both with the eccentricity clamp" },
+	{ "ewa.levels", TMU_KEY_U32, OFF(ewa.levels), 1, 2, NULL, 0,
+	  "EWA: one level (Mesa) or a blend of two (pbrt)" },
+	{ "ewa.max_texels", TMU_KEY_U32, OFF(ewa.max_texels), 0, 4194304, NULL, 0,
+	  "EWA: box texels per level before moving one level coarser; 0 = no cap" },
+	{ "ewa.max_aniso", TMU_KEY_DOUBLE, OFF(ewa.max_aniso), 1, 1e6, NULL, 0,
+	  "EWA: eccentricity clamp of the level choice" },
+};
+
+const struct tmu_filter_row tmu_filter_row_ewa = {
+	.plan = tmu_plan_ewa_filter,
+	.defaults = ewa_defaults,
+	.check = ewa_check,
+	.option = ewa_option,
+	.keys = ewa_keys,
+	.n_keys = sizeof(ewa_keys) / sizeof(ewa_keys[0]),
+};
+
+/* The reference reads no key of its own (and the ewa row's not at all). */
+const struct tmu_filter_row tmu_filter_row_ewa_ideal = { .plan = tmu_plan_ewa_ideal };

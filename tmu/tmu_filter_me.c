@@ -1,6 +1,6 @@
 /*
  * tmu_filter_me.c — the multi-ellipse filter (Mavridis & Papaioannou, I3D
- * 2011; docs/math.md 6) and Feline (McCormack et al. 1999; docs/math.md 5).
+ * 2011; docs/math.md 6).
  *
  * Multi-ellipse: an EWA footprint of eccentricity above alpha is covered by N
  * hardware anisotropic probes (tmu_plan_aniso_grad), each fed gradients
@@ -11,6 +11,7 @@
  * the spatial blend, the temporal 3-probe alternation.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "tmu_filters.h"
@@ -119,8 +120,8 @@ static double smoothstep01(double x)
 	return x * x * (3.0 - 2.0 * x);
 }
 
-void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			double s, double t, struct tmu_plan *plan)
+static void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+			       double s, double t, struct tmu_plan *plan)
 {
 	const struct tmu_sampler_config *smp = ctx->smp;
 	double rmin = fp->r_minor > ME_MIN_RADIUS ? fp->r_minor : ME_MIN_RADIUS;
@@ -159,34 +160,82 @@ void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footpri
 	}
 }
 
-void tmu_plan_feline_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			    double s, double t, struct tmu_plan *plan)
+static void me_defaults(struct tmu_sampler_config *cfg)
 {
-	const struct tmu_sampler_config *smp = ctx->smp;
-	double a = fp->r_major > 1 ? fp->r_major : 1;
-	double b = fp->r_minor > 1 ? fp->r_minor : 1;
-	double n_f = 2.0 * a / b - 1.0;
-	unsigned n_max = smp->feline.n_max;
-	unsigned n = n_f >= n_max ? n_max : 2u * (unsigned)floor(n_f / 2.0) + 1u;
-	if (n > n_max)
-		n = n_max;
-	if (n < n_f)
-		b = 2.0 * a / (n + 1);
-	double lambda = log2(b) + smp->lod_bias;
-	double spacing = n > 1 ? 2.0 * (a - b) / (n - 1) : 0.0;
-	double c = cos(fp->theta), sn = sin(fp->theta);
-	double w[MAX_PROBES], sum = 0;
-	int half = (int)(n - 1) / 2;
-	for (int k = -half; k <= half; k++) {
-		double x = k * spacing / a;   /* (m/2) spacing / a with m = 2k */
-		w[k + half] = exp(-2.0 * x * x);
-		sum += w[k + half];
-	}
-	plan->n_probes = n;
-	for (int k = -half; k <= half; k++) {
-		double off = k * spacing;
-		tmu_plan_trilinear(plan, ctx->tex, smp, lambda, s + off * c / ctx->tex->width,
-				   t + off * sn / ctx->tex->height, (float)(w[k + half] / sum),
-				   (uint16_t)(k + half));
-	}
+	cfg->me.n_max = 5;
+	cfg->me.mode = TMU_ME_MODE_FIXED;
+	cfg->me.alpha = 0.0;
+	cfg->me.variant = TMU_ME_VARIANT_STANDARD;
 }
+
+static int me_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
+{
+	if ((unsigned)cfg->me.mode >= TMU_ME_MODE_COUNT ||
+	    (unsigned)cfg->me.variant >= TMU_ME_VARIANT_COUNT) {
+		snprintf(err, errlen, "sampler: unknown enum value");
+		return -1;
+	}
+	if (cfg->me.n_max < 1 || cfg->me.n_max > 9 || !(cfg->me.n_max & 1)) {
+		snprintf(err, errlen, "me.n_max: bad value (got %u, expected 1, 3, 5, 7 or 9)",
+			 cfg->me.n_max);
+		return -1;
+	}
+	if (!(cfg->me.alpha == 0.0 || (cfg->me.alpha >= 0.5 && cfg->me.alpha <= 64.0))) {
+		snprintf(err, errlen, "me.alpha: out of range (got %g, expected 0 (= max_aniso/2) or 0.5..64)",
+			 cfg->me.alpha);
+		return -1;
+	}
+	return 0;
+}
+
+static void me_count(struct tmu_sampler_config *cfg, unsigned n)
+{
+	cfg->me.n_max = n;
+	cfg->me.mode = TMU_ME_MODE_FIXED;
+}
+
+/* Its own options, and the hardware probe's (pow2, ext, eigen). */
+static bool me_option(struct tmu_sampler_config *cfg, const char *opt)
+{
+	int v;
+	if ((v = tmu_name_find(tmu_me_mode_names, TMU_ME_MODE_COUNT, opt)) >= 0) {
+		cfg->me.mode = (enum tmu_me_mode)v;
+		return true;
+	}
+	if ((v = tmu_name_find(tmu_me_variant_names, TMU_ME_VARIANT_COUNT, opt)) >= 0) {
+		cfg->me.variant = (enum tmu_me_variant)v;
+		return true;
+	}
+	return tmu_aniso_option(cfg, opt);
+}
+
+static void me_label(const struct tmu_sampler_config *cfg, char *buf, size_t n)
+{
+	snprintf(buf, n, "me%u%s%s%s", cfg->me.n_max,
+		 cfg->me.mode == TMU_ME_MODE_ADAPTIVE ? ":adaptive" : "",
+		 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? ":" : "",
+		 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? tmu_me_variant_names[cfg->me.variant] : "");
+}
+
+#define OFF(field) offsetof(struct tmu_sampler_config, field)
+static const struct tmu_filter_key me_keys[] = {
+	{ "me.n_max", TMU_KEY_U32, OFF(me.n_max), 1, 9, NULL, 0,
+	  "multi-ellipse: probes (1, 3, 5, 7, 9)" },
+	{ "me.mode", TMU_KEY_ENUM, OFF(me.mode), 0, 0, tmu_me_mode_names, TMU_ME_MODE_COUNT,
+	  "multi-ellipse: fixed (always n_max probes) or adaptive (fewest odd that cover)" },
+	{ "me.alpha", TMU_KEY_DOUBLE, OFF(me.alpha), 0, 64, NULL, 0,
+	  "multi-ellipse: probe half-length per unit minor radius; 0 = max_aniso/2" },
+	{ "me.variant", TMU_KEY_ENUM, OFF(me.variant), 0, 0, tmu_me_variant_names,
+	  TMU_ME_VARIANT_COUNT, "multi-ellipse: standard, demo (the authors' shader), spatial, temporal" },
+};
+
+const struct tmu_filter_row tmu_filter_row_me = {
+	.plan = tmu_plan_me_filter,
+	.defaults = me_defaults,
+	.check = me_check,
+	.count = me_count,
+	.option = me_option,
+	.label = me_label,
+	.keys = me_keys,
+	.n_keys = sizeof(me_keys) / sizeof(me_keys[0]),
+};

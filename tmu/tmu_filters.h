@@ -3,10 +3,11 @@
  *
  * Each planner turns one footprint at (s, t) into a tap plan; it never reads
  * texel values (that is the executor's job) and never touches memory models.
- * The texture unit picks one planner per sampler at create time.
- * References: docs/math.md sections 2 (point, bilinear, trilinear), 3 (EXT
- * anisotropic probe), 4 (EWA and the ideal reference), 5 (Feline) and 6
- * (multi-ellipse).
+ * Each filter's planner is its row's (struct tmu_filter_row, tmu_sampler.h);
+ * the texture unit picks one per sampler at create time. What is declared
+ * here is shared between filters. References: docs/math.md sections 2
+ * (point, bilinear, trilinear), 3 (EXT anisotropic probe), 4 (EWA and the
+ * ideal reference), 5 (Feline) and 6 (multi-ellipse).
  */
 #ifndef TMU_FILTERS_H
 #define TMU_FILTERS_H
@@ -38,13 +39,6 @@ double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias);
  * 0 if lambda <= 1/2, else ceil(lambda + 1/2) - 1. */
 unsigned tmu_level_nearest(double lambda, unsigned levels);
 
-void tmu_plan_nearest(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-		      double s, double t, struct tmu_plan *plan);
-void tmu_plan_bilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			      double s, double t, struct tmu_plan *plan);
-void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			       double s, double t, struct tmu_plan *plan);
-
 /*
  * One EXT hardware anisotropic probe with explicit gradients (textureGrad
  * semantics): gx = (gxu, gxv) and gy = (gyu, gyv) are the screen-x and
@@ -55,16 +49,9 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 			 double gxu, double gxv, double gyu, double gyv,
 			 double weight, struct tmu_plan *plan);
 
-void tmu_plan_aniso_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			   double s, double t, struct tmu_plan *plan);
-void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			 double s, double t, struct tmu_plan *plan);
-void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			double s, double t, struct tmu_plan *plan);
-void tmu_plan_feline_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			    double s, double t, struct tmu_plan *plan);
-void tmu_plan_me_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
-			double s, double t, struct tmu_plan *plan);
+/* The hardware probe's spec options (pow2, ext, eigen), which the
+ * multi-ellipse filter's spec accepts too. */
+bool tmu_aniso_option(struct tmu_sampler_config *cfg, const char *opt);
 
 /* The multi-ellipse geometry of docs/math.md 6 for a footprint (exposed for
  * tests): probe count, minor radius used, spacing along the major axis. */

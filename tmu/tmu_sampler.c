@@ -6,9 +6,54 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define NAME_(e, name) [TMU_FILTER_##e] = #name,
 const char *const tmu_filter_names[TMU_FILTER_COUNT] = {
-	"nearest", "bilinear", "trilinear", "aniso", "ewa", "ewa_ideal", "feline", "me",
+	TMU_FILTERS(NAME_, TMU_FILTER_SKIP_)
 };
+#undef NAME_
+
+#define ROW_(e, name) [TMU_FILTER_##e] = &tmu_filter_row_##name,
+static const struct tmu_filter_row *const rows[TMU_FILTER_COUNT] = {
+	TMU_FILTERS(ROW_, TMU_FILTER_SKIP_)
+};
+#undef ROW_
+
+const struct tmu_filter_row *tmu_filter_row(enum tmu_filter f)
+{
+	return (unsigned)f < TMU_FILTER_COUNT ? rows[f] : NULL;
+}
+
+size_t tmu_filter_key_count(void)
+{
+	size_t n = 0;
+	for (int f = 0; f < TMU_FILTER_COUNT; f++)
+		n += rows[f]->n_keys;
+	return n;
+}
+
+const struct tmu_filter_key *tmu_filter_key(size_t i)
+{
+	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+		if (i < rows[f]->n_keys)
+			return &rows[f]->keys[i];
+		i -= rows[f]->n_keys;
+	}
+	return NULL;
+}
+
+void tmu_filter_spec_list(char *buf, size_t n, const char *sep, const char *count_suffix)
+{
+	size_t used = 0;
+	if (n)
+		buf[0] = '\0';
+	for (int f = 0; f < TMU_FILTER_COUNT && used + 1 < n; f++) {
+		int w = snprintf(buf + used, n - used, "%s%s%s", f ? sep : "", tmu_filter_names[f],
+				 rows[f]->count ? count_suffix : "");
+		if (w < 0)
+			break;
+		used += (size_t)w;
+	}
+}
 const char *const tmu_wrap_names[TMU_WRAP_COUNT] = { "repeat", "clamp", "mirror" };
 const char *const tmu_mip_names[TMU_MIP_COUNT] = { "none", "nearest" };
 const char *const tmu_aniso_lod_names[TMU_ANISO_LOD_COUNT] = { "ext", "eigen" };
@@ -27,19 +72,9 @@ void tmu_sampler_config_default(struct tmu_sampler_config *cfg)
 	cfg->wrap_t = TMU_WRAP_REPEAT;
 	cfg->mip = TMU_MIP_NEAREST;
 	cfg->lod_bias = 0.0;
-	cfg->max_aniso = 16;
-	cfg->aniso_pow2 = false;
-	cfg->aniso_lod = TMU_ANISO_LOD_EXT;
-	cfg->ewa.weights = TMU_EWA_WEIGHTS_TABLE;
-	cfg->ewa.level = TMU_EWA_LEVEL_MESA;
-	cfg->ewa.levels = 1;
-	cfg->ewa.max_texels = 0;
-	cfg->ewa.max_aniso = 16.0;
-	cfg->feline.n_max = 15;
-	cfg->me.n_max = 5;
-	cfg->me.mode = TMU_ME_MODE_FIXED;
-	cfg->me.alpha = 0.0;
-	cfg->me.variant = TMU_ME_VARIANT_STANDARD;
+	for (int f = 0; f < TMU_FILTER_COUNT; f++)
+		if (rows[f]->defaults)
+			rows[f]->defaults(cfg);
 }
 
 int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
@@ -61,43 +96,9 @@ int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, si
 			 cfg->lod_bias);
 		return -1;
 	}
-	if (cfg->max_aniso < 1 || cfg->max_aniso > 16) {
-		snprintf(err, errlen, "sampler.max_aniso: out of range (got %u, expected 1..16)",
-			 cfg->max_aniso);
-		return -1;
-	}
-	if ((unsigned)cfg->aniso_lod >= TMU_ANISO_LOD_COUNT ||
-	    (unsigned)cfg->ewa.weights >= TMU_EWA_WEIGHTS_COUNT ||
-	    (unsigned)cfg->ewa.level >= TMU_EWA_LEVEL_COUNT ||
-	    (unsigned)cfg->me.mode >= TMU_ME_MODE_COUNT ||
-	    (unsigned)cfg->me.variant >= TMU_ME_VARIANT_COUNT) {
-		snprintf(err, errlen, "sampler: unknown enum value");
-		return -1;
-	}
-	if (cfg->ewa.levels < 1 || cfg->ewa.levels > 2) {
-		snprintf(err, errlen, "ewa.levels: out of range (got %u, expected 1 or 2)", cfg->ewa.levels);
-		return -1;
-	}
-	if (!(cfg->ewa.max_aniso >= 1.0 && cfg->ewa.max_aniso <= 1e6)) {
-		snprintf(err, errlen, "ewa.max_aniso: out of range (got %g, expected 1..1e6)",
-			 cfg->ewa.max_aniso);
-		return -1;
-	}
-	if (cfg->feline.n_max < 1 || cfg->feline.n_max > 31 || !(cfg->feline.n_max & 1)) {
-		snprintf(err, errlen, "feline.n_max: bad value (got %u, expected an odd number 1..31)",
-			 cfg->feline.n_max);
-		return -1;
-	}
-	if (cfg->me.n_max < 1 || cfg->me.n_max > 9 || !(cfg->me.n_max & 1)) {
-		snprintf(err, errlen, "me.n_max: bad value (got %u, expected 1, 3, 5, 7 or 9)",
-			 cfg->me.n_max);
-		return -1;
-	}
-	if (!(cfg->me.alpha == 0.0 || (cfg->me.alpha >= 0.5 && cfg->me.alpha <= 64.0))) {
-		snprintf(err, errlen, "me.alpha: out of range (got %g, expected 0 (= max_aniso/2) or 0.5..64)",
-			 cfg->me.alpha);
-		return -1;
-	}
+	for (int f = 0; f < TMU_FILTER_COUNT; f++)
+		if (rows[f]->check && rows[f]->check(cfg, err, errlen) < 0)
+			return -1;
 	return 0;
 }
 
@@ -130,7 +131,7 @@ static int split_count(const char *tok, char *name, size_t n, long *count)
 	return 0;
 }
 
-static int find(const char *const *names, int count, const char *s)
+int tmu_name_find(const char *const *names, int count, const char *s)
 {
 	for (int i = 0; i < count; i++)
 		if (strcmp(names[i], s) == 0)
@@ -149,63 +150,28 @@ int tmu_sampler_apply_spec(struct tmu_sampler_config *cfg, const char *spec,
 	strcpy(buf, spec);
 	char *save = NULL, *tok = strtok_r(buf, ":", &save);
 	long count = -1;
-	int f = tok ? find(tmu_filter_names, TMU_FILTER_COUNT, tok) : -1;
+	int f = tok ? tmu_name_find(tmu_filter_names, TMU_FILTER_COUNT, tok) : -1;
 	if (f < 0 && tok && split_count(tok, name, sizeof(name), &count) == 0)
-		f = find(tmu_filter_names, TMU_FILTER_COUNT, name);
+		f = tmu_name_find(tmu_filter_names, TMU_FILTER_COUNT, name);
 	if (f < 0) {
-		snprintf(err, errlen, "unknown filter (got \"%s\", expected nearest|bilinear|trilinear|aniso[N]|ewa|ewa_ideal|feline[N]|me[N], options after ':')",
-			 spec);
+		char list[512];
+		tmu_filter_spec_list(list, sizeof(list), "|", "[N]");
+		snprintf(err, errlen, "unknown filter (got \"%s\", expected %s, options after ':')",
+			 spec, list);
 		return -1;
 	}
+	const struct tmu_filter_row *row = rows[f];
 	struct tmu_sampler_config c = *cfg;
 	c.filter = (enum tmu_filter)f;
 	if (count >= 0) {
-		if (f == TMU_FILTER_ANISO)
-			c.max_aniso = (unsigned)count;
-		else if (f == TMU_FILTER_ME) {
-			c.me.n_max = (unsigned)count;
-			c.me.mode = TMU_ME_MODE_FIXED;
-		} else if (f == TMU_FILTER_FELINE)
-			c.feline.n_max = (unsigned)count;
-		else {
+		if (!row->count) {
 			snprintf(err, errlen, "filter %s takes no count (got \"%s\")", name, spec);
 			return -1;
 		}
+		row->count(&c, (unsigned)count);
 	}
 	while ((tok = strtok_r(NULL, ":", &save)) != NULL) {
-		int v;
-		bool ok = false;
-		if (f == TMU_FILTER_ME) {
-			if ((v = find(tmu_me_mode_names, TMU_ME_MODE_COUNT, tok)) >= 0) {
-				c.me.mode = (enum tmu_me_mode)v;
-				ok = true;
-			} else if ((v = find(tmu_me_variant_names, TMU_ME_VARIANT_COUNT, tok)) >= 0) {
-				c.me.variant = (enum tmu_me_variant)v;
-				ok = true;
-			}
-		}
-		if (f == TMU_FILTER_ANISO || f == TMU_FILTER_ME) {
-			if (strcmp(tok, "pow2") == 0) {
-				c.aniso_pow2 = true;
-				ok = true;
-			} else if ((v = find(tmu_aniso_lod_names, TMU_ANISO_LOD_COUNT, tok)) >= 0) {
-				c.aniso_lod = (enum tmu_aniso_lod)v;
-				ok = true;
-			}
-		}
-		if (f == TMU_FILTER_EWA) {
-			if ((v = find(tmu_ewa_weights_names, TMU_EWA_WEIGHTS_COUNT, tok)) >= 0) {
-				c.ewa.weights = (enum tmu_ewa_weights)v;
-				ok = true;
-			} else if ((v = find(tmu_ewa_level_names, TMU_EWA_LEVEL_COUNT, tok)) >= 0) {
-				c.ewa.level = (enum tmu_ewa_level)v;
-				ok = true;
-			} else if (strcmp(tok, "1") == 0 || strcmp(tok, "2") == 0) {
-				c.ewa.levels = (unsigned)(tok[0] - '0');
-				ok = true;
-			}
-		}
-		if (!ok) {
+		if (!row->option || !row->option(&c, tok)) {
 			snprintf(err, errlen, "unknown option '%s' for filter %s (got \"%s\")", tok,
 				 tmu_filter_names[f], spec);
 			return -1;
@@ -219,22 +185,9 @@ int tmu_sampler_apply_spec(struct tmu_sampler_config *cfg, const char *spec,
 
 void tmu_sampler_label(const struct tmu_sampler_config *cfg, char *buf, size_t n)
 {
-	switch (cfg->filter) {
-	case TMU_FILTER_ANISO:
-		snprintf(buf, n, "aniso%u%s%s", cfg->max_aniso, cfg->aniso_pow2 ? ":pow2" : "",
-			 cfg->aniso_lod == TMU_ANISO_LOD_EIGEN ? ":eigen" : "");
-		break;
-	case TMU_FILTER_FELINE:
-		snprintf(buf, n, "feline%u", cfg->feline.n_max);
-		break;
-	case TMU_FILTER_ME:
-		snprintf(buf, n, "me%u%s%s%s", cfg->me.n_max,
-			 cfg->me.mode == TMU_ME_MODE_ADAPTIVE ? ":adaptive" : "",
-			 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? ":" : "",
-			 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? tmu_me_variant_names[cfg->me.variant] : "");
-		break;
-	default:
+	const struct tmu_filter_row *row = tmu_filter_row(cfg->filter);
+	if (row && row->label)
+		row->label(cfg, buf, n);
+	else
 		snprintf(buf, n, "%s", tmu_filter_name(cfg->filter));
-		break;
-	}
 }

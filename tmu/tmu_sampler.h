@@ -10,15 +10,34 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+/*
+ * The filter registry: one line per filter, in the order of the enum, of the
+ * names and of the filters' own keys in reports. X(ENUM, name) names the
+ * filter (TMU_FILTER_ENUM, "name") and its row, tmu_filter_row_NAME (struct
+ * tmu_filter_row below), defined in the filter's own file
+ * tmu/tmu_filter_*.c. P(member, TYPE) adds a parameter block `TYPE member;`
+ * to the sampler state (so trace headers carry its keys); TYPE may be
+ * defined right there. A new filter is its file plus one line here
+ * (docs/architecture.md, "How to add ...").
+ */
+#define TMU_FILTERS(X, P)                                                              \
+	X(NEAREST, nearest)     /* one texel at the selected level */                    \
+	X(BILINEAR, bilinear)   /* 2x2 texels at the selected level */                   \
+	X(TRILINEAR, trilinear) /* bilinear at floor(lambda) and floor(lambda)+1 */      \
+	X(ANISO, aniso)         /* EXT hardware anisotropic probe (docs/math.md 3) */    \
+	X(EWA, ewa)             /* Heckbert's elliptical weighted average (4) */         \
+	P(ewa, struct tmu_ewa_config)                                                    \
+	X(EWA_IDEAL, ewa_ideal) /* the ideal EWA reference of docs/math.md 4 */          \
+	X(FELINE, feline)       /* McCormack et al.'s Feline (5) */                      \
+	P(feline, struct tmu_feline_config { unsigned n_max; /* odd, 1..31 */ })         \
+	X(ME, me)               /* multi-ellipse, Mavridis & Papaioannou (6) */          \
+	P(me, struct tmu_me_config)
+
+#define TMU_FILTER_ENUM_(e, name) TMU_FILTER_##e,
+#define TMU_FILTER_SKIP_(...)
+
 enum tmu_filter {
-	TMU_FILTER_NEAREST,     /* one texel at the selected level */
-	TMU_FILTER_BILINEAR,    /* 2x2 texels at the selected level */
-	TMU_FILTER_TRILINEAR,   /* bilinear at floor(lambda) and floor(lambda)+1 */
-	TMU_FILTER_ANISO,       /* EXT hardware anisotropic probe (docs/math.md 3) */
-	TMU_FILTER_EWA,         /* Heckbert's elliptical weighted average (4) */
-	TMU_FILTER_EWA_IDEAL,   /* the ideal EWA reference of docs/math.md 4 */
-	TMU_FILTER_FELINE,      /* McCormack et al.'s Feline (5) */
-	TMU_FILTER_ME,          /* multi-ellipse, Mavridis & Papaioannou (6) */
+	TMU_FILTERS(TMU_FILTER_ENUM_, TMU_FILTER_SKIP_)
 	TMU_FILTER_COUNT
 };
 
@@ -78,10 +97,6 @@ struct tmu_ewa_config {
 	double max_aniso;       /* eccentricity clamp of the level choice, >= 1 */
 };
 
-struct tmu_feline_config {
-	unsigned n_max;         /* largest probe count, odd, 1..31 */
-};
-
 struct tmu_me_config {
 	unsigned n_max;         /* probes: 1, 3, 5, 7 or 9 */
 	enum tmu_me_mode mode;
@@ -97,9 +112,10 @@ struct tmu_sampler_config {
 	unsigned max_aniso;     /* hardware probe: largest tap count, 1..16 */
 	bool aniso_pow2;        /* round the tap count up to a power of two */
 	enum tmu_aniso_lod aniso_lod;
-	struct tmu_ewa_config ewa;
-	struct tmu_feline_config feline;
-	struct tmu_me_config me;
+	/* the filters' own parameter blocks, from the registry's P entries */
+#define TMU_FILTER_PARAMS_(member, ...) __VA_ARGS__ member;
+	TMU_FILTERS(TMU_FILTER_SKIP_, TMU_FILTER_PARAMS_)
+#undef TMU_FILTER_PARAMS_
 };
 
 void tmu_sampler_config_default(struct tmu_sampler_config *cfg);
@@ -107,17 +123,73 @@ void tmu_sampler_config_default(struct tmu_sampler_config *cfg);
 int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen);
 
 /*
- * Applies a filter spec to cfg: a filter name (nearest, bilinear, trilinear,
- * aniso, ewa, ewa_ideal, feline, me), optionally with a count (anisoN sets
- * max_aniso, meN sets me.n_max and fixed mode, felineN sets feline.n_max),
- * then ':'-separated options (me: adaptive, fixed, standard, demo, spatial,
- * temporal; aniso: pow2, ext, eigen; ewa: table, exact, mesa, eigen, 1, 2).
+ * Applies a filter spec to cfg: a filter name, optionally with a count
+ * (anisoN, meN, ...: what it sets is the filter's row's), then
+ * ':'-separated options, each parsed by the filter's row (docs/filters.md).
  * Returns 0, or -1 with the reason in err.
  */
 int tmu_sampler_apply_spec(struct tmu_sampler_config *cfg, const char *spec,
 			   char *err, size_t errlen);
 /* Short label of the configured filter ("me5", "aniso16", "me5:adaptive"). */
 void tmu_sampler_label(const struct tmu_sampler_config *cfg, char *buf, size_t n);
+
+/* One key of a filter's own parameters: a field of the sampler state. The
+ * configuration model (sim/sim_config.c) lists these after sampler.lod_bias,
+ * in registry order. */
+enum tmu_key_type { TMU_KEY_U32, TMU_KEY_DOUBLE, TMU_KEY_BOOL, TMU_KEY_ENUM, TMU_KEY_TYPE_COUNT };
+
+struct tmu_filter_key {
+	const char *name;           /* "section.key" */
+	enum tmu_key_type type;
+	size_t off;                 /* offsetof(struct tmu_sampler_config, field) */
+	double lo, hi;              /* TMU_KEY_U32, TMU_KEY_DOUBLE: inclusive range */
+	const char *const *names;   /* TMU_KEY_ENUM: the values (an int-sized enum field) */
+	int count;
+	const char *doc;
+};
+
+struct tmu_plan_ctx;
+struct tmu_footprint;
+struct tmu_plan;
+
+/*
+ * A filter as one row (chosen by the texture unit at create time, as Mesa's
+ * softpipe chooses its sampler functions). Every member but plan may be
+ * NULL/0: no own fields, no count, no options, label = the name.
+ */
+struct tmu_filter_row {
+	/* the tap planner (tmu/tmu_filters.h) */
+	void (*plan)(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
+		     double s, double t, struct tmu_plan *plan);
+	/* sets the filter's own fields to their defaults */
+	void (*defaults)(struct tmu_sampler_config *cfg);
+	/* checks the filter's own fields (whatever the filter selected):
+	 * 0, or -1 naming the key in err */
+	int (*check)(const struct tmu_sampler_config *cfg, char *err, size_t errlen);
+	/* the spec's trailing number ("aniso16"); NULL: the filter takes none */
+	void (*count)(struct tmu_sampler_config *cfg, unsigned n);
+	/* one ':'-option; returns whether it was one of the filter's */
+	bool (*option)(struct tmu_sampler_config *cfg, const char *opt);
+	/* the short label when it is more than the name */
+	void (*label)(const struct tmu_sampler_config *cfg, char *buf, size_t n);
+	const struct tmu_filter_key *keys;
+	size_t n_keys;
+};
+
+#define TMU_FILTER_ROW_DECL_(e, name) extern const struct tmu_filter_row tmu_filter_row_##name;
+TMU_FILTERS(TMU_FILTER_ROW_DECL_, TMU_FILTER_SKIP_)
+#undef TMU_FILTER_ROW_DECL_
+
+const struct tmu_filter_row *tmu_filter_row(enum tmu_filter f);
+/* The filters' own keys, all rows in registry order. */
+#define TMU_FILTER_KEYS_MAX 64
+size_t tmu_filter_key_count(void);
+const struct tmu_filter_key *tmu_filter_key(size_t i);
+/* The filter names joined by sep, each taking a count followed by
+ * count_suffix ("nearest|...|aniso[N]|..."). */
+void tmu_filter_spec_list(char *buf, size_t n, const char *sep, const char *count_suffix);
+/* Index of s in names[0..count), or -1 (for the rows' option parsers). */
+int tmu_name_find(const char *const *names, int count, const char *s);
 
 extern const char *const tmu_filter_names[TMU_FILTER_COUNT];
 extern const char *const tmu_wrap_names[TMU_WRAP_COUNT];

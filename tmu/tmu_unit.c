@@ -1,5 +1,5 @@
 /*
- * tmu_unit.c — dispatch (chosen once at create through a table of planners,
+ * tmu_unit.c — dispatch (chosen once at create: the filter's row's planner,
  * as Mesa's softpipe chooses its sampler functions) and counting.
  */
 #include "tmu_unit.h"
@@ -24,17 +24,6 @@ struct tmu_unit {
 	uint32_t last_distinct;
 };
 
-static const tmu_planner_fn planners[TMU_FILTER_COUNT] = {
-	[TMU_FILTER_NEAREST] = tmu_plan_nearest,
-	[TMU_FILTER_BILINEAR] = tmu_plan_bilinear_filter,
-	[TMU_FILTER_TRILINEAR] = tmu_plan_trilinear_filter,
-	[TMU_FILTER_ANISO] = tmu_plan_aniso_filter,
-	[TMU_FILTER_EWA] = tmu_plan_ewa_filter,
-	[TMU_FILTER_EWA_IDEAL] = tmu_plan_ewa_ideal,
-	[TMU_FILTER_FELINE] = tmu_plan_feline_filter,
-	[TMU_FILTER_ME] = tmu_plan_me_filter,
-};
-
 struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 				 const struct tmu_texture *tex,
 				 char *err, size_t errlen)
@@ -48,7 +37,7 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 	}
 	u->cfg = *cfg;
 	u->tex = tex;
-	u->planner = planners[cfg->filter];
+	u->planner = tmu_filter_row(cfg->filter)->plan;
 	tmu_plan_init(&u->plan);
 	return u;
 }
