@@ -7,13 +7,16 @@
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-/* K_MEGA: an integer count of millions kept as a uint64_t in units */
-enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA };
+/* K_MEGA: an integer count of millions kept as a uint64_t in units;
+ * K_FILTER_KEYS: a placeholder row where the filters' own keys go */
+enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA,
+	     K_FILTER_KEYS };
 
 struct key {
 	const char *name;
@@ -44,7 +47,7 @@ _Static_assert(sizeof(enum tmu_miss_path) == sizeof(int), "enum size");
 #define F(field) offsetof(struct sim_config, field)
 #define ENUMK(n, field, arr, cnt, doc) { n, K_ENUM, F(field), 0, 0, arr, cnt, 0, doc }
 
-static const struct key keys[] = {
+static const struct key key_rows[] = {
 	ENUMK("scene.name", scene.name, trace_scene_names, TRACE_SCENE_KIND_COUNT,
 	      "built-in scene (docs/architecture.md gives the exact geometry)"),
 	{ "scene.width", K_U32, F(scene.width), 1, TRACE_MAX_SCREEN, NULL, 0, 0,
@@ -72,8 +75,9 @@ static const struct key keys[] = {
 	  "procedural textures: texels per side" },
 	ENUMK("texture.format", texture.format, texformat_names, SIM_TEXFORMAT_COUNT,
 	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files, or a DDS file's own; bc1, bc3, bc7 compress with tmusim's encoders"),
+	/* doc: from the filter rows (build_keys) */
 	{ "sampler.filter", K_FILTER, F(sampler), 0, 0, tmu_filter_names, TMU_FILTER_COUNT, 0,
-	  "texture filter: nearest, bilinear, trilinear, anisoN, ewa, ewa_ideal, felineN, meN, with ':'-options (docs/filters.md)" },
+	  NULL },
 	ENUMK("sampler.wrap_s", sampler.wrap_s, tmu_wrap_names, TMU_WRAP_COUNT,
 	      "wrap mode along s"),
 	ENUMK("sampler.wrap_t", sampler.wrap_t, tmu_wrap_names, TMU_WRAP_COUNT,
@@ -82,32 +86,8 @@ static const struct key keys[] = {
 	      "level selection of nearest and bilinear: none (level 0) or nearest (GL *_MIPMAP_NEAREST)"),
 	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
 	  "added to the LOD before clamping, levels" },
-	{ "sampler.max_aniso", K_U32, F(sampler.max_aniso), 1, 16, NULL, 0, 0,
-	  "hardware probe: largest tap count (A_hw of the multi-ellipse filter)" },
-	{ "sampler.aniso_pow2", K_BOOL, F(sampler.aniso_pow2), 0, 0, NULL, 0, 0,
-	  "hardware probe: round the tap count up to a power of two" },
-	ENUMK("sampler.aniso_lod", sampler.aniso_lod, tmu_aniso_lod_names, TMU_ANISO_LOD_COUNT,
-	      "hardware probe LOD: ext (EXT spec, longer derivative) or eigen (ellipse radii)"),
-	ENUMK("ewa.weights", sampler.ewa.weights, tmu_ewa_weights_names, TMU_EWA_WEIGHTS_COUNT,
-	      "EWA Gaussian: table (1024 entries, Mesa) or exact"),
-	ENUMK("ewa.level", sampler.ewa.level, tmu_ewa_level_names, TMU_EWA_LEVEL_COUNT,
-	      "EWA level choice: mesa (EXT Pmin) or eigen (R_minor), both with the eccentricity clamp"),
-	{ "ewa.levels", K_U32, F(sampler.ewa.levels), 1, 2, NULL, 0, 0,
-	  "EWA: one level (Mesa) or a blend of two (pbrt)" },
-	{ "ewa.max_texels", K_U32, F(sampler.ewa.max_texels), 0, 4194304, NULL, 0, 0,
-	  "EWA: box texels per level before moving one level coarser; 0 = no cap" },
-	{ "ewa.max_aniso", K_DOUBLE, F(sampler.ewa.max_aniso), 1, 1e6, NULL, 0, 0,
-	  "EWA: eccentricity clamp of the level choice" },
-	{ "feline.n_max", K_U32, F(sampler.feline.n_max), 1, 31, NULL, 0, 0,
-	  "Feline: largest probe count, odd" },
-	{ "me.n_max", K_U32, F(sampler.me.n_max), 1, 9, NULL, 0, 0,
-	  "multi-ellipse: probes (1, 3, 5, 7, 9)" },
-	ENUMK("me.mode", sampler.me.mode, tmu_me_mode_names, TMU_ME_MODE_COUNT,
-	      "multi-ellipse: fixed (always n_max probes) or adaptive (fewest odd that cover)"),
-	{ "me.alpha", K_DOUBLE, F(sampler.me.alpha), 0, 64, NULL, 0, 0,
-	  "multi-ellipse: probe half-length per unit minor radius; 0 = max_aniso/2" },
-	ENUMK("me.variant", sampler.me.variant, tmu_me_variant_names, TMU_ME_VARIANT_COUNT,
-	      "multi-ellipse: standard, demo (the authors' shader), spatial, temporal"),
+	/* every filter's own keys, from its row (tmu_filter_key), in registry order */
+	{ NULL, K_FILTER_KEYS, 0, 0, 0, NULL, 0, 0, NULL },
 	{ "out.dir", K_STRING, F(out.dir), 0, 0, NULL, 0, SIM_PATH_MAX,
 	  "output folder (created if missing)" },
 	{ "out.images", K_BOOL, F(out.images), 0, 0, NULL, 0, 0,
@@ -232,7 +212,52 @@ static const struct key keys[] = {
 	  "run: also run with a perfect memory and report timing.efficiency" },
 };
 
-#define NKEYS (sizeof(keys) / sizeof(keys[0]))
+#define NROWS (sizeof(key_rows) / sizeof(key_rows[0]))
+
+/* The key table: key_rows with the filters' own keys (tmu_filter_key, all
+ * fields of the sampler state) in place of the K_FILTER_KEYS row, built
+ * once. */
+static struct key keys[NROWS - 1 + TMU_FILTER_KEYS_MAX];
+static size_t n_keys;
+static char filter_doc[512];
+static pthread_once_t keys_once = PTHREAD_ONCE_INIT;
+
+static void build_keys(void)
+{
+	static const enum ktype from_tmu[TMU_KEY_TYPE_COUNT] = {
+		[TMU_KEY_U32] = K_U32, [TMU_KEY_DOUBLE] = K_DOUBLE,
+		[TMU_KEY_BOOL] = K_BOOL, [TMU_KEY_ENUM] = K_ENUM,
+	};
+	char list[400];
+	tmu_filter_spec_list(list, sizeof(list), ", ", "N");
+	snprintf(filter_doc, sizeof(filter_doc), "texture filter: %s, with ':'-options (docs/filters.md)",
+		 list);
+	for (size_t r = 0; r < NROWS; r++) {
+		if (key_rows[r].type != K_FILTER_KEYS) {
+			keys[n_keys] = key_rows[r];
+			if (keys[n_keys].type == K_FILTER)
+				keys[n_keys].doc = filter_doc;
+			n_keys++;
+			continue;
+		}
+		/* a test checks tmu_filter_key_count() <= TMU_FILTER_KEYS_MAX */
+		for (size_t i = 0; i < tmu_filter_key_count() && i < TMU_FILTER_KEYS_MAX; i++) {
+			const struct tmu_filter_key *fk = tmu_filter_key(i);
+			keys[n_keys++] = (struct key){
+				fk->name, from_tmu[fk->type], F(sampler) + fk->off, fk->lo, fk->hi,
+				fk->names, fk->count, 0, fk->doc,
+			};
+		}
+	}
+}
+
+static size_t key_total(void)
+{
+	pthread_once(&keys_once, build_keys);
+	return n_keys;
+}
+
+#define NKEYS key_total()
 
 void sim_config_default(struct sim_config *cfg)
 {
@@ -787,6 +812,7 @@ static void format_double(double v, char *buf, size_t n)
 
 void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, size_t n)
 {
+	key_total();
 	const struct key *k = &keys[i];
 	const char *field = (const char *)cfg + k->off;
 	int e;
