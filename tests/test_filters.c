@@ -1,7 +1,11 @@
 /* test_filters.c — planners and executor: docs/math.md section 2 invariants. */
+#include <ftw.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
+#include "sim_config.h"
 #include "test.h"
 #include "tmu_filters.h"
 #include "tmu_procedural.h"
@@ -315,4 +319,95 @@ TEST(histogram_bins_and_quantiles)
 		CHECK(v - tmu_hist_bin_lo(b) <= v / 64);
 	}
 	CHECK(tmu_hist_bin(UINT64_MAX) < TMU_HIST_BINS);
+}
+
+/* Every filter is a complete row, and the configuration model lists the
+ * rows' keys, in registry order, right after sampler.lod_bias, as keys of
+ * the sampler state (trace headers carry them). */
+TEST(filter_rows_are_complete_and_give_the_filter_keys)
+{
+	size_t n = tmu_filter_key_count();
+	CHECK(n <= TMU_FILTER_KEYS_MAX);
+	CHECK(n >= 13);
+	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+		const struct tmu_filter_row *row = tmu_filter_row((enum tmu_filter)f);
+		if (!CHECK(row != NULL && row->plan != NULL))
+			continue;
+		CHECK((row->keys != NULL) == (row->n_keys > 0));
+		CHECK(strcmp(tmu_filter_name((enum tmu_filter)f), tmu_filter_names[f]) == 0);
+	}
+	CHECK(tmu_filter_row(TMU_FILTER_COUNT) == NULL);
+	size_t first = SIZE_MAX;
+	for (size_t i = 0; i < sim_config_key_count(); i++)
+		if (!strcmp(sim_config_key_name(i), "sampler.lod_bias"))
+			first = i + 1;
+	if (!CHECK(first != SIZE_MAX))
+		return;
+	for (size_t i = 0; i < n; i++) {
+		const struct tmu_filter_key *k = tmu_filter_key(i);
+		if (!CHECK(k != NULL))
+			return;
+		CHECK(k->off < sizeof(struct tmu_sampler_config));
+		CHECK((unsigned)k->type < TMU_KEY_TYPE_COUNT);
+		CHECK((k->type == TMU_KEY_ENUM) == (k->names != NULL));
+		CHECK(strcmp(sim_config_key_name(first + i), k->name) == 0);
+		CHECK(strcmp(sim_config_key_doc(first + i), k->doc) == 0);
+		CHECK(sim_config_key_is_sampler(first + i));
+	}
+	CHECK(tmu_filter_key(n) == NULL);
+	/* the spec list the parser's error and sampler.filter's doc use */
+	char list[512];
+	tmu_filter_spec_list(list, sizeof(list), "|", "[N]");
+	CHECK(strcmp(list, "nearest|bilinear|trilinear|aniso[N]|ewa|ewa_ideal|feline[N]|me[N]") == 0);
+}
+
+/* The two-file claim of docs/architecture.md ("How to add ... a filter"):
+ * in the library (tmu/, sim/, memsim/, traces/, include/) Feline is named
+ * only in its own file and in its registry lines (X(FELINE, ...) and
+ * P(feline, ...) of TMU_FILTERS). */
+static int n_feline_own, n_feline_bad;
+
+static int feline_scan(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+	(void)sb;
+	(void)ftw;
+	size_t plen = strlen(path);
+	if (flag != FTW_F || plen < 2 || path[plen - 2] != '.' ||
+	    (path[plen - 1] != 'c' && path[plen - 1] != 'h'))
+		return 0;
+	size_t len;
+	char *s = test_read_file(path, &len);
+	if (!s)
+		return 0;
+	bool own = strcmp(path, "tmu/tmu_filter_feline.c") == 0;
+	for (char *line = s; line && *line;) {
+		char *nl = strchr(line, '\n');
+		if (nl)
+			*nl = '\0';
+		bool named = false;
+		for (char *p = line; *p && !named; p++)
+			named = strncasecmp(p, "feline", 6) == 0;
+		if (named && !own) {
+			bool registry = strcmp(path, "tmu/tmu_sampler.h") == 0 &&
+					(strstr(line, "X(FELINE, feline)") || strstr(line, "P(feline, "));
+			if (!registry) {
+				fprintf(stderr, "  %s names Feline: %s\n", path, line);
+				n_feline_bad++;
+			}
+		}
+		n_feline_own += named && own;
+		line = nl ? nl + 1 : NULL;
+	}
+	free(s);
+	return 0;
+}
+
+TEST(a_filter_is_named_only_in_its_file_and_its_registry_line)
+{
+	static const char *const roots[] = { "tmu", "sim", "memsim", "traces", "include" };
+	n_feline_own = n_feline_bad = 0;
+	for (size_t i = 0; i < sizeof(roots) / sizeof(roots[0]); i++)
+		CHECK(nftw(roots[i], feline_scan, 16, FTW_PHYS) == 0);
+	CHECK(n_feline_own > 0);
+	CHECK_EQ(n_feline_bad, 0);
 }

@@ -5,9 +5,9 @@
  * texel values (that is the executor's job) and never touches memory models.
  * Each filter's planner is its row's (struct tmu_filter_row, tmu_sampler.h);
  * the texture unit picks one per sampler at create time. What is declared
- * here is shared between filters. References: docs/math.md sections 2
- * (point, bilinear, trilinear), 3 (EXT anisotropic probe), 4 (EWA and the
- * ideal reference), 5 (Feline) and 6 (multi-ellipse).
+ * here is shared between filters. References: docs/math.md, the section
+ * each filter's file names (2 point, bilinear, trilinear; 3 EXT anisotropic
+ * probe; 4 EWA and the ideal reference; 6 multi-ellipse).
  */
 #ifndef TMU_FILTERS_H
 #define TMU_FILTERS_H
