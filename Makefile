@@ -1,6 +1,7 @@
 # tmusim — one top-level Makefile.
 # Targets: all (default: ./tmusim and the static libraries), test, examples,
-# install, goldens, run, asan, bench, docs, clean. Include paths enforce the module dependencies: memsim/
+# install, goldens, run, asan, bench, docs, clean. Include paths enforce the module dependencies: base/
+# (the allocator hook) sees only itself and every layer sees it, memsim/
 # sees only itself, tmu/ sees memsim/, traces/ sees only itself, sim/ (the
 # simulation layer: configuration, request sources, drivers) sees those
 # three, cli/ (the front end) sees sim/ and below, bench/ sees sim/ and below
@@ -22,6 +23,7 @@ CFLAGS   += $(CSTD) $(WARN) $(OPT) $(SAN)
 LDFLAGS  += $(SAN)
 LDLIBS    = -lm -lpthread
 
+BASE_SRC   := $(wildcard base/*.c)
 MEMSIM_SRC := $(wildcard memsim/*.c)
 TMU_SRC    := $(wildcard tmu/*.c)
 TRACES_SRC := $(wildcard traces/*.c)
@@ -31,18 +33,19 @@ TEST_SRC   := $(wildcard tests/*.c)
 
 obj = $(patsubst %.c,$(BUILD)/%.o,$(1))
 
+LIB_BASE   := $(BUILD)/libbase.a
 LIB_MEMSIM := $(BUILD)/libmemsim.a
 LIB_TMU    := $(BUILD)/libtmu.a
 LIB_TRACES := $(BUILD)/libtraces.a
 LIB_SIM    := $(BUILD)/libsim.a
 LIB_CLI    := $(BUILD)/libtmusim_cli.a
-LIBS_MODEL := $(LIB_SIM) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM)
+LIBS_MODEL := $(LIB_SIM) $(LIB_TMU) $(LIB_TRACES) $(LIB_MEMSIM) $(LIB_BASE)
 LIBS_ALL   := $(LIB_CLI) $(LIBS_MODEL)
 # The public library: every model object (no front end) in one archive.
 LIB_TMUSIM := $(BUILD)/libtmusim.a
-MODEL_OBJ  := $(call obj,$(SIM_SRC) $(TMU_SRC) $(TRACES_SRC) $(MEMSIM_SRC))
+MODEL_OBJ  := $(call obj,$(SIM_SRC) $(TMU_SRC) $(TRACES_SRC) $(MEMSIM_SRC) $(BASE_SRC))
 # The headers an embedder sees (the modules' internal ones stay behind).
-PUBLIC_H   := include/tmusim.h $(filter-out %_int.h,$(wildcard sim/*.h tmu/*.h memsim/*.h traces/*.h))
+PUBLIC_H   := include/tmusim.h $(filter-out %_int.h,$(wildcard sim/*.h tmu/*.h memsim/*.h traces/*.h base/*.h))
 PREFIX     ?= /usr/local
 
 BIN   := $(if $(filter build,$(BUILD)),tmusim,$(BUILD)/tmusim)
@@ -53,35 +56,42 @@ BENCH := $(BUILD)/tmusim_bench
 .PHONY: all test run asan clean docs bench fuzz fuzz-run goldens install examples
 all: $(BIN) $(LIBS_ALL) $(LIB_TMUSIM)
 
+$(BUILD)/base/%.o: base/%.c
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Ibase -c $< -o $@
 $(BUILD)/memsim/%.o: memsim/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Imemsim -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Imemsim -Ibase -c $< -o $@
 $(BUILD)/tmu/%.o: tmu/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itmu -Imemsim -Ibase -c $< -o $@
 $(BUILD)/traces/%.o: traces/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itraces -Ibase -c $< -o $@
 $(BUILD)/sim/%.o: sim/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -Ibase -c $< -o $@
 $(BUILD)/cli/%.o: cli/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Isim -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Icli -Isim -Itmu -Imemsim -Itraces -Ibase -c $< -o $@
 $(BUILD)/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Isim -Itmu -Imemsim -Itraces -Ibase -c $< -o $@
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Isim -Itmu -Imemsim -Itraces -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -Icli -Isim -Itmu -Imemsim -Itraces -Ibase -c $< -o $@
 
+$(LIB_BASE): $(call obj,$(BASE_SRC))
+	@mkdir -p $(dir $@)
+	$(Q)rm -f $@ && ar rcs $@ $^
 $(LIB_MEMSIM): $(call obj,$(MEMSIM_SRC))
 	@mkdir -p $(dir $@)
 	$(Q)rm -f $@ && ar rcs $@ $^
@@ -170,9 +180,9 @@ fuzz:
 	@for f in $(FUZZERS); do \
 	    echo "  LD      build/fuzz/fuzz_$$f"; \
 	    clang -std=c11 -D_XOPEN_SOURCE=700 -O1 -g -fsanitize=fuzzer,address,undefined \
-	        -Itraces -Itmu -Imemsim -Isim fuzz/fuzz_$$f.c \
+	        -Itraces -Itmu -Imemsim -Isim -Ibase fuzz/fuzz_$$f.c \
 	        build/fuzzlib/libsim.a build/fuzzlib/libtmu.a build/fuzzlib/libtraces.a \
-	        build/fuzzlib/libmemsim.a -lm -lpthread -o build/fuzz/fuzz_$$f || exit 1; \
+	        build/fuzzlib/libmemsim.a build/fuzzlib/libbase.a -lm -lpthread -o build/fuzz/fuzz_$$f || exit 1; \
 	done
 fuzz-run: fuzz
 	@mkdir -p build/fuzz/corpus_trace build/fuzz/corpus_netpbm build/fuzz/corpus_config \

@@ -14,6 +14,8 @@
  *                             planners, the texture unit, the timed pipeline
  *   mem_*.h                   layouts, caches, the hierarchy, DRAM
  *   trace_*.h                 request records, scenes, raster orders, traces
+ *   tmusim_alloc.h            the allocator every layer allocates through (an
+ *                             embedder may install its own)
  *
  * Build against an installed copy: cc $(pkg-config --cflags tmusim) app.c
  * $(pkg-config --libs tmusim) (make install PREFIX=... writes tmusim.pc).
@@ -48,5 +50,7 @@
 #include "trace_order.h"
 #include "trace_record.h"
 #include "trace_scene.h"
+
+#include "tmusim_alloc.h"
 
 #endif

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 const char *const mem_repl_names[MEM_REPL_COUNT] = {
 #define MEM_REPL_NAME(id, name) name,
@@ -117,18 +118,18 @@ void mem_cache_destroy(struct mem_cache *c)
 	if (!c)
 		return;
 	mem_cache_destroy(c->shadow);
-	free(c->tag);
-	free(c->valid);
-	free(c->prev);
-	free(c->next);
-	free(c->head);
-	free(c->tail);
-	free(c->filled);
-	free(c->rstate);
-	free(c->hkey);
-	free(c->hslot);
+	tmusim_free(c->tag);
+	tmusim_free(c->valid);
+	tmusim_free(c->prev);
+	tmusim_free(c->next);
+	tmusim_free(c->head);
+	tmusim_free(c->tail);
+	tmusim_free(c->filled);
+	tmusim_free(c->rstate);
+	tmusim_free(c->hkey);
+	tmusim_free(c->hslot);
 	mem_set_free(&c->seen);
-	free(c);
+	tmusim_free(c);
 }
 
 void mem_cache_reset(struct mem_cache *c)
@@ -153,7 +154,7 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 {
 	if (mem_cache_config_check(cfg, prefix, err, errlen) < 0)
 		return NULL;
-	struct mem_cache *c = calloc(1, sizeof(*c));
+	struct mem_cache *c = tmusim_calloc(1, sizeof(*c));
 	if (!c)
 		goto out_oom;
 	c->cfg = *cfg;
@@ -174,15 +175,15 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	c->bank_log2 = mem_log2(cfg->banks);
 	uint32_t nsec = cfg->line_bytes / cfg->sector_bytes;
 	c->all_sectors = nsec == 64 ? UINT64_MAX : (1ull << nsec) - 1;
-	c->tag = calloc(c->lines, sizeof(*c->tag));
-	c->valid = calloc(c->lines, sizeof(*c->valid));
-	c->prev = calloc(c->lines, sizeof(*c->prev));
-	c->next = calloc(c->lines, sizeof(*c->next));
-	c->head = calloc(c->sets, sizeof(*c->head));
-	c->tail = calloc(c->sets, sizeof(*c->tail));
-	c->filled = calloc(c->sets, sizeof(*c->filled));
+	c->tag = tmusim_calloc(c->lines, sizeof(*c->tag));
+	c->valid = tmusim_calloc(c->lines, sizeof(*c->valid));
+	c->prev = tmusim_calloc(c->lines, sizeof(*c->prev));
+	c->next = tmusim_calloc(c->lines, sizeof(*c->next));
+	c->head = tmusim_calloc(c->sets, sizeof(*c->head));
+	c->tail = tmusim_calloc(c->sets, sizeof(*c->tail));
+	c->filled = tmusim_calloc(c->sets, sizeof(*c->filled));
 	uint64_t rbytes = c->sets * c->rstride;
-	c->rstate = calloc(rbytes ? rbytes : 1, 1);
+	c->rstate = tmusim_calloc(rbytes ? rbytes : 1, 1);
 	if (!c->tag || !c->valid || !c->prev || !c->next || !c->head || !c->tail ||
 	    !c->filled || !c->rstate)
 		goto out_free;
@@ -191,8 +192,8 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 		if ((1ull << c->hbits) < 2 * c->lines)
 			c->hbits++;   /* load factor at most 1/2 */
 		c->hmask = (1ull << c->hbits) - 1;
-		c->hkey = calloc(c->hmask + 1, sizeof(*c->hkey));
-		c->hslot = calloc(c->hmask + 1, sizeof(*c->hslot));
+		c->hkey = tmusim_calloc(c->hmask + 1, sizeof(*c->hkey));
+		c->hslot = tmusim_calloc(c->hmask + 1, sizeof(*c->hslot));
 		if (!c->hkey || !c->hslot)
 			goto out_free;
 	}

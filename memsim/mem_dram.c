@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 struct mem_dram {
 	struct mem_dram_config cfg;
@@ -189,8 +190,8 @@ void mem_dram_destroy(struct mem_dram *d)
 {
 	if (!d)
 		return;
-	free(d->open_row);
-	free(d);
+	tmusim_free(d->open_row);
+	tmusim_free(d);
 }
 
 void mem_dram_reset(struct mem_dram *d)
@@ -204,16 +205,16 @@ struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, s
 {
 	if (mem_dram_config_check(cfg, err, errlen) < 0)
 		return NULL;
-	struct mem_dram *d = calloc(1, sizeof(*d));
+	struct mem_dram *d = tmusim_calloc(1, sizeof(*d));
 	if (!d) {
 		snprintf(err, errlen, "dram: out of memory");
 		return NULL;
 	}
 	d->cfg = *cfg;
 	d->banks_per_channel = cfg->bank_groups * cfg->banks_per_group;
-	d->open_row = malloc((size_t)cfg->channels * d->banks_per_channel * sizeof(*d->open_row));
+	d->open_row = tmusim_malloc((size_t)cfg->channels * d->banks_per_channel * sizeof(*d->open_row));
 	if (!d->open_row) {
-		free(d);
+		tmusim_free(d);
 		snprintf(err, errlen, "dram: out of memory");
 		return NULL;
 	}

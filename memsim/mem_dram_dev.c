@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include "tmusim_alloc.h"
 
 #define DEV_FILE_MAX (64 * 1024)   /* bytes; a device file is a few hundred */
 
@@ -223,7 +224,7 @@ int mem_dram_device_load(const char *path, struct mem_dram_device *dev, char *er
 		snprintf(err, errlen, "%s: cannot open the device file (%s)", path, strerror(errno));
 		return -1;
 	}
-	char *buf = malloc(DEV_FILE_MAX + 1);
+	char *buf = tmusim_malloc(DEV_FILE_MAX + 1);
 	if (!buf) {
 		fclose(f);
 		snprintf(err, errlen, "%s: out of memory", path);
@@ -245,6 +246,6 @@ int mem_dram_device_load(const char *path, struct mem_dram_device *dev, char *er
 		buf[n] = '\0';
 		rc = mem_dram_device_parse(buf, path, dev, err, errlen);
 	}
-	free(buf);
+	tmusim_free(buf);
 	return rc;
 }

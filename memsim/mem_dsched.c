@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 struct dreq {
 	uint64_t addr, arrive, tag;
@@ -90,12 +91,12 @@ void mem_dsched_destroy(struct mem_dsched *d)
 		return;
 	if (d->ch)
 		for (uint32_t i = 0; i < d->cfg.channels; i++)
-			free(d->ch[i].q);
-	free(d->ch);
-	free(d->bank);
-	free(d->done);
+			tmusim_free(d->ch[i].q);
+	tmusim_free(d->ch);
+	tmusim_free(d->bank);
+	tmusim_free(d->done);
 	mem_dram_destroy(d->map);
-	free(d);
+	tmusim_free(d);
 }
 
 struct mem_dsched *mem_dsched_create(const struct mem_dram_config *cfg, double core_ghz,
@@ -105,24 +106,24 @@ struct mem_dsched *mem_dsched_create(const struct mem_dram_config *cfg, double c
 		snprintf(err, errlen, "timing.core_ghz: out of range (got %g, expected (0, 100])", core_ghz);
 		return NULL;
 	}
-	struct mem_dsched *d = calloc(1, sizeof(*d));
+	struct mem_dsched *d = tmusim_calloc(1, sizeof(*d));
 	if (!d)
 		goto out_oom;
 	d->map = mem_dram_create(cfg, err, errlen);
 	if (!d->map) {
-		free(d);
+		tmusim_free(d);
 		return NULL;
 	}
 	d->cfg = *cfg;
 	mem_dram_core_timing(cfg, core_ghz, &d->t);
 	d->banked = mem_dram_is_banked(d->map);
 	d->nb = cfg->bank_groups * cfg->banks_per_group;
-	d->ch = calloc(cfg->channels, sizeof(*d->ch));
-	d->bank = calloc((size_t)cfg->channels * d->nb, sizeof(*d->bank));
+	d->ch = tmusim_calloc(cfg->channels, sizeof(*d->ch));
+	d->bank = tmusim_calloc((size_t)cfg->channels * d->nb, sizeof(*d->bank));
 	if (!d->ch || !d->bank)
 		goto out_free;
 	for (uint32_t i = 0; i < cfg->channels; i++) {
-		d->ch[i].q = calloc(cfg->queue_depth, sizeof(*d->ch[i].q));
+		d->ch[i].q = tmusim_calloc(cfg->queue_depth, sizeof(*d->ch[i].q));
 		if (!d->ch[i].q)
 			goto out_free;
 	}
@@ -149,7 +150,7 @@ static int push_done(struct mem_dsched *d, uint64_t tag, uint64_t cycle, uint64_
 {
 	if (d->n_done == d->cap_done) {
 		size_t ncap = d->cap_done ? 2 * d->cap_done : 64;
-		struct done *n = realloc(d->done, ncap * sizeof(*n));
+		struct done *n = tmusim_realloc(d->done, ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		d->done = n;

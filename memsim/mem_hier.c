@@ -8,6 +8,7 @@
 #include "mem_bits.h"
 #include "mem_cache_int.h"
 #include "mem_set.h"
+#include "tmusim_alloc.h"
 
 struct mem_hier {
 	struct mem_hier_config cfg;
@@ -77,15 +78,15 @@ void mem_hier_destroy(struct mem_hier *h)
 	mem_cache_destroy(h->l2);
 	mem_dram_destroy(h->dram);
 	mem_set_free(&h->filled);
-	free(h->frames);
-	free(h);
+	tmusim_free(h->frames);
+	tmusim_free(h);
 }
 
 struct mem_hier *mem_hier_create(const struct mem_hier_config *cfg, char *err, size_t errlen)
 {
 	if (mem_hier_config_check(cfg, err, errlen) < 0)
 		return NULL;
-	struct mem_hier *h = calloc(1, sizeof(*h));
+	struct mem_hier *h = tmusim_calloc(1, sizeof(*h));
 	if (!h || mem_set_init(&h->filled) < 0) {
 		mem_hier_destroy(h);
 		snprintf(err, errlen, "memory: out of memory");
@@ -520,7 +521,7 @@ int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame)
 		frame_snapshot(h, &h->frames[h->n_frames - 1]);
 	if (h->n_frames == h->cap_frames) {
 		size_t ncap = h->cap_frames ? 2 * h->cap_frames : 8;
-		struct mem_hier_frame *n = realloc(h->frames, ncap * sizeof(*n));
+		struct mem_hier_frame *n = tmusim_realloc(h->frames, ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		h->frames = n;

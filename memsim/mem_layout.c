@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 const char *const mem_layout_kind_names[MEM_LAYOUT_KIND_COUNT] = {
 #define MEM_LAYOUT_NAME(id, name) name,
@@ -337,7 +338,7 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 	}
 	if (!t->separable)
 		return 0;
-	t->store = malloc(total * sizeof(*t->store));
+	t->store = tmusim_malloc(total * sizeof(*t->store));
 	if (!t->store) {
 		snprintf(err, errlen, "layout: out of memory for the address tables (%zu entries)", total);
 		return -1;
@@ -359,6 +360,6 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 
 void mem_layout_sep_free(struct mem_layout_sep *t)
 {
-	free(t->store);
+	tmusim_free(t->store);
 	memset(t, 0, sizeof(*t));
 }

@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 #define FIRST_CAP 1024
 
@@ -15,13 +16,13 @@ int mem_set_init(struct mem_set *s)
 {
 	s->cap = FIRST_CAP;
 	s->n = 0;
-	s->slot = calloc(s->cap, sizeof(*s->slot));
+	s->slot = tmusim_calloc(s->cap, sizeof(*s->slot));
 	return s->slot ? 0 : -1;
 }
 
 void mem_set_free(struct mem_set *s)
 {
-	free(s->slot);
+	tmusim_free(s->slot);
 	s->slot = NULL;
 	s->cap = s->n = 0;
 }
@@ -36,7 +37,7 @@ void mem_set_clear(struct mem_set *s)
 static int grow(struct mem_set *s)
 {
 	uint64_t ncap = s->cap * 2;
-	uint64_t *n = calloc(ncap, sizeof(*n));
+	uint64_t *n = tmusim_calloc(ncap, sizeof(*n));
 	if (!n)
 		return -1;
 	for (uint64_t i = 0; i < s->cap; i++) {
@@ -47,7 +48,7 @@ static int grow(struct mem_set *s)
 			j = (j + 1) & (ncap - 1);
 		n[j] = s->slot[i];
 	}
-	free(s->slot);
+	tmusim_free(s->slot);
 	s->slot = n;
 	s->cap = ncap;
 	return 0;

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 struct resp {
 	uint64_t tag, ready, seq;
@@ -45,14 +46,14 @@ void mem_timed_destroy(struct mem_timed *t)
 	if (!t)
 		return;
 	for (uint32_t i = 0; i < t->n_m; i++)
-		free(t->m[i].waiters);
-	free(t->m);
-	free(t->r);
-	free(t->free_r);
-	free(t->ready);
-	free(t->bank_cycle);
+		tmusim_free(t->m[i].waiters);
+	tmusim_free(t->m);
+	tmusim_free(t->r);
+	tmusim_free(t->free_r);
+	tmusim_free(t->ready);
+	tmusim_free(t->bank_cycle);
 	mem_dsched_destroy(t->dram);
-	free(t);
+	tmusim_free(t);
 }
 
 struct mem_timed *mem_timed_create(struct mem_hier *h, const struct mem_timed_config *cfg,
@@ -62,7 +63,7 @@ struct mem_timed *mem_timed_create(struct mem_hier *h, const struct mem_timed_co
 		snprintf(err, errlen, "timing.l2_banks: not a power of two in 1..64 (got %u)", cfg->l2_banks);
 		return NULL;
 	}
-	struct mem_timed *t = calloc(1, sizeof(*t));
+	struct mem_timed *t = tmusim_calloc(1, sizeof(*t));
 	if (!t) {
 		snprintf(err, errlen, "timing: out of memory");
 		return NULL;
@@ -75,7 +76,7 @@ struct mem_timed *mem_timed_create(struct mem_hier *h, const struct mem_timed_co
 	t->l2_sector = hc->l2.sector_bytes;
 	t->burst = hc->dram.burst_bytes;
 	t->dram = mem_dsched_create(&hc->dram, cfg->core_ghz, err, errlen);
-	t->bank_cycle = malloc(cfg->l2_banks * sizeof(*t->bank_cycle));
+	t->bank_cycle = tmusim_malloc(cfg->l2_banks * sizeof(*t->bank_cycle));
 	if (!t->dram || !t->bank_cycle) {
 		if (t->dram)
 			snprintf(err, errlen, "timing: out of memory");
@@ -119,8 +120,8 @@ static int new_resp(struct mem_timed *t, uint64_t tag, uint64_t ready)
 	} else {
 		if (t->n_r == t->cap_r) {
 			uint32_t ncap = t->cap_r ? 2 * t->cap_r : 256;
-			struct resp *n = realloc(t->r, ncap * sizeof(*n));
-			uint32_t *f = realloc(t->free_r, ncap * sizeof(*f));
+			struct resp *n = tmusim_realloc(t->r, ncap * sizeof(*n));
+			uint32_t *f = tmusim_realloc(t->free_r, ncap * sizeof(*f));
 			if (n)
 				t->r = n;
 			if (f)
@@ -140,7 +141,7 @@ static int push_ready(struct mem_timed *t, uint32_t i)
 {
 	if (t->n_ready == t->cap_ready) {
 		uint32_t ncap = t->cap_ready ? 2 * t->cap_ready : 256;
-		uint32_t *n = realloc(t->ready, ncap * sizeof(*n));
+		uint32_t *n = tmusim_realloc(t->ready, ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		t->ready = n;
@@ -167,7 +168,7 @@ static int new_mshr(struct mem_timed *t, uint64_t line)
 	if (i == t->n_m) {
 		if (t->n_m == t->cap_m) {
 			uint32_t ncap = t->cap_m ? 2 * t->cap_m : 64;
-			struct mshr *n = realloc(t->m, ncap * sizeof(*n));
+			struct mshr *n = tmusim_realloc(t->m, ncap * sizeof(*n));
 			if (!n)
 				return -1;
 			memset(n + t->cap_m, 0, (ncap - t->cap_m) * sizeof(*n));
@@ -190,7 +191,7 @@ static int add_waiter(struct mem_timed *t, uint32_t mi, uint32_t ri)
 	struct mshr *m = &t->m[mi];
 	if (m->n_waiters == m->cap_waiters) {
 		uint32_t ncap = m->cap_waiters ? 2 * m->cap_waiters : 4;
-		uint32_t *n = realloc(m->waiters, ncap * sizeof(*n));
+		uint32_t *n = tmusim_realloc(m->waiters, ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		m->waiters = n;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include "tmusim_alloc.h"
 
 /* K_MEGA: an integer count of millions kept as a uint64_t in units */
 enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA };
@@ -715,7 +716,7 @@ int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_conf
 		snprintf(err, errlen, "%s: a folder, not a configuration file", path);
 		goto out_close;
 	}
-	buf = malloc(cap);
+	buf = tmusim_malloc(cap);
 	if (!buf) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		goto out_close;
@@ -735,7 +736,7 @@ int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_conf
 	}
 	rc = parse_ini(cfg, buf, len, path, note, ctx, err, errlen);
 out_free:
-	free(buf);
+	tmusim_free(buf);
 out_close:
 	fclose(f);
 	return rc;

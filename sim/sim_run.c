@@ -18,6 +18,7 @@
 #include "tmu_unit.h"
 #include "trace_file.h"
 #include "trace_scene.h"
+#include "tmusim_alloc.h"
 
 static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 {
@@ -195,7 +196,7 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 	const struct mem_hier_frame *f = mem_hier_frames(m->hier, &n);
 	int rc = 0;
 	if (n) {
-		r->frames = malloc(n * sizeof(*f));
+		r->frames = tmusim_malloc(n * sizeof(*f));
 		if (r->frames) {
 			memcpy(r->frames, f, n * sizeof(*f));
 			r->n_frames = n;
@@ -406,12 +407,12 @@ static int rq_push(struct rqueue *q, const struct trace_record *r)
 {
 	if (q->n == q->cap) {
 		size_t ncap = q->cap ? 2 * q->cap : 256;
-		struct trace_record *n = malloc(ncap * sizeof(*n));
+		struct trace_record *n = tmusim_malloc(ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		for (size_t i = 0; i < q->n; i++)
 			n[i] = q->r[(q->head + i) % q->cap];
-		free(q->r);
+		tmusim_free(q->r);
 		q->r = n;
 		q->cap = ncap;
 		q->head = 0;
@@ -521,16 +522,16 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;
 	res->core_ghz = cfg->timing.pipe.core_ghz;
-	res->image = malloc((size_t)w * h * 3);
-	res->mask = calloc((size_t)w * h, 1);
-	res->hi_mask = calloc((size_t)w * h, 1);
-	res->work = calloc((size_t)w * h, sizeof(uint32_t));
+	res->image = tmusim_malloc((size_t)w * h * 3);
+	res->mask = tmusim_calloc((size_t)w * h, 1);
+	res->hi_mask = tmusim_calloc((size_t)w * h, 1);
+	res->work = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (timed)
-		res->latency = calloc((size_t)w * h, sizeof(uint32_t));
+		res->latency = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (s.mem.hier) {
-		res->misses = calloc((size_t)w * h, sizeof(uint32_t));
-		s.qb = calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
-		s.q = calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
+		res->misses = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
+		s.qb = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
+		s.q = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
 	}
 	int rc = -1;
 	if (!res->image || !res->mask || !res->hi_mask || !res->work ||
@@ -577,12 +578,12 @@ out:
 	if (s.qb)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
 			for (int l = 0; l < 4; l++)
-				free(s.qb[t].ops[l]);
+				tmusim_free(s.qb[t].ops[l]);
 	if (s.q)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
-			free(s.q[t].r);
-	free(s.qb);
-	free(s.q);
+			tmusim_free(s.q[t].r);
+	tmusim_free(s.qb);
+	tmusim_free(s.q);
 	if (rc < 0)
 		sim_result_free(res);
 	return rc;
@@ -590,14 +591,14 @@ out:
 
 void sim_result_free(struct sim_result *res)
 {
-	free(res->image);
-	free(res->mask);
-	free(res->hi_mask);
-	free(res->work);
-	free(res->misses);
-	free(res->latency);
+	tmusim_free(res->image);
+	tmusim_free(res->mask);
+	tmusim_free(res->hi_mask);
+	tmusim_free(res->work);
+	tmusim_free(res->misses);
+	tmusim_free(res->latency);
 	res->latency = NULL;
-	free(res->mem.frames);
+	tmusim_free(res->mem.frames);
 	res->mem.frames = NULL;
 	res->mem.n_frames = 0;
 	res->misses = NULL;

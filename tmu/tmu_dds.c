@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 #define DDSD_MIPMAPCOUNT 0x20000u
 #define DDPF_ALPHAPIXELS 0x1u
@@ -180,16 +181,16 @@ struct tmu_texture *tmu_dds_load(const char *path, char *err, size_t errlen)
 		snprintf(err, errlen, "%s: not a readable file of at most 1.5 GiB", path);
 		return NULL;
 	}
-	buf = malloc((size_t)n + 1);
+	buf = tmusim_malloc((size_t)n + 1);
 	if (!buf || fread(buf, 1, (size_t)n, f) != (size_t)n) {
 		fclose(f);
-		free(buf);
+		tmusim_free(buf);
 		snprintf(err, errlen, "%s: cannot read", path);
 		return NULL;
 	}
 	fclose(f);
 	struct tmu_texture *t = tmu_dds_parse(buf, (size_t)n, why, sizeof(why));
-	free(buf);
+	tmusim_free(buf);
 	if (!t)
 		snprintf(err, errlen, "%s: %s", path, why);
 	return t;

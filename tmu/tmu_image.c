@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 struct cursor {
 	const uint8_t *buf;
@@ -105,7 +106,7 @@ static int fill_image(struct tmu_image *img, const uint8_t *src, uint32_t w, uin
 {
 	unsigned ch = depth == 1 ? 1 : 4;
 	size_t n = (size_t)w * h;
-	uint8_t *px = malloc(n * ch);
+	uint8_t *px = tmusim_malloc(n * ch);
 	if (!px) {
 		snprintf(err, errlen, "out of memory for a %ux%u image", w, h);
 		return -1;
@@ -253,7 +254,7 @@ int tmu_image_load(const char *path, struct tmu_image *img, char *err, size_t er
 			 size, TMU_IMAGE_MAX_FILE);
 		goto out_close;
 	}
-	buf = malloc((size_t)size + 1);
+	buf = tmusim_malloc((size_t)size + 1);
 	if (!buf) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		goto out_close;
@@ -270,7 +271,7 @@ int tmu_image_load(const char *path, struct tmu_image *img, char *err, size_t er
 out_read_error:
 	snprintf(err, errlen, "%s: read error (%s)", path, strerror(errno));
 out_close:
-	free(buf);
+	tmusim_free(buf);
 	fclose(f);
 	return rc;
 }
@@ -279,7 +280,7 @@ void tmu_image_free(struct tmu_image *img)
 {
 	if (!img)
 		return;
-	free(img->pixels);
+	tmusim_free(img->pixels);
 	img->pixels = NULL;
 }
 

@@ -2,6 +2,7 @@
 #include "tmu_mem.h"
 
 #include <stdlib.h>
+#include "tmusim_alloc.h"
 
 int tmu_mem_layout(struct mem_layout *l, const struct mem_layout_config *cfg,
 		   const struct tmu_texture *tex, bool blocks, char *err, size_t errlen)
@@ -54,7 +55,7 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 {
 	if (p->n_ops > *cap) {
 		uint32_t ncap = p->n_ops > 2 * *cap ? p->n_ops : 2 * *cap;
-		struct tmu_pipe_op *n = realloc(*buf, ncap * sizeof(*n));
+		struct tmu_pipe_op *n = tmusim_realloc(*buf, ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		*buf = n;

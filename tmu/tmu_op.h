@@ -26,7 +26,7 @@ struct tmu_pipe_pixel {
 	uint32_t n_ops;
 	const struct tmu_pipe_op *ops; /* valid until the next source call */
 	/* The pipeline's own buffer for this pixel's ops (buf_cap entries):
-	 * a source may write the ops there, growing it with realloc (and
+	 * a source may write the ops there, growing it with tmusim_realloc (and
 	 * updating buf and buf_cap), and point ops at it, which saves a copy. */
 	struct tmu_pipe_op *buf;
 	uint32_t buf_cap;

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 const char *const tmu_miss_path_names[TMU_MISS_PATH_COUNT] = { "prefetch", "blocking" };
 
@@ -31,7 +32,7 @@ const char *const tmu_stall_names[TMU_STALL_COUNT] = {
 
 int ring_init(struct ring *r, uint32_t esize, uint32_t cap)
 {
-	r->buf = calloc(cap, esize);
+	r->buf = tmusim_calloc(cap, esize);
 	r->esize = esize;
 	r->cap = cap;
 	r->head = r->n = 0;
@@ -40,7 +41,7 @@ int ring_init(struct ring *r, uint32_t esize, uint32_t cap)
 
 void ring_free(struct ring *r)
 {
-	free(r->buf);
+	tmusim_free(r->buf);
 	r->buf = NULL;
 }
 
@@ -135,20 +136,20 @@ static void unit_free(struct tmu_pipe_unit *p)
 {
 	if (p->bufs)
 		for (uint32_t i = 0; i < p->n_bufs; i++)
-			free(p->bufs[i]);
+			tmusim_free(p->bufs[i]);
 	if (p->inq)
 		for (uint32_t i = 0; i < p->inq_cap; i++)
 			for (unsigned l = 0; l < 4; l++)
-				free(p->inq[i].px[l].buf);
-	free(p->inq);
-	free(p->bufs);
-	free(p->buf_cap);
-	free(p->px);
-	free(p->rob);
-	free(p->fl_key);
-	free(p->fl_slot);
-	free(p->pool);
-	free(p->free_ops);
+				tmusim_free(p->inq[i].px[l].buf);
+	tmusim_free(p->inq);
+	tmusim_free(p->bufs);
+	tmusim_free(p->buf_cap);
+	tmusim_free(p->px);
+	tmusim_free(p->rob);
+	tmusim_free(p->fl_key);
+	tmusim_free(p->fl_slot);
+	tmusim_free(p->pool);
+	tmusim_free(p->free_ops);
 	ring_free(&p->quads);
 	ring_free(&p->seq_out);
 	ring_free(&p->tag_in);
@@ -177,24 +178,24 @@ static int unit_init(struct tmu_pipe_unit *p, const struct tmu_pipe_config *c, u
 	p->trace_to = io->trace_to;
 	if (!io->source) {
 		p->inq_cap = io->input_quads ? io->input_quads : c->quads_per_clock;
-		p->inq = calloc(p->inq_cap, sizeof(*p->inq));
+		p->inq = tmusim_calloc(p->inq_cap, sizeof(*p->inq));
 		if (!p->inq)
 			return -1;
 	}
 	p->px_cap = c->warps_in_flight * c->warp_pixels;
-	p->px = calloc(p->px_cap, sizeof(*p->px));
+	p->px = tmusim_calloc(p->px_cap, sizeof(*p->px));
 	p->px_mask = (p->px_cap & (p->px_cap - 1)) ? 0 : p->px_cap - 1;
 	for (p->n_bufs = 1; p->n_bufs < 4 * (c->quad_fifo + 2); p->n_bufs <<= 1)
 		;
-	p->bufs = calloc(p->n_bufs, sizeof(*p->bufs));
-	p->buf_cap = calloc(p->n_bufs, sizeof(*p->buf_cap));
-	p->rob = calloc(c->reorder_buffer, sizeof(*p->rob));
+	p->bufs = tmusim_calloc(p->n_bufs, sizeof(*p->bufs));
+	p->buf_cap = tmusim_calloc(p->n_bufs, sizeof(*p->buf_cap));
+	p->rob = tmusim_calloc(c->reorder_buffer, sizeof(*p->rob));
 	uint32_t fl = 16;
 	while (fl < 2 * c->reorder_buffer)
 		fl <<= 1;
 	p->fl_mask = fl - 1;
-	p->fl_key = calloc(fl, sizeof(*p->fl_key));
-	p->fl_slot = calloc(fl, sizeof(*p->fl_slot));
+	p->fl_key = tmusim_calloc(fl, sizeof(*p->fl_key));
+	p->fl_slot = tmusim_calloc(fl, sizeof(*p->fl_slot));
 	if (!p->px || !p->bufs || !p->buf_cap || !p->rob || !p->fl_key || !p->fl_slot ||
 	    ring_init(&p->quads, sizeof(struct quad), c->quad_fifo) < 0 ||
 	    ring_init(&p->seq_out, sizeof(uint32_t), c->op_fifo) < 0 ||
@@ -204,8 +205,8 @@ static int unit_init(struct tmu_pipe_unit *p, const struct tmu_pipe_config *c, u
 	    ring_init(&p->filt, sizeof(uint32_t), c->filter_fifo) < 0)
 		return -1;
 	uint32_t n = tmu_pipe_op_pool_size(c);
-	p->pool = calloc(n, sizeof(*p->pool));
-	p->free_ops = calloc(n, sizeof(*p->free_ops));
+	p->pool = tmusim_calloc(n, sizeof(*p->pool));
+	p->free_ops = tmusim_calloc(n, sizeof(*p->free_ops));
 	if (!p->pool || !p->free_ops)
 		return -1;
 	for (uint32_t i = 0; i < n; i++)
@@ -291,9 +292,9 @@ void tmu_pipe_destroy(struct tmu_pipe *p)
 	if (p->u)
 		for (unsigned k = 0; k < p->cfg.n_tmus; k++)
 			unit_free(&p->u[k]);
-	free(p->u);
+	tmusim_free(p->u);
 	mem_timed_destroy(p->mt);
-	free(p);
+	tmusim_free(p);
 }
 
 struct tmu_pipe *tmu_pipe_create(const struct tmu_pipe_config *cfg, const struct tmu_pipe_io *io,
@@ -322,14 +323,14 @@ struct tmu_pipe *tmu_pipe_create(const struct tmu_pipe_config *cfg, const struct
 		snprintf(err, errlen, "timing: tmu_pipe_io.input_quads over 4096 (got %u)", io->input_quads);
 		return NULL;
 	}
-	struct tmu_pipe *p = calloc(1, sizeof(*p));
+	struct tmu_pipe *p = tmusim_calloc(1, sizeof(*p));
 	if (!p) {
 		snprintf(err, errlen, "timing: out of memory");
 		return NULL;
 	}
 	p->cfg = *cfg;
 	p->io = *io;
-	p->u = calloc(cfg->n_tmus, sizeof(*p->u));
+	p->u = tmusim_calloc(cfg->n_tmus, sizeof(*p->u));
 	if (!p->u) {
 		snprintf(err, errlen, "timing: out of memory");
 		tmu_pipe_destroy(p);
@@ -534,7 +535,7 @@ int tmu_pipe_push_quad(struct tmu_pipe *p, unsigned unit, const struct tmu_pipe_
 	for (unsigned l = 0; l < n; l++) {
 		struct tmu_pipe_pixel *d = &q->px[l];
 		if (px[l].n_ops > d->buf_cap) {
-			struct tmu_pipe_op *b = realloc(d->buf, px[l].n_ops * sizeof(*b));
+			struct tmu_pipe_op *b = tmusim_realloc(d->buf, px[l].n_ops * sizeof(*b));
 			if (!b)
 				return -1;
 			d->buf = b;

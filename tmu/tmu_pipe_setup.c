@@ -7,6 +7,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 /* Takes a source pixel into its slot; its ops into the slot's op buffer
  * unless the source wrote them there. Returns 0 or -1 (out of memory). */
@@ -19,7 +20,7 @@ static int take_pixel(struct tmu_pipe_unit *p, const struct tmu_pipe_pixel *in, 
 	if (in->ops != in->buf) {
 		if (in->n_ops > p->buf_cap[b]) {
 			uint32_t ncap = in->n_ops > 2 * p->buf_cap[b] ? in->n_ops : 2 * p->buf_cap[b];
-			struct tmu_pipe_op *n = realloc(p->bufs[b], ncap * sizeof(*n));
+			struct tmu_pipe_op *n = tmusim_realloc(p->bufs[b], ncap * sizeof(*n));
 			if (!n)
 				return -1;
 			p->bufs[b] = n;

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 /* The op emitter is inlined into each caller's loop even where the
  * compiler would not (its per-level loads then leave the loop). */
@@ -27,8 +28,8 @@ void tmu_plan_init(struct tmu_plan *p)
 
 void tmu_plan_free(struct tmu_plan *p)
 {
-	free(p->taps);
-	free(p->ops);
+	tmusim_free(p->taps);
+	tmusim_free(p->ops);
 	tmu_plan_init(p);
 }
 
@@ -50,7 +51,7 @@ static bool grow(struct tmu_plan *p, uint32_t taps, uint32_t ops)
 		uint64_t cap = p->cap_taps ? p->cap_taps : 256;
 		while (cap < nt)
 			cap *= 2;
-		struct tmu_tap *t = cap > (1u << 28) ? NULL : realloc(p->taps, sizeof(*t) * cap);
+		struct tmu_tap *t = cap > (1u << 28) ? NULL : tmusim_realloc(p->taps, sizeof(*t) * cap);
 		if (!t) {
 			p->oom = true;
 			return false;
@@ -62,7 +63,7 @@ static bool grow(struct tmu_plan *p, uint32_t taps, uint32_t ops)
 		uint64_t cap = p->cap_ops ? p->cap_ops : 64;
 		while (cap < no)
 			cap *= 2;
-		struct tmu_op *o = cap > (1u << 28) ? NULL : realloc(p->ops, sizeof(*o) * cap);
+		struct tmu_op *o = cap > (1u << 28) ? NULL : tmusim_realloc(p->ops, sizeof(*o) * cap);
 		if (!o) {
 			p->oom = true;
 			return false;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "tmu_plan.h"
+#include "tmusim_alloc.h"
 
 double tmu_quality_mse(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 		       uint32_t width, uint32_t height)
@@ -61,11 +62,11 @@ double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *
 	 * the width only; every value and the order of every sum are those of
 	 * the whole-image passes, so the result is bit-identical to them. */
 	size_t wd = width;
-	double *x = malloc(sizeof(double) * wd * 2);
-	double *h = malloc(sizeof(double) * wd * 5 * W);
+	double *x = tmusim_malloc(sizeof(double) * wd * 2);
+	double *h = tmusim_malloc(sizeof(double) * wd * 5 * W);
 	if (!x || !h) {
-		free(x);
-		free(h);
+		tmusim_free(x);
+		tmusim_free(h);
 		return -2;
 	}
 	double *y = x + wd;
@@ -74,8 +75,8 @@ double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *
 	uint64_t count = 0;
 	for (uint32_t r = 0; r < height; r++) {
 		if (stop && stop(ctx)) {
-			free(x);
-			free(h);
+			tmusim_free(x);
+			tmusim_free(h);
 			return -3;
 		}
 		for (size_t c = 0; c < wd; c++) {
@@ -118,8 +119,8 @@ double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *
 			count++;
 		}
 	}
-	free(x);
-	free(h);
+	tmusim_free(x);
+	tmusim_free(h);
 	return count ? total / count : -2;
 }
 

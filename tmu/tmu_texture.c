@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "tmusim_alloc.h"
 
 unsigned tmu_full_levels(uint32_t width, uint32_t height)
 {
@@ -65,7 +66,7 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 	unsigned full = tmu_full_levels(width, height);
 	if (levels == 0 || levels > full)
 		levels = full;
-	struct tmu_texture *tex = calloc(1, sizeof(*tex));
+	struct tmu_texture *tex = tmusim_calloc(1, sizeof(*tex));
 	if (!tex)
 		goto out_oom;
 	tex->format = format;
@@ -81,7 +82,7 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 		struct tmu_level *l = &tex->level[k];
 		l->width = level_dim(width, k);
 		l->height = level_dim(height, k);
-		l->data = calloc((size_t)l->width * l->height, bpp);
+		l->data = tmusim_calloc((size_t)l->width * l->height, bpp);
 		if (!l->data)
 			goto out_free_tex;
 	}
@@ -99,8 +100,8 @@ void tmu_texture_destroy(struct tmu_texture *tex)
 	if (!tex)
 		return;
 	for (unsigned k = 0; k < TMU_MAX_LEVELS; k++)
-		free(tex->level[k].data);
-	free(tex);
+		tmusim_free(tex->level[k].data);
+	tmusim_free(tex);
 }
 
 /*
@@ -138,8 +139,8 @@ static int build_level(struct tmu_texture *tex, unsigned k)
 	struct tmu_level *dst = &tex->level[k];
 	unsigned ch = tex->format == TMU_FORMAT_R8_UNORM ? 1 : 4;
 	bool srgb = tmu_format_is_srgb(tex->format);
-	struct box1d *bx = malloc(sizeof(*bx) * dst->width);
-	struct box1d *by = malloc(sizeof(*by) * dst->height);
+	struct box1d *bx = tmusim_malloc(sizeof(*bx) * dst->width);
+	struct box1d *by = tmusim_malloc(sizeof(*by) * dst->height);
 	if (!bx || !by)
 		goto out_free;
 	box_weights(src->width, dst->width, bx);
@@ -168,8 +169,8 @@ static int build_level(struct tmu_texture *tex, unsigned k)
 	}
 	rc = 0;
 out_free:
-	free(bx);
-	free(by);
+	tmusim_free(bx);
+	tmusim_free(by);
 	return rc;
 }
 

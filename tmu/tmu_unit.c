@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "tmu_filters.h"
+#include "tmusim_alloc.h"
 
 struct tmu_unit {
 	struct tmu_sampler_config cfg;
@@ -41,7 +42,7 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 {
 	if (tmu_sampler_config_check(cfg, err, errlen) < 0)
 		return NULL;
-	struct tmu_unit *u = calloc(1, sizeof(*u));
+	struct tmu_unit *u = tmusim_calloc(1, sizeof(*u));
 	if (!u) {
 		snprintf(err, errlen, "out of memory for a texture unit");
 		return NULL;
@@ -57,9 +58,9 @@ void tmu_unit_destroy(struct tmu_unit *u)
 {
 	if (!u)
 		return;
-	free(u->set);
+	tmusim_free(u->set);
 	tmu_plan_free(&u->plan);
-	free(u);
+	tmusim_free(u);
 }
 
 /* Distinct (level, x, y) among the plan's taps; -1 on allocation failure.
@@ -72,10 +73,10 @@ static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 		bits++;
 	}
 	if (need > u->set_cap) {
-		uint64_t *t = calloc(need, sizeof(*t));
+		uint64_t *t = tmusim_calloc(need, sizeof(*t));
 		if (!t)
 			return -1;
-		free(u->set);
+		tmusim_free(u->set);
 		u->set = t;
 		u->set_cap = need;
 		u->set_bits = bits;

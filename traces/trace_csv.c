@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "trace_file.h"
+#include "tmusim_alloc.h"
 
 enum { C_X, C_Y, C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_FRAME, C_TEXTURE, C_COUNT };
 static const char *const names[C_COUNT] = { "x", "y", "s", "t", "dsdx", "dtdx", "dsdy", "dtdy",
@@ -38,7 +39,7 @@ static int read_line(struct trace_csv *c, char *err, size_t errlen)
 		}
 		if (n + 1 >= c->cap) {
 			size_t ncap = c->cap * 2;
-			char *nb = realloc(c->buf, ncap);
+			char *nb = tmusim_realloc(c->buf, ncap);
 			if (!nb) {
 				snprintf(err, errlen, "%s:%llu: out of memory", c->name,
 					 (unsigned long long)c->line + 1);
@@ -90,9 +91,9 @@ static bool blank(const char *s)
 
 struct trace_csv *trace_csv_open(FILE *f, const char *name, char *err, size_t errlen)
 {
-	struct trace_csv *c = calloc(1, sizeof(*c));
-	if (!c || !(c->buf = malloc(c->cap = 256))) {
-		free(c);
+	struct trace_csv *c = tmusim_calloc(1, sizeof(*c));
+	if (!c || !(c->buf = tmusim_malloc(c->cap = 256))) {
+		tmusim_free(c);
 		snprintf(err, errlen, "%s: out of memory", name);
 		return NULL;
 	}
@@ -228,6 +229,6 @@ void trace_csv_close(struct trace_csv *c)
 {
 	if (!c)
 		return;
-	free(c->buf);
-	free(c);
+	tmusim_free(c->buf);
+	tmusim_free(c);
 }

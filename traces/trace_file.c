@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include "tmusim_alloc.h"
 
 #define LINE_MAX_BYTES 4096
 #define BIN_FIXED 48                /* bytes of the fixed binary header */
@@ -440,7 +441,7 @@ fail:
 struct trace_reader *trace_reader_open(const char *path, struct trace_header *h,
 				       char *err, size_t errlen)
 {
-	struct trace_reader *r = calloc(1, sizeof(*r));
+	struct trace_reader *r = tmusim_calloc(1, sizeof(*r));
 	if (!r) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		return NULL;
@@ -449,7 +450,7 @@ struct trace_reader *trace_reader_open(const char *path, struct trace_header *h,
 	r->f = fopen(path, "rb");
 	if (!r->f) {
 		snprintf(err, errlen, "%s: cannot open (%s)", path, strerror(errno));
-		free(r);
+		tmusim_free(r);
 		return NULL;
 	}
 	struct stat st;
@@ -466,7 +467,7 @@ struct trace_reader *trace_reader_open(const char *path, struct trace_header *h,
 struct trace_reader *trace_reader_open_mem(const void *data, size_t len, const char *name,
 					   struct trace_header *h, char *err, size_t errlen)
 {
-	struct trace_reader *r = calloc(1, sizeof(*r));
+	struct trace_reader *r = tmusim_calloc(1, sizeof(*r));
 	if (!r) {
 		snprintf(err, errlen, "%s: out of memory", name);
 		return NULL;
@@ -484,7 +485,7 @@ void trace_reader_close(struct trace_reader *r)
 		return;
 	if (r->f)
 		fclose(r->f);
-	free(r);
+	tmusim_free(r);
 }
 
 uint64_t trace_reader_count(const struct trace_reader *r)
@@ -656,7 +657,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 			return NULL;
 		}
 	}
-	struct trace_writer *w = calloc(1, sizeof(*w));
+	struct trace_writer *w = tmusim_calloc(1, sizeof(*w));
 	if (!w) {
 		snprintf(err, errlen, "out of memory");
 		return NULL;
@@ -675,7 +676,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 	size_t tlen = 0;
 	FILE *m = open_memstream(&text, &tlen);
 	if (!m) {
-		free(w);
+		tmusim_free(w);
 		snprintf(err, errlen, "out of memory");
 		return NULL;
 	}
@@ -693,7 +694,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 	put32(b + 40, TRACE_BIN_RECORD);
 	fwrite(b, 1, sizeof(b), f);
 	fwrite(text, 1, tlen, f);
-	free(text);
+	free(text);   /* open_memstream's buffer is libc's */
 	return w;
 }
 
@@ -750,6 +751,6 @@ int trace_writer_close(struct trace_writer *w, char *err, size_t errlen)
 			rc = write_failed(w, errno, err, errlen);
 		}
 	}
-	free(w);
+	tmusim_free(w);
 	return rc;
 }
