@@ -303,12 +303,13 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 	q->accesses[lane] += r.l1_accesses;
 }
 
-/* Issues a unit's buffered quad in the sequencer's lane order. */
-static void quad_flush(struct sim *s, unsigned tmu)
+/* Issues a unit's buffered quad in the sequencer's lane order. Returns 0,
+ * or -1 with a reason. */
+static int quad_flush(struct sim *s, unsigned tmu)
 {
 	struct qbuf *q = &s->qb[tmu];
 	if (!q->n)
-		return;
+		return 0;
 	struct tmu_pipe_pixel px[4];
 	for (unsigned l = 0; l < q->n; l++) {
 		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->ops[l], NULL, 0 };
@@ -316,7 +317,10 @@ static void quad_flush(struct sim *s, unsigned tmu)
 	}
 	s->flush_tmu = tmu;
 	/* a quad's traffic counts in the frame of its first pixel */
-	mem_hier_begin_frame(s->mem.hier, q->frame[0]);
+	if (mem_hier_begin_frame(s->mem.hier, q->frame[0]) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the frame records");
+		return -1;
+	}
 	uint32_t bops = s->cfg->timing.pipe.bilinear_ops_per_clock;
 	bool point = false;
 	uint32_t most = 0;
@@ -350,6 +354,7 @@ static void quad_flush(struct sim *s, unsigned tmu)
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, q->accesses[l]);
 	}
 	q->n = 0;
+	return 0;
 }
 
 static int run_functional(struct sim *s)
@@ -380,8 +385,8 @@ static int run_functional(struct sim *s)
 			q->point[l] = plan->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
 			q->frame[l] = rec.frame;
-			if (++q->n == 4)
-				quad_flush(s, tmu);
+			if (++q->n == 4 && quad_flush(s, tmu) < 0)
+				return -1;
 			continue;
 		}
 		struct mem_op_result acc = { 0 };
@@ -399,7 +404,8 @@ static int run_functional(struct sim *s)
 		return -1;
 	if (m->hier && quad)
 		for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++)
-			quad_flush(s, t);
+			if (quad_flush(s, t) < 0)
+				return -1;
 	return 0;
 }
 
@@ -449,7 +455,10 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 	const struct tmu_plan *plan = sim_pixel(s, &rec);
 	if (!plan)
 		return -1;
-	mem_hier_begin_frame(s->mem.hier, rec.frame);
+	if (mem_hier_begin_frame(s->mem.hier, rec.frame) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the frame records");
+		return -1;
+	}
 	int64_t n = tmu_mem_plan_ops(plan, &s->mem.sep, s->mem.decoded ? &s->mem.fill_sep : NULL,
 				     &px->buf, &px->buf_cap);
 	if (n < 0) {
