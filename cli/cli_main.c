@@ -748,8 +748,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		res->timing.efficiency = res->timing.r.cycles ?
 			(double)pr->timing.r.cycles / (double)res->timing.r.cycles : 0.0;
 	}
-	if (njobs == 2 && sim_quality(res, ref, cli_interrupted_cb, NULL) < 0) {
-		fprintf(err, "tmusim: interrupted\n");
+	if (njobs == 2 && sim_quality(res, ref, cli_interrupted_cb, NULL, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free_image;
 	}
 	static const char *const files[] = { "image.png", "reference.png", "error.png",
@@ -939,8 +939,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		}
 	}
 	for (size_t i = 1; i <= n; i++) {
-		if (sim_quality(&res[i], &res[0], cli_interrupted_cb, NULL) < 0) {
-			fprintf(err, "tmusim: interrupted\n");
+		if (sim_quality(&res[i], &res[0], cli_interrupted_cb, NULL, msg, sizeof(msg)) < 0) {
+			fprintf(err, "tmusim: %s\n", msg);
 			goto out_free;
 		}
 	}

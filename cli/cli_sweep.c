@@ -402,10 +402,9 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 	struct sim_opts so = { .stop = cli_interrupted_cb };
 	if (sim_run_opts(cfg, NULL, tex, &so, res, msg, n) < 0)
 		goto out;
-	if (w->point_ref[p] != SIZE_MAX && sim_quality(res, &w->refs[w->point_ref[p]], cli_interrupted_cb, NULL) < 0) {
-		snprintf(msg, n, "interrupted");
+	if (w->point_ref[p] != SIZE_MAX &&
+	    sim_quality(res, &w->refs[w->point_ref[p]], cli_interrupted_cb, NULL, msg, n) < 0)
 		goto out;
-	}
 	if (cfg->timing.mode == SIM_MODE_TIMED && cfg->timing.efficiency) {
 		/* as run does: the same point with a perfect memory */
 		struct sim_result *pr = calloc(1, sizeof(*pr));

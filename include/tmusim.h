@@ -23,7 +23,7 @@
 #ifndef TMUSIM_H
 #define TMUSIM_H
 
-#define TMUSIM_API_VERSION 1   /* raised when a public signature changes */
+#define TMUSIM_API_VERSION 2   /* raised when a public signature changes */
 
 #include "sim_config.h"
 #include "sim_run.h"

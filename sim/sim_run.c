@@ -618,7 +618,7 @@ void sim_result_free(struct sim_result *res)
 }
 
 int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
-		void *stop_ctx)
+		void *stop_ctx, char *err, size_t errlen)
 {
 	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
 	 * subset without pixels, or no SSIM window inside the image over a
@@ -636,6 +636,8 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 		q->psnr_db = tmu_quality_psnr(q->mse);
 		q->ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
 						res->height, stop, stop_ctx);
+		if (q->ssim == -4)
+			goto oom;
 		q->ssim = q->ssim >= -1 ? q->ssim : NAN;
 	}
 	q->hi_pixels = hi;
@@ -645,7 +647,17 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
 		q->hi_ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
 						   res->height, stop, stop_ctx);
+		if (q->hi_ssim == -4)
+			goto oom;
 		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
 	}
-	return stop && stop(stop_ctx) ? -1 : 0;
+	if (stop && stop(stop_ctx)) {
+		snprintf(err, errlen, "interrupted");
+		return -1;
+	}
+	return 0;
+oom:
+	snprintf(err, errlen, "out of memory for the SSIM window sums of a %ux%u screen",
+		 res->width, res->height);
+	return -1;
 }

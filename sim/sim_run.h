@@ -110,10 +110,11 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		     const struct tmu_texture *tex, const struct sim_opts *opts,
 		     struct sim_result *res, char *err, size_t errlen);
 /* Fills res->quality against a reference result of the same scene. Returns
- * -1 if stop (polled once a row; may be NULL) stopped it (the figures are
- * then meaningless), else 0. */
+ * 0, or -1 with a reason ("interrupted" if stop, polled once a row and
+ * possibly NULL, stopped it; out of memory) and the figures then
+ * meaningless. */
 int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
-		void *stop_ctx);
+		void *stop_ctx, char *err, size_t errlen);
 void sim_result_free(struct sim_result *res);
 
 #endif

@@ -67,7 +67,7 @@ double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *
 	if (!x || !h) {
 		tmusim_free(x);
 		tmusim_free(h);
-		return -2;
+		return -4;
 	}
 	double *y = x + wd;
 	const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);

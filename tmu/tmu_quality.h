@@ -25,12 +25,12 @@ double tmu_quality_mse(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 		       uint32_t width, uint32_t height);
 /* 10 log10(255^2 / mse); +infinity when mse == 0. */
 double tmu_quality_psnr(double mse);
-/* Mean SSIM; 1 for identical images. Returns -2 if no window qualifies, or
- * on allocation failure. */
+/* Mean SSIM; 1 for identical images. Returns -2 if no window qualifies,
+ * -4 on allocation failure. */
 double tmu_quality_ssim(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 			uint32_t width, uint32_t height);
 /* The same, calling stop(ctx) once a row and returning -3 as soon as it says
- * true (stop may be NULL). Memory: a row of luma and a ring of 11 rows of
+ * true (stop may be NULL), -4 on allocation failure. Memory: a row of luma and a ring of 11 rows of
  * window sums, 57 doubles (456 B) per column, nothing per pixel; the value is bit-identical to whole-image passes. */
 double tmu_quality_ssim_stop(const uint8_t *a, const uint8_t *b, const uint8_t *mask,
 			     uint32_t width, uint32_t height, bool (*stop)(void *), void *ctx);
