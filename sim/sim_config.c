@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include "tmusim_alloc.h"
 
 /* K_MEGA: an integer count of millions kept as a uint64_t in units; K_KB:
  * kilobytes (fractions allowed) kept as a whole uint64_t of bytes; K_U64: an
@@ -737,7 +738,7 @@ int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_conf
 		snprintf(err, errlen, "%s: a folder, not a configuration file", path);
 		goto out_close;
 	}
-	buf = malloc(cap);
+	buf = tmusim_malloc(cap);
 	if (!buf) {
 		snprintf(err, errlen, "%s: out of memory", path);
 		goto out_close;
@@ -757,7 +758,7 @@ int sim_config_load_ini_noted(struct sim_config *cfg, const char *path, sim_conf
 	}
 	rc = parse_ini(cfg, buf, len, path, note, ctx, err, errlen);
 out_free:
-	free(buf);
+	tmusim_free(buf);
 out_close:
 	fclose(f);
 	return rc;

@@ -18,6 +18,7 @@
 #include "tmu_unit.h"
 #include "trace_file.h"
 #include "trace_scene.h"
+#include "tmusim_alloc.h"
 
 static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 {
@@ -195,7 +196,7 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 	const struct mem_hier_frame *f = mem_hier_frames(m->hier, &n);
 	int rc = 0;
 	if (n) {
-		r->frames = malloc(n * sizeof(*f));
+		r->frames = tmusim_malloc(n * sizeof(*f));
 		if (r->frames) {
 			memcpy(r->frames, f, n * sizeof(*f));
 			r->n_frames = n;
@@ -302,12 +303,13 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 	q->accesses[lane] += r.l1_accesses;
 }
 
-/* Issues a unit's buffered quad in the sequencer's lane order. */
-static void quad_flush(struct sim *s, unsigned tmu)
+/* Issues a unit's buffered quad in the sequencer's lane order. Returns 0,
+ * or -1 with a reason. */
+static int quad_flush(struct sim *s, unsigned tmu)
 {
 	struct qbuf *q = &s->qb[tmu];
 	if (!q->n)
-		return;
+		return 0;
 	struct tmu_pipe_pixel px[4];
 	for (unsigned l = 0; l < q->n; l++) {
 		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->ops[l], NULL, 0 };
@@ -315,7 +317,10 @@ static void quad_flush(struct sim *s, unsigned tmu)
 	}
 	s->flush_tmu = tmu;
 	/* a quad's traffic counts in the frame of its first pixel */
-	mem_hier_begin_frame(s->mem.hier, q->frame[0]);
+	if (mem_hier_begin_frame(s->mem.hier, q->frame[0]) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the frame records");
+		return -1;
+	}
 	uint32_t bops = s->cfg->timing.pipe.bilinear_ops_per_clock;
 	bool point = false;
 	uint32_t most = 0;
@@ -349,6 +354,7 @@ static void quad_flush(struct sim *s, unsigned tmu)
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, q->accesses[l]);
 	}
 	q->n = 0;
+	return 0;
 }
 
 static int run_functional(struct sim *s)
@@ -379,8 +385,8 @@ static int run_functional(struct sim *s)
 			q->point[l] = plan->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
 			q->frame[l] = rec.frame;
-			if (++q->n == 4)
-				quad_flush(s, tmu);
+			if (++q->n == 4 && quad_flush(s, tmu) < 0)
+				return -1;
 			continue;
 		}
 		struct mem_op_result acc = { 0 };
@@ -398,7 +404,8 @@ static int run_functional(struct sim *s)
 		return -1;
 	if (m->hier && quad)
 		for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++)
-			quad_flush(s, t);
+			if (quad_flush(s, t) < 0)
+				return -1;
 	return 0;
 }
 
@@ -406,12 +413,12 @@ static int rq_push(struct rqueue *q, const struct trace_record *r)
 {
 	if (q->n == q->cap) {
 		size_t ncap = q->cap ? 2 * q->cap : 256;
-		struct trace_record *n = malloc(ncap * sizeof(*n));
+		struct trace_record *n = tmusim_malloc(ncap * sizeof(*n));
 		if (!n)
 			return -1;
 		for (size_t i = 0; i < q->n; i++)
 			n[i] = q->r[(q->head + i) % q->cap];
-		free(q->r);
+		tmusim_free(q->r);
 		q->r = n;
 		q->cap = ncap;
 		q->head = 0;
@@ -448,7 +455,10 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 	const struct tmu_plan *plan = sim_pixel(s, &rec);
 	if (!plan)
 		return -1;
-	mem_hier_begin_frame(s->mem.hier, rec.frame);
+	if (mem_hier_begin_frame(s->mem.hier, rec.frame) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the frame records");
+		return -1;
+	}
 	int64_t n = tmu_mem_plan_ops(plan, &s->mem.sep, s->mem.decoded ? &s->mem.fill_sep : NULL,
 				     &px->buf, &px->buf_cap);
 	if (n < 0) {
@@ -521,16 +531,16 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;
 	res->core_ghz = cfg->timing.pipe.core_ghz;
-	res->image = malloc((size_t)w * h * 3);
-	res->mask = calloc((size_t)w * h, 1);
-	res->hi_mask = calloc((size_t)w * h, 1);
-	res->work = calloc((size_t)w * h, sizeof(uint32_t));
+	res->image = tmusim_malloc((size_t)w * h * 3);
+	res->mask = tmusim_calloc((size_t)w * h, 1);
+	res->hi_mask = tmusim_calloc((size_t)w * h, 1);
+	res->work = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (timed)
-		res->latency = calloc((size_t)w * h, sizeof(uint32_t));
+		res->latency = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (s.mem.hier) {
-		res->misses = calloc((size_t)w * h, sizeof(uint32_t));
-		s.qb = calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
-		s.q = calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
+		res->misses = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
+		s.qb = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
+		s.q = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
 	}
 	int rc = -1;
 	if (!res->image || !res->mask || !res->hi_mask || !res->work ||
@@ -577,12 +587,12 @@ out:
 	if (s.qb)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
 			for (int l = 0; l < 4; l++)
-				free(s.qb[t].ops[l]);
+				tmusim_free(s.qb[t].ops[l]);
 	if (s.q)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
-			free(s.q[t].r);
-	free(s.qb);
-	free(s.q);
+			tmusim_free(s.q[t].r);
+	tmusim_free(s.qb);
+	tmusim_free(s.q);
 	if (rc < 0)
 		sim_result_free(res);
 	return rc;
@@ -590,14 +600,14 @@ out:
 
 void sim_result_free(struct sim_result *res)
 {
-	free(res->image);
-	free(res->mask);
-	free(res->hi_mask);
-	free(res->work);
-	free(res->misses);
-	free(res->latency);
+	tmusim_free(res->image);
+	tmusim_free(res->mask);
+	tmusim_free(res->hi_mask);
+	tmusim_free(res->work);
+	tmusim_free(res->misses);
+	tmusim_free(res->latency);
 	res->latency = NULL;
-	free(res->mem.frames);
+	tmusim_free(res->mem.frames);
 	res->mem.frames = NULL;
 	res->mem.n_frames = 0;
 	res->misses = NULL;
@@ -608,7 +618,7 @@ void sim_result_free(struct sim_result *res)
 }
 
 int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
-		void *stop_ctx)
+		void *stop_ctx, char *err, size_t errlen)
 {
 	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
 	 * subset without pixels, or no SSIM window inside the image over a
@@ -626,6 +636,8 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 		q->psnr_db = tmu_quality_psnr(q->mse);
 		q->ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
 						res->height, stop, stop_ctx);
+		if (q->ssim == -4)
+			goto oom;
 		q->ssim = q->ssim >= -1 ? q->ssim : NAN;
 	}
 	q->hi_pixels = hi;
@@ -635,7 +647,17 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
 		q->hi_ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
 						   res->height, stop, stop_ctx);
+		if (q->hi_ssim == -4)
+			goto oom;
 		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
 	}
-	return stop && stop(stop_ctx) ? -1 : 0;
+	if (stop && stop(stop_ctx)) {
+		snprintf(err, errlen, "interrupted");
+		return -1;
+	}
+	return 0;
+oom:
+	snprintf(err, errlen, "out of memory for the SSIM window sums of a %ux%u screen",
+		 res->width, res->height);
+	return -1;
 }
