@@ -393,6 +393,11 @@ const struct mem_cache_config *mem_cache_cfg(const struct mem_cache *c)
 	return &c->cfg;
 }
 
+bool mem_cache_lost_keys(const struct mem_cache *c)
+{
+	return c->seen.lost;
+}
+
 const struct mem_cache_stats *mem_cache_stats(const struct mem_cache *c)
 {
 	return &c->st;

@@ -120,6 +120,9 @@ uint32_t mem_cache_bank(const struct mem_cache *c, uint64_t addr);
 
 const struct mem_cache_config *mem_cache_cfg(const struct mem_cache *c);
 const struct mem_cache_stats *mem_cache_stats(const struct mem_cache *c);
+/* Whether classify's set of lines seen ran out of memory (cold misses are
+ * then undercounted). */
+bool mem_cache_lost_keys(const struct mem_cache *c);
 /* Lines in the cache = size / line. */
 uint64_t mem_cache_lines(const struct mem_cache *c);
 

@@ -579,6 +579,14 @@ const struct mem_cache *mem_hier_l1(const struct mem_hier *h, unsigned tmu)
 	return tmu < h->cfg.n_tmus ? h->l1[tmu] : NULL;
 }
 
+bool mem_hier_lost_keys(const struct mem_hier *h)
+{
+	bool lost = h->filled.lost || (h->l2 && mem_cache_lost_keys(h->l2));
+	for (unsigned i = 0; i < h->cfg.n_tmus; i++)
+		lost |= mem_cache_lost_keys(h->l1[i]);
+	return lost;
+}
+
 const struct mem_cache *mem_hier_l2(const struct mem_hier *h)
 {
 	return h->l2;

@@ -126,6 +126,9 @@ mem_dram_timed_burst_fn mem_hier_timed_burst_hook(const struct mem_hier *h, void
 
 const struct mem_hier_config *mem_hier_cfg(const struct mem_hier *h);
 const struct mem_hier_stats *mem_hier_stats(const struct mem_hier *h);
+/* Whether a set behind the counters (L1 sectors filled; classify's lines
+ * seen) ran out of memory: those counts are then low, so a run must fail. */
+bool mem_hier_lost_keys(const struct mem_hier *h);
 const struct mem_cache *mem_hier_l1(const struct mem_hier *h, unsigned tmu);
 const struct mem_cache *mem_hier_l2(const struct mem_hier *h);   /* NULL without L2 */
 const struct mem_dram *mem_hier_dram(const struct mem_hier *h);

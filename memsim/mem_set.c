@@ -16,6 +16,7 @@ int mem_set_init(struct mem_set *s)
 {
 	s->cap = FIRST_CAP;
 	s->n = 0;
+	s->lost = false;
 	s->slot = tmusim_calloc(s->cap, sizeof(*s->slot));
 	return s->slot ? 0 : -1;
 }
@@ -32,6 +33,7 @@ void mem_set_clear(struct mem_set *s)
 	if (s->slot)
 		memset(s->slot, 0, s->cap * sizeof(*s->slot));
 	s->n = 0;
+	s->lost = false;
 }
 
 static int grow(struct mem_set *s)
@@ -67,8 +69,10 @@ int mem_set_insert(struct mem_set *s, uint64_t key)
 	}
 	if (2 * (s->n + 1) > s->cap) {
 		if (grow(s) < 0) {
-			if (s->n + 2 > s->cap)
+			if (s->n + 2 > s->cap) {
+				s->lost = true;
 				return -1;   /* keep one slot empty so probing ends */
+			}
 		} else {
 			j = home(k, s->cap);
 			while (s->slot[j])

@@ -174,6 +174,11 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 	if (!m->hier)
 		return 0;
 	struct sim_mem_result *r = &res->mem;
+	if (mem_hier_lost_keys(m->hier)) {
+		snprintf(err, errlen, "out of memory for the sets of lines seen and sectors filled "
+			 "(their counts would be low)");
+		return -1;
+	}
 	r->hier = *mem_hier_stats(m->hier);
 	mem_hier_l1_total(m->hier, &r->l1);
 	if (mem_hier_l2(m->hier))

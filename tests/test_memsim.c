@@ -9,6 +9,8 @@
 #include "mem_dram.h"
 #include "mem_hier.h"
 #include "mem_layout.h"
+#include "mem_set.h"
+#include "tmusim_alloc.h"
 #include "test.h"
 
 /* Every element of every level gets a distinct, element-aligned address in
@@ -943,4 +945,42 @@ TEST(layout_xorblock_runs_through_the_model)
 		      report_value(txt, "[result.dram]", "bursts") > 0);
 		free(txt);
 	}
+}
+
+/* An allocator that refuses every allocation after the first `budget`. */
+static int alloc_budget;
+
+static void *budget_alloc(void *ud, void *ptr, size_t size)
+{
+	(void)ud;
+	if (size == 0) {
+		free(ptr);
+		return NULL;
+	}
+	if (alloc_budget-- <= 0)
+		return NULL;
+	return realloc(ptr, size);
+}
+
+TEST(mem_set_that_cannot_grow_says_so)
+{
+	struct mem_set s;
+	const struct tmusim_allocator a = { budget_alloc, NULL };
+	alloc_budget = 1;   /* the first table only */
+	tmusim_set_allocator(&a);
+	CHECK(mem_set_init(&s) == 0);
+	int last = 1;
+	uint64_t added = 0;
+	for (uint64_t k = 0; k < 1000000 && last >= 0; k++) {
+		last = mem_set_insert(&s, k * 7919);
+		added += last == 1;
+	}
+	tmusim_set_allocator(NULL);
+	CHECK_EQ(last, -1);
+	CHECK(s.lost);
+	CHECK(added > 0 && added < s.cap);
+	CHECK_EQ(mem_set_insert(&s, 0), 0);   /* what it holds, it still knows */
+	mem_set_clear(&s);
+	CHECK(!s.lost);
+	mem_set_free(&s);
 }
