@@ -383,8 +383,54 @@ static void name_field(char *err, size_t errlen, size_t base, size_t size)
 	}
 }
 
+/* Every field a row sets, against the row's own type and range: a
+ * configuration filled in by code (not through sim_config_set) is checked
+ * as strictly as one that was parsed. */
+static int check_rows(const struct sim_config *cfg, char *err, size_t errlen)
+{
+	for (size_t i = 0; i < NKEYS; i++) {
+		const struct key *k = &keys[i];
+		const char *field = (const char *)cfg + k->off;
+		double v;
+		switch (k->type) {
+		case K_U32: v = *(const uint32_t *)field; break;
+		case K_WAYS: v = *(const uint32_t *)field; if (v == 0) continue; break;
+		case K_U64: v = (double)*(const uint64_t *)field; break;
+		case K_MEGA: v = (double)(*(const uint64_t *)field / 1000000u); break;
+		case K_KB: v = (double)*(const uint64_t *)field / 1024.0; break;
+		case K_DOUBLE: v = *(const double *)field; break;
+		case K_ENUM:
+			if (*(const int *)field < 0 || *(const int *)field >= k->count) {
+				snprintf(err, errlen, "%s: not one of its values (got %d, expected 0..%d)",
+					 k->name, *(const int *)field, k->count - 1);
+				return -1;
+			}
+			continue;
+		case K_STRING: {
+			const char *end = memchr(field, '\0', k->size);
+			if (!end || (k->lo >= 0 && end == field)) {
+				snprintf(err, errlen, "%s: %s (expected 1..%zu characters)", k->name,
+					 end ? "empty" : "not terminated", k->size - 1);
+				return -1;
+			}
+			continue;
+		}
+		default:
+			continue;   /* bools; orders and filters have their libraries' checks */
+		}
+		if (!(v >= k->lo && v <= k->hi)) {
+			snprintf(err, errlen, "%s: out of range (got %g, expected %g..%g)", k->name, v,
+				 k->lo, k->hi);
+			return -1;
+		}
+	}
+	return 0;
+}
+
 int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 {
+	if (check_rows(cfg, err, errlen) < 0)
+		return -1;
 	if (trace_scene_config_check(&cfg->scene, err, errlen) < 0 ||
 	    trace_order_config_check(&cfg->raster, err, errlen) < 0 ||
 	    tmu_sampler_config_check(&cfg->sampler, err, errlen) < 0)

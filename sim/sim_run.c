@@ -53,6 +53,10 @@ struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
 {
 	char why[512];
 	struct stat sb;
+	if ((unsigned)cfg->format >= SIM_TEXFORMAT_COUNT || !memchr(cfg->source, '\0', sizeof(cfg->source))) {
+		snprintf(err, errlen, "texture.format: not one of its values (got %d)", (int)cfg->format);
+		return NULL;
+	}
 	if (!tmu_procedural_is(cfg->source) && stat(cfg->source, &sb) == 0 && S_ISDIR(sb.st_mode)) {
 		snprintf(err, errlen, "texture.source: %s: a folder, not a texture file", cfg->source);
 		return NULL;
@@ -516,6 +520,9 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		     struct sim_result *res, char *err, size_t errlen)
 {
 	memset(res, 0, sizeof(*res));
+	/* a configuration filled in by code is checked like a parsed one */
+	if (sim_config_check(cfg, err, errlen) < 0)
+		return -1;
 	if (!smp)
 		smp = &cfg->sampler;
 	uint32_t w = cfg->scene.width, h = cfg->scene.height;

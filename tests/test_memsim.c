@@ -1,5 +1,6 @@
 /* test_memsim.c — layouts, the cache, DRAM and the hierarchy against hand
  * counts and closed forms; conservation after whole runs. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -983,4 +984,44 @@ TEST(mem_set_that_cannot_grow_says_so)
 	mem_set_clear(&s);
 	CHECK(!s.lost);
 	mem_set_free(&s);
+}
+
+TEST(configuration_filled_by_code_is_checked_like_a_parsed_one)
+{
+	char msg[1400];
+	struct sim_config cfg;
+	sim_config_default(&cfg);
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+	struct sim_result *res = calloc(1, sizeof(*res));
+	if (!CHECK(tex && res)) {
+		tmu_texture_destroy(tex);
+		free(res);
+		return;
+	}
+	static const char *const want[] = { "memory.tmu_tile: out of range", "memory.issue: not one of",
+					     "timing.mode: not one of", "raster.tile: out of range",
+					     "l1.ways: out of range", "scene.far: out of range" };
+	for (int c = 0; c < 6; c++) {
+		sim_config_default(&cfg);
+		cfg.scene.width = 8;
+		cfg.scene.height = 8;
+		switch (c) {
+		case 0: cfg.memory.tmu_tile = 0; break;
+		case 1: cfg.memory.issue = 7; break;
+		case 2: cfg.timing.mode = 5; break;
+		case 3: cfg.raster.tile = 0; break;
+		case 4: cfg.mem.l1.ways = 1u << 30; break;
+		default: cfg.scene.far = NAN; break;
+		}
+		CHECK(sim_config_check(&cfg, msg, sizeof(msg)) < 0);
+		CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) < 0);
+		CHECK_CONTAINS(msg, want[c]);
+		sim_result_free(res);
+	}
+	sim_config_default(&cfg);
+	cfg.texture.format = 99;
+	CHECK(sim_texture_load(&cfg.texture, msg, sizeof(msg)) == NULL);
+	CHECK_CONTAINS(msg, "texture.format: not one of its values");
+	free(res);
+	tmu_texture_destroy(tex);
 }

@@ -530,3 +530,27 @@ TEST(pipe_api_errors_and_push_rules)
 	free(t);
 	mem_hier_destroy(h);
 }
+
+TEST(pipe_port_that_never_answers_is_a_deadlock_not_a_hang)
+{
+	struct tmu_pipe_config pc = tmu_pipe_config_default();
+	pc.warp_pixels = 8;
+	struct stream s = { .pixels = 16, .stride = 96, .span = 1 << 15 };
+	/* answers only at the end of time, and cannot say when: no next_event */
+	struct toy *toy = calloc(1, sizeof(*toy));
+	if (!CHECK(toy))
+		return;
+	toy->latency = UINT64_MAX / 2;
+	toy->cap = 8;
+	struct tmu_mem_port port = { toy, toy_can_accept, toy_send, toy_tick, toy_pop, NULL };
+	struct mem_hier *h = hier();
+	struct tmu_pipe *p = make(&pc, h, &s, &port);
+	if (CHECK(p)) {
+		CHECK(tmu_pipe_run_until(p, UINT64_MAX) < 0);
+		CHECK_CONTAINS(tmu_pipe_error(p), "no progress for");
+		CHECK(toy->sent > 0 && toy->answered == 0);
+	}
+	tmu_pipe_destroy(p);
+	mem_hier_destroy(h);
+	free(toy);
+}

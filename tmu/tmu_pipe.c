@@ -30,7 +30,7 @@ const char *const tmu_stall_names[TMU_STALL_COUNT] = {
 	"retire_warp_incomplete",
 };
 
-int ring_init(struct ring *r, uint32_t esize, uint32_t cap)
+static int ring_init(struct ring *r, uint32_t esize, uint32_t cap)
 {
 	r->buf = tmusim_calloc(cap, esize);
 	r->esize = esize;
@@ -39,7 +39,7 @@ int ring_init(struct ring *r, uint32_t esize, uint32_t cap)
 	return r->buf ? 0 : -1;
 }
 
-void ring_free(struct ring *r)
+static void ring_free(struct ring *r)
 {
 	tmusim_free(r->buf);
 	r->buf = NULL;
@@ -117,6 +117,10 @@ uint32_t tmu_pipe_op_pool_size(const struct tmu_pipe_config *c)
 	return 2 * c->op_fifo + c->fragment_fifo + c->filter_fifo;
 }
 
+/* With a memory port that cannot say when it next answers (no next_event),
+ * this many cycles without any progress end the run as a deadlock. */
+#define TMU_PIPE_MAX_IDLE (1u << 20)
+
 struct tmu_pipe {
 	struct tmu_pipe_config cfg;     /* the units point at this copy */
 	struct tmu_pipe_io io;
@@ -125,6 +129,7 @@ struct tmu_pipe {
 	struct tmu_mem_port builtin;
 	const struct tmu_mem_port *port;   /* NULL with perfect memory */
 	uint64_t now;                   /* the next cycle a step simulates */
+	uint32_t idle_cycles;           /* consecutive cycles without progress */
 	uint64_t resume;                /* cycles before it are known idle (UINT64_MAX:
 	                                   waiting for pushed input) */
 	uint64_t cycles, skipped, answered;
@@ -445,10 +450,17 @@ static int sim_cycle(struct tmu_pipe *p)
 		p->done = true;
 		return 0;
 	}
+	p->idle_cycles = progress ? 0 : p->idle_cycles + 1;
 	if (!progress) {
 		uint64_t e = UINT64_MAX;
 		if (p->port)
 			e = p->port->next_event ? p->port->next_event(p->port->ctx, now) : now + 1;
+		/* a port without next_event must be ticked every cycle: if it never
+		 * answers, nothing else would ever end the run */
+		if (p->port && !p->port->next_event && p->idle_cycles > TMU_PIPE_MAX_IDLE)
+			return fail(p, "timing: no progress for %u cycles at cycle %llu (a memory port "
+				    "without next_event that never answers?)", TMU_PIPE_MAX_IDLE,
+				    (unsigned long long)now);
 		e = wake < e ? wake : e;
 		if (e == UINT64_MAX) {
 			if (!p->io.source && !p->input_ended)

@@ -22,8 +22,6 @@ struct ring {
 	uint32_t esize, cap, head, n;
 };
 
-int ring_init(struct ring *r, uint32_t esize, uint32_t cap);
-void ring_free(struct ring *r);
 static inline bool ring_full(const struct ring *r) { return r->n == r->cap; }
 static inline bool ring_empty(const struct ring *r) { return r->n == 0; }
 static inline uint32_t ring_room(const struct ring *r) { return r->cap - r->n; }
