@@ -241,7 +241,7 @@ out:
 		fprintf(stderr, "embed_pipe: %s\n", err);
 	tmu_pipe_destroy(pipe);
 	for (unsigned l = 0; l < 4; l++)
-		free(ops[l]);
+		tmusim_free(ops[l]);   /* grown by tmu_mem_plan_ops through the library's allocator */
 	mem_layout_sep_free(&sep);
 	mem_hier_destroy(hier);
 	tmu_unit_destroy(unit);

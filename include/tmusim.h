@@ -23,6 +23,11 @@
 #ifndef TMUSIM_H
 #define TMUSIM_H
 
+/* C++ hosts include this header (it gives every declaration C linkage). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define TMUSIM_API_VERSION 2   /* raised when a public signature changes */
 
 #include "sim_config.h"
@@ -52,5 +57,9 @@
 #include "trace_scene.h"
 
 #include "tmusim_alloc.h"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -358,7 +358,10 @@ TEST(filter_rows_are_complete_and_give_the_filter_keys)
 	/* the spec list the parser's error and sampler.filter's doc use */
 	char list[512];
 	tmu_filter_spec_list(list, sizeof(list), "|", "[N]");
-	CHECK(strcmp(list, "nearest|bilinear|trilinear|aniso[N]|ewa|ewa_ideal|feline[N]|me[N]") == 0);
+	/* the built-in filters in their order (a new filter's row may follow) */
+	static const char builtin[] = "nearest|bilinear|trilinear|aniso[N]|ewa|ewa_ideal|feline[N]|me[N]";
+	CHECK(strncmp(list, builtin, strlen(builtin)) == 0);
+	CHECK(list[strlen(builtin)] == '\0' || list[strlen(builtin)] == '|');
 }
 
 /* The two-file claim of docs/architecture.md ("How to add ... a filter"):

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "sim_config.h"
+#include "tmu_sampler.h"
 #include "trace_file.h"
 #include "test.h"
 
@@ -295,8 +296,10 @@ TEST(trace_header_carries_every_sampler_key)
 		n_sets++;
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		const char *k = sim_config_key_name(i);
-		bool sampler_section = !strncmp(k, "sampler.", 8) || !strncmp(k, "ewa.", 4) ||
-				       !strncmp(k, "feline.", 7) || !strncmp(k, "me.", 3);
+		/* the sampler's keys and every filter row's own keys */
+		bool sampler_section = !strncmp(k, "sampler.", 8);
+		for (size_t f = 0; tmu_filter_key(f); f++)
+			sampler_section |= !strcmp(k, tmu_filter_key(f)->name);
 		/* the filters' own sections all live in the sampler state */
 		CHECK(sampler_section == sim_config_key_is_sampler(i));
 		if (!sim_config_key_is_sampler(i))

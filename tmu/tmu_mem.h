@@ -41,7 +41,8 @@ int tmu_mem_issue_fill(const struct tmu_plan *p, const struct mem_layout_sep *l,
 /*
  * The ops of plan p as the pipeline takes them: element addresses per op from
  * the layout's tables, and with fill non-NULL each texel's block address too,
- * into *buf (grown as needed; *cap is its capacity in ops). A 4-tap op is a
+ * into *buf (grown as needed with tmusim_realloc, so the caller frees it with
+ * tmusim_free; *cap is its capacity in ops). A 4-tap op is a
  * bilinear quad in tmu_plan.h's order. Returns the number of ops, or -1 when
  * the buffer cannot grow.
  */

@@ -43,7 +43,7 @@ extern const char *const tmu_miss_path_names[TMU_MISS_PATH_COUNT];
 struct tmu_pipe_config {
 	uint32_t n_tmus;               /* units stepped in lockstep (= memory.n_tmus) */
 	uint32_t quads_per_clock;      /* setup rate */
-	uint32_t bilinear_ops_per_clock; /* per unit, 4 lanes: power of two 1..16 */
+	uint32_t bilinear_ops_per_clock; /* per unit, 4 lanes: 4, 8 or 16 */
 	uint32_t tags_per_clock;       /* L1 tag lookups per cycle */
 	uint32_t l1_hit_latency;       /* cycles, tag check to data */
 	uint32_t filter_latency;       /* cycles, filter to pixel done */
