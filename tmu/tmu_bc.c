@@ -1,14 +1,19 @@
-/* tmu_bc.c — BC1, BC3 and BC7 decoders and encoders (see tmu_bc.h). */
+/* tmu_bc.c — BC1, BC3, BC4, BC5 and BC7 decoders and encoders (see tmu_bc.h). */
 #include "tmu_bc.h"
 
 #include <math.h>
 #include <string.h>
 
-const char *const tmu_compression_names[TMU_COMPRESSION_COUNT] = { "none", "bc1", "bc3", "bc7" };
+const char *const tmu_compression_names[TMU_COMPRESSION_COUNT] = { "none", "bc1", "bc3", "bc7", "bc4", "bc5" };
 
 unsigned tmu_bc_block_bytes(enum tmu_compression c)
 {
-	return c == TMU_COMPRESSION_BC1 ? 8 : c == TMU_COMPRESSION_NONE ? 0 : 16;
+	return c == TMU_COMPRESSION_BC1 || c == TMU_COMPRESSION_BC4 ? 8 : c == TMU_COMPRESSION_NONE ? 0 : 16;
+}
+
+unsigned tmu_bc_texel_bytes(enum tmu_compression c)
+{
+	return c == TMU_COMPRESSION_NONE ? 0 : c == TMU_COMPRESSION_BC4 ? 1 : c == TMU_COMPRESSION_BC5 ? 2 : 4;
 }
 
 /* --- BC1 / BC3 ---------------------------------------------------------- */
@@ -70,6 +75,43 @@ void tmu_bc3_decode(const uint8_t b[16], uint8_t out[64])
 	tmu_bc1_decode(b + 8, out, true);
 	for (int i = 0; i < 16; i++)
 		out[4 * i + 3] = pal[(idx >> (3 * i)) & 7];
+}
+
+/* --- BC4 / BC5 ---------------------------------------------------------- */
+
+void tmu_bc4_decode_channel(const uint8_t b[8], uint8_t v[16])
+{
+	uint8_t pal[8];
+	alpha_palette(b[0], b[1], pal);
+	uint64_t idx = 0;
+	for (int k = 0; k < 6; k++)
+		idx |= (uint64_t)b[2 + k] << (8 * k);
+	for (int i = 0; i < 16; i++)
+		v[i] = pal[(idx >> (3 * i)) & 7];
+}
+
+void tmu_bc4_decode(const uint8_t b[8], uint8_t out[64])
+{
+	uint8_t r[16];
+	tmu_bc4_decode_channel(b, r);
+	for (int i = 0; i < 16; i++) {
+		out[4 * i] = r[i];
+		out[4 * i + 1] = out[4 * i + 2] = 0;
+		out[4 * i + 3] = 255;
+	}
+}
+
+void tmu_bc5_decode(const uint8_t b[16], uint8_t out[64])
+{
+	uint8_t r[16], g[16];
+	tmu_bc4_decode_channel(b, r);
+	tmu_bc4_decode_channel(b + 8, g);
+	for (int i = 0; i < 16; i++) {
+		out[4 * i] = r[i];
+		out[4 * i + 1] = g[i];
+		out[4 * i + 2] = 0;
+		out[4 * i + 3] = 255;
+	}
 }
 
 /* --- BC7 ---------------------------------------------------------------- */
@@ -248,6 +290,8 @@ void tmu_bc_decode(enum tmu_compression c, const uint8_t *block, uint8_t out[64]
 	case TMU_COMPRESSION_BC1: tmu_bc1_decode(block, out, false); break;
 	case TMU_COMPRESSION_BC3: tmu_bc3_decode(block, out); break;
 	case TMU_COMPRESSION_BC7: tmu_bc7_decode(block, out); break;
+	case TMU_COMPRESSION_BC4: tmu_bc4_decode(block, out); break;
+	case TMU_COMPRESSION_BC5: tmu_bc5_decode(block, out); break;
 	default: memset(out, 0, 64); break;
 	}
 }
@@ -514,12 +558,114 @@ void tmu_bc7_encode(const uint8_t in[64], uint8_t b[16])
 #undef PUT
 }
 
+/* BC4: the nearest palette entry of each value (the lower index on a tie)
+ * for endpoints e0, e1, packed into b; returns the squared error. */
+static unsigned bc4_fit(const uint8_t v[16], unsigned e0, unsigned e1, uint8_t b[8])
+{
+	uint8_t pal[8];
+	alpha_palette((uint8_t)e0, (uint8_t)e1, pal);
+	uint64_t idx = 0;
+	unsigned err = 0;
+	for (int i = 0; i < 16; i++) {
+		unsigned best = 0, bd = UINT32_MAX;
+		for (unsigned k = 0; k < 8; k++) {
+			int d = (int)v[i] - (int)pal[k];
+			if ((unsigned)(d * d) < bd) {
+				bd = (unsigned)(d * d);
+				best = k;
+			}
+		}
+		err += bd;
+		idx |= (uint64_t)best << (3 * i);
+	}
+	b[0] = (uint8_t)e0;
+	b[1] = (uint8_t)e1;
+	for (int k = 0; k < 6; k++)
+		b[2 + k] = (uint8_t)(idx >> (8 * k));
+	return err;
+}
+
+/* The best block of one palette mode from a start (e0, e1): moves either
+ * endpoint by +-step while the error falls, steps 8, 4, 2, 1, keeping the
+ * mode's order (eight: e0 > e1; six: e0 <= e1). */
+static unsigned bc4_search(const uint8_t v[16], int e0, int e1, bool eight, uint8_t b[8])
+{
+	unsigned err = bc4_fit(v, (unsigned)e0, (unsigned)e1, b);
+	for (int step = 8; step >= 1; step /= 2) {
+		bool moved = true;
+		for (int round = 0; moved && round < 64; round++) {
+			moved = false;
+			static const int dirs[4][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 } };
+			for (int d = 0; d < 4; d++) {
+				int a = e0 + dirs[d][0] * step, c = e1 + dirs[d][1] * step;
+				if (a < 0 || a > 255 || c < 0 || c > 255 || (eight ? a <= c : a > c))
+					continue;
+				uint8_t t[8];
+				unsigned e = bc4_fit(v, (unsigned)a, (unsigned)c, t);
+				if (e < err) {
+					err = e;
+					e0 = a;
+					e1 = c;
+					memcpy(b, t, 8);
+					moved = true;
+				}
+			}
+		}
+	}
+	return err;
+}
+
+unsigned tmu_bc4_encode_channel(const uint8_t v[16], uint8_t b[8])
+{
+	int lo = 255, hi = 0, lo6 = 255, hi6 = 0;
+	for (int i = 0; i < 16; i++) {
+		lo = v[i] < lo ? v[i] : lo;
+		hi = v[i] > hi ? v[i] : hi;
+		if (v[i] != 0 && v[i] != 255) {
+			lo6 = v[i] < lo6 ? v[i] : lo6;
+			hi6 = v[i] > hi6 ? v[i] : hi6;
+		}
+	}
+	if (lo6 > hi6)          /* every value is 0 or 255 */
+		lo6 = hi6 = lo;
+	uint8_t six[8];
+	unsigned err6 = bc4_search(v, lo6, hi6, false, six);
+	if (hi > lo) {
+		unsigned err8 = bc4_search(v, hi, lo, true, b);
+		if (err8 <= err6)
+			return err8;
+	}
+	memcpy(b, six, 8);
+	return err6;
+}
+
+void tmu_bc4_encode(const uint8_t in[64], uint8_t b[8])
+{
+	uint8_t r[16];
+	for (int i = 0; i < 16; i++)
+		r[i] = in[4 * i];
+	tmu_bc4_encode_channel(r, b);
+}
+
+void tmu_bc5_encode(const uint8_t in[64], uint8_t b[16])
+{
+	uint8_t r[16], g[16];
+	for (int i = 0; i < 16; i++) {
+		r[i] = in[4 * i];
+		g[i] = in[4 * i + 1];
+	}
+	tmu_bc4_encode_channel(r, b);
+	tmu_bc4_encode_channel(g, b + 8);
+}
+
 void tmu_bc_encode(enum tmu_compression c, const uint8_t in[64], uint8_t *block)
 {
 	switch (c) {
 	case TMU_COMPRESSION_BC1: tmu_bc1_encode(in, block); break;
 	case TMU_COMPRESSION_BC3: tmu_bc3_encode(in, block); break;
 	case TMU_COMPRESSION_BC7: tmu_bc7_encode(in, block); break;
+	case TMU_COMPRESSION_BC4: tmu_bc4_encode(in, block); break;
+	case TMU_COMPRESSION_BC5: tmu_bc5_encode(in, block); break;
 	default: break;
 	}
 }
