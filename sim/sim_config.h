@@ -34,6 +34,9 @@ enum sim_texformat {
 	SIM_TEXFORMAT_BC1,          /* compressed by tmusim's encoders (sRGB colour) */
 	SIM_TEXFORMAT_BC3,
 	SIM_TEXFORMAT_BC7,
+	SIM_TEXFORMAT_BC4,          /* red channel, linear (UNORM) */
+	SIM_TEXFORMAT_BC5,          /* red and green, linear (UNORM) */
+	SIM_TEXFORMAT_RG8_UNORM,
 	SIM_TEXFORMAT_COUNT
 };
 

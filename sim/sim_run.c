@@ -29,6 +29,9 @@ static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 	case SIM_TEXFORMAT_BC1:
 	case SIM_TEXFORMAT_BC3:
 	case SIM_TEXFORMAT_BC7: return TMU_FORMAT_RGBA8_SRGB;
+	case SIM_TEXFORMAT_BC4:
+	case SIM_TEXFORMAT_BC5: return TMU_FORMAT_RGBA8_UNORM;
+	case SIM_TEXFORMAT_RG8_UNORM: return TMU_FORMAT_RG8_UNORM;
 	default: return channels == 1 ? TMU_FORMAT_R8_UNORM : TMU_FORMAT_RGBA8_SRGB;
 	}
 }
@@ -36,7 +39,8 @@ static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 static enum tmu_compression compression_of(enum sim_texformat f)
 {
 	return f == SIM_TEXFORMAT_BC1 ? TMU_COMPRESSION_BC1 : f == SIM_TEXFORMAT_BC3 ? TMU_COMPRESSION_BC3 :
-	       f == SIM_TEXFORMAT_BC7 ? TMU_COMPRESSION_BC7 : TMU_COMPRESSION_NONE;
+	       f == SIM_TEXFORMAT_BC7 ? TMU_COMPRESSION_BC7 : f == SIM_TEXFORMAT_BC4 ? TMU_COMPRESSION_BC4 :
+	       f == SIM_TEXFORMAT_BC5 ? TMU_COMPRESSION_BC5 : TMU_COMPRESSION_NONE;
 }
 
 static bool is_dds(const char *path)

@@ -10,6 +10,7 @@
 #include "tmu_bc.h"
 #include "tmu_image.h"
 #include "tmu_quality.h"
+#include "tmu_unit.h"
 #include "test.h"
 
 /* Three-bit indices of texels 0..15, packed little-endian (done by hand:
@@ -245,5 +246,293 @@ TEST(bc4_bc5_encoders_round_trip_within_stated_psnr)
 		CHECK(p > 39.5);                 /* measured 40.10 */
 		free(n);
 		tmu_image_free(&img);
+	}
+}
+
+static uint32_t fbits(float f)
+{
+	uint32_t b;
+	memcpy(&b, &f, sizeof(b));
+	return b;
+}
+
+static float bitsf(uint32_t b)
+{
+	float f;
+	memcpy(&f, &b, sizeof(f));
+	return f;
+}
+
+/* The reference rounding: the nearest finite half to a finite float by
+ * bisection over the (ordered) positive halves, the even one on a tie,
+ * infinity at or past 65520 (the tie between 65504 and 2^16). */
+static uint16_t half_reference(float f)
+{
+	double a = fabs((double)f);
+	uint16_t sign = (fbits(f) >> 31) ? 0x8000 : 0;
+	if (a >= 65520.0)
+		return sign | 0x7c00;
+	unsigned lo = 0, hi = 0x7bff;            /* largest half <= a lies in [lo, hi] */
+	while (lo < hi) {
+		unsigned mid = (lo + hi + 1) / 2;
+		if ((double)tmu_half_to_float((uint16_t)mid) <= a)
+			lo = mid;
+		else
+			hi = mid - 1;
+	}
+	double below = tmu_half_to_float((uint16_t)lo);
+	if (below == a || lo == 0x7bff)
+		return sign | (uint16_t)lo;
+	double above = tmu_half_to_float((uint16_t)(lo + 1));
+	double db = a - below, da = above - a;
+	unsigned pick = db < da ? lo : da < db ? lo + 1 : (lo & 1 ? lo + 1 : lo);
+	return sign | (uint16_t)pick;
+}
+
+TEST(half_float_conversion_exact)
+{
+	/* every half through float and back, bit for bit (NaNs included) */
+	unsigned bad = 0;
+	for (uint32_t h = 0; h < 65536; h++)
+		bad += tmu_float_to_half(tmu_half_to_float((uint16_t)h)) != h;
+	CHECK_EQ(bad, 0);
+	/* known values */
+	CHECK(tmu_half_to_float(0x3c00) == 1.0f);
+	CHECK(tmu_half_to_float(0xc000) == -2.0f);
+	CHECK(tmu_half_to_float(0x7bff) == 65504.0f);
+	CHECK(tmu_half_to_float(0x0400) == 0x1p-14f);          /* smallest normal */
+	CHECK(tmu_half_to_float(0x0001) == 0x1p-24f);          /* smallest subnormal */
+	CHECK(tmu_half_to_float(0x03ff) == 1023 * 0x1p-24f);   /* largest subnormal */
+	CHECK(tmu_half_to_float(0x3555) == 0x1.554p-2f);       /* 0.333252 */
+	CHECK(isinf(tmu_half_to_float(0x7c00)) && tmu_half_to_float(0xfc00) < 0);
+	CHECK(isnan(tmu_half_to_float(0x7e00)));
+	CHECK(fbits(tmu_half_to_float(0x8000)) == 0x80000000u);   /* -0 */
+	/* every value between two neighbouring finite halves: the midpoint
+	 * (a float exactly) goes to the even one, a float ulp either side to
+	 * the nearer */
+	unsigned bad_mid = 0;
+	for (uint32_t h = 0; h < 0x7bff; h++) {
+		float a = tmu_half_to_float((uint16_t)h), b = tmu_half_to_float((uint16_t)(h + 1));
+		float mid = (float)(((double)a + b) / 2);
+		uint16_t even = (uint16_t)(h & 1 ? h + 1 : h);
+		bad_mid += tmu_float_to_half(mid) != even;
+		bad_mid += tmu_float_to_half(nextafterf(mid, 0.0f)) != h;
+		bad_mid += tmu_float_to_half(nextafterf(mid, INFINITY)) != h + 1;
+		bad_mid += tmu_float_to_half(-mid) != (even | 0x8000);
+	}
+	CHECK_EQ(bad_mid, 0);
+	/* the edges: overflow, the tie at 65520, underflow to zero at 2^-25 */
+	CHECK_EQ(tmu_float_to_half(65519.996f), 0x7bff);
+	CHECK_EQ(tmu_float_to_half(65520.0f), 0x7c00);
+	CHECK_EQ(tmu_float_to_half(1e10f), 0x7c00);
+	CHECK_EQ(tmu_float_to_half(-INFINITY), 0xfc00);
+	CHECK_EQ(tmu_float_to_half(0x1p-25f), 0x0000);
+	CHECK_EQ(tmu_float_to_half(nextafterf(0x1p-25f, 1.0f)), 0x0001);
+	CHECK_EQ(tmu_float_to_half(0x1.8p-24f), 0x0002);      /* 1.5 units: tie to even 2 */
+	CHECK_EQ(tmu_float_to_half(0x1p-30f), 0x0000);
+	CHECK_EQ(tmu_float_to_half(-0x1p-30f), 0x8000);
+	CHECK_EQ(tmu_float_to_half(1e-45f), 0x0000);           /* a float subnormal */
+	CHECK_EQ(tmu_float_to_half(0x1.ffcp-15f), 0x0400);     /* rounds up into the normals */
+	uint16_t n = tmu_float_to_half(bitsf(0x7f800001u));    /* NaN, payload only in low bits */
+	CHECK((n & 0x7c00) == 0x7c00 && (n & 0x3ff) != 0);
+	/* a million pseudo-random finite floats against the reference */
+	uint64_t x = 0x9e3779b97f4a7c15ull;
+	unsigned bad_ref = 0;
+	for (int i = 0; i < 1000000; i++) {
+		x ^= x << 13;
+		x ^= x >> 7;
+		x ^= x << 17;
+		/* exponents around half's range: 2^-30 .. 2^17 */
+		uint32_t b = (uint32_t)(x & 0x807fffffu) | (uint32_t)(97 + (x >> 40) % 48) << 23;
+		float f = bitsf(b);
+		bad_ref += tmu_float_to_half(f) != half_reference(f);
+	}
+	CHECK_EQ(bad_ref, 0);
+}
+
+/* One filtered sample of a texture through a texture unit. */
+static void sample_one(const struct tmu_sampler_config *smp, const struct tmu_texture *tex,
+		       double s, double t, double d, float out[4])
+{
+	char err[200];
+	struct tmu_unit *u = tmu_unit_create(smp, tex, err, sizeof(err));
+	struct tmu_request r = { s, t, d, 0.1 * d, -0.2 * d, d, 0 };
+	out[0] = out[1] = out[2] = out[3] = NAN;
+	if (u && tmu_unit_sample(u, &r, out) < 0)
+		out[0] = NAN;
+	tmu_unit_destroy(u);
+}
+
+TEST(one_and_two_channel_formats_filter_to_r001_and_rg01)
+{
+	/* a constant RGBA source (90, 180, 30, 200): BC4 keeps red, BC5 and RG8
+	 * red and green; every filter, wrap and level returns (r, 0, 0, 1) or
+	 * (r, g, 0, 1) in linear UNORM (no sRGB) */
+	char err[200];
+	struct tmu_image img = { 64, 32, 4, malloc(64 * 32 * 4) };
+	if (!CHECK(img.pixels != NULL))
+		return;
+	for (size_t i = 0; i < 64 * 32; i++)
+		memcpy(img.pixels + 4 * i, (uint8_t[4]){ 90, 180, 30, 200 }, 4);
+	const float r = (float)(90 / 255.0), g = (float)(180 / 255.0);
+	for (int k = 0; k < 3; k++) {
+		struct tmu_texture *tex = tmu_texture_from_image(
+			&img, k == 2 ? TMU_FORMAT_RG8_UNORM : TMU_FORMAT_RGBA8_UNORM, err, sizeof(err));
+		if (!CHECK(tex != NULL))
+			continue;
+		if (k < 2)
+			CHECK(tmu_texture_compress(tex, k == 0 ? TMU_COMPRESSION_BC4 : TMU_COMPRESSION_BC5,
+						   err, sizeof(err)) == 0);
+		const float want[4] = { r, k == 0 ? 0.0f : g, 0.0f, 1.0f };
+		struct tmu_sampler_config smp;
+		tmu_sampler_config_default(&smp);
+		int bad = 0;
+		for (int f = 0; f < TMU_FILTER_COUNT; f++)
+			for (int w = 0; w < TMU_WRAP_COUNT; w++)
+				for (double d = 1.0 / 256; d < 200.0 / 64; d *= 1.7) {
+					smp.filter = (enum tmu_filter)f;
+					smp.wrap_s = smp.wrap_t = (enum tmu_wrap)w;
+					float out[4];
+					sample_one(&smp, tex, 0.37, -1.61, d, out);
+					for (int c = 0; c < 4; c++)
+						bad |= !(fabsf(out[c] - want[c]) <= 1e-6f);
+				}
+		CHECK(!bad);
+		/* every level's texels hold (r, g, 0, 255) */
+		for (unsigned lv = 0; lv < tex->levels; lv++) {
+			float t[4];
+			tmu_texel_fetch(tex, lv, 0, 0, t);
+			CHECK(memcmp(t, want, sizeof(t)) == 0);
+		}
+		tmu_texture_destroy(tex);
+	}
+	free(img.pixels);
+	/* RG8 cannot be block-compressed (an RGBA8 texture is needed) */
+	struct tmu_texture *rg = tmu_texture_create(TMU_FORMAT_RG8_UNORM, 8, 8, 0, err, sizeof(err));
+	if (CHECK(rg != NULL)) {
+		CHECK(tmu_texture_compress(rg, TMU_COMPRESSION_BC5, err, sizeof(err)) < 0);
+		CHECK_CONTAINS(err, "needs an RGBA8 texture (got rg8_unorm)");
+	}
+	tmu_texture_destroy(rg);
+	CHECK_EQ(tmu_format_bytes(TMU_FORMAT_RG8_UNORM), 4);
+	CHECK_EQ(tmu_format_mem_bytes(TMU_FORMAT_RG8_UNORM), 2);
+	CHECK_EQ(tmu_format_mem_bytes(TMU_FORMAT_R8_UNORM), 1);
+	CHECK_EQ(tmu_format_mem_bytes(TMU_FORMAT_RGBA8_SRGB), 4);
+	enum tmu_format f;
+	CHECK(tmu_format_parse("rg8_unorm", &f) == 0 && f == TMU_FORMAT_RG8_UNORM);
+}
+
+struct fmt_run {
+	const char *format;
+	bool decoded;                 /* memory.l1_holds = decoded */
+	bool ok;
+	struct sim_result r;
+};
+
+TEST(format_traffic_scales_with_bytes_per_texel)
+{
+	/* the same small run (a 256x256 procedural texture, trilinear, one
+	 * texture unit) in every format: the taps are the same, the bytes move
+	 * as the format's size says */
+	static const char *const names[] = { "rgba8_unorm", "rg8_unorm", "r8_unorm", "bc1", "bc4",
+					     "bc3", "bc5", "bc4", "bc5" };
+	enum { RGBA8, RG8, R8, BC1, BC4, BC3, BC5, BC4D, BC5D, N };
+	struct fmt_run *runs = calloc(N, sizeof(*runs));
+	if (!CHECK(runs != NULL))
+		return;
+	char msg[600];
+	for (int i = 0; i < N; i++) {
+		runs[i].format = names[i];
+		runs[i].decoded = i >= BC4D;
+		struct sim_config cfg;
+		sim_config_default(&cfg);
+		cfg.scene.width = 96;
+		cfg.scene.height = 64;
+		cfg.texture.size = 256;
+		cfg.sampler.filter = TMU_FILTER_TRILINEAR;
+		CHECK(sim_config_set(&cfg, "texture.format", runs[i].format, "t", msg, sizeof(msg)) == 0);
+		if (runs[i].decoded)
+			CHECK(sim_config_set(&cfg, "memory.l1_holds", "decoded", "t", msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		runs[i].ok = CHECK(tex != NULL) && CHECK(sim_run(&cfg, NULL, tex, &runs[i].r, msg, sizeof(msg)) == 0);
+		tmu_texture_destroy(tex);
+	}
+	for (int i = 0; i < N; i++)
+		if (!runs[i].ok)
+			goto out;
+	const struct sim_result *r = &runs[RGBA8].r;
+	/* texel bytes of the chain: 4, 2, 1 B a texel; blocks of 8 and 16 B a 16 texels */
+	uint64_t tb = runs[RGBA8].r.mem.texture_bytes;
+	CHECK_EQ(runs[RG8].r.mem.texture_bytes * 2, tb);
+	CHECK_EQ(runs[R8].r.mem.texture_bytes * 4, tb);
+	CHECK_EQ(runs[BC4].r.mem.texture_bytes, runs[BC1].r.mem.texture_bytes);
+	CHECK_EQ(runs[BC5].r.mem.texture_bytes, runs[BC3].r.mem.texture_bytes);
+	CHECK_EQ(runs[BC5].r.mem.texture_bytes, 2 * runs[BC4].r.mem.texture_bytes);
+	CHECK(runs[BC4].r.mem.texture_bytes * 7 < tb && runs[BC4].r.mem.texture_bytes * 9 > tb);   /* ~tb / 8 */
+	static const unsigned texel_bytes[N] = { 4, 2, 1, 8, 8, 16, 16, 1, 2 };
+	for (int i = 0; i < N; i++) {
+		const struct sim_mem_result *m = &runs[i].r.mem;
+		fprintf(stderr, "  %-11s%s L1 misses %llu, L1 bytes in %llu, DRAM bytes %llu\n", runs[i].format,
+			runs[i].decoded ? " (decoded L1)" : "", (unsigned long long)m->l1.misses,
+			(unsigned long long)m->l1.bytes_in, (unsigned long long)m->dram.bytes);
+		/* the same taps in every format; conservation down the hierarchy */
+		CHECK_EQ(runs[i].r.tmu.taps, r->tmu.taps);
+		CHECK_EQ(m->hier.texel_reads, r->tmu.taps);
+		CHECK_EQ(m->hier.texel_bytes, r->tmu.taps * texel_bytes[i]);
+		CHECK_EQ(m->l1.accesses, m->l1.hits + m->l1.misses);
+		CHECK_EQ(m->l2.bytes_in, m->hier.dram_bytes_requested);
+		if (!runs[i].decoded)
+			CHECK_EQ(m->l1.bytes_in, m->hier.l2_bytes_requested);
+	}
+	/* uncompressed: fewer bytes a texel, more texels a line, fewer misses */
+	const struct sim_mem_result *a = &runs[RGBA8].r.mem, *b = &runs[RG8].r.mem, *c = &runs[R8].r.mem;
+	CHECK(c->l1.misses < b->l1.misses && b->l1.misses < a->l1.misses);
+	CHECK(c->dram.bytes < b->dram.bytes && b->dram.bytes < a->dram.bytes);
+	/* BC4 moves exactly BC1's bytes and BC5 BC3's: same block size, same taps */
+	CHECK_EQ(runs[BC4].r.mem.l1.misses, runs[BC1].r.mem.l1.misses);
+	CHECK_EQ(runs[BC4].r.mem.dram.bytes, runs[BC1].r.mem.dram.bytes);
+	CHECK_EQ(runs[BC5].r.mem.l1.misses, runs[BC3].r.mem.l1.misses);
+	CHECK_EQ(runs[BC5].r.mem.dram.bytes, runs[BC3].r.mem.dram.bytes);
+	CHECK(runs[BC4].r.mem.dram.bytes < runs[BC5].r.mem.dram.bytes);
+	CHECK(runs[BC5].r.mem.dram.bytes < b->dram.bytes);
+	/* decoded in the L1: the L1 behaves as R8 (BC4) and RG8 (BC5) do, the
+	 * levels below move blocks */
+	CHECK_EQ(runs[BC4D].r.mem.l1.misses, c->l1.misses);
+	CHECK_EQ(runs[BC4D].r.mem.l1.bytes_in, c->l1.bytes_in);
+	CHECK_EQ(runs[BC5D].r.mem.l1.misses, b->l1.misses);
+	CHECK_EQ(runs[BC5D].r.mem.l1.bytes_in, b->l1.bytes_in);
+	CHECK(runs[BC4D].r.mem.dram.bytes < c->dram.bytes);
+	CHECK(runs[BC5D].r.mem.dram.bytes < b->dram.bytes);
+out:
+	for (int i = 0; i < N; i++)
+		sim_result_free(&runs[i].r);
+	free(runs);
+}
+
+TEST(new_formats_named_in_reports)
+{
+	static const char *const fmts[3] = { "bc4", "bc5", "rg8_unorm" };
+	const char *tmp = test_tmpdir("formats");
+	for (int i = 0; i < 3; i++) {
+		char d[1100], key[64], path[1200], want[128], out[4096], err[4096];
+		snprintf(d, sizeof(d), "%s/%s", tmp, fmts[i]);
+		snprintf(key, sizeof(key), "texture.format=%s", fmts[i]);
+		if (!CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--set", key, "--set",
+				       "scene.width=32", "--set", "scene.height=24", "--set", "texture.size=64",
+				       "--out", d, NULL), 0))
+			continue;
+		snprintf(want, sizeof(want), "texture checker:16 64x64 %s (", fmts[i]);
+		CHECK_CONTAINS(out, want);
+		snprintf(path, sizeof(path), "%s/report.txt", d);
+		size_t n;
+		char *txt = test_read_file(path, &n);
+		if (!CHECK(txt != NULL))
+			continue;
+		snprintf(want, sizeof(want), "\nformat = %s\n", fmts[i]);
+		CHECK_CONTAINS(txt, want);
+		snprintf(want, sizeof(want), "\ncompression = %s\n", i < 2 ? fmts[i] : "none");
+		CHECK_CONTAINS(txt, want);
+		CHECK_CONTAINS(txt, i < 2 ? "\nformat = rgba8_unorm\n" : "\nformat = rg8_unorm\n");
+		free(txt);
 	}
 }

@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const format_names[TMU_FORMAT_COUNT] = {
-	"r8_unorm", "rgba8_unorm", "rgba8_srgb",
+	"r8_unorm", "rgba8_unorm", "rgba8_srgb", "rg8_unorm",
 };
 
 static float unorm_table[256];
@@ -57,6 +57,11 @@ int tmu_format_parse(const char *name, enum tmu_format *out)
 unsigned tmu_format_bytes(enum tmu_format f)
 {
 	return f == TMU_FORMAT_R8_UNORM ? 1u : 4u;
+}
+
+unsigned tmu_format_mem_bytes(enum tmu_format f)
+{
+	return f == TMU_FORMAT_R8_UNORM ? 1u : f == TMU_FORMAT_RG8_UNORM ? 2u : 4u;
 }
 
 bool tmu_format_is_srgb(enum tmu_format f)
@@ -156,4 +161,59 @@ uint8_t tmu_unorm_encode8(float v)
 	if (d >= 1.0)
 		return 255;
 	return (uint8_t)floor(d * 255.0 + 0.5);
+}
+
+/* --- IEEE half ---------------------------------------------------------- */
+
+static uint32_t bits_of_float(float f)
+{
+	uint32_t b;
+	memcpy(&b, &f, sizeof(b));
+	return b;
+}
+
+float tmu_half_to_float(uint16_t h)
+{
+	uint32_t sign = (uint32_t)(h & 0x8000u) << 16, e = (h >> 10) & 31u, m = h & 0x3ffu;
+	if (e == 31)             /* infinity or NaN: the payload moves up 13 bits */
+		return float_of_bits(sign | 0x7f800000u | m << 13);
+	if (e == 0) {            /* zero or subnormal: m * 2^-24, exact in float */
+		float v = (float)m * 0x1p-24f;
+		return sign ? -v : v;
+	}
+	return float_of_bits(sign | (e + 112u) << 23 | m << 13);
+}
+
+uint16_t tmu_float_to_half(float f)
+{
+	uint32_t b = bits_of_float(f);
+	uint16_t sign = (uint16_t)((b >> 16) & 0x8000u);
+	uint32_t e = (b >> 23) & 255u, m = b & 0x7fffffu;
+	if (e == 255) {          /* infinity; a NaN keeps its top 10 payload bits */
+		uint32_t p = m >> 13;
+		return (uint16_t)(sign | 0x7c00u | (m && !p ? 0x200u : p));
+	}
+	/* the value as an integer multiple of 2^-24 (the smallest subnormal's
+	 * unit) before rounding: mant * 2^(e - 150); half's normal range keeps
+	 * 11 significant bits, its subnormals a fixed step of 2^-24 */
+	int exp = (int)e - 127;
+	if (exp > 15)
+		return (uint16_t)(sign | 0x7c00u);
+	if (exp >= -14) {
+		/* normal: keep 10 of the 23 mantissa bits, round to nearest even */
+		uint32_t hm = m >> 13, rest = m & 0x1fffu;
+		uint32_t v = (uint32_t)(exp + 15) << 10 | hm;
+		if (rest > 0x1000u || (rest == 0x1000u && (hm & 1u)))
+			v++;             /* a carry into the exponent is right, up to infinity */
+		return (uint16_t)(sign | v);
+	}
+	if (exp < -25)           /* below half the smallest subnormal: zero */
+		return sign;
+	/* subnormal: the significand (with its hidden bit) shifted to units of 2^-24 */
+	uint32_t full = m | 0x800000u;
+	unsigned shift = (unsigned)(-exp - 14 + 13);   /* 14..24 */
+	uint32_t v = full >> shift, rest = full & ((1u << shift) - 1), half = 1u << (shift - 1);
+	if (rest > half || (rest == half && (v & 1u)))
+		v++;                 /* may become the smallest normal, 0x0400: right */
+	return (uint16_t)(sign | v);
 }

@@ -4,9 +4,15 @@
  * Models: the storage formats a texture unit reads (8-bit UNORM and sRGB) and
  * the exact decode a sampler applies before weighting. R8 is returned with the
  * swizzle (r, r, r, 1) so a grey texture displays as grey (GL's LUMINANCE
- * convention rather than GL_RED's (r, 0, 0, 1); docs/decisions.md).
- * Leaves out: block-compressed formats (a later issue), float formats.
- * References: IEC 61966-2-1 (sRGB transfer function); GL 4.6 section 8.24.
+ * convention rather than GL_RED's (r, 0, 0, 1); docs/decisions.md). RG8 is
+ * returned as GL returns RG textures, (r, g, 0, 1); it is held as RGBA8
+ * texels (b = 0, a = 255) in level data and occupies 2 bytes a texel in the
+ * modelled texture memory (tmu_format_mem_bytes). IEEE 754 half floats
+ * (binary16) convert to and from float exactly (round to nearest even).
+ * Leaves out: block-compressed formats (tmu_bc.h), float texel formats in
+ * the filters (the half conversion is here for them).
+ * References: IEC 61966-2-1 (sRGB transfer function); GL 4.6 section 8.24;
+ * IEEE 754-2008 section 3.6 (binary16).
  */
 #ifndef TMU_FORMAT_H
 #define TMU_FORMAT_H
@@ -18,6 +24,7 @@ enum tmu_format {
 	TMU_FORMAT_R8_UNORM,
 	TMU_FORMAT_RGBA8_UNORM,
 	TMU_FORMAT_RGBA8_SRGB,
+	TMU_FORMAT_RG8_UNORM,       /* two channels, linear */
 	TMU_FORMAT_COUNT
 };
 
@@ -26,8 +33,10 @@ const char *tmu_format_name(enum tmu_format f);
 /* Parses a name; returns 0 or -1 if unknown. */
 int tmu_format_parse(const char *name, enum tmu_format *out);
 
-/* Bytes per texel in memory (1 or 4). */
+/* Bytes per texel of a level's data (1 for R8, else 4: RG8 is held as RGBA8). */
 unsigned tmu_format_bytes(enum tmu_format f);
+/* Bytes per texel in the modelled texture memory: 1 (R8), 2 (RG8), 4. */
+unsigned tmu_format_mem_bytes(enum tmu_format f);
 bool tmu_format_is_srgb(enum tmu_format f);
 
 /*
@@ -51,5 +60,13 @@ uint8_t tmu_srgb_encode8(float linear);
 uint8_t tmu_srgb_encode8_exact(float linear);
 /* UNORM encode: round(clamp(v, 0, 1) * 255). */
 uint8_t tmu_unorm_encode8(float v);
+
+/* IEEE half (binary16) to float: exact for every one of the 65536 values
+ * (subnormals, infinities; a NaN keeps its sign and payload bits). */
+float tmu_half_to_float(uint16_t h);
+/* Float to half, rounded to nearest, ties to even; overflow goes to
+ * infinity; a NaN stays NaN with the top 10 bits of its payload (0x200
+ * if those are all zero), so every half NaN survives the round trip. */
+uint16_t tmu_float_to_half(float f);
 
 #endif

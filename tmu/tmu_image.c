@@ -305,6 +305,10 @@ struct tmu_texture *tmu_texture_from_image(const struct tmu_image *img,
 		} else {
 			memcpy(d + 4 * i, s, 4);
 		}
+		if (format == TMU_FORMAT_RG8_UNORM) {   /* red and green; (r, g, 0, 1) */
+			d[4 * i + 2] = 0;
+			d[4 * i + 3] = 255;
+		}
 	}
 	if (tmu_texture_build_mips(tex) < 0) {
 		snprintf(err, errlen, "out of memory building mip levels");

@@ -15,8 +15,11 @@ int tmu_mem_layout(struct mem_layout *l, const struct mem_layout_config *cfg,
 	if (blocks && tex->compression != TMU_COMPRESSION_NONE)
 		return mem_layout_init(l, cfg, tex->levels, w, h, tmu_bc_block_bytes(tex->compression),
 				       4, 4, err, errlen);
-	return mem_layout_init(l, cfg, tex->levels, w, h, tmu_format_bytes(tex->format), 1, 1,
-			       err, errlen);
+	/* texels: a compressed texture's decoded texels (4 B, BC4 1 B, BC5
+	 * 2 B), else the format's bytes in memory (R8 1, RG8 2, RGBA8 4) */
+	uint32_t eb = tex->compression != TMU_COMPRESSION_NONE ? tmu_bc_texel_bytes(tex->compression)
+							      : tmu_format_mem_bytes(tex->format);
+	return mem_layout_init(l, cfg, tex->levels, w, h, eb, 1, 1, err, errlen);
 }
 
 int tmu_mem_issue(const struct tmu_plan *p, const struct mem_layout_sep *l, uint32_t elem_bytes,

@@ -58,7 +58,7 @@ static void put(struct tmu_texture *tex, unsigned level, uint32_t x, uint32_t y,
 	} else {
 		l->data[4 * i] = rgb[0];
 		l->data[4 * i + 1] = rgb[1];
-		l->data[4 * i + 2] = rgb[2];
+		l->data[4 * i + 2] = tex->format == TMU_FORMAT_RG8_UNORM ? 0 : rgb[2];
 		l->data[4 * i + 3] = 255;
 	}
 }

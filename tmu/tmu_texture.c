@@ -186,7 +186,7 @@ int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *
 {
 	if (c == TMU_COMPRESSION_NONE)
 		return 0;
-	if (tmu_format_bytes(tex->format) != 4) {
+	if (tmu_format_bytes(tex->format) != 4 || tex->format == TMU_FORMAT_RG8_UNORM) {
 		snprintf(err, errlen, "block compression needs an RGBA8 texture (got %s)",
 			 tmu_format_name(tex->format));
 		return -1;
