@@ -60,9 +60,10 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 void tmu_texture_destroy(struct tmu_texture *tex);
 
 /*
- * Compresses every level to c (BC1, BC3, BC7) and replaces the texels by
- * their decoded blocks, so the filters see exactly what the hardware would.
- * Needs RGBA8 storage. Returns 0, or -1 with a reason.
+ * Compresses every level to c (BC1, BC3, BC7, BC4, BC5) and replaces the
+ * texels by their decoded blocks, so the filters see exactly what the
+ * hardware would (BC4: (r, 0, 0, 255), BC5: (r, g, 0, 255)).
+ * Needs an RGBA8 texture. Returns 0, or -1 with a reason.
  */
 int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *err, size_t errlen);
 
