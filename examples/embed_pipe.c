@@ -178,8 +178,9 @@ int main(int argc, char **argv)
 					snprintf(err, sizeof(err), "pixel (%u, %u) not covered", x, y);
 					goto out;
 				}
-				struct tmu_request req = { rec.s, rec.t, rec.dsdx, rec.dtdx, rec.dsdy,
-							   rec.dtdy, 0 };
+				struct tmu_request req = { .s = rec.s, .t = rec.t, .dsdx = rec.dsdx,
+							   .dtdx = rec.dtdx, .dsdy = rec.dsdy,
+							   .dtdy = rec.dtdy };
 				float rgba[4];
 				if (tmu_unit_sample(unit, &req, rgba) < 0) {
 					snprintf(err, sizeof(err), "out of memory");

@@ -274,8 +274,8 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec)
 {
 	struct sim_result *res = s->res;
-	struct tmu_request req = { rec->s, rec->t, rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy,
-				   rec->frame };
+	struct tmu_request req = { .s = rec->s, .t = rec->t, .dsdx = rec->dsdx, .dtdx = rec->dtdx,
+				   .dsdy = rec->dsdy, .dtdy = rec->dtdy, .frame = rec->frame };
 	float rgba[4];
 	if (tmu_unit_sample(s->unit, &req, rgba) < 0) {
 		snprintf(s->err, s->errlen, "out of memory planning pixel (%u, %u)", rec->x, rec->y);

@@ -78,8 +78,8 @@ static const struct tmu_plan *run(struct tmu_unit **u, const char *spec,
 static struct tmu_request req_j(const struct tmu_texture *t, double s, double tt,
 				double ux, double vx, double uy, double vy)
 {
-	return (struct tmu_request){ s, tt, ux / t->width, vx / t->height, uy / t->width,
-				     vy / t->height, 0 };
+	return (struct tmu_request){ .s = s, .t = tt, .dsdx = ux / t->width, .dtdx = vx / t->height,
+				     .dsdy = uy / t->width, .dtdy = vy / t->height };
 }
 
 TEST(aniso_ext_u_major_and_sheared)
@@ -283,8 +283,10 @@ TEST(transposed_texture_and_footprint_transpose_the_answer)
 		for (double e = 3; e < 100; e *= 2.3) {
 			float x[4], y[4];
 			/* a: major axis along u; b: the same along v */
-			struct tmu_request ra = { 0.3, 0.65, e / 128, 0.2 / 64, 0.1 / 128, 1.0 / 64, 0 };
-			struct tmu_request rb = { 0.65, 0.3, 0.2 / 64, e / 128, 1.0 / 64, 0.1 / 128, 0 };
+			struct tmu_request ra = { .s = 0.3, .t = 0.65, .dsdx = e / 128, .dtdx = 0.2 / 64,
+						  .dsdy = 0.1 / 128, .dtdy = 1.0 / 64 };
+			struct tmu_request rb = { .s = 0.65, .t = 0.3, .dsdx = 0.2 / 64, .dtdx = e / 128,
+						  .dsdy = 1.0 / 64, .dtdy = 0.1 / 128 };
 			if (!CHECK(run(&u, specs[i], a, &ra, x, NULL)) || !CHECK(run(&u, specs[i], b, &rb, y, NULL)))
 				continue;
 			for (int c = 0; c < 4; c++)

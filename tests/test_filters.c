@@ -23,7 +23,7 @@ static void sample(const struct tmu_sampler_config *smp, const struct tmu_textur
 {
 	char err[200];
 	struct tmu_unit *u = tmu_unit_create(smp, tex, err, sizeof(err));
-	struct tmu_request r = { s, t, dsdx, dtdx, dsdy, dtdy, 0 };
+	struct tmu_request r = { .s = s, .t = t, .dsdx = dsdx, .dtdx = dtdx, .dsdy = dsdy, .dtdy = dtdy };
 	if (!u) {
 		out[0] = out[1] = out[2] = out[3] = NAN;
 		return;
@@ -212,7 +212,7 @@ TEST(lod_selection_and_bias)
 	smp.lod_bias = 2;
 	char err[200];
 	struct tmu_unit *u = tmu_unit_create(&smp, tex, err, sizeof(err));
-	struct tmu_request r = { 0.5, 0.5, 1.0 / 64, 0, 0, 1.0 / 64, 0 };
+	struct tmu_request r = { .s = 0.5, .t = 0.5, .dsdx = 1.0 / 64, .dtdy = 1.0 / 64 };
 	float out[4];
 	if (CHECK(u != NULL) && CHECK(tmu_unit_sample(u, &r, out) == 0))
 		CHECK_EQ(tmu_unit_last_plan(u)->taps[0].level, 2);
@@ -242,7 +242,8 @@ TEST(plan_weights_sum_to_one_and_counters_conserve)
 		int bad = 0;
 		for (int i = 0; i < 500; i++) {
 			double d = exp2((i % 40) * 0.25 - 4) / 64;
-			struct tmu_request r = { i * 0.013, i * 0.007, d, d * 0.3, -d * 0.2, d * 0.9, 0 };
+			struct tmu_request r = { .s = i * 0.013, .t = i * 0.007, .dsdx = d, .dtdx = d * 0.3,
+						 .dsdy = -d * 0.2, .dtdy = d * 0.9 };
 			float out[4];
 			if (tmu_unit_sample(u, &r, out) < 0) {
 				bad = 1;

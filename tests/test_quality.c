@@ -74,7 +74,8 @@ TEST(ideal_reference_agrees_with_supersampled)
 	trace_scene_stream_start(&st, &cfg.scene, &cfg.raster, tex->width, tex->height);
 	unsigned max_grid = 0;
 	while (u && a && b && mask && trace_scene_stream_next(&st, &rec)) {
-		struct tmu_request r = { rec.s, rec.t, rec.dsdx, rec.dtdx, rec.dsdy, rec.dtdy, 0 };
+		struct tmu_request r = { .s = rec.s, .t = rec.t, .dsdx = rec.dsdx, .dtdx = rec.dtdx,
+					  .dsdy = rec.dsdy, .dtdy = rec.dtdy };
 		float x[4], y[4];
 		tmu_unit_sample(u, &r, x);
 		unsigned g = tmu_supersample(tex, &smp, rec.s, rec.t, rec.dsdx, rec.dtdx, rec.dsdy,
