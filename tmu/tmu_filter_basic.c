@@ -30,6 +30,14 @@ static unsigned select_level(const struct tmu_plan_ctx *ctx, const struct tmu_fo
 	return tmu_level_nearest(tmu_lod_isotropic(fp, ctx->smp->lod_bias), ctx->tex->levels);
 }
 
+/* The same for a given lambda (bias applied): an explicit-LOD request. */
+static unsigned select_level_lod(const struct tmu_plan_ctx *ctx, double lambda)
+{
+	if (ctx->smp->mip == TMU_MIP_NONE)
+		return 0;
+	return tmu_level_nearest(lambda, ctx->tex->levels);
+}
+
 static void tmu_plan_nearest(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 			     double s, double t, struct tmu_plan *plan)
 {
@@ -54,8 +62,38 @@ static void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx,
 			   s, t, 1.0f, 0);
 }
 
+/* Explicit LOD (docs/math.md 10): the same lookups at the given lambda. */
+static void nearest_lod(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_point(plan, ctx->tex, ctx->smp, select_level_lod(ctx, lambda), s, t, 1.0f, 0);
+}
+
+static void bilinear_lod(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			 struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_bilinear(plan, ctx->tex, ctx->smp, select_level_lod(ctx, lambda), s, t, 1.0f, 0);
+}
+
+void tmu_plan_lod_trilinear(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			    struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	tmu_plan_trilinear(plan, ctx->tex, ctx->smp, lambda, s, t, 1.0f, 0);
+}
+
 /* The isotropic filters' keys (sampler.mip, sampler.lod_bias) are the
  * sampler's own, not theirs. */
-const struct tmu_filter_row tmu_filter_row_nearest = { .plan = tmu_plan_nearest };
-const struct tmu_filter_row tmu_filter_row_bilinear = { .plan = tmu_plan_bilinear_filter };
-const struct tmu_filter_row tmu_filter_row_trilinear = { .plan = tmu_plan_trilinear_filter };
+const struct tmu_filter_row tmu_filter_row_nearest = {
+	.plan = tmu_plan_nearest, .plan_lod = nearest_lod,
+};
+const struct tmu_filter_row tmu_filter_row_bilinear = {
+	.plan = tmu_plan_bilinear_filter, .plan_lod = bilinear_lod,
+};
+const struct tmu_filter_row tmu_filter_row_trilinear = {
+	.plan = tmu_plan_trilinear_filter, .plan_lod = tmu_plan_lod_trilinear,
+};

@@ -32,9 +32,18 @@ typedef void (*tmu_planner_fn)(const struct tmu_plan_ctx *ctx,
 			       const struct tmu_footprint *fp,
 			       double s, double t, struct tmu_plan *plan);
 
+/* An explicit-LOD planner (a filter row's plan_lod): lambda is the
+ * request's lod plus lod_bias, unclamped. */
+typedef void (*tmu_lod_planner_fn)(const struct tmu_plan_ctx *ctx, double lambda,
+				   double s, double t, struct tmu_plan *plan);
+
 /* LOD of the isotropic filters: log2(max(Px, Py)) + lod_bias, unclamped
  * (-inf-free: a zero footprint gives -1024). */
 double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias);
+/* An explicit-LOD request's default plan (a filter row's plan_lod NULL):
+ * one trilinear lookup at lambda (GL's LINEAR_MIPMAP_LINEAR), one probe. */
+void tmu_plan_lod_trilinear(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			    struct tmu_plan *plan);
 /* Level for nearest-mip selection (GL 4.6 eq. 8.6), clamped to the chain:
  * 0 if lambda <= 1/2, else ceil(lambda + 1/2) - 1. */
 unsigned tmu_level_nearest(double lambda, unsigned levels);

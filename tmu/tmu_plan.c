@@ -326,3 +326,19 @@ void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 	rgba[2] = (float)a2;
 	rgba[3] = (float)a3;
 }
+
+void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture *tex,
+			     unsigned comp, float out[4])
+{
+	/* GL's textureGather order of the quad's taps (x0,y0) (x1,y0) (x0,y1) (x1,y1) */
+	static const unsigned gl_order[4] = { 2, 3, 1, 0 };
+	const struct tmu_tap *q = p->n_ops ? &p->taps[p->ops[0].first] : NULL;
+	for (unsigned k = 0; k < 4; k++) {
+		float rgba[4] = { 0, 0, 0, 0 };
+		if (q && p->ops[0].count == 4) {
+			const struct tmu_tap *tap = &q[gl_order[k]];
+			tmu_texel_fetch(tex, tap->level, tap->x, tap->y, rgba);
+		}
+		out[k] = rgba[comp & 3];
+	}
+}

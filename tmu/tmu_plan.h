@@ -5,7 +5,8 @@
  * A tap is one weighted texel read (level, x, y, weight), with x and y already
  * wrapped into the level. Taps are grouped into ops: a bilinear op is the 2x2
  * quad of one bilinear lookup (4 taps, order (x0,y0) (x1,y0) (x0,y1) (x1,y1));
- * a point op is one texel (nearest filtering, EWA). Ops are what the memory
+ * a point op is one texel (nearest filtering, EWA, a texel fetch); a gather is
+ * a bilinear op executed by tmu_plan_execute_gather. Ops are what the memory
  * model coalesces and what the timed pipeline issues at its rate. Weights of a
  * plan sum to 1 (within float rounding); the executor needs no normalisation.
  * A lookup (sample) is one nearest/bilinear/trilinear evaluation at one
@@ -90,5 +91,16 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 /* Accumulates a plan: sum of weight * decoded texel, in double. */
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4]);
+
+/*
+ * A gather op (textureGather, docs/math.md 10) is planned as a bilinear op —
+ * the same 4 taps in quad order, the same bilinear weights, counted as one
+ * bilinear op — but executed by this function instead of being blended: it
+ * writes component comp (0..3) of the plan's first op's four decoded texels,
+ * in GL's order (i0j1, i1j1, i1j0, i0j0), i.e. taps 2, 3, 1, 0. The weights
+ * are not used (tmu_plan_execute on the same plan gives the bilinear value).
+ */
+void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture *tex,
+			     unsigned comp, float out[4]);
 
 #endif

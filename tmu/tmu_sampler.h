@@ -161,6 +161,12 @@ struct tmu_filter_row {
 	/* the tap planner (tmu/tmu_filters.h) */
 	void (*plan)(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 		     double s, double t, struct tmu_plan *plan);
+	/* the planner of an explicit-LOD request (textureLod) at lambda =
+	 * lod + lod_bias, unclamped (docs/math.md 10); NULL: one isotropic
+	 * trilinear lookup at lambda (tmu_plan_lod_trilinear), which is what
+	 * the filters that need a footprint do */
+	void (*plan_lod)(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			 struct tmu_plan *plan);
 	/* sets the filter's own fields to their defaults */
 	void (*defaults)(struct tmu_sampler_config *cfg);
 	/* checks the filter's own fields (whatever the filter selected):

@@ -6,6 +6,8 @@
  *   ops == bilinear_ops + point_ops
  *   hist_bilinear.sum == bilinear_ops, hist_taps.sum == taps,
  *   hist_*.count == requests
+ *   sum of requests_by_kind == requests, gather_ops <= bilinear_ops,
+ *   fetch_out_of_range <= requests_by_kind[TMU_REQ_FETCH]
  * A request's cost, the one definition every output uses (summary, reports,
  * compare, workload.png, quality_cost.svg): its bilinear ops plus its point
  * ops counted four to an op, rounded up (tmu_cost_ops).
@@ -21,6 +23,8 @@
 #define TMU_HIST_EXACT 1024u
 #define TMU_HIST_SUB   64u
 #define TMU_HIST_BINS  (TMU_HIST_EXACT + 54u * TMU_HIST_SUB)
+/* Request kinds counted (TMU_REQ_KIND_COUNT, tmu_unit.h). */
+#define TMU_STATS_KINDS 5u
 
 struct tmu_hist {
 	uint64_t count;          /* values added */
@@ -52,6 +56,10 @@ struct tmu_stats {
 	uint64_t taps;           /* weighted texel reads = texel_reads */
 	uint64_t distinct_texels;/* sum over requests of distinct (level, x, y) read */
 	uint64_t ewa_cap_hits;   /* EWA levels moved coarser by a texel cap */
+	uint64_t requests_by_kind[TMU_STATS_KINDS]; /* per tmu_request_kind; sum == requests */
+	uint64_t gather_ops;     /* of the bilinear ops, gathers (4 values out, not blended) */
+	uint64_t fetch_out_of_range; /* texel fetches outside the level or the chain:
+				  * result 0, no ops, no taps */
 	struct tmu_hist hist_bilinear;  /* bilinear ops per request */
 	struct tmu_hist hist_taps;      /* texel reads per request */
 	struct tmu_hist hist_cost;      /* cost per request, tmu_cost_ops */

@@ -17,13 +17,41 @@
 #include "tmu_stats.h"
 #include "tmu_texture.h"
 
-/* One texture request: normalised coordinates and their screen derivatives
- * (normalised units per pixel). */
-struct tmu_request {
-	double s, t;
-	double dsdx, dtdx, dsdy, dtdy;
-	uint32_t frame;
+/*
+ * What a request asks for: the GLSL lookup it stands for (docs/math.md 10).
+ * Implicit is 0, so a zero-initialised request, or one initialised with the
+ * first seven fields only, is an implicit-derivative lookup as before.
+ */
+enum tmu_request_kind {
+	TMU_REQ_IMPLICIT,   /* texture(): s, t and the quad's derivatives */
+	TMU_REQ_GRAD,       /* textureGrad(): the derivatives are the given gradients */
+	TMU_REQ_LOD,        /* textureLod(): s, t and lambda_base = lod; derivatives unused */
+	TMU_REQ_FETCH,      /* texelFetch(): integer texel (x, y) of level; no filter, no wrap */
+	TMU_REQ_GATHER,     /* textureGather(): the 4 texels of the bilinear quad at (s, t)
+			     * of level, component comp, in GL's order */
+	TMU_REQ_KIND_COUNT
 };
+
+extern const char *const tmu_request_kind_names[TMU_REQ_KIND_COUNT];
+
+/* One texture request: normalised coordinates and their screen derivatives
+ * (normalised units per pixel), and the fields of the other kinds (ignored
+ * by the kinds that do not name them). */
+struct tmu_request {
+	double s, t;                    /* all kinds but FETCH */
+	double dsdx, dtdx, dsdy, dtdy;  /* IMPLICIT, GRAD */
+	uint32_t frame;
+	enum tmu_request_kind kind;
+	double lod;                     /* LOD: lambda_base, levels; sampler.lod_bias is added */
+	int32_t x, y;                   /* FETCH: texel of the level, unwrapped */
+	int32_t level;                  /* FETCH: level; GATHER: level, clamped to the chain (0 = GL) */
+	uint32_t comp;                  /* GATHER: component 0..3 = R, G, B, A */
+};
+
+/* Checks the fields a request's kind uses that no texture can make valid:
+ * the kind, and a gather's component. 0, or -1 naming the field in err.
+ * Out-of-range texel fetches are not invalid (see tmu_unit_sample). */
+int tmu_request_check(const struct tmu_request *req, char *err, size_t errlen);
 
 struct tmu_unit;
 
@@ -37,9 +65,21 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 				 char *err, size_t errlen);
 void tmu_unit_destroy(struct tmu_unit *u);
 
+/* tmu_unit_sample's results. */
+enum {
+	TMU_SAMPLE_OK = 0,
+	TMU_SAMPLE_OUT_OF_RANGE = 1,  /* a texel fetch outside its level or the chain:
+				       * rgba = (0, 0, 0, 0), no taps, counted in
+				       * tmu.fetch_out_of_range */
+	TMU_SAMPLE_NOMEM = -1,        /* the plan could not grow */
+	TMU_SAMPLE_INVALID = -2,      /* tmu_request_check fails: nothing counted */
+};
+
 /*
- * Plans, executes and counts one request; writes the linear RGBA result.
- * Returns 0, or -1 if the plan could not grow (out of memory).
+ * Plans, executes and counts one request; writes the linear RGBA result
+ * (a gather: the four texels' chosen component, GL's order
+ * (i0j1, i1j1, i1j0, i0j0)). Returns one of TMU_SAMPLE_*: negative on
+ * failure, 0 or TMU_SAMPLE_OUT_OF_RANGE when the request was filtered.
  */
 int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgba[4]);
 
