@@ -356,7 +356,7 @@ static void sample_one(const struct tmu_sampler_config *smp, const struct tmu_te
 {
 	char err[200];
 	struct tmu_unit *u = tmu_unit_create(smp, tex, err, sizeof(err));
-	struct tmu_request r = { s, t, d, 0.1 * d, -0.2 * d, d, 0 };
+	struct tmu_request r = { .s = s, .t = t, .dsdx = d, .dtdx = 0.1 * d, .dsdy = -0.2 * d, .dtdy = d };
 	out[0] = out[1] = out[2] = out[3] = NAN;
 	if (u && tmu_unit_sample(u, &r, out) < 0)
 		out[0] = NAN;
