@@ -191,6 +191,11 @@ fuzz-run: fuzz
 	   head -c 56 /dev/zero; printf '\040\000\000\000\004\000\000\000DXT1'; \
 	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \
 	   printf '\000\370\037\000\344\344\344\344'; } > build/fuzz/corpus_dds/seed.dds
+	@{ printf 'DDS \174\000\000\000\007\020\000\000\004\000\000\000\004\000\000\000'; \
+	   head -c 56 /dev/zero; printf '\040\000\000\000\004\000\000\000ATI2'; \
+	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \
+	   printf '\310\144\002\000\000\000\000\000\012\062\001\000\000\000\000\000'; } \
+	    > build/fuzz/corpus_dds/seed_bc5.dds
 	@./tmusim trace gen --quiet --width 8 --height 6 -o build/fuzz/corpus_trace/seed.trace
 	@printf 'dtdy, dsdy ,y,x,t,s,dtdx,dsdx,frame,texture,extra\n0.001,0,0.5,0.5,0.25,0.25,0,0.002,0,0,7\n\n3,0,1.5,2,0.5,0.75,0,1e-3,1,0,x\n' \
 	    > build/fuzz/corpus_csv/seed.csv

@@ -1,5 +1,5 @@
 /* fuzz_dds.c — libFuzzer target: the DDS parser (legacy and DX10 headers,
- * BC1/BC3/BC7 decode of what it accepts). */
+ * BC1/BC3/BC7/BC4/BC5 decode of what it accepts). */
 #include <stddef.h>
 #include <stdint.h>
 

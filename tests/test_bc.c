@@ -297,6 +297,42 @@ TEST(dds_input_and_bad_files)
 	t = tmu_dds_parse(file, n, msg, sizeof(msg));
 	CHECK(t && t->format == TMU_FORMAT_RGBA8_UNORM && t->level[0].data[7] == 70);
 	tmu_texture_destroy(t);
+	/* BC4 and BC5, legacy FourCC and DX10, hand-computed blocks:
+	 * red 200, 100 (eight values), texel 0 index 2: (6 * 200 + 100) / 7 =
+	 * 185.7 -> 186, the others index 0 -> 200; green 10, 50 (six values),
+	 * texel 0 index 1 -> 50, the others 10 */
+	static const uint8_t red[8] = { 200, 100, 0x02, 0, 0, 0, 0, 0 };
+	static const uint8_t green[8] = { 10, 50, 0x01, 0, 0, 0, 0, 0 };
+	static const char *const bc4cc[3] = { "ATI1", "BC4U", "DX10" };
+	for (int v = 0; v < 3; v++) {
+		for (int i = 0; i < 7; i++)
+			memcpy(data + 8 * i, red, 8);
+		n = make_dds(file, 8, 8, 4, bc4cc[v], v == 2 ? 80 : 0, data, 56);
+		t = tmu_dds_parse(file, n, msg, sizeof(msg));
+		if (CHECK(t)) {
+			CHECK(t->compression == TMU_COMPRESSION_BC4 && t->format == TMU_FORMAT_RGBA8_UNORM);
+			CHECK(t->levels == 4);
+			const uint8_t *p = t->level[0].data;
+			CHECK(p[0] == 186 && p[1] == 0 && p[2] == 0 && p[3] == 255);
+			CHECK(p[4] == 200 && p[4 * 63] == 200);
+			CHECK(t->level[3].data[0] == 186);
+		}
+		tmu_texture_destroy(t);
+	}
+	static const char *const bc5cc[3] = { "ATI2", "BC5U", "DX10" };
+	for (int v = 0; v < 3; v++) {
+		memcpy(data, red, 8);
+		memcpy(data + 8, green, 8);
+		n = make_dds(file, 4, 4, 1, bc5cc[v], v == 2 ? 83 : 0, data, 16);
+		t = tmu_dds_parse(file, n, msg, sizeof(msg));
+		if (CHECK(t)) {
+			CHECK(t->compression == TMU_COMPRESSION_BC5 && t->format == TMU_FORMAT_RGBA8_UNORM);
+			const uint8_t *p = t->level[0].data;
+			CHECK(p[0] == 186 && p[1] == 50 && p[2] == 0 && p[3] == 255);
+			CHECK(p[4] == 200 && p[5] == 10 && p[4 * 15 + 1] == 10);
+		}
+		tmu_texture_destroy(t);
+	}
 	/* malformed */
 	n = make_dds(file, 8, 8, 4, "DXT1", 0, data, 56);
 	CHECK(!tmu_dds_parse(file, 100, msg, sizeof(msg)));
@@ -312,9 +348,21 @@ TEST(dds_input_and_bad_files)
 	n = make_dds(file, 100000, 8, 1, "DXT1", 0, data, 8);
 	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
 	CHECK_CONTAINS(msg, "DDS size 100000x8");
-	n = make_dds(file, 4, 4, 1, "ATI2", 0, data, 16);
+	n = make_dds(file, 4, 4, 1, "ATI3", 0, data, 16);
 	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
 	CHECK_CONTAINS(msg, "FourCC");
+	n = make_dds(file, 4, 4, 1, "ATI2", 0, data, 8);                /* BC5 needs 16 bytes */
+	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
+	CHECK_CONTAINS(msg, "DDS data is 8 bytes from byte offset 128");
+	n = make_dds(file, 4, 4, 1, "ATI1", 0, data, 16);               /* BC4 needs 8 */
+	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
+	CHECK_CONTAINS(msg, "DDS data is 16 bytes from byte offset 128");
+	n = make_dds(file, 4, 4, 1, "DX10", 83, data, 15);
+	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
+	CHECK_CONTAINS(msg, "DDS data is 15 bytes from byte offset 148");
+	n = make_dds(file, 8, 8, 4, "DX10", 80, data, 55);              /* 7 blocks of 8 */
+	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
+	CHECK_CONTAINS(msg, "DDS data is 55 bytes from byte offset 148");
 	n = make_dds(file, 4, 4, 1, "DX10", 95, data, 16);              /* BC6H */
 	CHECK(!tmu_dds_parse(file, n, msg, sizeof(msg)));
 	CHECK_CONTAINS(msg, "DXGI format 95 not supported");

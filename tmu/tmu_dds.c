@@ -1,9 +1,11 @@
 /*
  * tmu_dds.c — DDS texture files: the legacy header (FourCC DXT1 / DXT5, or
- * 32-bit RGBA masks) and the DX10 header (DXGI RGBA8, BC1, BC3, BC7, UNORM
- * or sRGB), with their mip chains. Every header field and size is checked;
+ * ATI1 / BC4U / ATI2 / BC5U, or 32-bit RGBA masks) and the DX10 header
+ * (DXGI RGBA8, BC1, BC3, BC7, UNORM or sRGB; BC4, BC5 UNORM), with their
+ * mip chains. Every header field and size is checked;
  * the data must be exactly the levels the header announces.
- * Leaves out: cube maps, volumes, arrays, other formats (clear errors).
+ * Leaves out: cube maps, volumes, arrays, other formats (clear errors), the
+ * SNORM BC4/BC5 (ATI1 SNORM, BC4S, BC5S; DXGI 81, 84) and the typeless ones.
  * Reference: the DDS file layout of the Direct3D documentation
  * (DDS_HEADER, DDS_PIXELFORMAT, DDS_HEADER_DXT10).
  */
@@ -80,6 +82,12 @@ struct tmu_texture *tmu_dds_parse(const uint8_t *buf, size_t len, char *err, siz
 			comp = TMU_COMPRESSION_BC1;
 		} else if (cc == fourcc("DXT5")) {
 			comp = TMU_COMPRESSION_BC3;
+		} else if (cc == fourcc("ATI1") || cc == fourcc("BC4U")) {
+			comp = TMU_COMPRESSION_BC4;    /* BC4 and BC5 are UNORM: linear */
+			srgb = false;
+		} else if (cc == fourcc("ATI2") || cc == fourcc("BC5U")) {
+			comp = TMU_COMPRESSION_BC5;
+			srgb = false;
 		} else if (cc == fourcc("DX10")) {
 			if (len < 148) {
 				snprintf(err, errlen, "DDS DX10 header truncated (file of %zu bytes)", len);
@@ -100,15 +108,17 @@ struct tmu_texture *tmu_dds_parse(const uint8_t *buf, size_t len, char *err, siz
 			case 72: comp = TMU_COMPRESSION_BC1; break;
 			case 77: comp = TMU_COMPRESSION_BC3; srgb = false; break;
 			case 78: comp = TMU_COMPRESSION_BC3; break;
+			case 80: comp = TMU_COMPRESSION_BC4; srgb = false; break;
+			case 83: comp = TMU_COMPRESSION_BC5; srgb = false; break;
 			case 98: comp = TMU_COMPRESSION_BC7; srgb = false; break;
 			case 99: comp = TMU_COMPRESSION_BC7; break;
 			default:
-				snprintf(err, errlen, "DDS DXGI format %u not supported (expected 28, 29 RGBA8; 71, 72 BC1; 77, 78 BC3; 98, 99 BC7)",
+				snprintf(err, errlen, "DDS DXGI format %u not supported (expected 28, 29 RGBA8; 71, 72 BC1; 77, 78 BC3; 80 BC4; 83 BC5; 98, 99 BC7)",
 					 dxgi);
 				return NULL;
 			}
 		} else {
-			snprintf(err, errlen, "DDS FourCC 0x%08x not supported (expected DXT1, DXT5 or DX10)", cc);
+			snprintf(err, errlen, "DDS FourCC 0x%08x not supported (expected DXT1, DXT5, ATI1, BC4U, ATI2, BC5U or DX10)", cc);
 			return NULL;
 		}
 	} else if ((pf_flags & DDPF_RGB) && bits == 32 && rmask == 0xff && gmask == 0xff00 &&
@@ -127,8 +137,8 @@ struct tmu_texture *tmu_dds_parse(const uint8_t *buf, size_t len, char *err, siz
 		need += bb ? ((w + 3) / 4) * ((hh + 3) / 4) * bb : w * hh * 4;
 	}
 	if (len - off != need) {
-		snprintf(err, errlen, "DDS data is %zu bytes (the header announces %u levels of %llu bytes)",
-			 len - off, levels, (unsigned long long)need);
+		snprintf(err, errlen, "DDS data is %zu bytes from byte offset %zu (the header announces %u levels of %llu bytes)",
+			 len - off, off, levels, (unsigned long long)need);
 		return NULL;
 	}
 	struct tmu_texture *t = tmu_texture_create(srgb ? TMU_FORMAT_RGBA8_SRGB : TMU_FORMAT_RGBA8_UNORM,
