@@ -38,7 +38,7 @@ static const char *const mode_names[SIM_MODE_COUNT] = { "functional", "timed" };
 static const char *const l1_holds_names[SIM_L1_HOLDS_COUNT] = { "compressed", "decoded" };
 
 static const char *const texformat_names[SIM_TEXFORMAT_COUNT] = {
-	"auto", "r8_unorm", "rgba8_unorm", "rgba8_srgb", "bc1", "bc3", "bc7", "bc4", "bc5", "rg8_unorm",
+	"auto", "r8_unorm", "rgba8_unorm", "rgba8_srgb", "bc1", "bc3", "bc7", "bc4", "bc5", "rg8_unorm", "rgba16f",
 };
 
 /* Enum fields are written through int pointers. */
@@ -81,7 +81,7 @@ static const struct key key_rows[] = {
 	{ "texture.size", K_U32, F(texture.size), 1, TMU_MAX_DIM, NULL, 0, 0,
 	  "procedural textures: texels per side" },
 	ENUMK("texture.format", texture.format, texformat_names, SIM_TEXFORMAT_COUNT,
-	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files, or a DDS file's own; bc1, bc3, bc7 (sRGB), bc4 (red), bc5 (red, green) compress with tmusim's encoders; rg8_unorm keeps red and green; bc4, bc5 and rg8_unorm are linear and filter to (r, 0, 0, 1) and (r, g, 0, 1)"),
+	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files, or a DDS file's own; bc1, bc3, bc7 (sRGB), bc4 (red), bc5 (red, green) compress with tmusim's encoders; rg8_unorm keeps red and green; bc4, bc5 and rg8_unorm are linear and filter to (r, 0, 0, 1) and (r, g, 0, 1); rgba16f holds four IEEE halves (8 B a texel), the source's sRGB colours decoded to linear, mip levels averaged in float, nothing clamped"),
 	/* doc: from the filter rows (build_keys) */
 	{ "sampler.filter", K_FILTER, F(sampler), 0, 0, tmu_filter_names, TMU_FILTER_COUNT, 0,
 	  NULL },

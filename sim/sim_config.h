@@ -37,6 +37,7 @@ enum sim_texformat {
 	SIM_TEXFORMAT_BC4,          /* red channel, linear (UNORM) */
 	SIM_TEXFORMAT_BC5,          /* red and green, linear (UNORM) */
 	SIM_TEXFORMAT_RG8_UNORM,
+	SIM_TEXFORMAT_RGBA16F,      /* four halves, linear; sources converted from sRGB */
 	SIM_TEXFORMAT_COUNT
 };
 

@@ -32,6 +32,7 @@ static enum tmu_format resolve_format(enum sim_texformat f, unsigned channels)
 	case SIM_TEXFORMAT_BC4:
 	case SIM_TEXFORMAT_BC5: return TMU_FORMAT_RGBA8_UNORM;
 	case SIM_TEXFORMAT_RG8_UNORM: return TMU_FORMAT_RG8_UNORM;
+	case SIM_TEXFORMAT_RGBA16F: return TMU_FORMAT_RGBA16F;
 	default: return channels == 1 ? TMU_FORMAT_R8_UNORM : TMU_FORMAT_RGBA8_SRGB;
 	}
 }

@@ -9,6 +9,7 @@
 #include "sim_run.h"
 #include "tmu_bc.h"
 #include "tmu_image.h"
+#include "tmu_procedural.h"
 #include "tmu_quality.h"
 #include "tmu_unit.h"
 #include "test.h"
@@ -511,9 +512,9 @@ out:
 
 TEST(new_formats_named_in_reports)
 {
-	static const char *const fmts[3] = { "bc4", "bc5", "rg8_unorm" };
+	static const char *const fmts[4] = { "bc4", "bc5", "rg8_unorm", "rgba16f" };
 	const char *tmp = test_tmpdir("formats");
-	for (int i = 0; i < 3; i++) {
+	for (int i = 0; i < 4; i++) {
 		char d[1100], key[64], path[1200], want[128], out[4096], err[4096];
 		snprintf(d, sizeof(d), "%s/%s", tmp, fmts[i]);
 		snprintf(key, sizeof(key), "texture.format=%s", fmts[i]);
@@ -532,7 +533,246 @@ TEST(new_formats_named_in_reports)
 		CHECK_CONTAINS(txt, want);
 		snprintf(want, sizeof(want), "\ncompression = %s\n", i < 2 ? fmts[i] : "none");
 		CHECK_CONTAINS(txt, want);
-		CHECK_CONTAINS(txt, i < 2 ? "\nformat = rgba8_unorm\n" : "\nformat = rg8_unorm\n");
+		snprintf(want, sizeof(want), "\nformat = %s\n", i < 2 ? "rgba8_unorm" : fmts[i]);
+		CHECK_CONTAINS(txt, want);
+		if (i == 3) {        /* and the JSON report */
+			free(txt);
+			snprintf(path, sizeof(path), "%s/report.json", d);
+			txt = test_read_file(path, &n);
+			if (!CHECK(txt != NULL))
+				continue;
+			CHECK_CONTAINS(txt, "\"rgba16f\"");
+		}
 		free(txt);
 	}
+}
+
+/* --- RGBA16F ------------------------------------------------------------ */
+
+/* A w x h RGBA16F texture of one value per channel, its chain built. */
+static struct tmu_texture *f16_constant(uint32_t w, uint32_t h, const float v[4])
+{
+	char err[200];
+	struct tmu_texture *t = tmu_texture_create(TMU_FORMAT_RGBA16F, w, h, 0, err, sizeof(err));
+	if (!t)
+		return NULL;
+	uint16_t *d = tmu_level_halves(&t->level[0]);
+	for (size_t i = 0; i < (size_t)w * h; i++)
+		for (int c = 0; c < 4; c++)
+			d[4 * i + c] = tmu_float_to_half(v[c]);
+	if (tmu_texture_build_mips(t) < 0) {
+		tmu_texture_destroy(t);
+		return NULL;
+	}
+	return t;
+}
+
+TEST(rgba16f_constant_through_every_filter_is_exact)
+{
+	/* halves, some above 1 (not clamped): every filter, wrap and scale
+	 * returns them exactly (the float path divides by the weights' sum,
+	 * whose float weights can miss 1 by an ulp: without it 4.0 came back
+	 * as 3.99999976) */
+	const float consts[2][4] = { { 0.25f, 4.0f, 0.0078125f, 1.0f },
+				     { 3.5f, 0.0f, 1000.0f, 0.5f } };
+	static const uint32_t sizes[][2] = { { 64, 32 }, { 37, 19 } };
+	for (int z = 0; z < 4; z++) {
+		float want[4];
+		memcpy(want, consts[z / 2], sizeof(want));
+		if (z / 2)
+			want[1] = tmu_half_to_float(tmu_float_to_half(0.3f));
+		struct tmu_texture *tex = f16_constant(sizes[z % 2][0], sizes[z % 2][1], want);
+		if (!CHECK(tex != NULL))
+			return;
+		int bad = 0;
+		/* every level holds the constant: the float average of a constant */
+		for (unsigned lv = 0; lv < tex->levels; lv++) {
+			float t[4];
+			tmu_texel_fetch(tex, lv, tex->level[lv].width - 1, 0, t);
+			bad |= memcmp(t, want, sizeof(t)) != 0;
+		}
+		CHECK(!bad);
+		struct tmu_sampler_config smp;
+		tmu_sampler_config_default(&smp);
+		unsigned n = 0;
+		for (int f = 0; f < TMU_FILTER_COUNT; f++)
+			for (int w = 0; w < TMU_WRAP_COUNT; w++)
+				for (double d = 1.0 / 256; d < 200.0 / 64; d *= 1.7) {
+					smp.filter = (enum tmu_filter)f;
+					smp.wrap_s = smp.wrap_t = (enum tmu_wrap)w;
+					float out[4];
+					sample_one(&smp, tex, 0.37, -1.61, d, out);
+					for (int c = 0; c < 4; c++)
+						bad |= out[c] != want[c];
+					n++;
+				}
+		CHECK(!bad);
+		CHECK(n > 10);
+		tmu_texture_destroy(tex);
+	}
+}
+
+TEST(rgba16f_hdr_value_filters_unclamped)
+{
+	/* 2x2, texel (0, 0) = 16 in every colour channel, the others 0.5; a
+	 * magnified bilinear sample at the centre weighs each texel 1/4:
+	 * (16 + 3 * 0.5) / 4 = 4.375, exactly */
+	const float base[4] = { 0.5f, 0.5f, 0.5f, 1.0f };
+	struct tmu_texture *tex = f16_constant(2, 2, base);
+	if (!CHECK(tex != NULL))
+		return;
+	uint16_t *d = tmu_level_halves(&tex->level[0]);
+	d[0] = d[1] = d[2] = tmu_float_to_half(16.0f);
+	CHECK(tmu_texture_build_mips(tex) == 0);
+	float top[4];
+	tmu_texel_fetch(tex, 1, 0, 0, top);
+	CHECK(top[0] == 4.375f && top[3] == 1.0f);          /* the mip too is unclamped */
+	struct tmu_sampler_config smp;
+	tmu_sampler_config_default(&smp);
+	const enum tmu_filter fl[2] = { TMU_FILTER_BILINEAR, TMU_FILTER_TRILINEAR };
+	for (int i = 0; i < 2; i++) {
+		smp.filter = fl[i];
+		float out[4];
+		sample_one(&smp, tex, 0.5, 0.5, 1.0 / 4096, out);
+		CHECK(out[0] == 4.375f && out[1] == 4.375f && out[2] == 4.375f && out[3] == 1.0f);
+	}
+	/* nearest at texel (0, 0)'s centre returns 16 itself */
+	smp.filter = TMU_FILTER_NEAREST;
+	float out[4];
+	sample_one(&smp, tex, 0.25, 0.25, 1.0 / 4096, out);
+	CHECK(out[0] == 16.0f);
+	tmu_texture_destroy(tex);
+}
+
+TEST(rgba16f_mip_of_2x2_is_the_hand_computed_average)
+{
+	char err[200];
+	struct tmu_texture *tex = tmu_texture_create(TMU_FORMAT_RGBA16F, 2, 2, 0, err, sizeof(err));
+	if (!CHECK(tex != NULL))
+		return;
+	CHECK_EQ(tex->levels, 2);
+	CHECK_EQ(tmu_format_bytes(TMU_FORMAT_RGBA16F), 8);
+	CHECK_EQ(tmu_format_mem_bytes(TMU_FORMAT_RGBA16F), 8);
+	/* r: 1, 2, 0.5, 0.25 -> 0.9375 (0x3b80);
+	 * g: 1, 1, 1 + 2^-10 (0x3c01) twice -> 1 + 2^-11, a tie: to even 0x3c00;
+	 * b: 0x3c01, 0x3c01, 0x3c02, 0x3c02 -> 1 + 1.5 * 2^-10, a tie: to even 0x3c02;
+	 * a: 100, 200, 300, 400 -> 250 (0x5bd0) */
+	static const uint16_t texels[4][4] = {
+		{ 0x3c00, 0x3c00, 0x3c01, 0x5640 },
+		{ 0x4000, 0x3c00, 0x3c01, 0x5a40 },
+		{ 0x3800, 0x3c01, 0x3c02, 0x5cb0 },
+		{ 0x3400, 0x3c01, 0x3c02, 0x5e40 },
+	};
+	CHECK(tmu_half_to_float(0x5640) == 100.0f && tmu_half_to_float(0x5a40) == 200.0f);
+	CHECK(tmu_half_to_float(0x5cb0) == 300.0f && tmu_half_to_float(0x5e40) == 400.0f);
+	memcpy(tmu_level_halves(&tex->level[0]), texels, sizeof(texels));
+	CHECK(tmu_texture_build_mips(tex) == 0);
+	const uint16_t *m = tmu_level_halves(&tex->level[1]);
+	CHECK_EQ(m[0], 0x3b80);
+	CHECK_EQ(m[1], 0x3c00);
+	CHECK_EQ(m[2], 0x3c02);
+	CHECK_EQ(m[3], 0x5bd0);
+	CHECK(tmu_half_to_float(0x3b80) == 0.9375f && tmu_half_to_float(0x5bd0) == 250.0f);
+	/* no block compression of a float texture */
+	CHECK(tmu_texture_compress(tex, TMU_COMPRESSION_BC1, err, sizeof(err)) < 0);
+	CHECK_CONTAINS(err, "got rgba16f");
+	tmu_texture_destroy(tex);
+	enum tmu_format f;
+	CHECK(tmu_format_parse("rgba16f", &f) == 0 && f == TMU_FORMAT_RGBA16F);
+	/* the size limit counts its 8 bytes a texel: 16384^2 RGBA8 fits, RGBA16F not */
+	CHECK(tmu_texture_size_check(16384, 16384, err, sizeof(err)) == 0);
+	CHECK(!tmu_texture_create(TMU_FORMAT_RGBA16F, 16384, 16384, 0, err, sizeof(err)));
+	CHECK_CONTAINS(err, "texture 16384x16384 needs");
+}
+
+TEST(rgba16f_sources_are_decoded_from_srgb)
+{
+	/* an image file is sRGB-encoded: rgba16f stores the linear values
+	 * rgba8_srgb decodes to (alpha linear), rounded to halves; a grey
+	 * file gives r = g = b and alpha 1 */
+	char err[200];
+	const float *srgb = tmu_srgb8_table();
+	uint8_t px[8] = { 128, 10, 255, 200, 0, 64, 1, 0 };
+	struct tmu_image img = { 2, 1, 4, px };
+	struct tmu_texture *tex = tmu_texture_from_image(&img, TMU_FORMAT_RGBA16F, err, sizeof(err));
+	if (CHECK(tex != NULL)) {
+		const uint16_t *h = tmu_level_halves(&tex->level[0]);
+		CHECK_EQ(h[0], tmu_float_to_half(srgb[128]));
+		CHECK_EQ(h[1], tmu_float_to_half(srgb[10]));
+		CHECK_EQ(h[2], 0x3c00);
+		CHECK_EQ(h[3], tmu_float_to_half((float)(200 / 255.0)));
+		CHECK_EQ(h[4], 0);
+		CHECK_EQ(h[5], tmu_float_to_half(srgb[64]));
+		CHECK(h[0] != tmu_float_to_half((float)(128 / 255.0)));   /* not taken as linear */
+	}
+	tmu_texture_destroy(tex);
+	uint8_t g[1] = { 128 };
+	struct tmu_image grey = { 1, 1, 1, g };
+	tex = tmu_texture_from_image(&grey, TMU_FORMAT_RGBA16F, err, sizeof(err));
+	if (CHECK(tex != NULL)) {
+		const uint16_t *h = tmu_level_halves(&tex->level[0]);
+		CHECK(h[0] == tmu_float_to_half(srgb[128]) && h[1] == h[0] && h[2] == h[0] && h[3] == 0x3c00);
+	}
+	tmu_texture_destroy(tex);
+	/* a procedural source: its colours decoded the same way */
+	struct tmu_texture *a = tmu_procedural_create("checker:4", 16, TMU_FORMAT_RGBA16F, err, sizeof(err));
+	struct tmu_texture *b = tmu_procedural_create("checker:4", 16, TMU_FORMAT_RGBA8_SRGB, err, sizeof(err));
+	if (CHECK(a && b)) {
+		int bad = 0;
+		for (uint32_t y = 0; y < 16; y++)
+			for (uint32_t x = 0; x < 16; x++) {
+				float fa[4], fb[4];
+				tmu_texel_fetch(a, 0, x, y, fa);
+				tmu_texel_fetch(b, 0, x, y, fb);
+				for (int c = 0; c < 4; c++)
+					bad |= tmu_float_to_half(fb[c]) != tmu_float_to_half(fa[c]) ||
+					       fabsf(fa[c] - fb[c]) > 1e-3f * fb[c];
+			}
+		CHECK(!bad);
+	}
+	tmu_texture_destroy(a);
+	tmu_texture_destroy(b);
+}
+
+TEST(rgba16f_moves_twice_rgba8s_bytes)
+{
+	/* the same run in rgba8_srgb and rgba16f: the same taps, 8 B a texel
+	 * against 4 at every level. A 16x16 texture on this scene has every
+	 * texel of its chain read, and the L2 holds it whole, so the DRAM reads
+	 * each 64 B line of the chain once: RGBA8 16 + 4 + 1 lines for levels
+	 * 0-2 (16x16, 8x8, 4x4), RGBA16F twice that, 32 + 8 + 2; levels 3 and
+	 * 4 (2x2, 1x1) take a line each in both (16 and 4 B against 32 and 8) */
+	struct fmt_run runs[2] = { { .format = "rgba8_srgb" }, { .format = "rgba16f" } };
+	char msg[600];
+	for (int i = 0; i < 2; i++) {
+		struct sim_config cfg;
+		sim_config_default(&cfg);
+		cfg.scene.width = 96;
+		cfg.scene.height = 64;
+		cfg.texture.size = 16;
+		cfg.sampler.filter = TMU_FILTER_TRILINEAR;
+		CHECK(sim_config_set(&cfg, "texture.format", runs[i].format, "t", msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		runs[i].ok = CHECK(tex != NULL) && CHECK(sim_run(&cfg, NULL, tex, &runs[i].r, msg, sizeof(msg)) == 0);
+		tmu_texture_destroy(tex);
+	}
+	if (runs[0].ok && runs[1].ok) {
+		const struct sim_result *a = &runs[0].r, *b = &runs[1].r;
+		fprintf(stderr, "  rgba8_srgb DRAM bytes %llu, L1 misses %llu; rgba16f DRAM bytes %llu, L1 misses %llu\n",
+			(unsigned long long)a->mem.dram.bytes, (unsigned long long)a->mem.l1.misses,
+			(unsigned long long)b->mem.dram.bytes, (unsigned long long)b->mem.l1.misses);
+		CHECK_EQ(b->tmu.taps, a->tmu.taps);
+		CHECK_EQ(b->mem.texture_bytes, 2 * a->mem.texture_bytes);
+		CHECK_EQ(b->mem.hier.texel_bytes, 8 * b->tmu.taps);
+		CHECK_EQ(a->mem.hier.texel_bytes, 4 * a->tmu.taps);
+		CHECK_EQ(a->mem.dram.bytes, (16 + 4 + 1 + 2) * 64);
+		CHECK_EQ(b->mem.dram.bytes, (32 + 8 + 2 + 2) * 64);
+		CHECK_EQ(b->mem.dram.bytes - 2 * 64, 2 * (a->mem.dram.bytes - 2 * 64));
+		CHECK(b->mem.l1.misses > a->mem.l1.misses);
+		CHECK_EQ(b->mem.l1.accesses, b->mem.l1.hits + b->mem.l1.misses);
+		CHECK_EQ(b->mem.l2.bytes_in, b->mem.hier.dram_bytes_requested);
+		CHECK_EQ(b->mem.l1.bytes_in, b->mem.hier.l2_bytes_requested);
+	}
+	for (int i = 0; i < 2; i++)
+		sim_result_free(&runs[i].r);
 }

@@ -6,7 +6,7 @@
 #include "tmu_texture.h"
 
 static struct tmu_texture *constant_tex(enum tmu_format f, uint32_t w, uint32_t h,
-					const uint8_t v[4])
+					const uint8_t v[8])
 {
 	char err[200];
 	struct tmu_texture *t = tmu_texture_create(f, w, h, 0, err, sizeof(err));
@@ -40,7 +40,8 @@ TEST(mip_sizes_even_and_odd)
 
 TEST(mip_chain_of_constant_is_constant)
 {
-	static const uint8_t v[4] = { 200, 100, 7, 128 };
+	/* RGBA16F reads all 8 bytes as halves 0x64c8, 0x8007, 0x3c00, 0x4000 */
+	static const uint8_t v[8] = { 200, 100, 7, 128, 0x00, 0x3c, 0x00, 0x40 };
 	static const uint32_t sizes[][2] = { { 64, 64 }, { 37, 19 }, { 1, 9 }, { 5, 3 }, { 600, 400 } };
 	for (enum tmu_format f = 0; f < TMU_FORMAT_COUNT; f++) {
 		for (size_t s = 0; s < sizeof(sizes) / sizeof(sizes[0]); s++) {

@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const format_names[TMU_FORMAT_COUNT] = {
-	"r8_unorm", "rgba8_unorm", "rgba8_srgb", "rg8_unorm",
+	"r8_unorm", "rgba8_unorm", "rgba8_srgb", "rg8_unorm", "rgba16f",
 };
 
 static float unorm_table[256];
@@ -56,17 +56,23 @@ int tmu_format_parse(const char *name, enum tmu_format *out)
 
 unsigned tmu_format_bytes(enum tmu_format f)
 {
-	return f == TMU_FORMAT_R8_UNORM ? 1u : 4u;
+	return f == TMU_FORMAT_R8_UNORM ? 1u : f == TMU_FORMAT_RGBA16F ? 8u : 4u;
 }
 
 unsigned tmu_format_mem_bytes(enum tmu_format f)
 {
-	return f == TMU_FORMAT_R8_UNORM ? 1u : f == TMU_FORMAT_RG8_UNORM ? 2u : 4u;
+	return f == TMU_FORMAT_R8_UNORM ? 1u : f == TMU_FORMAT_RG8_UNORM ? 2u :
+	       f == TMU_FORMAT_RGBA16F ? 8u : 4u;
 }
 
 bool tmu_format_is_srgb(enum tmu_format f)
 {
 	return f == TMU_FORMAT_RGBA8_SRGB;
+}
+
+bool tmu_format_is_float(enum tmu_format f)
+{
+	return f == TMU_FORMAT_RGBA16F;
 }
 
 const float *tmu_unorm8_table(void)

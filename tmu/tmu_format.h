@@ -9,8 +9,9 @@
  * texels (b = 0, a = 255) in level data and occupies 2 bytes a texel in the
  * modelled texture memory (tmu_format_mem_bytes). IEEE 754 half floats
  * (binary16) convert to and from float exactly (round to nearest even).
- * Leaves out: block-compressed formats (tmu_bc.h), float texel formats in
- * the filters (the half conversion is here for them).
+ * RGBA16F holds four halves a texel (8 bytes, native byte order) in level
+ * data and in memory; it is linear and decodes without a clamp (HDR).
+ * Leaves out: block-compressed formats (tmu_bc.h), other float formats.
  * References: IEC 61966-2-1 (sRGB transfer function); GL 4.6 section 8.24;
  * IEEE 754-2008 section 3.6 (binary16).
  */
@@ -25,6 +26,7 @@ enum tmu_format {
 	TMU_FORMAT_RGBA8_UNORM,
 	TMU_FORMAT_RGBA8_SRGB,
 	TMU_FORMAT_RG8_UNORM,       /* two channels, linear */
+	TMU_FORMAT_RGBA16F,         /* four IEEE halves, linear, not clamped */
 	TMU_FORMAT_COUNT
 };
 
@@ -33,11 +35,16 @@ const char *tmu_format_name(enum tmu_format f);
 /* Parses a name; returns 0 or -1 if unknown. */
 int tmu_format_parse(const char *name, enum tmu_format *out);
 
-/* Bytes per texel of a level's data (1 for R8, else 4: RG8 is held as RGBA8). */
+/* Bytes per texel of a level's data (1 for R8, 8 for RGBA16F, else 4: RG8
+ * is held as RGBA8). */
 unsigned tmu_format_bytes(enum tmu_format f);
-/* Bytes per texel in the modelled texture memory: 1 (R8), 2 (RG8), 4. */
+/* Bytes per texel in the modelled texture memory: 1 (R8), 2 (RG8), 4,
+ * 8 (RGBA16F). */
 unsigned tmu_format_mem_bytes(enum tmu_format f);
 bool tmu_format_is_srgb(enum tmu_format f);
+/* True for RGBA16F, whose level data is halves, not 8-bit codes (the
+ * 8-bit decode tables do not apply to it). */
+bool tmu_format_is_float(enum tmu_format f);
 
 /*
  * The 256-entry decode table of a format's colour channels: value i maps to

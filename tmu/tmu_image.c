@@ -294,8 +294,20 @@ struct tmu_texture *tmu_texture_from_image(const struct tmu_image *img,
 		return NULL;
 	size_t n = (size_t)img->width * img->height;
 	uint8_t *d = tex->level[0].data;
+	const float *srgb = tmu_srgb8_table(), *unorm = tmu_unorm8_table();
 	for (size_t i = 0; i < n; i++) {
 		const uint8_t *s = img->pixels + i * img->channels;
+		if (format == TMU_FORMAT_RGBA16F) {
+			/* an image file is sRGB-encoded: its linear values, as
+			 * rgba8_srgb would decode them, rounded to halves */
+			uint16_t *h = tmu_level_halves(&tex->level[0]) + 4 * i;
+			bool grey = img->channels == 1;
+			h[0] = tmu_float_to_half(srgb[s[0]]);
+			h[1] = tmu_float_to_half(srgb[s[grey ? 0 : 1]]);
+			h[2] = tmu_float_to_half(srgb[s[grey ? 0 : 2]]);
+			h[3] = grey ? 0x3c00u : tmu_float_to_half(unorm[s[3]]);
+			continue;
+		}
 		if (format == TMU_FORMAT_R8_UNORM) {
 			d[i] = img->channels == 1 ? s[0]
 				: (uint8_t)((2126u * s[0] + 7152u * s[1] + 722u * s[2] + 5000u) / 10000u);

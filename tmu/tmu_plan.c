@@ -263,9 +263,44 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 	}
 }
 
+/* RGBA16F: the same sums in tap order over the halves' exact float
+ * values; nothing is clamped, so values above 1 (HDR) filter as they are.
+ * The sums are divided by the sum of the weights: the weights are floats
+ * whose sum can miss 1 by an ulp, which the 8-bit formats' outputs round
+ * away but a float result would keep (a constant 4.0 would come back as
+ * 3.99999976); divided, a constant comes back exactly. */
+static void execute_f16(const struct tmu_plan *p, const struct tmu_texture *tex, float rgba[4])
+{
+	double a0 = 0, a1 = 0, a2 = 0, a3 = 0, ws = 0;
+	for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
+		const struct tmu_level *l = &tex->level[tap->level];
+		const uint16_t *h = tmu_level_halves(l) + 4 * ((size_t)tap->y * l->width + tap->x);
+		double w = tap->weight;
+		ws += w;
+		a0 += w * tmu_half_to_float(h[0]);
+		a1 += w * tmu_half_to_float(h[1]);
+		a2 += w * tmu_half_to_float(h[2]);
+		a3 += w * tmu_half_to_float(h[3]);
+	}
+	if (ws > 0) {
+		a0 /= ws;
+		a1 /= ws;
+		a2 /= ws;
+		a3 /= ws;
+	}
+	rgba[0] = (float)a0;
+	rgba[1] = (float)a1;
+	rgba[2] = (float)a2;
+	rgba[3] = (float)a3;
+}
+
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4])
 {
+	if (tex->format == TMU_FORMAT_RGBA16F) {   /* once per plan: the 8-bit paths stay as they are */
+		execute_f16(p, tex, rgba);
+		return;
+	}
 	/* the sum in tap order, as tmu_texel_fetch decodes each texel; the
 	 * double tables hold exactly the float values */
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;

@@ -53,7 +53,15 @@ static void put(struct tmu_texture *tex, unsigned level, uint32_t x, uint32_t y,
 {
 	struct tmu_level *l = &tex->level[level];
 	size_t i = (size_t)y * l->width + x;
-	if (tex->format == TMU_FORMAT_R8_UNORM) {
+	if (tex->format == TMU_FORMAT_RGBA16F) {
+		/* the colours are sRGB-encoded, as for rgba8_srgb: their linear values */
+		const float *srgb = tmu_srgb8_table();
+		uint16_t *h = tmu_level_halves(l) + 4 * i;
+		h[0] = tmu_float_to_half(srgb[rgb[0]]);
+		h[1] = tmu_float_to_half(srgb[rgb[1]]);
+		h[2] = tmu_float_to_half(srgb[rgb[2]]);
+		h[3] = 0x3c00u;          /* 1.0 */
+	} else if (tex->format == TMU_FORMAT_R8_UNORM) {
 		l->data[i] = (uint8_t)((2126u * rgb[0] + 7152u * rgb[1] + 722u * rgb[2] + 5000u) / 10000u);
 	} else {
 		l->data[4 * i] = rgb[0];

@@ -9,6 +9,7 @@
  * taps with weights summing to 1), so no input texel is dropped and a
  * constant texture stays constant. Colour channels are averaged in linear
  * space for sRGB formats and re-encoded to 8 bits per level; alpha is linear.
+ * RGBA16F averages its halves' values and rounds each to the nearest half.
  */
 #include "tmu_texture.h"
 
@@ -35,15 +36,15 @@ static uint32_t level_dim(uint32_t d, unsigned k)
 	return v ? v : 1;
 }
 
-int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t errlen)
+static int size_check_bpp(uint32_t width, uint32_t height, unsigned bpp, char *err, size_t errlen)
 {
 	if (width < 1 || height < 1 || width > TMU_MAX_DIM || height > TMU_MAX_DIM) {
 		snprintf(err, errlen, "texture size %ux%u out of range (expected 1..%u per side)",
 			 width, height, TMU_MAX_DIM);
 		return -1;
 	}
-	/* Both sides <= 2^14, so 4 * w * h * 4/3 < 2^32 * 2: fits uint64. */
-	uint64_t bytes = 4ull * width * height * 4 / 3 + 64;
+	/* Both sides <= 2^14, so 8 * w * h * 4/3 < 2^32 * 4: fits uint64. */
+	uint64_t bytes = (uint64_t)bpp * width * height * 4 / 3 + 64;
 	if (bytes > TMU_MAX_BYTES) {
 		snprintf(err, errlen, "texture %ux%u needs %llu bytes (limit %llu)",
 			 width, height, (unsigned long long)bytes,
@@ -51,6 +52,11 @@ int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t er
 		return -1;
 	}
 	return 0;
+}
+
+int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t errlen)
+{
+	return size_check_bpp(width, height, 4, err, errlen);
 }
 
 struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
@@ -61,7 +67,7 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 		snprintf(err, errlen, "unknown texture format %d", (int)format);
 		return NULL;
 	}
-	if (tmu_texture_size_check(width, height, err, errlen) < 0)
+	if (size_check_bpp(width, height, tmu_format_bytes(format) > 4 ? 8 : 4, err, errlen) < 0)
 		return NULL;
 	unsigned full = tmu_full_levels(width, height);
 	if (levels == 0 || levels > full)
@@ -132,6 +138,33 @@ static void box_weights(uint32_t n_in, uint32_t n_out, struct box1d *b)
 	}
 }
 
+/* An RGBA16F level: the same weights over the halves' values, in double,
+ * rounded to float and then to the nearest half; no clamp. */
+static void build_level_f16(const struct tmu_level *src, struct tmu_level *dst,
+			    const struct box1d *bx, const struct box1d *by)
+{
+	const uint16_t *s = tmu_level_halves(src);
+	uint16_t *d = tmu_level_halves(dst);
+	for (uint32_t y = 0; y < dst->height; y++) {
+		for (uint32_t x = 0; x < dst->width; x++) {
+			double acc[4] = { 0, 0, 0, 0 };
+			for (unsigned a = 0; a < by[y].count; a++) {
+				uint32_t sy = by[y].first + a;
+				for (unsigned b = 0; b < bx[x].count; b++) {
+					uint32_t sx = bx[x].first + b;
+					double w = by[y].w[a] * bx[x].w[b];
+					const uint16_t *p = s + 4 * ((size_t)sy * src->width + sx);
+					for (unsigned c = 0; c < 4; c++)
+						acc[c] += w * tmu_half_to_float(p[c]);
+				}
+			}
+			uint16_t *q = d + 4 * ((size_t)y * dst->width + x);
+			for (unsigned c = 0; c < 4; c++)
+				q[c] = tmu_float_to_half((float)acc[c]);
+		}
+	}
+}
+
 static int build_level(struct tmu_texture *tex, unsigned k)
 {
 	int rc = -1;
@@ -145,6 +178,11 @@ static int build_level(struct tmu_texture *tex, unsigned k)
 		goto out_free;
 	box_weights(src->width, dst->width, bx);
 	box_weights(src->height, dst->height, by);
+	if (tmu_format_is_float(tex->format)) {
+		build_level_f16(src, dst, bx, by);
+		rc = 0;
+		goto out_free;
+	}
 	for (uint32_t y = 0; y < dst->height; y++) {
 		for (uint32_t x = 0; x < dst->width; x++) {
 			double acc[4] = { 0, 0, 0, 0 };
@@ -186,7 +224,7 @@ int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *
 {
 	if (c == TMU_COMPRESSION_NONE)
 		return 0;
-	if (tmu_format_bytes(tex->format) != 4 || tex->format == TMU_FORMAT_RG8_UNORM) {
+	if (tmu_format_bytes(tex->format) != 4 || tex->format == TMU_FORMAT_RG8_UNORM) {   /* also RGBA16F */
 		snprintf(err, errlen, "block compression needs an RGBA8 texture (got %s)",
 			 tmu_format_name(tex->format));
 		return -1;

@@ -2,12 +2,15 @@
  * tmu_texture.h — a texture: format, mip chain, texel storage and decode.
  *
  * Models: a 2D texture as the texture unit sees it in memory: every level
- * stored in its 8-bit encoded format (as hardware stores mip levels), rows
+ * stored in its encoded format (8-bit codes, or IEEE halves for RGBA16F;
+ * as hardware stores mip levels), rows
  * tightly packed, level k of size max(1, W >> k) x max(1, H >> k) (GL). The
  * memory layout in bytes is memsim's business; this is only the content.
  * Mip levels are built by an area-weighted box filter in linear space, which
  * is the 2x2 box for even sizes and handles odd sizes exactly (each output
- * texel averages the input area it covers; docs/decisions.md).
+ * texel averages the input area it covers; docs/decisions.md). RGBA16F
+ * levels average the halves' values in double and store them rounded to
+ * float and then to the nearest half (ties to even), not clamped.
  * Leaves out: 3D, cube and array textures; borders.
  */
 #ifndef TMU_TEXTURE_H
@@ -22,12 +25,21 @@
 
 #define TMU_MAX_LEVELS 16         /* enough for 32768 texels */
 #define TMU_MAX_DIM    16384u     /* largest width or height accepted */
-#define TMU_MAX_BYTES  (3ull << 29) /* largest texture, all levels at 4 B/texel: 1.5 GiB */
+#define TMU_MAX_BYTES  (3ull << 29) /* largest texture, all levels at 4 B/texel: 1.5 GiB
+                                      (RGBA16F: at its 8 B/texel) */
 
 struct tmu_level {
 	uint32_t width, height;   /* texels, >= 1 */
-	uint8_t *data;            /* width * height * bytes-per-texel, row-major */
+	uint8_t *data;            /* width * height * bytes-per-texel, row-major;
+	                             RGBA16F: 4 uint16_t halves a texel (tmu_level_halves) */
 };
+
+/* An RGBA16F level's texels as halves, r g b a (the data is from malloc,
+ * so aligned for uint16_t, and only ever accessed as uint16_t). */
+static inline uint16_t *tmu_level_halves(const struct tmu_level *l)
+{
+	return (uint16_t *)(void *)l->data;
+}
 
 struct tmu_texture {
 	enum tmu_format format;
@@ -46,7 +58,8 @@ unsigned tmu_full_levels(uint32_t width, uint32_t height);
 
 /*
  * Checks that a texture of this size can be made: 1 <= w, h <= TMU_MAX_DIM and
- * the whole chain fits TMU_MAX_BYTES. Returns 0, or -1 with a reason in err.
+ * the whole chain fits TMU_MAX_BYTES at 4 bytes a texel (tmu_texture_create
+ * checks RGBA16F's 8). Returns 0, or -1 with a reason in err.
  */
 int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t errlen);
 
@@ -84,6 +97,12 @@ static inline void tmu_texel_fetch(const struct tmu_texture *tex, unsigned level
 		float v = tex->decode[l->data[i]];
 		rgba[0] = rgba[1] = rgba[2] = v;
 		rgba[3] = 1.0f;
+	} else if (tex->format == TMU_FORMAT_RGBA16F) {
+		const uint16_t *h = tmu_level_halves(l) + 4 * i;
+		rgba[0] = tmu_half_to_float(h[0]);
+		rgba[1] = tmu_half_to_float(h[1]);
+		rgba[2] = tmu_half_to_float(h[2]);
+		rgba[3] = tmu_half_to_float(h[3]);
 	} else {
 		const uint8_t *p = l->data + 4 * i;
 		rgba[0] = tex->decode[p[0]];
