@@ -138,78 +138,75 @@ static void box_weights(uint32_t n_in, uint32_t n_out, struct box1d *b)
 	}
 }
 
-/* An RGBA16F level: the same weights over the halves' values, in double,
- * rounded to float and then to the nearest half; no clamp. */
-static void build_level_f16(const struct tmu_level *src, struct tmu_level *dst,
-			    const struct box1d *bx, const struct box1d *by)
+/* Texel (x, y) of a level as the box filter reads it: decoded to linear
+ * float (8-bit formats through the texture's tables, RGBA16F from halves). */
+static void level_load(const struct tmu_texture *tex, const struct tmu_level *l, unsigned ch,
+		       uint32_t x, uint32_t y, float v[4])
 {
-	const uint16_t *s = tmu_level_halves(src);
-	uint16_t *d = tmu_level_halves(dst);
-	for (uint32_t y = 0; y < dst->height; y++) {
-		for (uint32_t x = 0; x < dst->width; x++) {
-			double acc[4] = { 0, 0, 0, 0 };
-			for (unsigned a = 0; a < by[y].count; a++) {
-				uint32_t sy = by[y].first + a;
-				for (unsigned b = 0; b < bx[x].count; b++) {
-					uint32_t sx = bx[x].first + b;
-					double w = by[y].w[a] * bx[x].w[b];
-					const uint16_t *p = s + 4 * ((size_t)sy * src->width + sx);
-					for (unsigned c = 0; c < 4; c++)
-						acc[c] += w * tmu_half_to_float(p[c]);
-				}
-			}
-			uint16_t *q = d + 4 * ((size_t)y * dst->width + x);
-			for (unsigned c = 0; c < 4; c++)
-				q[c] = tmu_float_to_half((float)acc[c]);
-		}
+	size_t i = (size_t)y * l->width + x;
+	if (tmu_format_is_float(tex->format)) {
+		const uint16_t *p = tmu_level_halves(l) + 4 * i;
+		for (unsigned c = 0; c < 4; c++)
+			v[c] = tmu_half_to_float(p[c]);
+		return;
 	}
+	const uint8_t *p = l->data + i * ch;
+	for (unsigned c = 0; c < ch; c++)
+		v[c] = ((c == 3) ? tex->decode_alpha : tex->decode)[p[c]];
+}
+
+/* The filtered value back into the level: RGBA16F rounded to the nearest
+ * half, no clamp; 8-bit formats encoded (sRGB for colour where the format
+ * says so). */
+static void level_store(const struct tmu_texture *tex, struct tmu_level *l, unsigned ch,
+			uint32_t x, uint32_t y, const double acc[4])
+{
+	size_t i = (size_t)y * l->width + x;
+	if (tmu_format_is_float(tex->format)) {
+		uint16_t *q = tmu_level_halves(l) + 4 * i;
+		for (unsigned c = 0; c < 4; c++)
+			q[c] = tmu_float_to_half((float)acc[c]);
+		return;
+	}
+	bool srgb = tmu_format_is_srgb(tex->format);
+	uint8_t *q = l->data + i * ch;
+	for (unsigned c = 0; c < ch; c++)
+		q[c] = (srgb && c < 3) ? tmu_srgb_encode8((float)acc[c]) : tmu_unorm_encode8((float)acc[c]);
 }
 
 static int build_level(struct tmu_texture *tex, unsigned k)
 {
-	int rc = -1;
 	const struct tmu_level *src = &tex->level[k - 1];
 	struct tmu_level *dst = &tex->level[k];
 	unsigned ch = tex->format == TMU_FORMAT_R8_UNORM ? 1 : 4;
-	bool srgb = tmu_format_is_srgb(tex->format);
 	struct box1d *bx = tmusim_malloc(sizeof(*bx) * dst->width);
 	struct box1d *by = tmusim_malloc(sizeof(*by) * dst->height);
-	if (!bx || !by)
-		goto out_free;
+	if (!bx || !by) {
+		tmusim_free(bx);
+		tmusim_free(by);
+		return -1;
+	}
 	box_weights(src->width, dst->width, bx);
 	box_weights(src->height, dst->height, by);
-	if (tmu_format_is_float(tex->format)) {
-		build_level_f16(src, dst, bx, by);
-		rc = 0;
-		goto out_free;
-	}
+	/* the area box in linear space, summed in double */
 	for (uint32_t y = 0; y < dst->height; y++) {
 		for (uint32_t x = 0; x < dst->width; x++) {
 			double acc[4] = { 0, 0, 0, 0 };
 			for (unsigned a = 0; a < by[y].count; a++) {
-				uint32_t sy = by[y].first + a;
 				for (unsigned b = 0; b < bx[x].count; b++) {
-					uint32_t sx = bx[x].first + b;
 					double w = by[y].w[a] * bx[x].w[b];
-					const uint8_t *p = src->data +
-						((size_t)sy * src->width + sx) * ch;
-					for (unsigned c = 0; c < ch; c++) {
-						const float *t = (c == 3) ? tex->decode_alpha : tex->decode;
-						acc[c] += w * t[p[c]];
-					}
+					float v[4];
+					level_load(tex, src, ch, bx[x].first + b, by[y].first + a, v);
+					for (unsigned c = 0; c < ch; c++)
+						acc[c] += w * v[c];
 				}
 			}
-			uint8_t *q = dst->data + ((size_t)y * dst->width + x) * ch;
-			for (unsigned c = 0; c < ch; c++)
-				q[c] = (srgb && c < 3) ? tmu_srgb_encode8((float)acc[c])
-						       : tmu_unorm_encode8((float)acc[c]);
+			level_store(tex, dst, ch, x, y, acc);
 		}
 	}
-	rc = 0;
-out_free:
 	tmusim_free(bx);
 	tmusim_free(by);
-	return rc;
+	return 0;
 }
 
 int tmu_texture_build_mips(struct tmu_texture *tex)
