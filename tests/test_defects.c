@@ -348,7 +348,7 @@ TEST(trace_writer_full_disk_is_a_write_error)
 		snprintf(h.tex[0].source, sizeof(h.tex[0].source), "checker:16");
 		struct trace_writer *w = trace_writer_open(f, binary, &h, msg, sizeof(msg));
 		CHECK(w != NULL);
-		struct trace_record rec = { 1, 2, 0.5f, 0.5f, 0.01f, 0, 0, 0.01f, 0, 0 };
+		struct trace_record rec = { .x = 1, .y = 2, .s = 0.5f, .t = 0.5f, .dsdx = 0.01f, .dtdy = 0.01f };
 		int rc = 0;
 		for (int i = 0; i < 100000 && rc == 0; i++)
 			rc = trace_writer_put(w, &rec, msg, sizeof(msg));

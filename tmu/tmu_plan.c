@@ -134,7 +134,8 @@ void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 	tap->x = tmu_wrap_coord(floor_i64(u), l->width, smp->wrap_s);
 	tap->y = tmu_wrap_coord(floor_i64(v), l->height, smp->wrap_t);
 	tap->weight = weight;
-	tap->level = level;
+	tap->level = (uint16_t)level;
+	tap->z = 0;
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
 	p->n_taps += 1;
 	p->n_point++;
@@ -150,7 +151,8 @@ void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
 	tap->x = tmu_wrap_coord(x, l->width, smp->wrap_s);
 	tap->y = tmu_wrap_coord(y, l->height, smp->wrap_t);
 	tap->weight = weight;
-	tap->level = level;
+	tap->level = (uint16_t)level;
+	tap->z = 0;
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
 	p->n_taps += 1;
 	p->n_point++;
@@ -183,10 +185,10 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_level 
 	wrap_pair(j0, l->height, smp->wrap_t, &y0, &y1);
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w = weight;
-	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level };
-	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level };
-	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level };
-	q[3] = (struct tmu_tap){ x1, y1, (float)(w * a * b), level };
+	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level, 0 };
+	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level, 0 };
+	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level, 0 };
+	q[3] = (struct tmu_tap){ x1, y1, (float)(w * a * b), level, 0 };
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
 	p->n_taps += 4;
 	p->n_bilinear++;
@@ -372,7 +374,7 @@ void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture 
 		float rgba[4] = { 0, 0, 0, 0 };
 		if (q && p->ops[0].count == 4) {
 			const struct tmu_tap *tap = &q[gl_order[k]];
-			tmu_texel_fetch(tex, tap->level, tap->x, tap->y, rgba);
+			tmu_texel_fetch_z(tex, tap->level, tap->x, tap->y, tap->z, rgba);
 		}
 		out[k] = rgba[comp & 3];
 	}

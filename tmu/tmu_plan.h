@@ -25,7 +25,8 @@
 struct tmu_tap {
 	uint32_t x, y;      /* texel, wrapped: x < level width, y < level height */
 	float weight;       /* >= 0 for the box and tent filters */
-	uint32_t level;     /* mip level */
+	uint16_t level;     /* mip level */
+	uint16_t z;         /* slice of the level: array layer, cube face, 3D slice; 0 for 2D */
 };
 
 struct tmu_op {

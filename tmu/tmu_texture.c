@@ -59,25 +59,61 @@ int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t er
 	return size_check_bpp(width, height, 4, err, errlen);
 }
 
+const char *const tmu_tex_type_names[TMU_TEX_TYPE_COUNT] = { "2d", "array", "cube", "3d" };
+
 struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 				       uint32_t height, unsigned levels,
 				       char *err, size_t errlen)
+{
+	return tmu_texture_create_typed(format, TMU_TEX_2D, width, height, 1, levels, err, errlen);
+}
+
+struct tmu_texture *tmu_texture_create_typed(enum tmu_format format, enum tmu_tex_type type,
+					     uint32_t width, uint32_t height, uint32_t depth,
+					     unsigned levels, char *err, size_t errlen)
 {
 	if ((unsigned)format >= TMU_FORMAT_COUNT) {
 		snprintf(err, errlen, "unknown texture format %d", (int)format);
 		return NULL;
 	}
+	if ((unsigned)type >= TMU_TEX_TYPE_COUNT) {
+		snprintf(err, errlen, "unknown texture type %d", (int)type);
+		return NULL;
+	}
 	if (size_check_bpp(width, height, tmu_format_bytes(format) > 4 ? 8 : 4, err, errlen) < 0)
 		return NULL;
+	uint32_t dmax = type == TMU_TEX_3D ? TMU_MAX_DEPTH : TMU_MAX_LAYERS;
+	if (type == TMU_TEX_2D)
+		depth = 1;
+	if (type == TMU_TEX_CUBE && (depth != 6 || width != height)) {
+		snprintf(err, errlen, "a cube map has 6 square faces (got %ux%u, %u faces)", width,
+			 height, depth);
+		return NULL;
+	}
+	if (depth < 1 || depth > dmax) {
+		snprintf(err, errlen, "texture %s %u out of range (expected 1..%u)",
+			 type == TMU_TEX_3D ? "depth" : "layers", depth, dmax);
+		return NULL;
+	}
+	unsigned bpp0 = tmu_format_bytes(format) > 4 ? 8 : 4;
+	if ((uint64_t)bpp0 * width * height * depth * 4 / 3 + 64 > TMU_MAX_BYTES) {
+		snprintf(err, errlen, "texture %ux%ux%u needs more than %llu bytes", width, height,
+			 depth, (unsigned long long)TMU_MAX_BYTES);
+		return NULL;
+	}
 	unsigned full = tmu_full_levels(width, height);
+	if (type == TMU_TEX_3D && tmu_full_levels(depth, 1) > full)
+		full = tmu_full_levels(depth, 1);
 	if (levels == 0 || levels > full)
 		levels = full;
 	struct tmu_texture *tex = tmusim_calloc(1, sizeof(*tex));
 	if (!tex)
 		goto out_oom;
 	tex->format = format;
+	tex->type = type;
 	tex->width = width;
 	tex->height = height;
+	tex->depth = depth;
 	tex->levels = levels;
 	tex->decode = tmu_format_decode_table(format);
 	tex->decode_alpha = tmu_unorm8_table();
@@ -88,7 +124,8 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 		struct tmu_level *l = &tex->level[k];
 		l->width = level_dim(width, k);
 		l->height = level_dim(height, k);
-		l->data = tmusim_calloc((size_t)l->width * l->height, bpp);
+		l->depth = type == TMU_TEX_3D ? level_dim(depth, k) : depth;
+		l->data = tmusim_calloc((size_t)l->width * l->height * l->depth, bpp);
 		if (!l->data)
 			goto out_free_tex;
 	}
@@ -97,7 +134,7 @@ struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 out_free_tex:
 	tmu_texture_destroy(tex);
 out_oom:
-	snprintf(err, errlen, "out of memory for a %ux%u texture", width, height);
+	snprintf(err, errlen, "out of memory for a %ux%ux%u texture", width, height, depth);
 	return NULL;
 }
 

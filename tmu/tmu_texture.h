@@ -11,7 +11,12 @@
  * texel averages the input area it covers; docs/decisions.md). RGBA16F
  * levels average the halves' values in double and store them rounded to
  * float and then to the nearest half (ties to even), not clamped.
- * Leaves out: 3D, cube and array textures; borders.
+ * Types (docs/math.md 11): a 2D texture is one slice; a 2D array and a cube
+ * map (6 faces, layers 0..5 = +X, -X, +Y, -Y, +Z, -Z) hold `layers` slices
+ * of the same size at every level; a 3D texture's level k holds
+ * max(1, D >> k) slices. A level's slices are stored one after another
+ * (texel (x, y, z) at index (z * height + y) * width + x).
+ * Leaves out: cube-map arrays; borders stored in the texture.
  */
 #ifndef TMU_TEXTURE_H
 #define TMU_TEXTURE_H
@@ -28,8 +33,24 @@
 #define TMU_MAX_BYTES  (3ull << 29) /* largest texture, all levels at 4 B/texel: 1.5 GiB
                                       (RGBA16F: at its 8 B/texel) */
 
+/* What a texture is: how its slices are addressed and filtered. */
+enum tmu_tex_type {
+	TMU_TEX_2D,
+	TMU_TEX_2D_ARRAY,   /* layer chosen per request, never filtered across */
+	TMU_TEX_CUBE,       /* 6 square faces; the request gives a direction */
+	TMU_TEX_3D,         /* slices filtered like rows; mips reduce all three axes */
+	TMU_TEX_TYPE_COUNT
+};
+
+extern const char *const tmu_tex_type_names[TMU_TEX_TYPE_COUNT];
+
+#define TMU_MAX_LAYERS 2048u      /* array layers (GL's minimum MAX_ARRAY_TEXTURE_LAYERS) */
+#define TMU_MAX_DEPTH  2048u      /* 3D depth (GL's minimum MAX_3D_TEXTURE_SIZE) */
+
 struct tmu_level {
 	uint32_t width, height;   /* texels, >= 1 */
+	uint32_t depth;           /* slices at this level, >= 1: 1 (2D), layers
+	                             (array), 6 (cube), max(1, D >> k) (3D) */
 	uint8_t *data;            /* width * height * bytes-per-texel, row-major;
 	                             RGBA16F: 4 uint16_t halves a texel (tmu_level_halves) */
 };
@@ -43,7 +64,9 @@ static inline uint16_t *tmu_level_halves(const struct tmu_level *l)
 
 struct tmu_texture {
 	enum tmu_format format;
+	enum tmu_tex_type type;
 	uint32_t width, height;   /* level 0, texels */
+	uint32_t depth;           /* level 0's slices: 1, layers, 6 or the 3D depth */
 	unsigned levels;          /* 1 .. TMU_MAX_LEVELS */
 	struct tmu_level level[TMU_MAX_LEVELS];
 	const float *decode;      /* colour-channel decode table of the format */
@@ -70,6 +93,14 @@ int tmu_texture_size_check(uint32_t width, uint32_t height, char *err, size_t er
 struct tmu_texture *tmu_texture_create(enum tmu_format format, uint32_t width,
 				       uint32_t height, unsigned levels,
 				       char *err, size_t errlen);
+/*
+ * The same for any type: `depth` is the array's layers, 6 for a cube map
+ * (whose faces must be square), the 3D depth, 1 for 2D. The full chain of
+ * a 3D texture reduces all three axes (floor(log2(max(w, h, d))) + 1).
+ */
+struct tmu_texture *tmu_texture_create_typed(enum tmu_format format, enum tmu_tex_type type,
+					     uint32_t width, uint32_t height, uint32_t depth,
+					     unsigned levels, char *err, size_t errlen);
 void tmu_texture_destroy(struct tmu_texture *tex);
 
 /*
@@ -88,11 +119,11 @@ int tmu_texture_build_mips(struct tmu_texture *tex);
  * Decoded linear RGBA of one texel; x, y must already be wrapped into the
  * level (0 <= x < width, 0 <= y < height).
  */
-static inline void tmu_texel_fetch(const struct tmu_texture *tex, unsigned level,
-				   uint32_t x, uint32_t y, float rgba[4])
+static inline void tmu_texel_fetch_z(const struct tmu_texture *tex, unsigned level,
+				     uint32_t x, uint32_t y, uint32_t z, float rgba[4])
 {
 	const struct tmu_level *l = &tex->level[level];
-	size_t i = (size_t)y * l->width + x;
+	size_t i = ((size_t)z * l->height + y) * l->width + x;
 	if (tex->format == TMU_FORMAT_R8_UNORM) {
 		float v = tex->decode[l->data[i]];
 		rgba[0] = rgba[1] = rgba[2] = v;
@@ -110,6 +141,13 @@ static inline void tmu_texel_fetch(const struct tmu_texture *tex, unsigned level
 		rgba[2] = tex->decode[p[2]];
 		rgba[3] = tex->decode_alpha[p[3]];
 	}
+}
+
+/* Slice 0 (a 2D texture's only one). */
+static inline void tmu_texel_fetch(const struct tmu_texture *tex, unsigned level,
+				   uint32_t x, uint32_t y, float rgba[4])
+{
+	tmu_texel_fetch_z(tex, level, x, y, 0, rgba);
 }
 
 #endif

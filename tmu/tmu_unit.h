@@ -46,6 +46,12 @@ struct tmu_request {
 	int32_t x, y;                   /* FETCH: texel of the level, unwrapped */
 	int32_t level;                  /* FETCH: level; GATHER: level, clamped to the chain (0 = GL) */
 	uint32_t comp;                  /* GATHER: component 0..3 = R, G, B, A */
+	/* the texture types' coordinates (docs/math.md 11) */
+	double r, drdx, drdy;           /* 3D: third coordinate and its derivatives;
+					 * cube: (s, t, r) is the direction, not
+					 * normalised, with its derivatives */
+	int32_t layer;                  /* 2D array: layer (an integer, as after GL's
+					 * rounding); FETCH of a 3D texture: slice */
 };
 
 /* Checks the fields a request's kind uses that no texture can make valid:

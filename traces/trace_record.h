@@ -18,7 +18,15 @@ struct trace_record {
 	float s, t;                     /* normalised texture coordinate */
 	float dsdx, dtdx, dsdy, dtdy;   /* derivatives per screen pixel */
 	uint32_t frame;                 /* 0-based frame index */
-	uint32_t texture;               /* texture id, 0-based */
+	uint32_t texture;               /* texture binding, 0-based */
+	/* trace format v2 (docs/trace-format.md); zero in a v1 record */
+	uint32_t sampler;               /* sampler binding, 0-based */
+	uint32_t kind;                  /* request kind: 0 implicit, 1 grad, 2 lod, 3 fetch, 4 gather */
+	float r, drdx, drdy;            /* 3D: r; cube: the direction's third component */
+	float lod;                      /* LOD kind: the explicit level of detail */
+	int32_t layer;                  /* array: layer; fetch of a 3D texture: slice */
+	int32_t ix, iy, level;          /* fetch: texel and level; gather: level */
+	uint32_t comp;                  /* gather: component 0..3 */
 };
 
 #endif
