@@ -91,10 +91,15 @@ static void usage(FILE *f)
 	struct sim_config def;
 	sim_config_default(&def);
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		if (sim_config_key_binding(i))
+			continue;
 		char val[SIM_PATH_MAX + 8];
 		sim_config_key_format(&def, i, val, sizeof(val));
 		fprintf(f, "  %-18s = %-12s %s\n", sim_config_key_name(i), val, sim_config_key_doc(i));
 	}
+	fprintf(f, "  texture1..%u.*, sampler1..%u.*: bindings 1..%u, the keys of texture.* and sampler.*\n"
+		"                         (samplerN.filter = run or a spec; docs/config.md, \"Bindings\")\n",
+		SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1);
 }
 
 static int cmd_keys(int argc, char **argv, FILE *out, FILE *err)
@@ -110,6 +115,8 @@ static int cmd_keys(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(out, "| key | type | default | meaning |\n|---|---|---|---|\n");
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		char val[SIM_PATH_MAX + 8];
+		if (markdown && sim_config_key_binding(i))
+			continue;   /* docs/config.md describes bindings 1.. in one table */
 		sim_config_key_format(&def, i, val, sizeof(val));
 		if (markdown)
 			fprintf(out, "| `%s` | %s | `%s` | %s |\n", sim_config_key_name(i),

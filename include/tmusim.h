@@ -28,7 +28,7 @@
 extern "C" {
 #endif
 
-#define TMUSIM_API_VERSION 3   /* raised when a public signature or struct changes */
+#define TMUSIM_API_VERSION 4   /* raised when a public signature or struct changes */
 
 #include "sim_config.h"
 #include "sim_run.h"

@@ -19,7 +19,7 @@
  * integer kept as a uint64_t; K_FILTER_KEYS: a placeholder row where the
  * filters' own keys go */
 enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA, K_KB,
-	     K_U64, K_FILTER_KEYS };
+	     K_U64, K_FILTER_KEYS, K_BFILTER };
 
 struct key {
 	const char *name;
@@ -31,6 +31,9 @@ struct key {
 	size_t size;                /* K_STRING: buffer size */
 	const char *doc;
 };
+
+/* texture.layout: "default" (layout.kind) or a kind */
+static const char *layout_choice_names[MEM_LAYOUT_KIND_COUNT + 1];
 
 static const char *const issue_names[SIM_ISSUE_COUNT] = { "quad", "pixel" };
 static const char *const mode_names[SIM_MODE_COUNT] = { "functional", "timed" };
@@ -80,6 +83,18 @@ static const struct key key_rows[] = {
 	  "checker[:N], grid[:N], mipcolors, noise[:SEED], or a .pgm/.ppm/.pam file" },
 	{ "texture.size", K_U32, F(texture.size), 1, TMU_MAX_DIM, NULL, 0, 0,
 	  "procedural textures: texels per side" },
+	ENUMK("texture.type", texture.type, tmu_tex_type_names, TMU_TEX_TYPE_COUNT,
+	      "what the texture is: 2d, array (layers, one per request), cube (6 square faces, sampled by direction), 3d; a DDS file says its own"),
+	{ "texture.layers", K_U32, F(texture.layers), 1, TMU_MAX_LAYERS, NULL, 0, 0,
+	  "procedural array: layers; procedural 3d: depth, texels (a cube has 6 faces; a file says its own)" },
+	{ "texture.levels", K_U32, F(texture.levels), 0, TMU_MAX_LEVELS, NULL, 0, 0,
+	  "mip levels kept from level 0; 0 = the full chain" },
+	ENUMK("texture.layout", texture.layout, layout_choice_names, MEM_LAYOUT_KIND_COUNT + 1,
+	      "this texture's memory layout: default (layout.kind) or a layout.kind value; the other layout.* keys apply to every texture"),
+	{ "texture.uv_scale", K_DOUBLE, F(texture.uv_scale), 1e-6, 1e6, NULL, 0, 0,
+	  "scenes: the scene's texture coordinates times this (a detail texture at 8x repeat: 8)" },
+	{ "texture.sampler", K_U32, F(texture.sampler), 0, SIM_MAX_BINDINGS - 1, NULL, 0, 0,
+	  "scenes: the sampler binding this texture is sampled with (0 = [sampler])" },
 	ENUMK("texture.format", texture.format, texformat_names, SIM_TEXFORMAT_COUNT,
 	      "texel format; auto = rgba8_srgb, or r8_unorm for P5 grey files, or a DDS file's own; bc1, bc3, bc7 (sRGB), bc4 (red), bc5 (red, green) compress with tmusim's encoders; rg8_unorm keeps red and green; bc4, bc5 and rg8_unorm are linear and filter to (r, 0, 0, 1) and (r, g, 0, 1); rgba16f holds four IEEE halves (8 B a texel), the source's sRGB colours decoded to linear, mip levels averaged in float, nothing clamped"),
 	/* doc: from the filter rows (build_keys) */
@@ -224,7 +239,11 @@ static const struct key key_rows[] = {
 /* The key table: key_rows with the filters' own keys (tmu_filter_key, all
  * fields of the sampler state) in place of the K_FILTER_KEYS row, built
  * once. */
-static struct key keys[NROWS - 1 + TMU_FILTER_KEYS_MAX];
+#define BINDING_KEYS_MAX 40    /* keys of one binding N >= 1: texture.* and sampler.* rows */
+static struct key keys[NROWS - 1 + TMU_FILTER_KEYS_MAX + (SIM_MAX_BINDINGS - 1) * BINDING_KEYS_MAX];
+static char binding_names[SIM_MAX_BINDINGS - 1][BINDING_KEYS_MAX][48];
+static char binding_filter_doc[160];
+static unsigned key_binding[sizeof(keys) / sizeof(keys[0])];  /* [textureN] / [samplerN]: N; else 0 */
 static size_t n_keys;
 static char filter_doc[512];
 static pthread_once_t keys_once = PTHREAD_ONCE_INIT;
@@ -236,6 +255,9 @@ static void build_keys(void)
 		[TMU_KEY_BOOL] = K_BOOL, [TMU_KEY_ENUM] = K_ENUM,
 	};
 	char list[400];
+	layout_choice_names[0] = "default";
+	for (int i = 0; i < MEM_LAYOUT_KIND_COUNT; i++)
+		layout_choice_names[i + 1] = mem_layout_kind_names[i];
 	tmu_filter_spec_list(list, sizeof(list), ", ", "N");
 	snprintf(filter_doc, sizeof(filter_doc), "texture filter: %s, with ':'-options (docs/filters.md)",
 		 list);
@@ -254,6 +276,38 @@ static void build_keys(void)
 				fk->name, from_tmu[fk->type], F(sampler) + fk->off, fk->lo, fk->hi,
 				fk->names, fk->count, 0, fk->doc,
 			};
+		}
+	}
+	/* [textureN] and [samplerN]: the rows of [texture] and [sampler] again,
+	 * at binding N's fields; samplerN.filter takes "run" too */
+	size_t n_base = n_keys;
+	snprintf(binding_filter_doc, sizeof(binding_filter_doc),
+		 "run (the run's filter and its keys, or the filter a compare or sweep tries) or a filter spec as sampler.filter");
+	for (unsigned b = 1; b < SIM_MAX_BINDINGS; b++) {
+		unsigned nb = 0;
+		for (size_t i = 0; i < n_base && nb < BINDING_KEYS_MAX; i++) {
+			const struct key *k = &keys[i];
+			bool tex = strncmp(k->name, "texture.", 8) == 0;
+			bool smp = strncmp(k->name, "sampler.", 8) == 0;
+			if (!tex && !smp)
+				continue;
+			char *name = binding_names[b - 1][nb++];
+			snprintf(name, 48, "%s%u.%s", tex ? "texture" : "sampler", b, k->name + 8);
+			struct key r = *k;
+			r.name = name;
+			key_binding[n_keys] = b;
+			if (tex) {
+				r.off = F(textures[b - 1]) + (k->off - F(texture));
+				if (k->type == K_STRING)
+					r.lo = -1;   /* an empty source: unbound */
+			}
+			else if (k->type == K_FILTER) {
+				r.type = K_BFILTER;
+				r.off = F(samplers[b - 1]);
+				r.doc = binding_filter_doc;
+			} else
+				r.off = F(samplers[b - 1].s) + (k->off - F(sampler));
+			keys[n_keys++] = r;
 		}
 	}
 }
@@ -275,6 +329,17 @@ void sim_config_default(struct sim_config *cfg)
 	strcpy(cfg->texture.source, "checker:16");
 	cfg->texture.size = 512;
 	cfg->texture.format = SIM_TEXFORMAT_AUTO;
+	cfg->texture.type = TMU_TEX_2D;
+	cfg->texture.layers = 1;
+	cfg->texture.uv_scale = 1.0;
+	for (unsigned b = 1; b < SIM_MAX_BINDINGS; b++) {
+		struct sim_texture_config *t = &cfg->textures[b - 1];
+		*t = cfg->texture;
+		t->source[0] = '\0';
+		t->sampler = b;
+		cfg->samplers[b - 1].filter_run = true;
+		tmu_sampler_config_default(&cfg->samplers[b - 1].s);
+	}
 	strcpy(cfg->out.dir, "out");
 	cfg->out.images = true;
 	cfg->out.html = false;
@@ -427,6 +492,8 @@ static int check_rows(const struct sim_config *cfg, char *err, size_t errlen)
 	return 0;
 }
 
+static int check_bindings(const struct sim_config *cfg, char *err, size_t errlen);
+
 int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 {
 	if (check_rows(cfg, err, errlen) < 0)
@@ -439,6 +506,8 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 		snprintf(err, errlen, "texture.source: empty (expected a procedural spec or a file)");
 		return -1;
 	}
+	if (check_bindings(cfg, err, errlen) < 0)
+		return -1;
 	if (!cfg->out.dir[0]) {
 		snprintf(err, errlen, "out.dir: empty (expected a folder)");
 		return -1;
@@ -466,6 +535,82 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 		if (cfg->timing.pipe.l2_banks & (cfg->timing.pipe.l2_banks - 1)) {
 			snprintf(err, errlen, "timing.l2_banks: not a power of two (got %u)",
 				 cfg->timing.pipe.l2_banks);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+const struct sim_texture_config *sim_config_texture(const struct sim_config *cfg, unsigned b)
+{
+	return b == 0 ? &cfg->texture : &cfg->textures[b - 1];
+}
+
+unsigned sim_config_n_textures(const struct sim_config *cfg)
+{
+	unsigned n = 1;
+	for (unsigned b = 1; b < SIM_MAX_BINDINGS; b++)
+		if (cfg->textures[b - 1].source[0])
+			n = b + 1;
+	return n;
+}
+
+void sim_config_sampler(const struct sim_config *cfg, unsigned b,
+			const struct tmu_sampler_config *run, struct tmu_sampler_config *out)
+{
+	if (b == 0 || b >= SIM_MAX_BINDINGS) {
+		*out = *run;
+		return;
+	}
+	const struct sim_sampler_binding *sb = &cfg->samplers[b - 1];
+	if (!sb->filter_run) {
+		*out = sb->s;
+		return;
+	}
+	/* the run's filter and its parameters, the binding's own state */
+	*out = *run;
+	out->wrap_s = sb->s.wrap_s;
+	out->wrap_t = sb->s.wrap_t;
+	out->mip = sb->s.mip;
+	out->lod_bias = sb->s.lod_bias;
+}
+
+unsigned sim_config_key_binding(size_t i)
+{
+	return i < NKEYS ? key_binding[i] : 0;
+}
+
+bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
+{
+	unsigned b = sim_config_key_binding(i);
+	if (b == 0)
+		return true;
+	if (cfg->textures[b - 1].source[0])
+		return true;
+	if (keys[i].name[0] == 't')
+		return false;
+	unsigned n = sim_config_n_textures(cfg);
+	for (unsigned t = 0; t < n; t++)
+		if (sim_config_texture(cfg, t)->source[0] && sim_config_texture(cfg, t)->sampler == b)
+			return true;
+	return false;
+}
+
+/* The bindings' own rules: bound textures count up from 0, every sampler
+ * state is valid. */
+static int check_bindings(const struct sim_config *cfg, char *err, size_t errlen)
+{
+	unsigned n = sim_config_n_textures(cfg);
+	for (unsigned b = 1; b < n; b++)
+		if (!cfg->textures[b - 1].source[0]) {
+			snprintf(err, errlen, "texture%u.source: empty, but texture%u is bound (bindings count up from 0 without gaps)",
+				 b, n - 1);
+			return -1;
+		}
+	for (unsigned b = 1; b < SIM_MAX_BINDINGS; b++) {
+		char why[300];
+		if (tmu_sampler_config_check(&cfg->samplers[b - 1].s, why, sizeof(why)) < 0) {
+			snprintf(err, errlen, "sampler%u.%s", b, why);
 			return -1;
 		}
 	}
@@ -606,6 +751,22 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 		if (tmu_sampler_apply_spec(&cfg->sampler, value, why, sizeof(why)) == 0)
 			return 0;
 		snprintf(err, errlen, "%s: %s: %s", where, name, why);
+		return -1;
+	}
+	case K_BFILTER: {
+		struct sim_sampler_binding *sb = (struct sim_sampler_binding *)(void *)field;
+		char why[300];
+		if (strcmp(value, "run") == 0) {
+			sb->filter_run = true;
+			return 0;
+		}
+		struct tmu_sampler_config t = sb->s;
+		if (tmu_sampler_apply_spec(&t, value, why, sizeof(why)) == 0) {
+			sb->s = t;
+			sb->filter_run = false;
+			return 0;
+		}
+		snprintf(err, errlen, "%s: %s: %s (or run)", where, name, why);
 		return -1;
 	}
 	case K_ORDER: {
@@ -845,6 +1006,7 @@ const char *sim_config_key_type(size_t i)
 	case K_STRING: return "string";
 	case K_BOOL: return "bool";
 	case K_FILTER: return "filter";
+	case K_BFILTER: return "run|filter";
 	default: return "enum";
 	}
 }
@@ -890,6 +1052,14 @@ void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, si
 	case K_FILTER:
 		tmu_sampler_label((const struct tmu_sampler_config *)field, buf, n);
 		break;
+	case K_BFILTER: {
+		const struct sim_sampler_binding *sb = (const void *)field;
+		if (sb->filter_run)
+			snprintf(buf, n, "run");
+		else
+			tmu_sampler_label(&sb->s, buf, n);
+		break;
+	}
 	case K_ENUM:
 	case K_ORDER:
 		e = *(const int *)field;
@@ -905,6 +1075,8 @@ void sim_config_write_ini(const struct sim_config *cfg, FILE *f)
 {
 	char cur[64] = "";
 	for (size_t i = 0; i < NKEYS; i++) {
+		if (!sim_config_key_in_use(cfg, i))
+			continue;
 		const char *dot = strchr(keys[i].name, '.');
 		size_t sl = (size_t)(dot - keys[i].name);
 		if (strlen(cur) != sl || strncmp(cur, keys[i].name, sl) != 0) {

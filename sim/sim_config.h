@@ -41,10 +41,31 @@ enum sim_texformat {
 	SIM_TEXFORMAT_COUNT
 };
 
+/* Texture bindings (docs/config.md, "Bindings"): binding 0 is [texture]
+ * and [sampler], bindings 1 .. SIM_MAX_BINDINGS - 1 are [textureN] and
+ * [samplerN] with the same keys. A texture binding is bound when its
+ * source is set (binding 0 always is); bound bindings count up from 0. */
+#define SIM_MAX_BINDINGS 8
+
 struct sim_texture_config {
-	char source[SIM_PATH_MAX];  /* procedural spec or netpbm file path */
+	char source[SIM_PATH_MAX];  /* procedural spec or netpbm file path; "" = unbound (N >= 1) */
 	uint32_t size;              /* procedural textures: texels per side */
 	enum sim_texformat format;
+	int type;                   /* enum tmu_tex_type: 2d, array, cube, 3d */
+	uint32_t layers;            /* procedural array: layers; procedural 3D: depth */
+	uint32_t levels;            /* mip levels kept, 0 = the full chain */
+	int layout;                 /* 0 = layout.kind, else the kind + 1 */
+	double uv_scale;            /* scenes: this binding's coordinates are the scene's times this */
+	uint32_t sampler;           /* scenes: the sampler binding it is sampled with */
+};
+
+/* A sampler binding N >= 1: a sampler state of its own (from the defaults)
+ * whose filter is either its own spec or "run": the run's filter with its
+ * parameters (sampler.filter and the filters' keys, or the filter a
+ * compare or sweep point tries). */
+struct sim_sampler_binding {
+	bool filter_run;            /* samplerN.filter = run (the default) */
+	struct tmu_sampler_config s;/* the state; its filter fields when !filter_run */
 };
 
 struct sim_out_config {
@@ -95,6 +116,8 @@ struct sim_config {
 	struct trace_order_config raster;
 	struct tmu_sampler_config sampler;
 	struct sim_texture_config texture;
+	struct sim_texture_config textures[SIM_MAX_BINDINGS - 1];  /* [texture1] .. */
+	struct sim_sampler_binding samplers[SIM_MAX_BINDINGS - 1]; /* [sampler1] .. */
 	struct sim_out_config out;
 	struct sim_quality_config quality;
 	struct sim_memory_config memory;
@@ -111,6 +134,22 @@ struct sim_config {
 };
 
 void sim_config_default(struct sim_config *cfg);
+
+/* Texture binding b's configuration (b < SIM_MAX_BINDINGS). */
+const struct sim_texture_config *sim_config_texture(const struct sim_config *cfg, unsigned b);
+/* Bound texture bindings: 1 + the last bound N (the check makes them contiguous). */
+unsigned sim_config_n_textures(const struct sim_config *cfg);
+/* Sampler binding b resolved: b = 0 is `run` itself; b >= 1 is [samplerN],
+ * its filter from `run` when it says "run". */
+void sim_config_sampler(const struct sim_config *cfg, unsigned b,
+			const struct tmu_sampler_config *run, struct tmu_sampler_config *out);
+/* The binding a key belongs to: 0 for every key of binding 0 and for the
+ * keys that are not a binding's, N for [textureN] and [samplerN]. */
+unsigned sim_config_key_binding(size_t i);
+/* Whether key i matters to cfg: false only for the keys of a binding N >= 1
+ * that nothing uses (texture N unbound and sampler N named by no bound
+ * texture). Echoes and headers leave those out. */
+bool sim_config_key_in_use(const struct sim_config *cfg, size_t i);
 /* The memory hierarchy the keys describe. Returns 0, or -1 naming the key. */
 int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *out,
 		      char *err, size_t errlen);

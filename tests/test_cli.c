@@ -293,10 +293,15 @@ TEST(cli_help_and_keys_documented)
 		return;
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		char want[200];
+		if (sim_config_key_binding(i))
+			continue;   /* textureN.*, samplerN.*: one table for them (checked below) */
 		snprintf(want, sizeof(want), "`%s`", sim_config_key_name(i));
 		CHECK_CONTAINS(doc, want);
 		CHECK_CONTAINS(out, sim_config_key_name(i));
 	}
+	CHECK_CONTAINS(doc, "`textureN.");
+	CHECK_CONTAINS(doc, "`samplerN.filter`");
+	CHECK_CONTAINS(out, "texture1..7.*");
 	free(doc);
 	/* every key's default round-trips through its own parser */
 	struct sim_config a, b;

@@ -213,6 +213,7 @@ static uint64_t host_loop(const struct tmu_pipe_config *pc, struct toy *toy, boo
 		return 0;
 	}
 	struct tmu_pipe_op ops[4][8];
+	memset(ops, 0, sizeof(ops));   /* elem_bytes, fill_bytes 0: the pipeline's */
 	struct tmu_pipe_pixel px[4];
 	s->next = 0;
 	bool ok = true;
@@ -460,7 +461,7 @@ TEST(pipe_api_errors_and_push_rules)
 	io.input_quads = 2;
 	struct tmu_pipe *p = tmu_pipe_create(&pc, &io, msg, sizeof(msg));
 	if (CHECK(p)) {
-		struct tmu_pipe_op op = { { 0, 4, 8, 12 }, { 0 }, 4 };
+		struct tmu_pipe_op op = { .addr = { 0, 4, 8, 12 }, .count = 4 };
 		struct tmu_pipe_pixel px[4] = { { 0, 1, &op, NULL, 0 }, { 1, 1, &op, NULL, 0 },
 						{ 2, 1, &op, NULL, 0 }, { 3, 1, &op, NULL, 0 } };
 		CHECK(tmu_pipe_push_quad(p, 0, px, 0) < 0);
@@ -508,7 +509,7 @@ TEST(pipe_api_errors_and_push_rules)
 	t->bad_tag = true;
 	p = tmu_pipe_create(&pc, &io, msg, sizeof(msg));
 	if (CHECK(p)) {
-		struct tmu_pipe_op op = { { 0, 4, 8, 12 }, { 0 }, 4 };
+		struct tmu_pipe_op op = { .addr = { 0, 4, 8, 12 }, .count = 4 };
 		struct tmu_pipe_pixel px = { 0, 1, &op, NULL, 0 };
 		CHECK(tmu_pipe_push_quad(p, 0, &px, 1) == 0);
 		tmu_pipe_end_input(p);

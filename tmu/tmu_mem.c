@@ -71,6 +71,7 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 			const struct tmu_tap *t = &p->taps[op->first];
 			struct tmu_pipe_op *o = &(*buf)[i];
 			o->count = (uint8_t)op->count;
+			o->elem_bytes = o->fill_bytes = 0;   /* the pipeline's own sizes */
 			for (unsigned k = 0; k < op->count; k++) {
 				o->addr[k] = mem_layout_sep_addr(l, t[k].level, t[k].x, t[k].y);
 				if (fill)
@@ -84,6 +85,7 @@ int64_t tmu_mem_plan_ops(const struct tmu_plan *p, const struct mem_layout_sep *
 		const struct tmu_tap *t = &p->taps[op->first];
 		struct tmu_pipe_op *o = &(*buf)[i];
 		o->count = (uint8_t)op->count;
+		o->elem_bytes = o->fill_bytes = 0;   /* the pipeline's own sizes */
 		if (op->count == 4 && !fill) {
 			/* a bilinear quad: (x0,y0) (x1,y0) (x0,y1) (x1,y1), two columns and two rows */
 			unsigned k = t[0].level;

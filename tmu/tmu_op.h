@@ -18,6 +18,9 @@ struct tmu_pipe_op {
 	uint64_t addr[4];
 	uint64_t fill[4];              /* decode-on-fill: each texel's block address */
 	uint8_t count;                 /* 4 bilinear, 1 point */
+	/* the op's texture's element sizes (a run binds textures of different
+	 * formats); 0 = the pipeline's elem_bytes and fill_bytes */
+	uint16_t elem_bytes, fill_bytes;
 };
 
 /* One pixel (request): its ops in plan order. */

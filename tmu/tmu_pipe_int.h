@@ -53,6 +53,7 @@ struct pop {
 	uint8_t count;            /* texels: 4 bilinear, 1 point */
 	uint8_t array_cycles;
 	uint8_t n_wait, n_own;
+	uint16_t elem_bytes, fill_bytes;   /* its texture's (tmu_pipe_op's, resolved) */
 	uint64_t addr[4];
 	uint64_t fill[4];         /* decode on fill: each texel's block */
 	uint64_t seq;             /* the unit's op number (the event trace's op id) */
@@ -81,6 +82,7 @@ struct miss_req {
 	uint64_t line, fetch;     /* sectors still to request */
 	uint64_t blocks[4];       /* decode on fill: the blocks to request instead */
 	uint8_t n_blocks, next_block;
+	uint16_t fill_bytes;      /* bytes of each block */
 };
 
 struct pix {

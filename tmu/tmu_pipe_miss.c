@@ -33,7 +33,7 @@ void tmu_pipe_miss_step(struct tmu_pipe_unit *p, uint64_t now)
 		struct miss_req *m = ring_peek(&p->reqs);
 		if (m->n_blocks) {
 			uint64_t b = m->blocks[m->next_block];
-			if (!send(p, m, b, p->cfg->fill_bytes, now))
+			if (!send(p, m, b, m->fill_bytes, now))
 				return;
 			if (++m->next_block == m->n_blocks)
 				ring_pop(&p->reqs);

@@ -79,13 +79,15 @@ void tmu_pipe_seq_step(struct tmu_pipe_unit *p, uint64_t now)
 			op->seq = p->next_op++;
 			PIPE_TRACE(p, now, TMU_STAGE_SEQ, TMU_EV_ISSUE, op->seq, p->px[op->pixel].id, 0);
 			op->count = o->count;
+			op->elem_bytes = o->elem_bytes ? o->elem_bytes : (uint16_t)p->elem_bytes;
+			op->fill_bytes = o->elem_bytes ? o->fill_bytes : (uint16_t)p->cfg->fill_bytes;
 			op->cost_left = 0;
 			if (o->count == 4)
 				memcpy(op->addr, o->addr, sizeof(op->addr));
 			else
 				for (unsigned k = 0; k < o->count; k++)
 					op->addr[k] = o->addr[k];
-			if (p->cfg->fill_bytes)
+			if (op->fill_bytes)
 				for (unsigned k = 0; k < o->count; k++)
 					op->fill[k] = o->fill[k];
 			ring_push(&p->seq_out, &id);

@@ -138,7 +138,7 @@ void tmu_pipe_tag_step(struct tmu_pipe_unit *p, uint64_t now)
 			}
 		}
 		struct mem_l1_lookup lk;
-		if (mem_hier_l1_lookup(p->h, p->id, op->addr, op->count, p->elem_bytes, &lk) < 0) {
+		if (mem_hier_l1_lookup(p->h, p->id, op->addr, op->count, op->elem_bytes, &lk) < 0) {
 			p->failed = true;
 			return;
 		}
@@ -159,8 +159,8 @@ void tmu_pipe_tag_step(struct tmu_pipe_unit *p, uint64_t now)
 				r->tag_cycle = now;
 				r->op = op->seq;
 				r->pixel_id = p->px[op->pixel].id;
-				struct miss_req m = { s, lk.line[j], lk.fetch[j], { 0 }, 0, 0 };
-				if (c->fill_bytes) {
+				struct miss_req m = { s, lk.line[j], lk.fetch[j], { 0 }, 0, 0, op->fill_bytes };
+				if (op->fill_bytes) {
 					/* decode on fill: the distinct blocks of the op's
 					 * texels in this line */
 					uint64_t lm = ~(uint64_t)(p->l1_line - 1);
