@@ -62,37 +62,55 @@ static int take_flags(int argc, char **argv, char **args, int *nargs, struct tra
 	return 0;
 }
 
-/* The header of a trace made from cfg with texture tex: screen, frames,
- * the texture, and the sampler keys as `set` lines. */
-static int make_header(const struct sim_config *cfg, const struct tmu_texture *tex,
+/* The format key that reproduces a loaded texture: its compression, auto
+ * for a DDS file (which carries its own), else the texel format. */
+static const char *format_key(const struct sim_texture_config *tc, const struct tmu_texture *tex)
+{
+	size_t sl = strlen(tc->source);
+	if (sl >= 4 && (strcmp(tc->source + sl - 4, ".dds") == 0 ||
+			strcmp(tc->source + sl - 4, ".DDS") == 0))
+		return "auto";
+	if (tex->compression != TMU_COMPRESSION_NONE)
+		return tmu_compression_names[tex->compression];
+	return tmu_format_name(tex->format);
+}
+
+/* The header of a trace made from cfg with its bound textures tex[]:
+ * screen, frames, the texture table, the sampler count, and the sampler
+ * keys (binding 0's and those of the sampler bindings in use) as `set`
+ * lines (format version 2). */
+static int make_header(const struct sim_config *cfg, struct tmu_texture *const *tex,
 		       struct trace_header *h, FILE *err)
 {
 	trace_header_init(h);
 	h->width = cfg->scene.width;
 	h->height = cfg->scene.height;
 	h->frames = cfg->scene.frames;
-	h->n_textures = 1;
-	/* the format key that reproduces the texture: its compression, auto for a
-	 * DDS file (which carries its own), else the texel format */
-	const char *fmt = tmu_format_name(tex->format);
-	size_t sl = strlen(cfg->texture.source);
-	if (sl >= 4 && (strcmp(cfg->texture.source + sl - 4, ".dds") == 0 ||
-			strcmp(cfg->texture.source + sl - 4, ".DDS") == 0))
-		fmt = "auto";
-	else if (tex->compression != TMU_COMPRESSION_NONE)
-		fmt = tmu_compression_names[tex->compression];
-	snprintf(h->tex[0].format, sizeof(h->tex[0].format), "%s", fmt);
-	h->tex[0].width = tex->width;
-	h->tex[0].height = tex->height;
-	if (strlen(cfg->texture.source) >= sizeof(h->tex[0].source) ||
-	    strpbrk(cfg->texture.source, "\n\r")) {
-		fprintf(err, "tmusim trace: texture.source: cannot go in a trace header\n");
-		return EXIT_USAGE;
+	h->n_textures = sim_config_n_textures(cfg);
+	h->n_samplers = 1;
+	for (unsigned b = 0; b < h->n_textures; b++) {
+		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
+		struct trace_texture *t = &h->tex[b];
+		snprintf(t->format, sizeof(t->format), "%s", format_key(tc, tex[b]));
+		t->width = tex[b]->width;
+		t->height = tex[b]->height;
+		t->depth = tex[b]->depth;
+		t->type = (int)tex[b]->type;
+		t->levels = tc->levels;
+		snprintf(t->layout, sizeof(t->layout), "%s", tc->layout ? mem_layout_kind_name((enum mem_layout_kind)(tc->layout - 1)) : "default");
+		if (strlen(tc->source) >= sizeof(t->source) || strpbrk(tc->source, "\n\r")) {
+			fprintf(err, "tmusim trace: texture %u's source: cannot go in a trace header\n", b);
+			return EXIT_USAGE;
+		}
+		strcpy(t->source, tc->source);
+		if (tc->sampler + 1 > h->n_samplers)
+			h->n_samplers = tc->sampler + 1;
 	}
-	strcpy(h->tex[0].source, cfg->texture.source);
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		const char *k = sim_config_key_name(i);
-		if (!sim_config_key_is_sampler(i))
+		bool want = sim_config_key_is_sampler(i) ||
+			    (sim_config_key_binding(i) && k[0] == 's' && sim_config_key_in_use(cfg, i));
+		if (!want)
 			continue;
 		char val[SIM_PATH_MAX + 8], line[SIM_PATH_MAX + 160];
 		sim_config_key_format(cfg, i, val, sizeof(val));
@@ -185,7 +203,7 @@ static int scene_source(void *ctx, struct trace_record *rec, char *msg, size_t c
 {
 	(void)msg;
 	(void)cap;
-	return trace_scene_stream_next(ctx, rec) ? 1 : 0;
+	return sim_requests_next(ctx, rec) ? 1 : 0;
 }
 
 static int reader_source(void *ctx, struct trace_record *rec, char *msg, size_t cap)
@@ -193,8 +211,8 @@ static int reader_source(void *ctx, struct trace_record *rec, char *msg, size_t 
 	return trace_reader_next(ctx, rec, msg, cap);
 }
 
-/* run-style options, then the texture they name (gen and import write it
- * into the header). Returns 0 or an exit code (message printed). */
+/* run-style options, then the textures they bind (gen and import write
+ * them into the header). Returns 0 or an exit code (message printed). */
 static int options_and_texture(int nargs, char **args, struct sim_config *cfg, int *quiet,
 			       struct tmu_texture **tex, FILE *err)
 {
@@ -202,8 +220,7 @@ static int options_and_texture(int nargs, char **args, struct sim_config *cfg, i
 	if (rc)
 		return rc;
 	char msg[1400];
-	*tex = sim_texture_load(&cfg->texture, msg, sizeof(msg));
-	if (!*tex) {
+	if (sim_textures_load(cfg, tex, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_USAGE;
 	}
@@ -223,8 +240,8 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 		return EXIT_USAGE;
 	}
 	struct sim_config cfg;
-	struct tmu_texture *tex;
-	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)
+	struct tmu_texture *tex[SIM_MAX_BINDINGS] = { NULL };
+	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, tex, err)) != 0)
 		return rc;
 	char msg[1400];
 	struct trace_header h;
@@ -232,16 +249,16 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 	struct cli_output o;
 	struct trace_writer *w = rc ? NULL : open_out(fl.out, &o, &h, err);
 	if (!w) {
-		tmu_texture_destroy(tex);
+		sim_textures_free(tex);
 		return rc ? rc : EXIT_USAGE;
 	}
-	struct trace_scene_stream st;
-	trace_scene_stream_start(&st, &cfg.scene, &cfg.raster, tex->width, tex->height);
+	struct sim_requests rq;
+	sim_requests_start(&rq, &cfg, (const struct tmu_texture *const *)tex);
 	uint64_t n;
-	bool ok = pump(w, scene_source, &st, &n, msg, sizeof(msg));
+	bool ok = pump(w, scene_source, &rq, &n, msg, sizeof(msg));
 	if (!ok)
 		fprintf(err, "tmusim trace gen: %s: %s\n", fl.out, msg);
-	tmu_texture_destroy(tex);
+	sim_textures_free(tex);
 	rc = close_out(w, &o, ok, err);
 	if (!rc && !quiet)
 		fprintf(out, "wrote %s: %llu record%s, %u frame%s, screen %ux%u (%s)\n", fl.out,
@@ -262,6 +279,7 @@ static int cmd_convert(int argc, char **argv, FILE *out, FILE *err)
 	struct trace_reader *r = open_in(argv[3], &h, err);
 	if (!r)
 		return EXIT_USAGE;
+	h.version = TRACE_FILE_VERSION;   /* a version 1 trace is upgraded: the same records */
 	struct cli_output o;
 	struct trace_writer *w = open_out(argv[4], &o, &h, err);
 	if (!w) {
@@ -303,7 +321,7 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 		return EXIT_RUNTIME;
 	}
 	/* eccentricity bins: [1,2) [2,4) ... [64,inf) */
-	uint64_t bins[8] = { 0 }, covered = 0;
+	uint64_t bins[8] = { 0 }, covered = 0, kinds[5] = { 0 };
 	struct trace_record rec;
 	int g;
 	while ((g = trace_reader_next(r, &rec, msg, sizeof(msg))) > 0) {
@@ -313,6 +331,11 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 			covered++;
 		}
 		per_frame[rec.frame]++;
+		kinds[rec.kind < 5 ? rec.kind : 0]++;
+		if (rec.kind > 1) {
+			bins[0]++;   /* no footprint: counted as isotropic */
+			continue;
+		}
 		struct tmu_footprint fp;
 		const struct trace_texture *t = &h.tex[rec.texture];
 		tmu_footprint_from_derivs(rec.dsdx, rec.dtdx, rec.dsdy, rec.dtdy, t->width, t->height, &fp);
@@ -333,18 +356,26 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(out, "screen %ux%u, %u frame%s, %u texture%s\n", h.width, h.height, h.frames,
 			h.frames == 1 ? "" : "s", h.n_textures, h.n_textures == 1 ? "" : "s");
 		for (uint32_t i = 0; i < h.n_textures; i++)
-			fprintf(out, "  texture %u: %s %ux%u %s\n", i, h.tex[i].format, h.tex[i].width,
-				h.tex[i].height, h.tex[i].source);
+			fprintf(out, "  texture %u: %s %s %ux%u%s%.0u %s\n", i,
+				trace_tex_type_names[h.tex[i].type], h.tex[i].format, h.tex[i].width,
+				h.tex[i].height, h.tex[i].depth > 1 ? "x" : "",
+				h.tex[i].depth > 1 ? h.tex[i].depth : 0, h.tex[i].source);
+		if (h.version >= 2)
+			fprintf(out, "  samplers %u\n", h.n_samplers);
 		for (uint32_t i = 0; i < h.n_sets; i++)
 			fprintf(out, "  set %s\n", h.sets[i]);
 		fprintf(out, "records %llu; pixels covered %llu of %zu (%.2f%%)\n", (unsigned long long)n,
 			(unsigned long long)covered, np, np ? 100.0 * covered / np : 0.0);
 		uint32_t shown = h.frames < 16 ? h.frames : 16;
+		fprintf(out, "request kinds:");
+		for (int k = 0; k < 5; k++)
+			fprintf(out, " %s %llu", trace_kind_names[k], (unsigned long long)kinds[k]);
+		fprintf(out, "\n");
 		fprintf(out, "records per frame:");
 		for (uint32_t f = 0; f < shown; f++)
 			fprintf(out, " %llu", (unsigned long long)per_frame[f]);
 		fprintf(out, "%s\n", shown < h.frames ? " ..." : "");
-		fprintf(out, "anisotropy (R_major / R_minor of texture %s):\n", "footprints, level-0 texels");
+		fprintf(out, "anisotropy (R_major / R_minor of the footprints in level-0 texels; requests without derivatives in 1-2):\n");
 		static const char *const labels[8] = { "1-2", "2-4", "4-8", "8-16", "16-32", "32-64",
 						       "64-128", ">=128" };
 		for (int b = 0; b < 8; b++)
@@ -405,14 +436,14 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 		}
 	}
 	struct sim_config cfg;
-	struct tmu_texture *tex;
-	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, &tex, err)) != 0)
+	struct tmu_texture *tex[SIM_MAX_BINDINGS] = { NULL };
+	if ((rc = options_and_texture(nargs, args, &cfg, &quiet, tex, err)) != 0)
 		return rc;
 	char msg[1400];
 	FILE *cf = fopen(fl.csv, "rb");
 	if (!cf) {
 		fprintf(err, "tmusim: %s: cannot open (%s)\n", fl.csv, strerror(errno));
-		tmu_texture_destroy(tex);
+		sim_textures_free(tex);
 		return EXIT_USAGE;
 	}
 	/* pass 1: check every row; the screen and frame count */
@@ -425,9 +456,10 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 		mx = rec.x > mx ? rec.x : mx;
 		my = rec.y > my ? rec.y : my;
 		mf = rec.frame > mf ? rec.frame : mf;
-		if (rec.texture) {
-			snprintf(msg, sizeof(msg), "%s:%llu: texture %u (import makes one-texture traces)",
-				 fl.csv, (unsigned long long)trace_csv_line(c), rec.texture);
+		if (rec.texture >= sim_config_n_textures(&cfg)) {
+			snprintf(msg, sizeof(msg), "%s:%llu: texture %u, but the options bind %u (texture1.source, ...)",
+				 fl.csv, (unsigned long long)trace_csv_line(c), rec.texture,
+				 sim_config_n_textures(&cfg));
 			g = -1;
 			break;
 		}
@@ -437,7 +469,7 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	if (g < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		fclose(cf);
-		tmu_texture_destroy(tex);
+		sim_textures_free(tex);
 		return EXIT_USAGE;
 	}
 	if (!fl.screen) {
@@ -447,7 +479,7 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 			fprintf(err, "tmusim: %s: %s (give --screen WxH)\n", fl.csv,
 				rows ? "pixels beyond a 16384x16384 screen" : "no rows");
 			fclose(cf);
-			tmu_texture_destroy(tex);
+			sim_textures_free(tex);
 			return EXIT_USAGE;
 		}
 	}
@@ -456,7 +488,9 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	cfg.scene.frames = mf + 1;
 	struct trace_header h;
 	rc = make_header(&cfg, tex, &h, err);
-	tmu_texture_destroy(tex);
+	/* a CSV row may name any sampler binding */
+	h.n_samplers = TRACE_MAX_SAMPLERS;
+	sim_textures_free(tex);
 	struct cli_output o;
 	struct trace_writer *w = rc ? NULL : open_out(fl.out, &o, &h, err);
 	if (!w) {
@@ -516,8 +550,9 @@ int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 	if (!r)
 		return EXIT_USAGE;
 	trace_reader_close(r);
-	if (h.n_textures != 1) {
-		fprintf(err, "tmusim: %s: %u textures (replay models one texture)\n", path, h.n_textures);
+	if (h.n_textures > SIM_MAX_BINDINGS) {
+		fprintf(err, "tmusim: %s: %u textures (a run binds at most %d)\n", path, h.n_textures,
+			SIM_MAX_BINDINGS);
 		return EXIT_USAGE;
 	}
 	sim_config_default(cfg);
@@ -525,14 +560,30 @@ int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 	cfg->scene.height = h.height;
 	cfg->scene.frames = h.frames;
 	char where[1100];
-	snprintf(where, sizeof(where), "%s: header texture 0", path);
-	if (sim_config_set(cfg, "texture.source", h.tex[0].source, where, msg, sizeof(msg)) < 0 ||
-	    sim_config_set(cfg, "texture.format", h.tex[0].format, where, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: %s\n", msg);
-		return EXIT_USAGE;
+	for (uint32_t b = 0; b < h.n_textures; b++) {
+		const struct trace_texture *t = &h.tex[b];
+		char key[64], num[40];
+		snprintf(where, sizeof(where), "%s: header texture %u", path, b);
+		snprintf(num, sizeof(num), "%u", t->levels);
+		const char *sets[][2] = { { "source", t->source }, { "format", t->format },
+					  { "type", trace_tex_type_names[t->type] },
+					  { "levels", num }, { "layout", t->layout } };
+		for (size_t k = 0; k < sizeof(sets) / sizeof(sets[0]); k++) {
+			if (b)
+				snprintf(key, sizeof(key), "texture%u.%s", b, sets[k][0]);
+			else
+				snprintf(key, sizeof(key), "texture.%s", sets[k][0]);
+			if (sim_config_set(cfg, key, sets[k][1], where, msg, sizeof(msg)) < 0) {
+				fprintf(err, "tmusim: %s\n", msg);
+				return EXIT_USAGE;
+			}
+		}
+		struct sim_texture_config *tc = b ? &cfg->textures[b - 1] : &cfg->texture;
+		if (t->width == t->height && t->width <= TMU_MAX_DIM)
+			tc->size = t->width;
+		if ((t->type == TRACE_TEX_ARRAY || t->type == TRACE_TEX_3D) && t->depth <= TMU_MAX_LAYERS)
+			tc->layers = t->depth;
 	}
-	if (h.tex[0].width == h.tex[0].height && h.tex[0].width <= TMU_MAX_DIM)
-		cfg->texture.size = h.tex[0].width;
 	for (uint32_t i = 0; i < h.n_sets; i++) {
 		snprintf(where, sizeof(where), "%s: header set", path);
 		if (sim_config_set_assignment(cfg, h.sets[i], where, msg, sizeof(msg)) < 0) {

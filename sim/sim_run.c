@@ -50,43 +50,114 @@ static bool is_dds(const char *path)
 	return n >= 4 && (strcmp(path + n - 4, ".dds") == 0 || strcmp(path + n - 4, ".DDS") == 0);
 }
 
-/* The texture as loaded, then compressed when texture.format asks. */
-static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, char *err, size_t errlen);
+/* The texture as loaded, then compressed when texture.format asks; `sec`
+ * names the binding's section in messages ("texture", "texture2"). */
+static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, const char *sec,
+				      char *err, size_t errlen);
+static struct tmu_texture *load_typed(const struct sim_texture_config *cfg, const char *sec,
+				      char *err, size_t errlen);
 
-struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
-				     char *err, size_t errlen)
+/* Keeps the first `levels` levels (0: all). */
+static void keep_levels(struct tmu_texture *t, uint32_t levels)
+{
+	if (!levels || levels >= t->levels)
+		return;
+	for (unsigned k = levels; k < t->levels; k++) {
+		tmusim_free(t->level[k].data);
+		t->level[k].data = NULL;
+	}
+	t->levels = levels;
+}
+
+static struct tmu_texture *load_binding(const struct sim_texture_config *cfg, const char *sec,
+					char *err, size_t errlen)
 {
 	char why[512];
 	struct stat sb;
 	if ((unsigned)cfg->format >= SIM_TEXFORMAT_COUNT || !memchr(cfg->source, '\0', sizeof(cfg->source))) {
-		snprintf(err, errlen, "texture.format: not one of its values (got %d)", (int)cfg->format);
+		snprintf(err, errlen, "%s.format: not one of its values (got %d)", sec, (int)cfg->format);
+		return NULL;
+	}
+	if ((unsigned)cfg->type >= TMU_TEX_TYPE_COUNT) {
+		snprintf(err, errlen, "%s.type: not one of its values (got %d)", sec, cfg->type);
 		return NULL;
 	}
 	if (!tmu_procedural_is(cfg->source) && stat(cfg->source, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-		snprintf(err, errlen, "texture.source: %s: a folder, not a texture file", cfg->source);
+		snprintf(err, errlen, "%s.source: %s: a folder, not a texture file", sec, cfg->source);
 		return NULL;
 	}
+	struct tmu_texture *t = NULL;
 	if (is_dds(cfg->source)) {
 		if (cfg->format != SIM_TEXFORMAT_AUTO) {
-			snprintf(err, errlen, "texture.format: a DDS file keeps its own format (expected auto)");
+			snprintf(err, errlen, "%s.format: a DDS file keeps its own format (expected auto)", sec);
 			return NULL;
 		}
-		struct tmu_texture *t = tmu_dds_load(cfg->source, why, sizeof(why));
-		if (!t)
-			snprintf(err, errlen, "texture.source: %s", why);
+		t = tmu_dds_load(cfg->source, why, sizeof(why));
+		if (!t) {
+			snprintf(err, errlen, "%s.source: %s", sec, why);
+			return NULL;
+		}
+		if (cfg->type != TMU_TEX_2D && (int)t->type != cfg->type) {
+			snprintf(err, errlen, "%s.type: %s holds a %s texture (got %s; a DDS file says its own)",
+				 sec, cfg->source, tmu_tex_type_names[t->type], tmu_tex_type_names[cfg->type]);
+			tmu_texture_destroy(t);
+			return NULL;
+		}
+		keep_levels(t, cfg->levels);
 		return t;
 	}
-	struct tmu_texture *t = load_plain(cfg, err, errlen);
+	t = cfg->type == TMU_TEX_2D ? load_plain(cfg, sec, err, errlen) : load_typed(cfg, sec, err, errlen);
+	if (t)
+		keep_levels(t, cfg->levels);
 	enum tmu_compression c = compression_of(cfg->format);
 	if (t && c != TMU_COMPRESSION_NONE && tmu_texture_compress(t, c, why, sizeof(why)) < 0) {
-		snprintf(err, errlen, "texture.format: %s", why);
+		snprintf(err, errlen, "%s.format: %s", sec, why);
 		tmu_texture_destroy(t);
 		return NULL;
 	}
 	return t;
 }
 
-static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, char *err, size_t errlen)
+struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
+				     char *err, size_t errlen)
+{
+	return load_binding(cfg, "texture", err, errlen);
+}
+
+struct tmu_texture *sim_texture_load_binding(const struct sim_config *cfg, unsigned b,
+					     char *err, size_t errlen)
+{
+	char sec[24];
+	if (b)
+		snprintf(sec, sizeof(sec), "texture%u", b);
+	else
+		snprintf(sec, sizeof(sec), "texture");
+	return load_binding(sim_config_texture(cfg, b), sec, err, errlen);
+}
+
+int sim_textures_load(const struct sim_config *cfg, struct tmu_texture *tex[SIM_MAX_BINDINGS],
+		      char *err, size_t errlen)
+{
+	memset(tex, 0, sizeof(*tex) * SIM_MAX_BINDINGS);
+	unsigned n = sim_config_n_textures(cfg);
+	for (unsigned b = 0; b < n; b++)
+		if (!(tex[b] = sim_texture_load_binding(cfg, b, err, errlen))) {
+			sim_textures_free(tex);
+			return -1;
+		}
+	return 0;
+}
+
+void sim_textures_free(struct tmu_texture *tex[SIM_MAX_BINDINGS])
+{
+	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++) {
+		tmu_texture_destroy(tex[b]);
+		tex[b] = NULL;
+	}
+}
+
+static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, const char *sec,
+				      char *err, size_t errlen)
 {
 	char why[512];
 	if (tmu_procedural_is(cfg->source)) {
@@ -94,24 +165,154 @@ static struct tmu_texture *load_plain(const struct sim_texture_config *cfg, char
 							      resolve_format(cfg->format, 4),
 							      why, sizeof(why));
 		if (!t)
-			snprintf(err, errlen, "texture.source: %s", why);
+			snprintf(err, errlen, "%s.source: %s", sec, why);
 		return t;
 	}
 	struct tmu_image img;
 	if (tmu_image_load(cfg->source, &img, why, sizeof(why)) < 0) {
 		if (access(cfg->source, F_OK) != 0)
-			snprintf(err, errlen, "texture.source: %s; not a procedural texture either (expected checker[:N], grid[:N], mipcolors, noise[:SEED], a netpbm file or a .dds file)",
-				 why);
+			snprintf(err, errlen, "%s.source: %s; not a procedural texture either (expected checker[:N], grid[:N], mipcolors, noise[:SEED], a netpbm file or a .dds file)",
+				 sec, why);
 		else
-			snprintf(err, errlen, "texture.source: %s", why);
+			snprintf(err, errlen, "%s.source: %s", sec, why);
 		return NULL;
 	}
 	struct tmu_texture *t = tmu_texture_from_image(&img, resolve_format(cfg->format, img.channels),
 						       why, sizeof(why));
 	tmu_image_free(&img);
 	if (!t)
-		snprintf(err, errlen, "texture.source: %s: %s", cfg->source, why);
+		snprintf(err, errlen, "%s.source: %s: %s", sec, cfg->source, why);
 	return t;
+}
+
+/*
+ * A procedural array, cube map or 3D texture: slice z is the 2D procedural
+ * texture of the spec (noise: seed + z) tinted by a colour of its own
+ * (docs/config.md), so layers and faces can be told apart; then the chain.
+ */
+static struct tmu_texture *load_typed(const struct sim_texture_config *cfg, const char *sec,
+				      char *err, size_t errlen)
+{
+	char why[512];
+	if (!tmu_procedural_is(cfg->source)) {
+		snprintf(err, errlen, "%s.type: a%s %s texture comes from a DDS file or a procedural source (got %s)",
+			 sec, cfg->type == TMU_TEX_2D_ARRAY ? "n" : "", tmu_tex_type_names[cfg->type],
+			 cfg->source);
+		return NULL;
+	}
+	uint32_t depth = cfg->type == TMU_TEX_CUBE ? 6 : cfg->layers;
+	enum tmu_format fmt = resolve_format(cfg->format, 4);
+	struct tmu_texture *t = tmu_texture_create_typed(fmt, (enum tmu_tex_type)cfg->type, cfg->size,
+							 cfg->size, depth, 0, why, sizeof(why));
+	if (!t) {
+		snprintf(err, errlen, "%s: %s", sec, why);
+		return NULL;
+	}
+	static const float tint[6][3] = { { 1, .55f, .55f }, { .55f, 1, .55f }, { .55f, .55f, 1 },
+					  { 1, 1, .5f }, { .5f, 1, 1 }, { 1, .5f, 1 } };
+	unsigned seed = 1;
+	bool noise = strncmp(cfg->source, "noise", 5) == 0;
+	if (noise && cfg->source[5] == ':')
+		seed = (unsigned)strtoul(cfg->source + 6, NULL, 10);
+	size_t bpp = tmu_format_bytes(fmt);
+	struct tmu_level *l0 = &t->level[0];
+	size_t slice = (size_t)l0->width * l0->height * bpp;
+	for (uint32_t z = 0; z < depth; z++) {
+		char spec[64];
+		if (noise)
+			snprintf(spec, sizeof(spec), "noise:%u", seed + z);
+		struct tmu_texture *s2 = tmu_procedural_create(noise ? spec : cfg->source, cfg->size, fmt,
+							       why, sizeof(why));
+		if (!s2) {
+			snprintf(err, errlen, "%s.source: %s", sec, why);
+			tmu_texture_destroy(t);
+			return NULL;
+		}
+		uint8_t *dst = l0->data + z * slice;
+		memcpy(dst, s2->level[0].data, slice);
+		tmu_texture_destroy(s2);
+		if (noise || bpp != 4 || fmt == TMU_FORMAT_RG8_UNORM)
+			continue;
+		const float *k = tint[z % 6];
+		bool srgb = tmu_format_is_srgb(fmt);
+		for (size_t i = 0; i < slice; i += 4)
+			for (int c = 0; c < 3; c++) {
+				float v = t->decode[dst[i + c]] * k[c];
+				dst[i + c] = srgb ? tmu_srgb_encode8(v) : tmu_unorm_encode8(v);
+			}
+	}
+	if (tmu_texture_build_mips(t) < 0) {
+		snprintf(err, errlen, "%s: out of memory building the mip chain", sec);
+		tmu_texture_destroy(t);
+		return NULL;
+	}
+	return t;
+}
+
+/* --- the requests of a scene, one record per bound texture in material mode */
+
+void sim_requests_start(struct sim_requests *rq, const struct sim_config *cfg,
+			const struct tmu_texture *const *tex)
+{
+	memset(rq, 0, sizeof(*rq));
+	rq->material = cfg->scene.material;
+	rq->n = rq->material ? sim_config_n_textures(cfg) : 1;
+	for (unsigned b = 0; b < rq->n; b++) {
+		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
+		rq->uv[b] = tc->uv_scale;
+		rq->smp[b] = tc->sampler;
+		rq->type[b] = tex[b] ? (int)tex[b]->type : TMU_TEX_2D;
+		rq->layers[b] = tex[b] ? tex[b]->depth : 1;
+	}
+	rq->next = rq->n;
+	trace_scene_stream_start(&rq->st, &cfg->scene, &cfg->raster, tex[0]->width, tex[0]->height);
+}
+
+bool sim_requests_next(struct sim_requests *rq, struct trace_record *rec)
+{
+	if (rq->next == rq->n) {
+		if (!trace_scene_stream_next(&rq->st, &rq->base))
+			return false;
+		rq->next = 0;
+	}
+	unsigned b = rq->next++;
+	*rec = rq->base;
+	rec->texture = b;
+	rec->sampler = rq->smp[b];
+	double k = rq->uv[b];
+	if (k != 1.0 && rq->type[b] != TMU_TEX_CUBE) {
+		rec->s = (float)(rec->s * k);
+		rec->t = (float)(rec->t * k);
+		rec->dsdx = (float)(rec->dsdx * k);
+		rec->dtdx = (float)(rec->dtdx * k);
+		rec->dsdy = (float)(rec->dsdy * k);
+		rec->dtdy = (float)(rec->dtdy * k);
+	}
+	if (rq->type[b] == TMU_TEX_2D_ARRAY)
+		rec->layer = (int32_t)(rec->frame % rq->layers[b]);
+	else if (rq->type[b] == TMU_TEX_3D && rq->st.cfg.name != TRACE_SCENE_SKY) {
+		rec->r = 0.5f;   /* the middle slice, no derivative along r */
+		rec->drdx = rec->drdy = 0;
+	}
+	return true;
+}
+
+/* Why a request the unit refused is invalid: true with the reason. */
+static bool sim_request_error(const struct tmu_request *req, const struct tmu_texture *tex,
+			      char *why, size_t n)
+{
+	if (tmu_request_check(req, why, n) < 0)
+		return true;
+	if (tex->type == TMU_TEX_2D_ARRAY && (req->layer < 0 || (uint32_t)req->layer >= tex->depth)) {
+		snprintf(why, n, "layer %d outside the texture's %u layers", req->layer, tex->depth);
+		return true;
+	}
+	if (tex->type == TMU_TEX_CUBE && req->kind == TMU_REQ_FETCH) {
+		snprintf(why, n, "a texel fetch on a cube map (GL has none)");
+		return true;
+	}
+	snprintf(why, n, "the texture unit refused the request");
+	return true;
 }
 
 int sim_run(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
@@ -121,30 +322,98 @@ int sim_run(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
 	return sim_run_opts(cfg, smp, tex, NULL, res, err, errlen);
 }
 
-/* The memory side of a run: layout and hierarchy, or nothing. */
-struct sim_mem {
+/* One texture binding at run time: its texture, a unit per sampler binding
+ * that samples it (made on first use), its memory layouts. */
+struct sim_bind {
+	const struct tmu_texture *tex;
+	struct tmu_texture *owned;      /* loaded by the run (not given by the caller) */
+	struct tmu_unit *unit[SIM_MAX_BINDINGS];
 	struct mem_layout layout;       /* the L1's view of the texture */
 	struct mem_layout fill_layout;  /* decode on fill: the blocks below the L1 */
 	struct mem_layout_sep sep, fill_sep;   /* their address tables */
 	bool decoded;                   /* the L1 holds decoded texels of a compressed texture */
+	bool srgb;                      /* its colours are encoded to sRGB in the image */
+};
+
+/* A replay's textures against the trace's binding table: the records name
+ * the header's textures, so each must be bound, of the header's type and
+ * layers. 0, or -1 naming the header's texture. */
+static int sim_check_trace_bindings(const struct trace_header *th, const struct sim_bind *bind,
+				    unsigned n_bind, const char *path, char *err, size_t errlen)
+{
+	if (th->n_textures > n_bind) {
+		snprintf(err, errlen, "%s: the header binds %u textures but the run %u", path,
+			 th->n_textures, n_bind);
+		return -1;
+	}
+	for (unsigned b = 0; b < th->n_textures; b++) {
+		const struct trace_texture *t = &th->tex[b];
+		const struct tmu_texture *x = bind[b].tex;
+		bool layers = t->type == TRACE_TEX_ARRAY || t->type == TRACE_TEX_3D;
+		if ((int)x->type != t->type || (layers && x->depth != t->depth)) {
+			snprintf(err, errlen, "%s: header texture %u is %s %s with %u slices, but the run binds %s %s with %u",
+				 path, b, t->type == TRACE_TEX_ARRAY ? "an" : "a",
+				 trace_tex_type_names[t->type], t->depth, x->type == TMU_TEX_2D_ARRAY ? "an" : "a",
+				 tmu_tex_type_names[x->type], x->depth);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+/* The memory side of a run: the hierarchy, or nothing. */
+struct sim_mem {
 	struct mem_hier *hier;
 	uint32_t tiles_x, tile;
 };
 
-static int sim_mem_open(struct sim_mem *m, const struct sim_config *cfg,
-			const struct tmu_texture *tex, const struct sim_opts *opts,
+/* One bound texture's layouts, placed at `base`. */
+static int bind_layout(struct sim_bind *b, const struct sim_config *cfg, unsigned i, uint64_t base,
+		       char *err, size_t errlen)
+{
+	struct mem_layout_config lc = cfg->layout;
+	const struct sim_texture_config *tc = sim_config_texture(cfg, i);
+	if (tc->layout)
+		lc.kind = (enum mem_layout_kind)(tc->layout - 1);
+	lc.base = base;
+	b->decoded = b->tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == SIM_L1_DECODED;
+	if (tmu_mem_layout(&b->layout, &lc, b->tex, !b->decoded, err, errlen) < 0 ||
+	    (b->decoded && tmu_mem_layout(&b->fill_layout, &lc, b->tex, true, err, errlen) < 0) ||
+	    mem_layout_sep_init(&b->sep, &b->layout, err, errlen) < 0 ||
+	    (b->decoded && mem_layout_sep_init(&b->fill_sep, &b->fill_layout, err, errlen) < 0))
+		return -1;
+	return 0;
+}
+
+/* Where the bound textures lie in the one address space: binding 0 at
+ * layout.base, each next one after the previous one's end, its base
+ * aligned to PLACE_ALIGN (docs/memory.md, "One address space"). */
+#define PLACE_ALIGN (64u * 1024u)
+
+static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bind,
+			const struct sim_config *cfg, const struct sim_opts *opts,
 			struct sim_result *res, char *err, size_t errlen)
 {
 	memset(m, 0, sizeof(*m));
 	if (!cfg->memory.enabled || (opts && opts->no_memory))
 		return 0;
-	m->decoded = tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == SIM_L1_DECODED;
-	if (sim_config_memory(cfg, &res->mem.cfg, err, errlen) < 0 ||
-	    tmu_mem_layout(&m->layout, &cfg->layout, tex, !m->decoded, err, errlen) < 0 ||
-	    (m->decoded && tmu_mem_layout(&m->fill_layout, &cfg->layout, tex, true, err, errlen) < 0) ||
-	    mem_layout_sep_init(&m->sep, &m->layout, err, errlen) < 0 ||
-	    (m->decoded && mem_layout_sep_init(&m->fill_sep, &m->fill_layout, err, errlen) < 0))
+	if (sim_config_memory(cfg, &res->mem.cfg, err, errlen) < 0)
 		return -1;
+	uint64_t base = cfg->layout.base;
+	for (unsigned i = 0; i < n_bind; i++) {
+		if (i) {
+			const struct mem_layout *prev = &bind[i - 1].layout;
+			uint64_t end = prev->end;
+			if (bind[i - 1].decoded && bind[i - 1].fill_layout.end > end)
+				end = bind[i - 1].fill_layout.end;
+			base = (end + PLACE_ALIGN - 1) / PLACE_ALIGN * PLACE_ALIGN;
+		}
+		if (bind_layout(&bind[i], cfg, i, base, err, errlen) < 0)
+			return -1;
+		res->textures[i].base = base;
+		res->textures[i].layout_bytes = bind[i].layout.end - bind[i].layout.cfg.base;
+		res->textures[i].texture_bytes = bind[i].layout.data_bytes;
+	}
 	m->hier = mem_hier_create(&res->mem.cfg, err, errlen);
 	if (!m->hier)
 		return -1;
@@ -157,18 +426,25 @@ static int sim_mem_open(struct sim_mem *m, const struct sim_config *cfg,
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
 	res->mem.enabled = true;
-	res->mem.layout_bytes = m->layout.end - m->layout.cfg.base;
-	res->mem.texture_bytes = m->layout.data_bytes;
-	res->mem.layout_padding = mem_layout_padding(&m->layout);
+	/* the address space's figures: every texture's */
+	for (unsigned i = 0; i < n_bind; i++) {
+		res->mem.layout_bytes += res->textures[i].layout_bytes;
+		res->mem.texture_bytes += res->textures[i].texture_bytes;
+	}
+	res->mem.layout_padding = n_bind == 1 ? mem_layout_padding(&bind[0].layout)
+				  : res->mem.texture_bytes ? (double)res->mem.layout_bytes /
+							     (double)res->mem.texture_bytes - 1.0 : 0.0;
 	return 0;
 }
 
-static void sim_mem_free(struct sim_mem *m)
+static void sim_bind_free(struct sim_bind *b)
 {
-	mem_hier_destroy(m->hier);
-	m->hier = NULL;
-	mem_layout_sep_free(&m->sep);
-	mem_layout_sep_free(&m->fill_sep);
+	for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++)
+		tmu_unit_destroy(b->unit[k]);
+	mem_layout_sep_free(&b->sep);
+	mem_layout_sep_free(&b->fill_sep);
+	tmu_texture_destroy(b->owned);
+	memset(b, 0, sizeof(*b));
 }
 
 /* Screen tiles go round-robin to the texture units. */
@@ -227,10 +503,10 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
 	uint32_t n;
-	uint32_t pixel[4], frame[4], misses[4], accesses[4];
+	uint32_t pixel[4], frame[4], misses[4], accesses[4], tex[4];
 	struct tmu_pipe_op *ops[4];
 	uint32_t n_ops[4], cap[4];
-	bool point[4];                  /* the lane's pixel has point ops */
+	bool point[4];                  /* the lane's request has point ops */
 };
 
 /* Records waiting for their unit (timed mode). */
@@ -239,17 +515,32 @@ struct rqueue {
 	size_t head, n, cap;
 };
 
+/* The pixel whose requests are being filtered: consecutive requests of the
+ * same pixel and frame (a material's lookups) make one image pixel, their
+ * mean. */
+struct pgroup {
+	bool open;
+	size_t pi;
+	uint32_t frame;
+	double sum[3];
+	unsigned n;
+	bool srgb;
+};
+
 struct sim {
 	const struct sim_config *cfg;
-	const struct tmu_texture *tex;
-	struct tmu_unit *unit;
+	const struct tmu_sampler_config *run_smp;
+	struct sim_bind *bind;
+	unsigned n_bind;
 	struct sim_result *res;
 	struct sim_mem mem;
-	bool srgb;
-	struct trace_scene_stream st;
+	struct sim_requests rq;
 	struct trace_reader *trace;     /* replay: the requests come from a file */
+	const char *trace_path;
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
+	uint64_t n_rec;                 /* requests filtered (their numbers in messages) */
+	struct pgroup g;
 	struct qbuf *qb;
 	struct rqueue *q;
 	unsigned flush_tmu;
@@ -268,36 +559,120 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 		return -1;
 	}
 	if (!s->trace)
-		return trace_scene_stream_next(&s->st, rec) ? 1 : 0;
+		return sim_requests_next(&s->rq, rec) ? 1 : 0;
 	int r = trace_reader_next(s->trace, rec, s->err, s->errlen);
 	if (r < 0)
 		s->failed = true;
 	return r;
 }
 
+/* Writes the open pixel group into the image. */
+static void group_close(struct sim *s)
+{
+	struct pgroup *g = &s->g;
+	if (!g->open)
+		return;
+	uint8_t *px = s->res->image + 3 * g->pi;
+	for (int c = 0; c < 3; c++) {
+		float v = (float)(g->n == 1 ? g->sum[c] : g->sum[c] / g->n);
+		px[c] = g->srgb ? tmu_srgb_encode8(v) : tmu_unorm_encode8(v);
+	}
+	g->open = false;
+}
+
+/* The record's names in messages: the trace and record, or the pixel. */
+static void where_of(const struct sim *s, const struct trace_record *rec, char *buf, size_t n)
+{
+	if (s->trace_path)
+		snprintf(buf, n, "%s: record %llu (pixel %u, %u)", s->trace_path,
+			 (unsigned long long)s->n_rec, rec->x, rec->y);
+	else
+		snprintf(buf, n, "pixel (%u, %u)", rec->x, rec->y);
+}
+
+/* The unit filtering texture binding t with sampler binding k. */
+static struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
+{
+	struct sim_bind *b = &s->bind[t];
+	if (!b->unit[k]) {
+		struct tmu_sampler_config sc;
+		char why[400];
+		sim_config_sampler(s->cfg, k, s->run_smp, &sc);
+		b->unit[k] = tmu_unit_create(&sc, b->tex, why, sizeof(why));
+		if (!b->unit[k]) {
+			char sec[24];
+			if (k)
+				snprintf(sec, sizeof(sec), "sampler%u", k);
+			else
+				snprintf(sec, sizeof(sec), "sampler");
+			snprintf(s->err, s->errlen, "%s on texture %u: %s", sec, t, why);
+		}
+	}
+	return b->unit[k];
+}
+
 /* Filters one request into the image; returns its plan, NULL on failure. */
 static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec)
 {
 	struct sim_result *res = s->res;
-	struct tmu_request req = { .s = rec->s, .t = rec->t, .dsdx = rec->dsdx, .dtdx = rec->dtdx,
-				   .dsdy = rec->dsdy, .dtdy = rec->dtdy, .frame = rec->frame };
-	float rgba[4];
-	if (tmu_unit_sample(s->unit, &req, rgba) < 0) {
-		snprintf(s->err, s->errlen, "out of memory planning pixel (%u, %u)", rec->x, rec->y);
+	char where[SIM_PATH_MAX + 80];
+	if (rec->texture >= s->n_bind || rec->sampler >= SIM_MAX_BINDINGS) {
+		where_of(s, rec, where, sizeof(where));
+		if (rec->texture >= s->n_bind)
+			snprintf(s->err, s->errlen, "%s: texture %u is not bound (the run binds %u: texture, texture1, ...)",
+				 where, rec->texture, s->n_bind);
+		else
+			snprintf(s->err, s->errlen, "%s: sampler %u does not exist (0..%d)", where,
+				 rec->sampler, SIM_MAX_BINDINGS - 1);
 		return NULL;
 	}
+	struct tmu_unit *u = unit_of(s, rec->texture, rec->sampler);
+	if (!u)
+		return NULL;
+	struct tmu_request req = { .s = rec->s, .t = rec->t, .dsdx = rec->dsdx, .dtdx = rec->dtdx,
+				   .dsdy = rec->dsdy, .dtdy = rec->dtdy, .frame = rec->frame,
+				   .kind = (enum tmu_request_kind)rec->kind, .lod = rec->lod,
+				   .x = rec->ix, .y = rec->iy, .level = rec->level, .comp = rec->comp,
+				   .r = rec->r, .drdx = rec->drdx, .drdy = rec->drdy, .layer = rec->layer };
+	float rgba[4];
+	int rc = tmu_unit_sample(u, &req, rgba);
+	if (rc < 0) {
+		where_of(s, rec, where, sizeof(where));
+		char why[300];
+		if (rc == TMU_SAMPLE_INVALID && sim_request_error(&req, s->bind[rec->texture].tex, why, sizeof(why)))
+			snprintf(s->err, s->errlen, "%s: %s", where, why);
+		else
+			snprintf(s->err, s->errlen, "out of memory planning %s", where);
+		return NULL;
+	}
+	s->n_rec++;
 	size_t pi = (size_t)rec->y * res->width + rec->x;
-	uint8_t *px = res->image + 3 * pi;
+	struct pgroup *g = &s->g;
+	if (!g->open || g->pi != pi || g->frame != rec->frame) {
+		group_close(s);
+		*g = (struct pgroup){ .open = true, .pi = pi, .frame = rec->frame,
+				      .srgb = s->bind[rec->texture].srgb };
+		res->mask[pi] = 1;
+		res->hi_mask[pi] = 0;
+		res->work[pi] = 0;
+		if (res->misses)
+			res->misses[pi] = 0;
+		if (res->latency)
+			res->latency[pi] = 0;
+		res->covered_pixels++;
+	}
 	for (int c = 0; c < 3; c++)
-		px[c] = s->srgb ? tmu_srgb_encode8(rgba[c]) : tmu_unorm_encode8(rgba[c]);
-	const struct tmu_plan *plan = tmu_unit_last_plan(s->unit);
-	res->mask[pi] = 1;
-	struct tmu_footprint fp;
-	tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, s->tex->width,
-				  s->tex->height, &fp);
-	res->hi_mask[pi] = fp.r_major > 16.0 * fp.r_minor;
-	res->work[pi] = (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
-	res->covered_pixels++;
+		g->sum[c] += rgba[c];
+	g->n++;
+	const struct tmu_plan *plan = tmu_unit_last_plan(u);
+	const struct tmu_texture *tex = s->bind[rec->texture].tex;
+	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_CUBE && tex->type != TMU_TEX_3D) {
+		struct tmu_footprint fp;
+		tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
+					  tex->height, &fp);
+		res->hi_mask[pi] |= fp.r_major > 16.0 * fp.r_minor;
+	}
+	res->work[pi] += (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
 	return plan;
 }
 
@@ -307,12 +682,8 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 	struct qbuf *q = &s->qb[s->flush_tmu];
 	const struct tmu_pipe_op *o = &q->ops[lane][op];
 	struct mem_op_result r;
-	if (s->mem.decoded)
-		mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, o->fill, o->count,
-				 s->mem.layout.elem_bytes, s->mem.fill_layout.elem_bytes, &r);
-	else
-		mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, NULL, o->count,
-				 s->mem.layout.elem_bytes, 0, &r);
+	mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, o->fill_bytes ? o->fill : NULL, o->count,
+			 o->elem_bytes, o->fill_bytes, &r);
 	q->misses[lane] += r.l1_misses;
 	q->accesses[lane] += r.l1_accesses;
 }
@@ -345,17 +716,18 @@ static int quad_flush(struct sim *s, unsigned tmu)
 	if (!point && bops >= 4 && bops % 4 == 0) {
 		/* only bilinear ops: each lane issues bops / 4 of them a cycle,
 		 * lane by lane (tmu_pipe_quad_order's order, without the calls) */
-		uint32_t k = bops / 4, eb = s->mem.layout.elem_bytes;
+		uint32_t k = bops / 4;
 		struct mem_hier *h = s->mem.hier;
 		for (uint32_t c = 0; c < most; c += k)
 			for (unsigned l = 0; l < q->n; l++)
 				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++) {
-					if (s->mem.decoded) {
+					const struct tmu_pipe_op *o = &q->ops[l][i];
+					if (o->fill_bytes) {
 						quad_op(s, l, i);
 						continue;
 					}
 					struct mem_op_result r;
-					mem_hier_op_fill(h, tmu, q->ops[l][i].addr, NULL, 4, eb, 0, &r);
+					mem_hier_op_fill(h, tmu, o->addr, NULL, 4, o->elem_bytes, 0, &r);
 					q->misses[l] += r.l1_misses;
 					q->accesses[l] += r.l1_accesses;
 				}
@@ -363,12 +735,28 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		tmu_pipe_quad_order(px, q->n, bops, quad_op, s);
 	}
 	for (unsigned l = 0; l < q->n; l++) {
-		s->res->misses[q->pixel[l]] = q->misses[l];
+		s->res->misses[q->pixel[l]] += q->misses[l];
+		s->res->textures[q->tex[l]].l1_accesses += q->accesses[l];
+		s->res->textures[q->tex[l]].l1_misses += q->misses[l];
 		tmu_hist_add(&s->res->mem.hist_l1_misses, q->misses[l]);
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, q->accesses[l]);
 	}
 	q->n = 0;
 	return 0;
+}
+
+/* The ops of a request's plan for the pipeline or the quad buffer, with
+ * its texture's element sizes. -1: out of memory. */
+static int64_t plan_ops(const struct sim_bind *b, const struct tmu_plan *plan,
+			struct tmu_pipe_op **buf, uint32_t *cap)
+{
+	int64_t n = tmu_mem_plan_ops(plan, &b->sep, b->decoded ? &b->fill_sep : NULL, buf, cap);
+	uint16_t eb = (uint16_t)b->layout.elem_bytes, fb = b->decoded ? (uint16_t)b->fill_layout.elem_bytes : 0;
+	for (int64_t i = 0; i < n; i++) {
+		(*buf)[i].elem_bytes = eb;
+		(*buf)[i].fill_bytes = fb;
+	}
+	return n;
 }
 
 static int run_functional(struct sim *s)
@@ -383,13 +771,13 @@ static int run_functional(struct sim *s)
 			return -1;
 		if (!m->hier)
 			continue;
+		const struct sim_bind *b = &s->bind[rec.texture];
 		unsigned tmu = sim_mem_tmu(m, rec.x, rec.y, s->res->mem.cfg.n_tmus);
 		size_t pi = (size_t)rec.y * s->res->width + rec.x;
 		if (quad) {
 			struct qbuf *q = &s->qb[tmu];
 			unsigned l = q->n;
-			int64_t n = tmu_mem_plan_ops(plan, &m->sep, m->decoded ? &m->fill_sep : NULL,
-						     &q->ops[l], &q->cap[l]);
+			int64_t n = plan_ops(b, plan, &q->ops[l], &q->cap[l]);
 			if (n < 0) {
 				snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)",
 					 rec.x, rec.y);
@@ -399,18 +787,21 @@ static int run_functional(struct sim *s)
 			q->point[l] = plan->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
 			q->frame[l] = rec.frame;
+			q->tex[l] = rec.texture;
 			if (++q->n == 4 && quad_flush(s, tmu) < 0)
 				return -1;
 			continue;
 		}
 		struct mem_op_result acc = { 0 };
 		if (mem_hier_begin_frame(m->hier, rec.frame) < 0 ||
-		    tmu_mem_issue_fill(plan, &m->sep, m->layout.elem_bytes, m->decoded ? &m->fill_sep : NULL,
-				       m->fill_layout.elem_bytes, m->hier, tmu, &acc) < 0) {
+		    tmu_mem_issue_fill(plan, &b->sep, b->layout.elem_bytes, b->decoded ? &b->fill_sep : NULL,
+				       b->fill_layout.elem_bytes, m->hier, tmu, &acc) < 0) {
 			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec.x, rec.y);
 			return -1;
 		}
-		s->res->misses[pi] = acc.l1_misses;
+		s->res->misses[pi] += acc.l1_misses;
+		s->res->textures[rec.texture].l1_accesses += acc.l1_accesses;
+		s->res->textures[rec.texture].l1_misses += acc.l1_misses;
 		tmu_hist_add(&s->res->mem.hist_l1_misses, acc.l1_misses);
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, acc.l1_accesses);
 	}
@@ -473,8 +864,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		snprintf(s->err, s->errlen, "out of memory for the frame records");
 		return -1;
 	}
-	int64_t n = tmu_mem_plan_ops(plan, &s->mem.sep, s->mem.decoded ? &s->mem.fill_sep : NULL,
-				     &px->buf, &px->buf_cap);
+	int64_t n = plan_ops(&s->bind[rec.texture], plan, &px->buf, &px->buf_cap);
 	if (n < 0) {
 		snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec.x, rec.y);
 		return -1;
@@ -489,9 +879,11 @@ static void timed_retire(void *ctx, uint32_t id, uint32_t accesses, uint32_t mis
 			 uint64_t setup, uint64_t done)
 {
 	struct sim *s = ctx;
-	s->res->misses[id] = misses;
-	if (s->res->latency)
-		s->res->latency[id] = (uint32_t)(done - setup > UINT32_MAX ? UINT32_MAX : done - setup);
+	s->res->misses[id] += misses;
+	if (s->res->latency) {
+		uint32_t lat = (uint32_t)(done - setup > UINT32_MAX ? UINT32_MAX : done - setup);
+		s->res->latency[id] = lat > s->res->latency[id] ? lat : s->res->latency[id];
+	}
 	tmu_hist_add(&s->res->mem.hist_l1_misses, misses);
 	tmu_hist_add(&s->res->mem.hist_l1_accesses, accesses);
 	tmu_hist_add(&s->res->timing.hist_pixel_latency, done - setup);
@@ -502,11 +894,11 @@ static int run_timed(struct sim *s, bool perfect)
 	struct tmu_pipe_config pc;
 	sim_config_pipe(s->cfg, &pc);
 	pc.perfect_memory = perfect;
-	pc.fill_bytes = s->mem.decoded ? s->mem.fill_layout.elem_bytes : 0;
+	pc.fill_bytes = s->bind[0].decoded ? s->bind[0].fill_layout.elem_bytes : 0;
 	s->res->timing.enabled = true;
 	s->res->timing.perfect_memory = perfect;
 	char why[600];
-	if (tmu_timed_run(&pc, s->mem.hier, s->mem.layout.elem_bytes, timed_source, timed_retire, s,
+	if (tmu_timed_run(&pc, s->mem.hier, s->bind[0].layout.elem_bytes, timed_source, timed_retire, s,
 			  &s->res->timing.r, why, sizeof(why)) < 0) {
 		/* a source failure has already written s->err */
 		if (strstr(why, "the cycle limit"))
@@ -520,6 +912,28 @@ static int run_timed(struct sim *s, bool perfect)
 	return 0;
 }
 
+/* a += b, every counter and histogram */
+static void stats_add(struct tmu_stats *a, const struct tmu_stats *b)
+{
+	a->requests += b->requests;
+	a->bad_requests += b->bad_requests;
+	a->probes += b->probes;
+	a->samples += b->samples;
+	a->ops += b->ops;
+	a->bilinear_ops += b->bilinear_ops;
+	a->point_ops += b->point_ops;
+	a->taps += b->taps;
+	a->distinct_texels += b->distinct_texels;
+	a->ewa_cap_hits += b->ewa_cap_hits;
+	for (unsigned k = 0; k < TMU_STATS_KINDS; k++)
+		a->requests_by_kind[k] += b->requests_by_kind[k];
+	a->gather_ops += b->gather_ops;
+	a->fetch_out_of_range += b->fetch_out_of_range;
+	tmu_hist_merge(&a->hist_bilinear, &b->hist_bilinear);
+	tmu_hist_merge(&a->hist_taps, &b->hist_taps);
+	tmu_hist_merge(&a->hist_cost, &b->hist_cost);
+}
+
 int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
 		     const struct tmu_texture *tex, const struct sim_opts *opts,
 		     struct sim_result *res, char *err, size_t errlen)
@@ -531,17 +945,49 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	if (!smp)
 		smp = &cfg->sampler;
 	uint32_t w = cfg->scene.width, h = cfg->scene.height;
-	struct sim s = { .cfg = cfg, .tex = tex, .res = res, .err = err, .errlen = errlen,
-			 .stop = opts ? opts->stop : NULL, .stop_ctx = opts ? opts->stop_ctx : NULL };
+	struct sim_bind bind[SIM_MAX_BINDINGS];
+	memset(bind, 0, sizeof(bind));
+	struct sim s = { .cfg = cfg, .run_smp = smp, .bind = bind, .res = res, .err = err,
+			 .errlen = errlen, .stop = opts ? opts->stop : NULL,
+			 .stop_ctx = opts ? opts->stop_ctx : NULL };
 	err[0] = '\0';
-	s.unit = tmu_unit_create(smp, tex, err, errlen);
-	if (!s.unit)
-		return -1;
-	if (sim_mem_open(&s.mem, cfg, tex, opts, res, err, errlen) < 0) {
-		sim_mem_free(&s.mem);
-		tmu_unit_destroy(s.unit);
-		return -1;
+	int rc = -1;
+	/* the bound textures: binding 0 is the caller's, the others the
+	 * caller's too (opts->textures) or loaded here */
+	s.n_bind = sim_config_n_textures(cfg);
+	res->n_textures = s.n_bind;
+	for (unsigned b = 0; b < s.n_bind; b++) {
+		const struct tmu_texture *given = b == 0 ? tex : opts && b < opts->n_textures ?
+						  opts->textures[b] : NULL;
+		if (!given) {
+			bind[b].owned = sim_texture_load_binding(cfg, b, err, errlen);
+			if (!bind[b].owned)
+				goto out;
+			given = bind[b].owned;
+		}
+		bind[b].tex = given;
+		bind[b].srgb = tmu_format_is_srgb(given->format);
 	}
+	if (cfg->scene.name == TRACE_SCENE_SKY && !(opts && opts->trace_path)) {
+		for (unsigned b = 0; b < (cfg->scene.material ? s.n_bind : 1); b++)
+			if (bind[b].tex->type != TMU_TEX_CUBE) {
+				snprintf(err, errlen, "scene.name: sky samples cube maps (texture%.0u.type = cube; texture %u is %s)",
+					 b, b, tmu_tex_type_names[bind[b].tex->type]);
+				goto out;
+			}
+	} else if (!(opts && opts->trace_path)) {
+		for (unsigned b = 0; b < (cfg->scene.material ? s.n_bind : 1); b++)
+			if (bind[b].tex->type == TMU_TEX_CUBE) {
+				snprintf(err, errlen, "scene.name: a cube map (texture %u) is sampled by the sky scene only (scene.name = sky)",
+					 b);
+				goto out;
+			}
+	}
+	/* binding 0's sampler is created first, so a bad one fails before any work */
+	if (!unit_of(&s, 0, cfg->texture.sampler))
+		goto out;
+	if (sim_mem_open(&s.mem, bind, s.n_bind, cfg, opts, res, err, errlen) < 0)
+		goto out;
 	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->width = w;
@@ -559,7 +1005,6 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		s.qb = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
 		s.q = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
 	}
-	int rc = -1;
 	if (!res->image || !res->mask || !res->hi_mask || !res->work ||
 	    (s.mem.hier && (!res->misses || !s.qb || !s.q)) || (timed && !res->latency)) {
 		snprintf(err, errlen, "out of memory for a %ux%u image", w, h);
@@ -573,34 +1018,55 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		for (size_t i = (size_t)y * w; i < (size_t)(y + 1) * w; i++)
 			memcpy(res->image + 3 * i, trace_scene_sky_rgb, 3);
 	}
-	s.srgb = tmu_format_is_srgb(tex->format);
-	trace_scene_stream_start(&s.st, &cfg->scene, &cfg->raster, tex->width, tex->height);
+	const struct tmu_texture *texs[SIM_MAX_BINDINGS] = { NULL };
+	for (unsigned b = 0; b < s.n_bind; b++)
+		texs[b] = bind[b].tex;
+	sim_requests_start(&s.rq, cfg, texs);
 	if (opts && opts->trace_path) {
 		struct trace_header th;
 		s.trace = trace_reader_open(opts->trace_path, &th, err, errlen);
 		if (!s.trace)
 			goto out;
+		s.trace_path = opts->trace_path;
 		if (th.width != w || th.height != h) {
 			snprintf(err, errlen, "%s: screen %ux%u but the run is %ux%u", opts->trace_path,
 				 th.width, th.height, w, h);
 			goto out;
 		}
+		if (sim_check_trace_bindings(&th, bind, s.n_bind, opts->trace_path, err, errlen) < 0)
+			goto out;
 	}
 	if ((timed ? run_timed(&s, opts && opts->perfect_memory) : run_functional(&s)) < 0)
 		goto out;
-	res->tmu = *tmu_unit_stats(s.unit);
-	snprintf(res->texture.source, sizeof(res->texture.source), "%s", cfg->texture.source);
-	res->texture.format = tex->format;
-	res->texture.compression = tex->compression;
+	group_close(&s);
+	for (unsigned b = 0; b < s.n_bind; b++) {
+		struct sim_texture_result *tr = &res->textures[b];
+		for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++)
+			if (bind[b].unit[k])
+				stats_add(&tr->tmu, tmu_unit_stats(bind[b].unit[k]));
+		stats_add(&res->tmu, &tr->tmu);
+		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
+		struct sim_texture_info *ti = &tr->info;
+		snprintf(ti->source, sizeof(ti->source), "%s", tc->source);
+		ti->format = bind[b].tex->format;
+		ti->compression = bind[b].tex->compression;
+		ti->type = bind[b].tex->type;
+		ti->width = bind[b].tex->width;
+		ti->height = bind[b].tex->height;
+		ti->depth = bind[b].tex->depth;
+		ti->levels = bind[b].tex->levels;
+	}
+	res->texture = res->textures[0].info;
 	res->trace_path = opts ? opts->trace_path : NULL;
-	res->texture.width = tex->width;
-	res->texture.height = tex->height;
-	res->texture.levels = tex->levels;
 	rc = sim_mem_close(&s.mem, res, err, errlen);
 out:
 	trace_reader_close(s.trace);
-	tmu_unit_destroy(s.unit);
-	sim_mem_free(&s.mem);
+	if (s.mem.hier) {
+		mem_hier_destroy(s.mem.hier);
+		s.mem.hier = NULL;
+	}
+	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++)
+		sim_bind_free(&bind[b]);
 	if (s.qb)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
 			for (int l = 0; l < 4; l++)

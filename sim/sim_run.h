@@ -13,13 +13,28 @@
 #include "mem_hier.h"
 #include "tmu_stats.h"
 #include "tmu_texture.h"
+#include "trace_scene.h"
 
 struct sim_texture_info {
 	char source[SIM_PATH_MAX];
 	enum tmu_format format;          /* the texel format (of the decoded texels when compressed) */
 	enum tmu_compression compression;/* TMU_COMPRESSION_NONE, or the block format in memory */
+	enum tmu_tex_type type;
 	uint32_t width, height;
+	uint32_t depth;                  /* level 0's slices: 1, layers, 6 faces, 3D depth */
 	unsigned levels;
+};
+
+/* One bound texture's share of a run (docs/stats.md, "Per texture"): the
+ * sums over the textures equal the run's totals (sim_result_check). */
+struct sim_texture_result {
+	struct sim_texture_info info;
+	struct tmu_stats tmu;            /* its requests, ops, texel reads (all its samplers) */
+	uint64_t base;                   /* first byte in the address space */
+	uint64_t layout_bytes;           /* its span, padding included */
+	uint64_t texture_bytes;          /* its texel (or block) bytes, every level */
+	uint64_t l1_accesses, l1_misses; /* L1 line accesses and misses of its requests
+					  * (functional mode; 0 in timed mode) */
 };
 
 struct sim_quality_result {
@@ -68,6 +83,10 @@ struct sim_opts {
 	mem_dram_burst_fn burst_hook;
 	void *burst_ctx;
 	mem_dram_timed_burst_fn timed_burst_hook;   /* timed mode: the controller's bursts (burst_ctx) */
+	const struct tmu_texture *const *textures; /* bindings 1 .. n_textures - 1 loaded by the
+					  * caller (borrowed; [0] unused: the tex argument);
+					  * NULL or missing ones are loaded by the run */
+	unsigned n_textures;
 	bool (*stop)(void *ctx);         /* polled every 64 requests and every row of the
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */
@@ -88,7 +107,9 @@ struct sim_result {
 	struct sim_mem_result mem;
 	struct sim_timing_result timing;
 	double core_ghz;             /* timing.core_ghz of the run */
-	struct sim_texture_info texture;
+	struct sim_texture_info texture; /* binding 0's */
+	unsigned n_textures;             /* bound textures */
+	struct sim_texture_result textures[SIM_MAX_BINDINGS];
 	char filter_label[64];
 	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct sim_quality_result quality;
@@ -98,6 +119,37 @@ struct sim_result {
  * chain). NULL with a reason naming the file or spec. */
 struct tmu_texture *sim_texture_load(const struct sim_texture_config *cfg,
 				     char *err, size_t errlen);
+
+/* Texture binding b of cfg (its messages name [textureN]). */
+struct tmu_texture *sim_texture_load_binding(const struct sim_config *cfg, unsigned b,
+					     char *err, size_t errlen);
+/* Every bound texture into tex[0 .. sim_config_n_textures - 1] (the rest
+ * NULL). 0, or -1 with the reason (nothing left loaded). */
+int sim_textures_load(const struct sim_config *cfg, struct tmu_texture *tex[SIM_MAX_BINDINGS],
+		      char *err, size_t errlen);
+void sim_textures_free(struct tmu_texture *tex[SIM_MAX_BINDINGS]);
+
+/*
+ * The requests of the configured scene: one per covered pixel for binding
+ * 0 (its sampler texture.sampler), or in material mode (scene.material) one
+ * per bound texture b, consecutive, at the scene's coordinates times
+ * textureN.uv_scale with sampler textureN.sampler; an array binding is
+ * sampled at layer frame mod layers, a 3D one at r = 0.5 (no derivative
+ * along r), a cube map by the sky scene's direction. tex[b] are the bound
+ * textures (their types and sizes).
+ */
+struct sim_requests {
+	struct trace_scene_stream st;
+	bool material;
+	unsigned n, next;
+	double uv[SIM_MAX_BINDINGS];
+	uint32_t smp[SIM_MAX_BINDINGS], layers[SIM_MAX_BINDINGS];
+	int type[SIM_MAX_BINDINGS];
+	struct trace_record base;
+};
+void sim_requests_start(struct sim_requests *rq, const struct sim_config *cfg,
+			const struct tmu_texture *const *tex);
+bool sim_requests_next(struct sim_requests *rq, struct trace_record *rec);
 
 /* Renders the configured scene with the given sampler (cfg->sampler when
  * NULL). Returns 0, or -1 with a reason. The result's arrays are owned by

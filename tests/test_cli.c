@@ -139,6 +139,9 @@ TEST(cli_run_conservation_laws)
 		for (int f = 0; f < 3; f++) {
 			cfg.scene.name = (enum trace_scene_kind)sc;
 			cfg.sampler.filter = filters[f];
+			/* the sky looks up a cube map */
+			cfg.texture.type = sc == TRACE_SCENE_SKY ? TMU_TEX_CUBE : TMU_TEX_2D;
+			cfg.texture.size = sc == TRACE_SCENE_SKY ? 64 : 512;
 			struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
 			struct sim_result *res = calloc(1, sizeof(*res));
 			if (!CHECK(tex && res) || !CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {

@@ -156,7 +156,7 @@ TEST(trace_import_long_headers_and_strict_rows)
 	size_t len;
 	char *got = test_read_file(tr, &len);
 	CHECK_CONTAINS(got, "screen 3 4\n");
-	CHECK_CONTAINS(got, "\n2 3 0.25 0.25 ");
+	CHECK_CONTAINS(got, "\n2 3 0 0 0 implicit 0.25 0.25 ");
 	free(got);
 	/* a 100 KB header, a bad number on line 3: the line is named right */
 	n = (size_t)snprintf(t, cap, "x,y,s,t,dsdx,dtdx,dsdy,dtdy");

@@ -113,8 +113,8 @@ TEST(trace_import_csv_any_column_order)
 	size_t len;
 	char *t = test_read_file(tr, &len);
 	CHECK_CONTAINS(t, "screen 3 4\n");
-	CHECK_CONTAINS(t, "records\n0 0 0.25 0.25 0.00200000009 0 0 0.00100000005 0 0\n");
-	CHECK_CONTAINS(t, "\n2 3 0.254999995 0.25999999 ");
+	CHECK_CONTAINS(t, "records\n0 0 0 0 0 implicit 0.25 0.25 0.00200000009 0 0 0.00100000005\n");
+	CHECK_CONTAINS(t, "\n2 3 0 0 0 implicit 0.254999995 0.25999999 ");
 	free(t);
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", d, NULL), 0);
 	/* bad CSVs: line numbers and columns named */
@@ -186,7 +186,7 @@ TEST(bad_traces_are_clear_errors)
 	char t[4096];
 	/* text: wrong magic, unknown version, truncated header, absurd sizes */
 	expect_bad("hello world\n", 12, "byte 0: not a tmusim trace");
-	expect_bad("TMUSIM-TRACE 2\n", 15, ":1: unknown version 2");
+	expect_bad("TMUSIM-TRACE 3\n", 15, ":1: unknown version 3");
 	expect_bad("TMUSIM-TRACE 1\nscreen 4 4\n", 26, "truncated header");
 	expect_bad("TMUSIM-TRACE 1\nscreen 100000 4\n", 31, ":2: screen: bad size");
 	expect_bad("TMUSIM-TRACE 1\nscreen 4 4\nfrobnicate 3\nrecords\n", 47, ":3: unknown header line");

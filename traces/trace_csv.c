@@ -11,9 +11,26 @@
 #include "trace_file.h"
 #include "tmusim_alloc.h"
 
-enum { C_X, C_Y, C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_FRAME, C_TEXTURE, C_COUNT };
+enum { C_X, C_Y, C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_FRAME, C_TEXTURE,
+       C_SAMPLER, C_KIND, C_R, C_DRDX, C_DRDY, C_LOD, C_LAYER, C_IX, C_IY, C_LEVEL, C_COMP, C_COUNT };
 static const char *const names[C_COUNT] = { "x", "y", "s", "t", "dsdx", "dtdx", "dsdy", "dtdy",
-					    "frame", "texture" };
+					    "frame", "texture", "sampler", "kind", "r", "drdx",
+					    "drdy", "lod", "layer", "ix", "iy", "level", "comp" };
+
+static int tmu_kind_by_name(const char *s)
+{
+	for (int i = 0; i < TRACE_KIND_COUNT; i++) {
+		char low[16];
+		size_t n = strlen(s);
+		if (n >= sizeof(low))
+			return -1;
+		for (size_t j = 0; j <= n; j++)
+			low[j] = (char)tolower((unsigned char)s[j]);
+		if (strcmp(low, trace_kind_names[i]) == 0)
+			return i;
+	}
+	return -1;
+}
 
 struct trace_csv {
 	FILE *f;
@@ -131,7 +148,9 @@ struct trace_csv *trace_csv_open(FILE *f, const char *name, char *err, size_t er
 			break;
 		c->n_fields++;
 	}
-	for (int i = 0; i < C_FRAME; i++) {
+	/* with a kind column, a row's kind says which columns it needs (absent
+	 * ones read as 0); without one every row is an implicit request */
+	for (int i = 0; i < (c->col[C_KIND] >= 0 ? C_S : C_FRAME); i++) {
 		if (c->col[i] < 0) {
 			snprintf(err, errlen, "%s:1: no column %s (expected x, y, s, t, dsdx, dtdx, dsdy, dtdy)",
 				 name, names[i]);
@@ -161,6 +180,11 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 					continue;
 				char *end;
 				errno = 0;
+				int k = i == C_KIND ? tmu_kind_by_name(s) : -1;
+				if (k >= 0) {
+					v[i] = k;
+					continue;
+				}
 				v[i] = strtod(s, &end);
 				if (!*s || *end || errno || !isfinite(v[i])) {
 					snprintf(err, errlen, "%s:%llu: column %s: bad number (got \"%.40s\")",
@@ -180,8 +204,8 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 				 c->n_fields);
 			return -1;
 		}
-		static const int ints[4] = { C_X, C_Y, C_FRAME, C_TEXTURE };
-		for (int k = 0; k < 4; k++) {
+		static const int ints[6] = { C_X, C_Y, C_FRAME, C_TEXTURE, C_SAMPLER, C_COMP };
+		for (int k = 0; k < 6; k++) {
 			double x = v[ints[k]];
 			if (x < 0 || x >= 4294967296.0) {
 				snprintf(err, errlen, "%s:%llu: column %s: out of range (got %g)", c->name, ln,
@@ -194,7 +218,40 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 				return -1;
 			}
 		}
-		for (int i = C_S; i <= C_DTDY; i++) {
+		static const int sints[4] = { C_LAYER, C_IX, C_IY, C_LEVEL };
+		for (int k = 0; k < 4; k++) {
+			double x = v[sints[k]];
+			if (x < INT32_MIN || x > INT32_MAX || x != floor(x)) {
+				snprintf(err, errlen, "%s:%llu: column %s: not a 32-bit integer (got %.17g)",
+					 c->name, ln, names[sints[k]], x);
+				return -1;
+			}
+		}
+		if (v[C_KIND] != floor(v[C_KIND]) || v[C_KIND] < 0 || v[C_KIND] >= TRACE_KIND_COUNT) {
+			snprintf(err, errlen, "%s:%llu: column kind: not a request kind (got %g, expected 0..4 or implicit, grad, lod, fetch, gather)",
+				 c->name, ln, v[C_KIND]);
+			return -1;
+		}
+		/* the columns this row's kind needs must exist (2D; a type's
+		 * own coordinates, r and layer, are checked against the
+		 * binding tables when the trace is written) */
+		static const int need[TRACE_KIND_COUNT][7] = {
+			{ C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, -1 },
+			{ C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, -1 },
+			{ C_S, C_T, C_LOD, -1 },
+			{ C_IX, C_IY, C_LEVEL, -1 },
+			{ C_S, C_T, C_COMP, -1 },
+		};
+		for (const int *n = need[(int)v[C_KIND]]; *n >= 0; n++)
+			if (c->col[*n] < 0) {
+				snprintf(err, errlen, "%s:%llu: a %s row needs a column %s", c->name, ln,
+					 trace_kind_names[(int)v[C_KIND]], names[*n]);
+				return -1;
+			}
+		static const int floats[10] = { C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_R, C_DRDX,
+						 C_DRDY, C_LOD };
+		for (int k = 0; k < 10; k++) {
+			int i = floats[k];
 			if (fabs(v[i]) > FLT_MAX) {
 				snprintf(err, errlen, "%s:%llu: column %s: out of the fp32 range (got %g)",
 					 c->name, ln, names[i], v[i]);
@@ -206,6 +263,7 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 				 c->name, ln, v[C_FRAME], TRACE_MAX_FRAMES - 1);
 			return -1;
 		}
+		memset(rec, 0, sizeof(*rec));
 		rec->x = (uint32_t)floor(v[C_X]);
 		rec->y = (uint32_t)floor(v[C_Y]);
 		rec->s = (float)v[C_S];
@@ -216,6 +274,17 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 		rec->dtdy = (float)v[C_DTDY];
 		rec->frame = (uint32_t)v[C_FRAME];
 		rec->texture = (uint32_t)v[C_TEXTURE];
+		rec->sampler = (uint32_t)v[C_SAMPLER];
+		rec->kind = (uint32_t)v[C_KIND];
+		rec->r = (float)v[C_R];
+		rec->drdx = (float)v[C_DRDX];
+		rec->drdy = (float)v[C_DRDY];
+		rec->lod = (float)v[C_LOD];
+		rec->layer = (int32_t)v[C_LAYER];
+		rec->ix = (int32_t)v[C_IX];
+		rec->iy = (int32_t)v[C_IY];
+		rec->level = (int32_t)v[C_LEVEL];
+		rec->comp = (uint32_t)v[C_COMP];
 		return 1;
 	}
 }

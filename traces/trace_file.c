@@ -14,11 +14,23 @@
 #define BIN_HEADER_MAX (1u << 20)
 #define MAX_SCREEN 16384u
 
+const char *const trace_tex_type_names[TRACE_TEX_TYPE_COUNT] = { "2d", "array", "cube", "3d" };
+const char *const trace_kind_names[TRACE_KIND_COUNT] = { "implicit", "grad", "lod", "fetch", "gather" };
+
 void trace_header_init(struct trace_header *h)
 {
 	memset(h, 0, sizeof(*h));
 	h->version = TRACE_FILE_VERSION;
 	h->frames = 1;
+	h->n_samplers = 1;
+}
+
+static int name_index(const char *const *names, int n, const char *s, size_t len)
+{
+	for (int i = 0; i < n; i++)
+		if (strlen(names[i]) == len && strncmp(names[i], s, len) == 0)
+			return i;
+	return -1;
 }
 
 int trace_header_add_set(struct trace_header *h, const char *a)
@@ -179,6 +191,103 @@ static int take_u32(char **s, uint64_t max, uint32_t *out)
 
 /* One header line other than the magic and "records"; `where` names it.
  * Returns 0 or -1 with a reason. */
+/* A version 2 texture line after its id: key=value tokens, source= last
+ * (the rest of the line). */
+static int texture_line_v2(struct trace_texture *t, char *p, const char *where, char *err,
+			   size_t errlen)
+{
+	bool have_size = false, have_format = false;
+	t->depth = 1;
+	t->type = TRACE_TEX_2D;
+	snprintf(t->layout, sizeof(t->layout), "default");
+	for (;;) {
+		p = skip_ws(p);
+		if (!*p)
+			break;
+		if (strncmp(p, "source=", 7) == 0) {
+			p += 7;
+			if (!*p || strlen(p) >= sizeof(t->source)) {
+				snprintf(err, errlen, "%s: texture: empty or too long source", where);
+				return -1;
+			}
+			strcpy(t->source, p);
+			break;
+		}
+		size_t n = strcspn(p, " \t");
+		char *eq = memchr(p, '=', n);
+		if (!eq) {
+			snprintf(err, errlen, "%s: texture: bad item \"%.*s\" (expected key=value)", where,
+				 (int)(n > 40 ? 40 : n), p);
+			return -1;
+		}
+		size_t kl = (size_t)(eq - p), vl = n - kl - 1;
+		char *v = eq + 1;
+		if (kl == 6 && !strncmp(p, "format", 6) && vl && vl < sizeof(t->format)) {
+			memcpy(t->format, v, vl);
+			t->format[vl] = '\0';
+			have_format = true;
+		} else if (kl == 6 && !strncmp(p, "layout", 6) && vl && vl < sizeof(t->layout)) {
+			memcpy(t->layout, v, vl);
+			t->layout[vl] = '\0';
+		} else if (kl == 4 && !strncmp(p, "type", 4)) {
+			t->type = name_index(trace_tex_type_names, TRACE_TEX_TYPE_COUNT, v, vl);
+			if (t->type < 0) {
+				snprintf(err, errlen, "%s: texture: bad type \"%.*s\" (expected 2d, array, cube or 3d)",
+					 where, (int)(vl > 20 ? 20 : vl), v);
+				return -1;
+			}
+		} else if (kl == 6 && !strncmp(p, "levels", 6)) {
+			char *q = v;
+			if (take_u32(&q, 16, &t->levels) < 0 || q != v + vl) {
+				snprintf(err, errlen, "%s: texture: bad levels (expected 0..16)", where);
+				return -1;
+			}
+		} else if (kl == 4 && !strncmp(p, "size", 4)) {
+			/* WxH or WxHxD */
+			char buf[64];
+			if (vl >= sizeof(buf)) {
+				snprintf(err, errlen, "%s: texture: bad size", where);
+				return -1;
+			}
+			memcpy(buf, v, vl);
+			buf[vl] = '\0';
+			unsigned a, b, c = 1;
+			char tail;
+			int got = sscanf(buf, "%ux%ux%u%c", &a, &b, &c, &tail);
+			if ((got != 2 && got != 3) || a < 1 || b < 1 || c < 1 || a > 65536 || b > 65536 ||
+			    c > 65536 || buf[0] < '0' || buf[0] > '9') {
+				snprintf(err, errlen, "%s: texture: bad size \"%s\" (expected WxH or WxHxD, 1..65536 each)",
+					 where, buf);
+				return -1;
+			}
+			t->width = a;
+			t->height = b;
+			t->depth = c;
+			have_size = true;
+		} else {
+			snprintf(err, errlen, "%s: texture: unknown or bad item \"%.*s\" (expected format, size, type, levels, layout, source)",
+				 where, (int)(n > 40 ? 40 : n), p);
+			return -1;
+		}
+		p += n;
+	}
+	if (!have_format || !have_size || !t->source[0]) {
+		snprintf(err, errlen, "%s: texture: needs format=, size= and source= (source last)", where);
+		return -1;
+	}
+	if (t->type == TRACE_TEX_2D && t->depth != 1) {
+		snprintf(err, errlen, "%s: texture: a 2d texture has depth 1 (got size %ux%ux%u)", where,
+			 t->width, t->height, t->depth);
+		return -1;
+	}
+	if (t->type == TRACE_TEX_CUBE && (t->depth != 6 || t->width != t->height)) {
+		snprintf(err, errlen, "%s: texture: a cube map has 6 square faces (got size %ux%ux%u)",
+			 where, t->width, t->height, t->depth);
+		return -1;
+	}
+	return 0;
+}
+
 static int header_line(struct trace_header *h, char *line, const char *where,
 		       bool *seen_screen, char *err, size_t errlen)
 {
@@ -214,6 +323,15 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 			return -1;
 		}
 		struct trace_texture *t = &h->tex[id];
+		if (h->version >= 2) {
+			if (texture_line_v2(t, p, where, err, errlen) < 0)
+				return -1;
+			h->n_textures++;
+			return 0;
+		}
+		t->depth = 1;
+		t->type = TRACE_TEX_2D;
+		snprintf(t->layout, sizeof(t->layout), "default");
 		p = skip_ws(p);
 		size_t n = strcspn(p, " \t");
 		if (n == 0 || n >= sizeof(t->format)) {
@@ -239,6 +357,16 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 		h->n_textures++;
 		return 0;
 	}
+	if (h->version >= 2 && strncmp(s, "samplers", 8) == 0 && (s[8] == ' ' || s[8] == '\t')) {
+		char *p = s + 8;
+		if (take_u32(&p, TRACE_MAX_SAMPLERS, &h->n_samplers) < 0 || *skip_ws(p) ||
+		    h->n_samplers < 1) {
+			snprintf(err, errlen, "%s: samplers: bad count (expected 1..%d)", where,
+				 TRACE_MAX_SAMPLERS);
+			return -1;
+		}
+		return 0;
+	}
 	if (strncmp(s, "set", 3) == 0 && (s[3] == ' ' || s[3] == '\t')) {
 		char *p = skip_ws(s + 3);
 		if (!strchr(p, '=') || trace_header_add_set(h, p) < 0) {
@@ -248,8 +376,8 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 		}
 		return 0;
 	}
-	snprintf(err, errlen, "%s: unknown header line (got \"%.40s\", expected screen, frames, texture, set or records)",
-		 where, s);
+	snprintf(err, errlen, "%s: unknown header line (got \"%.40s\", expected screen, frames, texture, %sset or records)",
+		 where, s, h->version >= 2 ? "samplers, " : "");
 	return -1;
 }
 
@@ -285,9 +413,9 @@ static int open_binary(struct trace_reader *r, char *err, size_t errlen)
 	uint32_t ntex = le32(b + 28);
 	h->n_records = le64(b + 32);
 	uint32_t rbytes = le32(b + 40);
-	if (h->version != TRACE_FILE_VERSION) {
-		snprintf(err, errlen, "%s: byte 8: unknown version %u (this tmusim reads version %d)",
-			 r->name, h->version, TRACE_FILE_VERSION);
+	if (h->version != 1 && h->version != 2) {
+		snprintf(err, errlen, "%s: byte 8: unknown version %u (this tmusim reads versions 1 and 2)",
+			 r->name, h->version);
 		return -1;
 	}
 	if (hbytes < BIN_FIXED || hbytes > BIN_HEADER_MAX) {
@@ -310,9 +438,11 @@ static int open_binary(struct trace_reader *r, char *err, size_t errlen)
 			 r->name, ntex, TRACE_MAX_TEXTURES);
 		return -1;
 	}
-	if (rbytes != TRACE_BIN_RECORD) {
-		snprintf(err, errlen, "%s: byte 40: record size %u (version 1 records are %d bytes)",
-			 r->name, rbytes, TRACE_BIN_RECORD);
+	uint32_t want_rb = h->version == 1 ? TRACE_BIN_RECORD : 0;
+	if (rbytes != want_rb) {
+		snprintf(err, errlen, h->version == 1 ? "%s: byte 40: record size %u (version 1 records are %u bytes)"
+			 : "%s: byte 40: record size %u (version 2 records vary: expected %u)",
+			 r->name, rbytes, want_rb);
 		return -1;
 	}
 	if (h->n_records > (1ull << 40)) {
@@ -320,8 +450,16 @@ static int open_binary(struct trace_reader *r, char *err, size_t errlen)
 			 (unsigned long long)h->n_records);
 		return -1;
 	}
-	uint64_t want = hbytes + h->n_records * TRACE_BIN_RECORD;
-	if (r->size && r->size != want) {
+	/* version 2: each record at least its fixed part (the exact size is
+	 * checked as the records are read, and at the end) */
+	uint64_t want = hbytes + h->n_records * (h->version == 1 ? TRACE_BIN_RECORD : TRACE_BIN_PREFIX);
+	if (h->version == 2 && r->size && r->size < want) {
+		snprintf(err, errlen, "%s: byte %llu: truncated: the header announces %llu records (at least %llu bytes)",
+			 r->name, (unsigned long long)r->size, (unsigned long long)h->n_records,
+			 (unsigned long long)want);
+		return -1;
+	}
+	if (h->version == 1 && r->size && r->size != want) {
 		snprintf(err, errlen, r->size < want ?
 			 "%s: byte %llu: truncated: the header announces %llu records (%llu bytes in all)" :
 			 "%s: byte %llu: trailing bytes after the %llu records the header announces (%llu bytes expected)",
@@ -395,15 +533,16 @@ static struct trace_reader *finish_open(struct trace_reader *r, struct trace_hea
 		uint32_t v;
 		r->line = 1;
 		if (take_u32(&p, UINT32_MAX, &v) < 0 || *skip_ws(p)) {
-			snprintf(err, errlen, "%s:1: bad magic line (expected \"%s %d\")", r->name,
-				 TRACE_TEXT_MAGIC, TRACE_FILE_VERSION);
+			snprintf(err, errlen, "%s:1: bad magic line (expected \"%s 1\" or \"%s 2\")", r->name,
+				 TRACE_TEXT_MAGIC, TRACE_TEXT_MAGIC);
 			goto fail;
 		}
-		if (v != TRACE_FILE_VERSION) {
-			snprintf(err, errlen, "%s:1: unknown version %u (this tmusim reads version %d)",
-				 r->name, v, TRACE_FILE_VERSION);
+		if (v != 1 && v != 2) {
+			snprintf(err, errlen, "%s:1: unknown version %u (this tmusim reads versions 1 and 2)",
+				 r->name, v);
 			goto fail;
 		}
+		r->h.version = v;
 		bool screen = false;
 		char where[600];
 		for (;;) {
@@ -493,6 +632,130 @@ uint64_t trace_reader_count(const struct trace_reader *r)
 	return r->count;
 }
 
+/* --- version 2 records: the fields a kind and texture type carry ------ */
+
+enum field { F_S, F_T, F_DSDX, F_DTDX, F_DSDY, F_DTDY, F_R, F_DRDX, F_DRDY, F_LOD,
+	     F_LAYER, F_IX, F_IY, F_LEVEL, F_COMP, F_COUNT };
+#define F_FIRST_INT F_LAYER
+
+static const char *const field_names[F_COUNT] = {
+	"s", "t", "dsdx", "dtdx", "dsdy", "dtdy", "r", "drdx", "drdy", "lod",
+	"layer", "ix", "iy", "level", "comp",
+};
+
+/* The fields of a record of this kind on a texture of this type, in file
+ * order (docs/trace-format.md, "Version 2 records"). Returns the count. */
+static unsigned fields_of(uint32_t kind, int type, enum field *f)
+{
+	unsigned n = 0;
+	bool third = type == TRACE_TEX_3D || type == TRACE_TEX_CUBE;
+	switch (kind) {
+	case 0: case 1:   /* implicit, grad */
+		f[n++] = F_S; f[n++] = F_T;
+		f[n++] = F_DSDX; f[n++] = F_DTDX; f[n++] = F_DSDY; f[n++] = F_DTDY;
+		if (third) {
+			f[n++] = F_R; f[n++] = F_DRDX; f[n++] = F_DRDY;
+		}
+		break;
+	case 2:           /* lod */
+		f[n++] = F_S; f[n++] = F_T; f[n++] = F_LOD;
+		if (third)
+			f[n++] = F_R;
+		break;
+	case 3:           /* fetch */
+		f[n++] = F_IX; f[n++] = F_IY; f[n++] = F_LEVEL;
+		if (type == TRACE_TEX_3D)
+			f[n++] = F_LAYER;   /* the slice */
+		break;
+	default:          /* gather */
+		f[n++] = F_S; f[n++] = F_T; f[n++] = F_LEVEL; f[n++] = F_COMP;
+		if (third)
+			f[n++] = F_R;
+		break;
+	}
+	if (type == TRACE_TEX_ARRAY)
+		f[n++] = F_LAYER;
+	return n;
+}
+
+static float *field_f(struct trace_record *r, enum field f)
+{
+	switch (f) {
+	case F_S: return &r->s;
+	case F_T: return &r->t;
+	case F_DSDX: return &r->dsdx;
+	case F_DTDX: return &r->dtdx;
+	case F_DSDY: return &r->dsdy;
+	case F_DTDY: return &r->dtdy;
+	case F_R: return &r->r;
+	case F_DRDX: return &r->drdx;
+	case F_DRDY: return &r->drdy;
+	default: return &r->lod;
+	}
+}
+
+static int32_t *field_i(struct trace_record *r, enum field f)
+{
+	switch (f) {
+	case F_LAYER: return &r->layer;
+	case F_IX: return &r->ix;
+	case F_IY: return &r->iy;
+	case F_LEVEL: return &r->level;
+	default: return (int32_t *)(void *)&r->comp;
+	}
+}
+
+static int texture_type(const struct trace_header *h, uint32_t id)
+{
+	return id < h->n_textures ? h->tex[id].type : TRACE_TEX_2D;
+}
+
+/* The version 2 rules between a record and the binding tables. */
+static int check_record_v2(const struct trace_header *h, const struct trace_record *rec,
+			   const char *where, char *err, size_t errlen)
+{
+	if (rec->kind >= TRACE_KIND_COUNT) {
+		snprintf(err, errlen, "%s: unknown request kind %u", where, rec->kind);
+		return -1;
+	}
+	if (rec->sampler >= h->n_samplers) {
+		snprintf(err, errlen, "%s: sampler %u not in the header (%u samplers)", where,
+			 rec->sampler, h->n_samplers);
+		return -1;
+	}
+	const struct trace_texture *t = &h->tex[rec->texture];
+	const char *kind = trace_kind_names[rec->kind];
+	if ((rec->kind == 3 && t->type == TRACE_TEX_CUBE) || (rec->kind == 4 && t->type == TRACE_TEX_3D)) {
+		snprintf(err, errlen, "%s: a %s request on texture %u, a %s texture (GL has none)", where,
+			 kind, rec->texture, trace_tex_type_names[t->type]);
+		return -1;
+	}
+	struct trace_record tmp = *rec;
+	enum field f[F_COUNT];
+	unsigned n = fields_of(rec->kind, t->type, f);
+	for (unsigned i = 0; i < n; i++)
+		if (f[i] < F_FIRST_INT && !isfinite(*field_f(&tmp, f[i]))) {
+			snprintf(err, errlen, "%s: %s is not finite (got %g)", where, field_names[f[i]],
+				 (double)*field_f(&tmp, f[i]));
+			return -1;
+		}
+	if (t->type == TRACE_TEX_ARRAY && (rec->layer < 0 || (uint32_t)rec->layer >= t->depth)) {
+		snprintf(err, errlen, "%s: layer %d outside texture %u's %u layers", where, rec->layer,
+			 rec->texture, t->depth);
+		return -1;
+	}
+	if (t->type == TRACE_TEX_CUBE && rec->kind != 3 && rec->s == 0 && rec->t == 0 && rec->r == 0) {
+		snprintf(err, errlen, "%s: direction (0, 0, 0) on cube map %u selects no face", where,
+			 rec->texture);
+		return -1;
+	}
+	if (rec->kind == 4 && rec->comp > 3) {
+		snprintf(err, errlen, "%s: gather component %u (expected 0..3)", where, rec->comp);
+		return -1;
+	}
+	return 0;
+}
+
 /* Checks a record against the header; `where` names it. */
 static int check_record(const struct trace_header *h, const struct trace_record *rec,
 			const char *where, char *err, size_t errlen)
@@ -502,18 +765,30 @@ static int check_record(const struct trace_header *h, const struct trace_record 
 			 rec->y, h->width, h->height);
 		return -1;
 	}
-	const float v[6] = { rec->s, rec->t, rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy };
-	static const char *const names[6] = { "s", "t", "dsdx", "dtdx", "dsdy", "dtdy" };
-	for (int i = 0; i < 6; i++) {
-		if (!isfinite(v[i])) {
-			snprintf(err, errlen, "%s: %s is not finite (got %g)", where, names[i], (double)v[i]);
-			return -1;
-		}
-	}
 	if (rec->texture >= h->n_textures) {
 		snprintf(err, errlen, "%s: texture %u not in the header (%u textures)", where,
 			 rec->texture, h->n_textures);
 		return -1;
+	}
+	if (h->version >= 2) {
+		if (check_record_v2(h, rec, where, err, errlen) < 0)
+			return -1;
+	} else {
+		const float v[6] = { rec->s, rec->t, rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy };
+		static const char *const names[6] = { "s", "t", "dsdx", "dtdx", "dsdy", "dtdy" };
+		for (int i = 0; i < 6; i++) {
+			if (!isfinite(v[i])) {
+				snprintf(err, errlen, "%s: %s is not finite (got %g)", where, names[i], (double)v[i]);
+				return -1;
+			}
+		}
+		if (rec->sampler || rec->kind || rec->r != 0 || rec->drdx != 0 || rec->drdy != 0 ||
+		    rec->lod != 0 || rec->layer || rec->ix || rec->iy || rec->level || rec->comp) {
+			snprintf(err, errlen, "%s: a %s request%s needs trace format version 2", where,
+				 rec->kind < TRACE_KIND_COUNT ? trace_kind_names[rec->kind] : "?",
+				 rec->sampler ? " naming a sampler" : "");
+			return -1;
+		}
 	}
 	if (rec->frame >= h->frames) {
 		snprintf(err, errlen, "%s: frame %u not below the header's %u frames", where,
@@ -538,10 +813,143 @@ static int parse_float(char **s, float *out)
 	return 0;
 }
 
+static int parse_i32(char **s, int32_t *out)
+{
+	char *p = skip_ws(*s);
+	if (!*p)
+		return -1;
+	errno = 0;
+	char *end;
+	long long v = strtoll(p, &end, 10);
+	if (end == p || errno || v < INT32_MIN || v > INT32_MAX || (*end && *end != ' ' && *end != '\t'))
+		return -1;
+	*out = (int32_t)v;
+	*s = end;
+	return 0;
+}
+
+/* The fields of a version 2 record after its kind, from a text line. */
+static int text_payload(const struct trace_header *h, struct trace_record *rec, char *p,
+			const char *where, char *err, size_t errlen)
+{
+	enum field f[F_COUNT];
+	unsigned n = fields_of(rec->kind, texture_type(h, rec->texture), f);
+	for (unsigned i = 0; i < n; i++) {
+		bool ok = f[i] < F_FIRST_INT ? parse_float(&p, field_f(rec, f[i])) == 0
+					     : parse_i32(&p, field_i(rec, f[i])) == 0;
+		if (!ok) {
+			char list[200] = "";
+			for (unsigned j = 0; j < n; j++) {
+				strncat(list, " ", sizeof(list) - strlen(list) - 1);
+				strncat(list, field_names[f[j]], sizeof(list) - strlen(list) - 1);
+			}
+			snprintf(err, errlen, "%s: bad %s (a %s record on a %s texture is \"x y frame texture sampler %s%s\")",
+				 where, field_names[f[i]], trace_kind_names[rec->kind],
+				 trace_tex_type_names[texture_type(h, rec->texture)], trace_kind_names[rec->kind], list);
+			return -1;
+		}
+	}
+	if (*skip_ws(p)) {
+		snprintf(err, errlen, "%s: bad record: more fields than a %s record on a %s texture has (%u after the kind)",
+			 where, trace_kind_names[rec->kind], trace_tex_type_names[texture_type(h, rec->texture)], n);
+		return -1;
+	}
+	return 0;
+}
+
+static int text_record_v2(struct trace_reader *r, struct trace_record *rec, char *p,
+			  const char *where, char *err, size_t errlen)
+{
+	uint32_t tex = 0, smp = 0;
+	bool ok = take_u32(&p, UINT32_MAX, &rec->x) == 0 && take_u32(&p, UINT32_MAX, &rec->y) == 0 &&
+		  take_u32(&p, UINT32_MAX, &rec->frame) == 0 && take_u32(&p, UINT32_MAX, &tex) == 0 &&
+		  take_u32(&p, UINT32_MAX, &smp) == 0;
+	p = skip_ws(p);
+	size_t kl = strcspn(p, " \t");
+	int kind = ok ? name_index(trace_kind_names, TRACE_KIND_COUNT, p, kl) : -1;
+	if (!ok || kind < 0) {
+		snprintf(err, errlen, "%s: bad record (expected \"x y frame texture sampler KIND ...\", KIND one of implicit, grad, lod, fetch, gather)",
+			 where);
+		return -1;
+	}
+	rec->texture = tex;
+	rec->sampler = smp;
+	rec->kind = (uint32_t)kind;
+	if (tex >= r->h.n_textures) {
+		snprintf(err, errlen, "%s: texture %u not in the header (%u textures)", where, tex,
+			 r->h.n_textures);
+		return -1;
+	}
+	return text_payload(&r->h, rec, p + kl, where, err, errlen);
+}
+
+/* A version 2 binary record: the fixed part, then the fields of its kind. */
+static int binary_record_v2(struct trace_reader *r, struct trace_record *rec, uint64_t at,
+			    char *err, size_t errlen)
+{
+	uint8_t b[TRACE_BIN_PREFIX + 4 * F_COUNT];
+	if (get_bytes(r, b, TRACE_BIN_PREFIX) != TRACE_BIN_PREFIX) {
+		snprintf(err, errlen, "%s: byte %llu: truncated record %llu of %llu", r->name,
+			 (unsigned long long)at, (unsigned long long)r->count,
+			 (unsigned long long)r->h.n_records);
+		return -1;
+	}
+	rec->x = le32(b);
+	rec->y = le32(b + 4);
+	rec->frame = le32(b + 8);
+	rec->kind = b[12];
+	rec->sampler = b[13];
+	rec->texture = (uint32_t)b[14] | (uint32_t)b[15] << 8;
+	if (rec->kind >= TRACE_KIND_COUNT || rec->texture >= r->h.n_textures) {
+		snprintf(err, errlen, rec->kind >= TRACE_KIND_COUNT ?
+			 "%s: byte %llu (record %llu): unknown request kind %u" :
+			 "%s: byte %llu (record %llu): texture %u not in the header", r->name,
+			 (unsigned long long)at + (rec->kind >= TRACE_KIND_COUNT ? 12 : 14),
+			 (unsigned long long)r->count,
+			 rec->kind >= TRACE_KIND_COUNT ? rec->kind : rec->texture);
+		return -1;
+	}
+	enum field f[F_COUNT];
+	unsigned n = fields_of(rec->kind, texture_type(&r->h, rec->texture), f);
+	if (get_bytes(r, b + TRACE_BIN_PREFIX, 4 * n) != 4 * n) {
+		snprintf(err, errlen, "%s: byte %llu: truncated record %llu of %llu", r->name,
+			 (unsigned long long)at, (unsigned long long)r->count,
+			 (unsigned long long)r->h.n_records);
+		return -1;
+	}
+	for (unsigned i = 0; i < n; i++) {
+		const uint8_t *q = b + TRACE_BIN_PREFIX + 4 * i;
+		if (f[i] < F_FIRST_INT)
+			*field_f(rec, f[i]) = lef(q);
+		else
+			*field_i(rec, f[i]) = (int32_t)le32(q);
+	}
+	return 0;
+}
+
 int trace_reader_next(struct trace_reader *r, struct trace_record *rec, char *err, size_t errlen)
 {
 	char where[600];
 	memset(rec, 0, sizeof(*rec));
+	if (r->binary && r->h.version >= 2) {
+		if (r->count == r->h.n_records) {
+			if (r->size && r->off != r->size) {
+				snprintf(err, errlen, "%s: byte %llu: trailing bytes after the %llu records the header announces",
+					 r->name, (unsigned long long)r->off, (unsigned long long)r->h.n_records);
+				return -1;
+			}
+			return 0;
+		}
+		uint64_t at = r->off;
+		if (binary_record_v2(r, rec, at, err, errlen) < 0)
+			return -1;
+		snprintf(where, sizeof(where), "%s: byte %llu (record %llu)", r->name,
+			 (unsigned long long)at, (unsigned long long)r->count);
+		if (check_record(&r->h, rec, where, err, errlen) < 0)
+			return -1;
+		r->count++;
+		return 1;
+	}
 	if (r->binary) {
 		if (r->count == r->h.n_records)
 			return 0;
@@ -578,6 +986,13 @@ int trace_reader_next(struct trace_reader *r, struct trace_record *rec, char *er
 		if (!*p || *p == '#')
 			continue;
 		snprintf(where, sizeof(where), "%s:%llu", r->name, (unsigned long long)r->line);
+		if (r->h.version >= 2) {
+			if (text_record_v2(r, rec, p, where, err, errlen) < 0 ||
+			    check_record(&r->h, rec, where, err, errlen) < 0)
+				return -1;
+			r->count++;
+			return 1;
+		}
 		float f[6];
 		uint32_t tex = 0, frame = 0;
 		bool ok = take_u32(&p, UINT32_MAX, &rec->x) == 0 && take_u32(&p, UINT32_MAX, &rec->y) == 0;
@@ -633,9 +1048,18 @@ static void header_text(FILE *f, const struct trace_header *h, bool with_screen)
 		fprintf(f, "screen %u %u\n", h->width, h->height);
 		fprintf(f, "frames %u\n", h->frames);
 	}
-	for (uint32_t i = 0; i < h->n_textures; i++)
-		fprintf(f, "texture %u %s %u %u %s\n", i, h->tex[i].format, h->tex[i].width,
-			h->tex[i].height, h->tex[i].source);
+	if (h->version >= 2)
+		fprintf(f, "samplers %u\n", h->n_samplers);
+	for (uint32_t i = 0; i < h->n_textures; i++) {
+		const struct trace_texture *t = &h->tex[i];
+		if (h->version >= 2)
+			fprintf(f, "texture %u format=%s size=%ux%ux%u type=%s levels=%u layout=%s source=%s\n",
+				i, t->format, t->width, t->height, t->depth ? t->depth : 1,
+				trace_tex_type_names[t->type], t->levels, t->layout[0] ? t->layout : "default",
+				t->source);
+		else
+			fprintf(f, "texture %u %s %u %u %s\n", i, t->format, t->width, t->height, t->source);
+	}
 	for (uint32_t i = 0; i < h->n_sets; i++)
 		fprintf(f, "set %s\n", h->sets[i]);
 }
@@ -650,10 +1074,24 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 			 h->width, h->height, h->frames, h->n_textures);
 		return NULL;
 	}
+	if (h->version != 1 && h->version != 2) {
+		snprintf(err, errlen, "trace version %u (expected 1 or 2)", h->version);
+		return NULL;
+	}
+	if (h->n_samplers < 1 || h->n_samplers > TRACE_MAX_SAMPLERS) {
+		snprintf(err, errlen, "trace samplers %u (expected 1..%d)", h->n_samplers, TRACE_MAX_SAMPLERS);
+		return NULL;
+	}
 	for (uint32_t i = 0; i < h->n_textures; i++) {
-		if (strpbrk(h->tex[i].source, "\n\r") || !h->tex[i].source[0] ||
-		    strpbrk(h->tex[i].format, " \t\n")) {
-			snprintf(err, errlen, "trace texture %u: bad source or format", i);
+		const struct trace_texture *t = &h->tex[i];
+		if (strpbrk(t->source, "\n\r") || !t->source[0] || strpbrk(t->format, " \t\n") ||
+		    strpbrk(t->layout, " \t\n") || t->type < 0 || t->type >= TRACE_TEX_TYPE_COUNT) {
+			snprintf(err, errlen, "trace texture %u: bad source, format, layout or type", i);
+			return NULL;
+		}
+		if (h->version == 1 && (t->type != TRACE_TEX_2D || (t->depth > 1))) {
+			snprintf(err, errlen, "trace texture %u: a %s texture needs trace format version 2", i,
+				 trace_tex_type_names[t->type]);
 			return NULL;
 		}
 	}
@@ -666,7 +1104,7 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 	w->binary = binary;
 	w->h = *h;
 	if (!binary) {
-		fprintf(f, "%s %d\n", TRACE_TEXT_MAGIC, TRACE_FILE_VERSION);
+		fprintf(f, "%s %u\n", TRACE_TEXT_MAGIC, h->version);
 		header_text(f, h, true);
 		fprintf(f, "records\n");
 		return w;
@@ -684,14 +1122,14 @@ struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_
 	fclose(m);
 	uint8_t b[BIN_FIXED] = { 0 };
 	memcpy(b, TRACE_BIN_MAGIC, 8);
-	put32(b + 8, TRACE_FILE_VERSION);
+	put32(b + 8, h->version);
 	put32(b + 12, (uint32_t)(BIN_FIXED + tlen));
 	put32(b + 16, h->width);
 	put32(b + 20, h->height);
 	put32(b + 24, h->frames);
 	put32(b + 28, h->n_textures);
 	put64(b + 32, 0);   /* patched at close */
-	put32(b + 40, TRACE_BIN_RECORD);
+	put32(b + 40, h->version == 1 ? TRACE_BIN_RECORD : 0);   /* v2: records vary */
 	fwrite(b, 1, sizeof(b), f);
 	fwrite(text, 1, tlen, f);
 	free(text);   /* open_memstream's buffer is libc's */
@@ -704,7 +1142,44 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 	snprintf(where, sizeof(where), "record %llu", (unsigned long long)w->count);
 	if (check_record(&w->h, rec, where, err, errlen) < 0)
 		return -1;
-	if (w->binary) {
+	if (w->h.version >= 2) {
+		enum field f[F_COUNT];
+		struct trace_record r = *rec;
+		unsigned n = fields_of(rec->kind, texture_type(&w->h, rec->texture), f);
+		errno = 0;
+		if (w->binary) {
+			uint8_t b[TRACE_BIN_PREFIX + 4 * F_COUNT];
+			put32(b, rec->x);
+			put32(b + 4, rec->y);
+			put32(b + 8, rec->frame);
+			b[12] = (uint8_t)rec->kind;
+			b[13] = (uint8_t)rec->sampler;
+			b[14] = (uint8_t)rec->texture;
+			b[15] = (uint8_t)(rec->texture >> 8);
+			for (unsigned i = 0; i < n; i++) {
+				uint8_t *q = b + TRACE_BIN_PREFIX + 4 * i;
+				if (f[i] < F_FIRST_INT)
+					putf(q, *field_f(&r, f[i]));
+				else
+					put32(q, (uint32_t)*field_i(&r, f[i]));
+			}
+			size_t len = TRACE_BIN_PREFIX + 4 * n;
+			if (fwrite(b, 1, len, w->f) != len)
+				return write_failed(w, errno, err, errlen);
+		} else {
+			char line[600];
+			int used = snprintf(line, sizeof(line), "%u %u %u %u %u %s", rec->x, rec->y, rec->frame,
+					    rec->texture, rec->sampler, trace_kind_names[rec->kind]);
+			for (unsigned i = 0; i < n && used > 0 && (size_t)used < sizeof(line); i++)
+				used += f[i] < F_FIRST_INT
+					? snprintf(line + used, sizeof(line) - (size_t)used, " %.9g",
+						   (double)*field_f(&r, f[i]))
+					: snprintf(line + used, sizeof(line) - (size_t)used, " %d",
+						   *field_i(&r, f[i]));
+			if (fprintf(w->f, "%s\n", line) < 0)
+				return write_failed(w, errno, err, errlen);
+		}
+	} else if (w->binary) {
 		uint8_t b[TRACE_BIN_RECORD];
 		put32(b, rec->x);
 		put32(b + 4, rec->y);

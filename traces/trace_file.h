@@ -19,17 +19,30 @@
 
 #include "trace_record.h"
 
-#define TRACE_FILE_VERSION 1
+#define TRACE_FILE_VERSION 2        /* what writers write unless the header says 1 */
 #define TRACE_MAX_TEXTURES 16
-#define TRACE_MAX_SETS 64
+#define TRACE_MAX_SAMPLERS 8
+#define TRACE_MAX_SETS 160
 #define TRACE_TEXT_MAX 1024         /* longest header value */
 #define TRACE_BIN_MAGIC "TMUSIMT"   /* 8 bytes with the NUL */
 #define TRACE_TEXT_MAGIC "TMUSIM-TRACE"
-#define TRACE_BIN_RECORD 40         /* bytes per binary record */
+#define TRACE_BIN_RECORD 40         /* bytes per version 1 binary record */
+#define TRACE_BIN_PREFIX 16         /* bytes of a version 2 record's fixed part */
+
+/* Texture types, as texture.type names them (docs/trace-format.md). */
+enum trace_tex_type { TRACE_TEX_2D, TRACE_TEX_ARRAY, TRACE_TEX_CUBE, TRACE_TEX_3D, TRACE_TEX_TYPE_COUNT };
+extern const char *const trace_tex_type_names[TRACE_TEX_TYPE_COUNT];
+/* Request kinds, as tmu_request_kind names them. */
+#define TRACE_KIND_COUNT 5
+extern const char *const trace_kind_names[TRACE_KIND_COUNT];
 
 struct trace_texture {
 	char format[32];            /* texture.format value: auto, rgba8_srgb, ... */
 	uint32_t width, height;     /* texels (informative for files; the size of procedural specs) */
+	uint32_t depth;             /* v2: layers (array), 6 (cube), depth (3d), 1 (2d) */
+	int type;                   /* v2: enum trace_tex_type (v1: 2d) */
+	uint32_t levels;            /* v2: texture.levels (0 = full chain) */
+	char layout[32];            /* v2: texture.layout ("default" or a layout kind) */
 	char source[TRACE_TEXT_MAX];/* procedural spec or image path */
 };
 
@@ -39,6 +52,7 @@ struct trace_header {
 	uint32_t frames;            /* 1..TRACE_MAX_FRAMES; records have frame < frames */
 	uint32_t n_textures;        /* 1..TRACE_MAX_TEXTURES */
 	struct trace_texture tex[TRACE_MAX_TEXTURES];
+	uint32_t n_samplers;        /* v2: sampler bindings records may name, 1..TRACE_MAX_SAMPLERS (v1: 1) */
 	uint32_t n_sets;            /* configuration assignments "section.key=value" */
 	char sets[TRACE_MAX_SETS][TRACE_TEXT_MAX];
 	uint64_t n_records;         /* binary: the count in the header; text: 0 (unknown) */
@@ -71,7 +85,10 @@ struct trace_writer;
 /* Starts writing a trace to f (owned by the caller, seekable for binary). */
 struct trace_writer *trace_writer_open(FILE *f, bool binary, const struct trace_header *h,
 				       char *err, size_t errlen);
-/* Writes one record (checked against the header: -1 with a reason). */
+/* Writes one record (checked against the header: -1 with a reason). A
+ * version 2 record stores the fields its kind and texture type use (the
+ * others read back as 0); a version 1 writer refuses a record that needs
+ * version 2. */
 int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, char *err, size_t errlen);
 /* Finishes (binary: patches the record count). Returns 0 or -1. Frees w. */
 int trace_writer_close(struct trace_writer *w, char *err, size_t errlen);

@@ -6,7 +6,7 @@
 #include <string.h>
 
 const char *const trace_scene_names[TRACE_SCENE_KIND_COUNT] = {
-	"plane", "plane45", "tunnel", "quad",
+	"plane", "plane45", "tunnel", "quad", "sky",
 };
 const uint8_t trace_scene_sky_rgb[3] = { 64, 96, 160 };
 
@@ -144,6 +144,32 @@ static bool eval_quad(const struct trace_scene_config *cfg, uint32_t tw, uint32_
 	return true;
 }
 
+/* The sky: the view ray itself, rotated by yaw about +y, as a cube-map
+ * direction (s, t, r) = d with its screen derivatives (d is linear in the
+ * pixel: dd/dx = R (1, 0, 0), dd/dy = R (0, -1, 0)). Every pixel. */
+static bool eval_sky(double xi, double yi, uint32_t w, uint32_t h, double yaw,
+		     struct trace_record *rec)
+{
+	double f = (h / 2.0) / tan(30.0 * DEG);
+	double pitch = 15.0 * DEG, cy = cos(yaw), sy = sin(yaw);
+	struct vec3 v[3] = { { xi - w / 2.0, h / 2.0 - yi, -f }, { 1, 0, 0 }, { 0, -1, 0 } };
+	struct vec3 d[3];
+	for (int i = 0; i < 3; i++) {
+		struct vec3 a = rotate(v[i], pitch, 0.0);
+		d[i] = (struct vec3){ cy * a.x + sy * a.z, a.y, -sy * a.x + cy * a.z };
+	}
+	rec->s = (float)d[0].x;
+	rec->t = (float)d[0].y;
+	rec->r = (float)d[0].z;
+	rec->dsdx = (float)d[1].x;
+	rec->dtdx = (float)d[1].y;
+	rec->drdx = (float)d[1].z;
+	rec->dsdy = (float)d[2].x;
+	rec->dtdy = (float)d[2].y;
+	rec->drdy = (float)d[2].z;
+	return true;
+}
+
 bool trace_scene_eval_frame(const struct trace_scene_config *cfg, uint32_t tex_w, uint32_t tex_h,
 			    uint32_t x, uint32_t y, uint32_t frame, struct trace_record *rec)
 {
@@ -154,6 +180,7 @@ bool trace_scene_eval_frame(const struct trace_scene_config *cfg, uint32_t tex_w
 	case TRACE_SCENE_PLANE: hit = eval_plane(cfg, xi, yi, 0.0, shift / 2.0, rec); break;
 	case TRACE_SCENE_PLANE45: hit = eval_plane(cfg, xi, yi, 45.0 * DEG, shift / 2.0, rec); break;
 	case TRACE_SCENE_TUNNEL: hit = eval_tunnel(cfg, xi, yi, shift / 2.0, rec); break;
+	case TRACE_SCENE_SKY: hit = eval_sky(xi, yi, cfg->width, cfg->height, shift * DEG, rec); break;
 	default: hit = eval_quad(cfg, tex_w, tex_h, xi, yi, shift, rec); break;
 	}
 	rec->x = x;

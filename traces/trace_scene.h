@@ -16,6 +16,10 @@
  *            cosine and sine of rotate_deg and zoom texels per pixel:
  *            u = Wt/2 + zoom (c px + s py), v = Ht/2 + zoom (-s px + c py),
  *            (s, t) = (u / Wt, v / Ht)
+ *   sky      every pixel looks up a cube map (texture.type = cube) by its
+ *            view ray d = Ry(yaw) Rx(15 deg) dc, not normalised: (s, t, r)
+ *            = d, the derivatives dd/dx = R (1, 0, 0), dd/dy = R (0, -1, 0);
+ *            frame k turns the camera k x move degrees about +y
  * Uncovered pixels get no request and the sky colour.
  * Frames: frame k moves the camera k x move along the view: the eye of the
  * plane scenes and the tunnel goes k x move world units along -z (t grows by
@@ -37,6 +41,7 @@ enum trace_scene_kind {
 	TRACE_SCENE_PLANE45,
 	TRACE_SCENE_TUNNEL,
 	TRACE_SCENE_QUAD,
+	TRACE_SCENE_SKY,
 	TRACE_SCENE_KIND_COUNT
 };
 
@@ -49,7 +54,9 @@ struct trace_scene_config {
 	double zoom;                /* quad: texels per pixel, [1e-4, 1e4] */
 	double rotate_deg;          /* quad: rotation about the screen centre, degrees */
 	uint32_t frames;            /* frames of the stream, 1..1e5 */
-	double move;                /* camera motion per frame: world units (plane, tunnel), texels (quad) */
+	double move;                /* camera motion per frame: world units (plane, tunnel), texels (quad),
+				     * degrees of yaw (sky) */
+	bool material;              /* sample every bound texture per pixel (the driver's; scenes ignore it) */
 };
 
 extern const char *const trace_scene_names[TRACE_SCENE_KIND_COUNT];
