@@ -450,6 +450,7 @@ static void ideal_job(struct render_job *j)
 	j->smp = j->cfg->sampler;
 	j->smp.filter = TMU_FILTER_EWA_IDEAL;
 	j->opts.no_memory = true;
+	j->opts.reference = true;
 }
 
 /* Row sources of the heat maps: values computed a row at a time from the

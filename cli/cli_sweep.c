@@ -332,7 +332,7 @@ int cli_merge_main(int argc, char **argv, FILE *out, FILE *err)
 /* The keys the ideal reference depends on (its key: the values joined). */
 static void ref_key(const struct sim_config *cfg, char *buf, size_t n)
 {
-	static const char *const prefixes[] = { "scene.", "texture.", "sampler.wrap", "sampler.lod_bias",
+	static const char *const prefixes[] = { "scene.", "texture", "sampler.wrap", "sampler.lod_bias",
 						"sampler.mip" };
 	size_t used = 0;
 	buf[0] = '\0';
@@ -341,6 +341,11 @@ static void ref_key(const struct sim_config *cfg, char *buf, size_t n)
 		bool want = false;
 		for (size_t p = 0; p < 5; p++)
 			want |= strncmp(k, prefixes[p], strlen(prefixes[p])) == 0;
+		if (!sim_config_key_in_use(cfg, i))
+			continue;
+		/* samplerN: all its state but its filter (the reference's is ideal) */
+		if (sim_config_key_binding(i) && k[0] == 's' && !strstr(k, ".filter"))
+			want = true;
 		if (!want)
 			continue;
 		char v[SIM_PATH_MAX + 8];
@@ -481,7 +486,7 @@ static void *ref_worker(void *arg)
 	struct sim_config cfg = w->s->cfg[p];
 	struct tmu_sampler_config smp = cfg.sampler;
 	smp.filter = TMU_FILTER_EWA_IDEAL;
-	struct sim_opts o = { .no_memory = true, .stop = cli_interrupted_cb };
+	struct sim_opts o = { .no_memory = true, .reference = true, .stop = cli_interrupted_cb };
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;
 	if (!tex) {

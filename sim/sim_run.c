@@ -537,6 +537,7 @@ struct sim {
 	struct sim_requests rq;
 	struct trace_reader *trace;     /* replay: the requests come from a file */
 	const char *trace_path;
+	bool reference;                 /* opts->reference */
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
 	uint64_t n_rec;                 /* requests filtered (their numbers in messages) */
@@ -598,6 +599,8 @@ static struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
 		struct tmu_sampler_config sc;
 		char why[400];
 		sim_config_sampler(s->cfg, k, s->run_smp, &sc);
+		if (s->reference)
+			sc.filter = s->run_smp->filter;
 		b->unit[k] = tmu_unit_create(&sc, b->tex, why, sizeof(why));
 		if (!b->unit[k]) {
 			char sec[24];
@@ -949,7 +952,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	memset(bind, 0, sizeof(bind));
 	struct sim s = { .cfg = cfg, .run_smp = smp, .bind = bind, .res = res, .err = err,
 			 .errlen = errlen, .stop = opts ? opts->stop : NULL,
-			 .stop_ctx = opts ? opts->stop_ctx : NULL };
+			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference };
 	err[0] = '\0';
 	int rc = -1;
 	/* the bound textures: binding 0 is the caller's, the others the
@@ -1059,6 +1062,8 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	res->texture = res->textures[0].info;
 	res->trace_path = opts ? opts->trace_path : NULL;
 	rc = sim_mem_close(&s.mem, res, err, errlen);
+	if (rc == 0)
+		rc = sim_result_check(res, err, errlen);
 out:
 	trace_reader_close(s.trace);
 	if (s.mem.hier) {
@@ -1079,6 +1084,32 @@ out:
 	if (rc < 0)
 		sim_result_free(res);
 	return rc;
+}
+
+int sim_result_check(const struct sim_result *res, char *err, size_t errlen)
+{
+	struct tmu_stats sum;
+	memset(&sum, 0, sizeof(sum));
+	uint64_t acc = 0, miss = 0;
+	for (unsigned b = 0; b < res->n_textures; b++) {
+		stats_add(&sum, &res->textures[b].tmu);
+		acc += res->textures[b].l1_accesses;
+		miss += res->textures[b].l1_misses;
+	}
+	const struct tmu_stats *t = &res->tmu;
+	const char *bad = sum.requests != t->requests ? "requests" : sum.ops != t->ops ? "ops"
+		: sum.bilinear_ops != t->bilinear_ops ? "bilinear_ops" : sum.point_ops != t->point_ops ? "point_ops"
+		: sum.taps != t->taps ? "taps" : sum.probes != t->probes ? "probes"
+		: sum.hist_cost.sum != t->hist_cost.sum ? "cost" : NULL;
+	if (!bad && res->mem.enabled && !res->timing.enabled &&
+	    (acc != res->mem.l1.accesses || miss != res->mem.l1.misses))
+		bad = acc != res->mem.l1.accesses ? "l1 accesses" : "l1 misses";
+	if (bad) {
+		snprintf(err, errlen, "internal error: the textures' %s do not sum to the run's "
+			 "(a conservation law, docs/stats.md)", bad);
+		return -1;
+	}
+	return 0;
 }
 
 void sim_result_free(struct sim_result *res)

@@ -77,6 +77,9 @@ struct sim_timing_result {
 struct sim_opts {
 	bool no_memory;                  /* skip the memory model whatever the keys say */
 	bool perfect_memory;             /* timed mode: every line at the hit latency */
+	bool reference;                  /* the ideal reference: the sampler argument's filter
+					  * replaces every sampler binding's (their wrap, LOD
+					  * and border state stay theirs) */
 	const char *trace_path;          /* replay: requests from this trace, not the scene */
 	mem_hier_line_fn line_hook;
 	void *line_ctx;
@@ -167,6 +170,11 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
  * meaningless. */
 int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
 		void *stop_ctx, char *err, size_t errlen);
+/* The per-texture conservation laws (docs/stats.md): the textures' requests,
+ * ops, taps, probes, cost and (functional mode) L1 accesses and misses sum
+ * to the run's. sim_run checks them after every run. 0, or -1 naming the
+ * counter. */
+int sim_result_check(const struct sim_result *res, char *err, size_t errlen);
 void sim_result_free(struct sim_result *res);
 
 #endif

@@ -843,15 +843,15 @@ static int text_payload(const struct trace_header *h, struct trace_record *rec, 
 				strncat(list, " ", sizeof(list) - strlen(list) - 1);
 				strncat(list, field_names[f[j]], sizeof(list) - strlen(list) - 1);
 			}
-			snprintf(err, errlen, "%s: bad %s (a %s record on a %s texture is \"x y frame texture sampler %s%s\")",
-				 where, field_names[f[i]], trace_kind_names[rec->kind],
+			snprintf(err, errlen, "%s: bad %s (a%s %s record on a %s texture is \"x y frame texture sampler %s%s\")",
+				 where, field_names[f[i]], rec->kind == 0 ? "n" : "", trace_kind_names[rec->kind],
 				 trace_tex_type_names[texture_type(h, rec->texture)], trace_kind_names[rec->kind], list);
 			return -1;
 		}
 	}
 	if (*skip_ws(p)) {
-		snprintf(err, errlen, "%s: bad record: more fields than a %s record on a %s texture has (%u after the kind)",
-			 where, trace_kind_names[rec->kind], trace_tex_type_names[texture_type(h, rec->texture)], n);
+		snprintf(err, errlen, "%s: bad record: more fields than a%s %s record on a %s texture has (%u after the kind)",
+			 where, rec->kind == 0 ? "n" : "", trace_kind_names[rec->kind], trace_tex_type_names[texture_type(h, rec->texture)], n);
 		return -1;
 	}
 	return 0;
