@@ -42,7 +42,7 @@ struct item {
 	const struct tmu_hist *h;
 };
 
-#define MAX_ITEMS 256
+#define MAX_ITEMS 512
 
 struct items {
 	struct item v[MAX_ITEMS];
@@ -183,6 +183,44 @@ static void mem_items(const struct sim_result *res, struct items *it)
 	}
 }
 
+/* One section per bound texture when a run binds several: what it is, where
+ * it lies, and its share of the work and traffic (their sums are the run's
+ * totals: sim_result_check). */
+static void binding_items(const struct sim_result *res, struct items *it)
+{
+	static const char *const secs[SIM_MAX_BINDINGS] = {
+		"binding0", "binding1", "binding2", "binding3", "binding4", "binding5", "binding6", "binding7",
+	};
+	if (res->n_textures < 2)
+		return;
+	for (unsigned b = 0; b < res->n_textures && b < SIM_MAX_BINDINGS; b++) {
+		const struct sim_texture_result *r = &res->textures[b];
+		const char *sec = secs[b];
+		istr(it, sec, "source", r->info.source);
+		istr(it, sec, "format", texture_format_label(&r->info));
+		istr(it, sec, "type", tmu_tex_type_names[r->info.type]);
+		iu(it, sec, "width", r->info.width);
+		iu(it, sec, "height", r->info.height);
+		iu(it, sec, "depth", r->info.depth);
+		iu(it, sec, "levels", r->info.levels);
+		iu(it, sec, "requests", r->tmu.requests);
+		iu(it, sec, "ops", r->tmu.ops);
+		iu(it, sec, "bilinear_ops", r->tmu.bilinear_ops);
+		iu(it, sec, "point_ops", r->tmu.point_ops);
+		iu(it, sec, "texel_reads", r->tmu.taps);
+		idbl(it, sec, "cost_per_request", ratio(r->tmu.hist_cost.sum, r->tmu.requests));
+		if (!res->mem.enabled)
+			continue;
+		iu(it, sec, "base", r->base);
+		iu(it, sec, "layout_bytes", r->layout_bytes);
+		if (res->timing.enabled)
+			continue;
+		iu(it, sec, "l1_accesses", r->l1_accesses);
+		iu(it, sec, "l1_misses", r->l1_misses);
+		idbl(it, sec, "l1_hit_rate", r->l1_accesses ? 1.0 - ratio(r->l1_misses, r->l1_accesses) : NAN);
+	}
+}
+
 /* --- JSON emitter ------------------------------------------------------- */
 
 /* Every [result.*] section of a report, in order: one description that
@@ -214,6 +252,13 @@ static void result_items(const struct sim_result *res, struct items *it)
 	iu(it, "tmu", "texel_reads", t->taps);
 	iu(it, "tmu", "distinct_texels", t->distinct_texels);
 	iu(it, "tmu", "ewa_cap_hits", t->ewa_cap_hits);
+	static const char *const kind_keys[TMU_STATS_KINDS] = {
+		"requests_implicit", "requests_grad", "requests_lod", "requests_fetch", "requests_gather",
+	};
+	for (unsigned k = 0; k < TMU_STATS_KINDS; k++)
+		iu(it, "tmu", kind_keys[k], t->requests_by_kind[k]);
+	iu(it, "tmu", "gather_ops", t->gather_ops);
+	iu(it, "tmu", "fetch_out_of_range", t->fetch_out_of_range);
 	istr(it, "tmu", "filter", res->filter_label);
 	if (res->quality.valid) {
 		const struct sim_quality_result *q = &res->quality;
@@ -233,6 +278,7 @@ static void result_items(const struct sim_result *res, struct items *it)
 	idbl(it, "workload", "samples_per_pixel", ratio(t->samples, t->requests));
 	idbl(it, "workload", "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
 	mem_items(res, it);
+	binding_items(res, it);
 }
 
 struct jw {
