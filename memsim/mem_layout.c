@@ -40,6 +40,7 @@ struct mem_layout_config mem_layout_config_default(void)
 		.gob_blocks = 16,
 		.level_align = 4096,
 		.base = 0,
+		.block_d = 1,
 	};
 	return c;
 }
@@ -54,6 +55,7 @@ int mem_layout_config_check(const struct mem_layout_config *c, char *err, size_t
 		{ "layout.super_h", c->super_h, 256 },
 		{ "layout.gob_blocks", c->gob_blocks, 32 },
 		{ "layout.level_align", c->level_align, 1u << 30 },
+		{ "layout.block_d", c->block_d, 256 },
 	};
 	if ((unsigned)c->kind >= MEM_LAYOUT_KIND_COUNT) {
 		snprintf(err, errlen, "layout.kind: unknown layout");
@@ -92,7 +94,9 @@ static inline uint64_t spread_bits(uint32_t v)
  * the element's bytes eb) and gives the byte offset of element (x, y) from the
  * level's base. `separable` says the offset is a term in x plus a term in y
  * (mem_layout_sep tabulates them); `elem_pow2_max`, when set, is the largest
- * element the kind holds, a power of two.
+ * element the kind holds, a power of two. A kind with its own 3D placement
+ * has place3/offset3 (w x h x d elements; element (x, y, z)); without them a
+ * 3D level is the 2D placement per slice, slices stacked at the slice's span.
  */
 struct layout_row {
 	uint64_t (*place)(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
@@ -101,6 +105,11 @@ struct layout_row {
 			   uint32_t x, uint32_t y);
 	bool separable;
 	uint32_t elem_pow2_max;
+	uint64_t (*place3)(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			   uint64_t h, uint64_t d, uint64_t eb);
+	uint64_t (*offset3)(const struct mem_layout *l, const struct mem_layout_level *v,
+			    uint32_t x, uint32_t y, uint32_t z);
+	uint64_t (*tile)(const struct mem_layout *l); /* bytes of the kind's tile, or 0 */
 };
 
 static uint64_t place_linear(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
@@ -135,6 +144,34 @@ static uint64_t offset_blocked(const struct mem_layout *l, const struct mem_layo
 	uint64_t blk = (uint64_t)(y >> bh) * v->row_units + (x >> bw);
 	uint64_t in = ((uint64_t)(y & ((1u << bh) - 1)) << bw) + (x & ((1u << bw) - 1));
 	return ((blk << (bw + bh)) + in) * l->elem_bytes;
+}
+
+/* 3D blocks: block_w x block_h x block_d elements, x then y then z inside,
+ * blocks in x, then y, then z order (row_units blocks per row, rows block
+ * rows per slab of block_d slices) */
+static uint64_t place_blocked3(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			       uint64_t h, uint64_t d, uint64_t eb)
+{
+	const struct mem_layout_config *c = &l->cfg;
+	v->row_units = (uint32_t)mem_ceil_div(w, c->block_w);
+	v->rows = (uint32_t)mem_ceil_div(h, c->block_h);
+	uint64_t slabs = mem_ceil_div(d, c->block_d);
+	return (uint64_t)v->row_units * v->rows * slabs * c->block_w * c->block_h * c->block_d * eb;
+}
+
+static uint64_t offset_blocked3(const struct mem_layout *l, const struct mem_layout_level *v,
+				uint32_t x, uint32_t y, uint32_t z)
+{
+	uint32_t bw = l->bw_shift, bh = l->bh_shift, bd = l->bd_shift;
+	uint64_t blk = ((uint64_t)(z >> bd) * v->rows + (y >> bh)) * v->row_units + (x >> bw);
+	uint64_t in = ((((uint64_t)(z & ((1u << bd) - 1)) << bh) + (y & ((1u << bh) - 1))) << bw) +
+		      (x & ((1u << bw) - 1));
+	return ((blk << (bw + bh + bd)) + in) * l->elem_bytes;
+}
+
+static uint64_t tile_blocked(const struct mem_layout *l)
+{
+	return (uint64_t)l->elem_bytes << (l->bw_shift + l->bh_shift + (l->volume ? l->bd_shift : 0));
 }
 
 static uint64_t place_6d(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
@@ -177,6 +214,61 @@ static uint64_t offset_morton(const struct mem_layout *l, const struct mem_layou
 	uint64_t idx = spread_bits(x & mask) | (spread_bits(y & mask) << 1);
 	uint64_t hi = v->x_major ? x >> m : y >> m;
 	return ((hi << (2 * m)) | idx) * l->elem_bytes;
+}
+
+/* 3D Z-order: each axis padded to a power of two (log2 sizes kept in
+ * row_units, rows, shift); address bit after bit, x then y then z, each
+ * axis giving its next bit while it has bits left. With a square core
+ * this is 2D morton's order extended: the cube's bits interleaved, then the
+ * two longer axes', then the longest axis's on top. */
+static uint64_t place_morton3(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
+			      uint64_t h, uint64_t d, uint64_t eb)
+{
+	(void)l;
+	v->row_units = mem_log2(mem_next_pow2(w));
+	v->rows = mem_log2(mem_next_pow2(h));
+	v->shift = mem_log2(mem_next_pow2(d));
+	return (1ull << (v->row_units + v->rows + v->shift)) * eb;
+}
+
+static uint64_t offset_morton3(const struct mem_layout *l, const struct mem_layout_level *v,
+			       uint32_t x, uint32_t y, uint32_t z)
+{
+	uint32_t lx = v->row_units, ly = v->rows, lz = v->shift;
+	uint32_t top = lx > ly ? lx : ly;
+	top = top > lz ? top : lz;
+	uint64_t idx = 0;
+	unsigned b = 0;
+	for (uint32_t i = 0; i < top; i++) {
+		if (i < lx)
+			idx |= (uint64_t)((x >> i) & 1) << b++;
+		if (i < ly)
+			idx |= (uint64_t)((y >> i) & 1) << b++;
+		if (i < lz)
+			idx |= (uint64_t)((z >> i) & 1) << b++;
+	}
+	return idx * l->elem_bytes;
+}
+
+static uint64_t tile_6d(const struct mem_layout *l)
+{
+	return (uint64_t)l->elem_bytes << (l->bw_shift + l->bh_shift + l->sw_shift + l->sh_shift);
+}
+
+static uint64_t tile_ytile(const struct mem_layout *l)
+{
+	(void)l;
+	return 4096;
+}
+
+static uint64_t tile_blocklinear(const struct mem_layout *l)
+{
+	return 512ull * l->cfg.gob_blocks;
+}
+
+static uint64_t tile_linear(const struct mem_layout *l)
+{
+	return l->cfg.pitch_align;
 }
 
 static uint64_t place_ytile(const struct mem_layout *l, struct mem_layout_level *v, uint64_t w,
@@ -233,13 +325,17 @@ static uint64_t offset_xorblock(const struct mem_layout *l, const struct mem_lay
 }
 
 static const struct layout_row layout_rows[MEM_LAYOUT_KIND_COUNT] = {
-	[MEM_LAYOUT_LINEAR]      = { place_linear, offset_linear, true, 0 },
-	[MEM_LAYOUT_BLOCKED]     = { place_blocked, offset_blocked, true, 0 },
-	[MEM_LAYOUT_6D]          = { place_6d, offset_6d, true, 0 },
-	[MEM_LAYOUT_MORTON]      = { place_morton, offset_morton, true, 0 },
-	[MEM_LAYOUT_YTILE]       = { place_ytile, offset_ytile, true, 16 },
-	[MEM_LAYOUT_BLOCKLINEAR] = { place_blocklinear, offset_blocklinear, true, 16 },
-	[MEM_LAYOUT_XORBLOCK]    = { place_blocked, offset_xorblock, false, 0 },
+	[MEM_LAYOUT_LINEAR]      = { place_linear, offset_linear, true, 0, NULL, NULL, tile_linear },
+	[MEM_LAYOUT_BLOCKED]     = { place_blocked, offset_blocked, true, 0,
+				     place_blocked3, offset_blocked3, tile_blocked },
+	[MEM_LAYOUT_6D]          = { place_6d, offset_6d, true, 0, NULL, NULL, tile_6d },
+	[MEM_LAYOUT_MORTON]      = { place_morton, offset_morton, true, 0,
+				     place_morton3, offset_morton3, NULL },
+	[MEM_LAYOUT_YTILE]       = { place_ytile, offset_ytile, true, 16, NULL, NULL, tile_ytile },
+	[MEM_LAYOUT_BLOCKLINEAR] = { place_blocklinear, offset_blocklinear, true, 16,
+				     NULL, NULL, tile_blocklinear },
+	[MEM_LAYOUT_XORBLOCK]    = { place_blocked, offset_xorblock, false, 0, NULL, NULL,
+				     tile_blocked },
 };
 
 bool mem_layout_kind_separable(enum mem_layout_kind k)
@@ -251,6 +347,21 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 		    unsigned levels, const uint32_t *widths, const uint32_t *heights,
 		    uint32_t elem_bytes, uint32_t elem_w, uint32_t elem_h,
 		    char *err, size_t errlen)
+{
+	return mem_layout_init_typed(l, cfg, levels, widths, heights, NULL, false, elem_bytes,
+				     elem_w, elem_h, err, errlen);
+}
+
+static int no_fit(char *err, size_t errlen)
+{
+	snprintf(err, errlen, "layout: the texture does not fit a 64-bit address space from layout.base");
+	return -1;
+}
+
+int mem_layout_init_typed(struct mem_layout *l, const struct mem_layout_config *cfg,
+			  unsigned levels, const uint32_t *widths, const uint32_t *heights,
+			  const uint32_t *depths, bool volume, uint32_t elem_bytes,
+			  uint32_t elem_w, uint32_t elem_h, char *err, size_t errlen)
 {
 	memset(l, 0, sizeof(*l));
 	if (mem_layout_config_check(cfg, err, errlen) < 0)
@@ -272,6 +383,16 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 			 mem_layout_kind_name(cfg->kind), elem_bytes);
 		return -1;
 	}
+	uint32_t layers = depths && !volume ? depths[0] : 1;
+	for (unsigned k = 0; depths && k < levels; k++) {
+		if (depths[k] < 1 || depths[k] > 65536 || (!volume && depths[k] != layers)) {
+			snprintf(err, errlen, volume ?
+				 "layout: level %u has %u slices (expected 1..65536)" :
+				 "layout: level %u has %u layers (expected %u at every level, 1..65536)",
+				 k, depths[k], layers);
+			return -1;
+		}
+	}
 	l->cfg = *cfg;
 	l->levels = levels;
 	l->elem_bytes = elem_bytes;
@@ -281,6 +402,9 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 	l->bh_shift = mem_log2(cfg->block_h);
 	l->sw_shift = mem_log2(cfg->super_w);
 	l->sh_shift = mem_log2(cfg->super_h);
+	l->bd_shift = mem_log2(cfg->block_d);
+	l->volume = volume;
+	l->layers = layers;
 
 	uint64_t at = cfg->base;
 	for (unsigned k = 0; k < levels; k++) {
@@ -291,26 +415,94 @@ int mem_layout_init(struct mem_layout *l, const struct mem_layout_config *cfg,
 			return -1;
 		}
 		uint64_t w = mem_ceil_div(widths[k], elem_w), h = mem_ceil_div(heights[k], elem_h);
+		uint64_t d = volume && depths ? depths[k] : 1;
 		uint64_t eb = elem_bytes;
 		v->width = (uint32_t)w;
 		v->height = (uint32_t)h;
-		uint64_t span = row->place(l, v, w, h, eb);
-		at = mem_ceil_div(at, cfg->level_align) * cfg->level_align;
-		if (at > UINT64_MAX - span) {
-			snprintf(err, errlen, "layout: the texture does not fit a 64-bit address space from layout.base");
-			return -1;
+		v->depth = (uint32_t)d;
+		uint64_t span;
+		if (!volume) {
+			span = row->place(l, v, w, h, eb);
+		} else if (row->place3) {
+			span = row->place3(l, v, w, h, d, eb);
+		} else {
+			/* stacked slices: at most 2^38 B a slice times 2^16 slices */
+			v->slice_pitch = row->place(l, v, w, h, eb);
+			span = v->slice_pitch * d;
 		}
+		if (at > UINT64_MAX - (cfg->level_align - 1))
+			return no_fit(err, errlen);
+		at = mem_ceil_div(at, cfg->level_align) * cfg->level_align;
+		if (at > UINT64_MAX - span)
+			return no_fit(err, errlen);
 		v->base = at;
 		v->span = span;
 		at += span;
-		l->data_bytes += w * h * eb;
+		l->data_bytes += w * h * d * eb;
+	}
+	if (layers > 1) {
+		/* layer z's chain at z * stride: the chain's span rounded up to
+		 * level_align, so every layer's levels stay aligned */
+		uint64_t chain = at - cfg->base;
+		if (chain > UINT64_MAX - (cfg->level_align - 1))
+			return no_fit(err, errlen);
+		uint64_t stride = mem_ceil_div(chain, cfg->level_align) * cfg->level_align;
+		if (stride > (UINT64_MAX - at) / (layers - 1))
+			return no_fit(err, errlen);
+		l->layer_stride = stride;
+		at += stride * (layers - 1);
+		l->data_bytes *= layers;
 	}
 	l->end = at;
 	return 0;
 }
 
+int mem_layout_rebase(struct mem_layout *l, uint64_t base, char *err, size_t errlen)
+{
+	if (base % l->cfg.level_align) {
+		snprintf(err, errlen, "layout.base: not a multiple of layout.level_align (got %llu, expected a multiple of %u)",
+			 (unsigned long long)base, l->cfg.level_align);
+		return -1;
+	}
+	uint64_t old = l->cfg.base;
+	if (base > old && l->end > UINT64_MAX - (base - old))
+		return no_fit(err, errlen);
+	for (unsigned k = 0; k < l->levels; k++)
+		l->lvl[k].base = l->lvl[k].base - old + base;
+	l->end = l->end - old + base;
+	l->cfg.base = base;
+	return 0;
+}
+
+uint64_t mem_layout_align(const struct mem_layout *l)
+{
+	const struct layout_row *row = &layout_rows[l->cfg.kind];
+	uint64_t a = l->cfg.level_align;
+	uint64_t t = row->tile ? row->tile(l) : 0;
+	t &= ~t + 1;              /* its largest power-of-two divisor */
+	if (t > (1ull << 30))
+		t = 1ull << 30;
+	return t > a ? t : a;
+}
+
+uint64_t mem_layout_addr3(const struct mem_layout *l, unsigned level, uint32_t x, uint32_t y,
+			  uint32_t z)
+{
+	const struct mem_layout_level *v = &l->lvl[level];
+	const struct layout_row *row = &layout_rows[l->cfg.kind];
+	x >>= l->elem_wshift;
+	y >>= l->elem_hshift;
+	if (!l->volume)
+		return v->base + z * l->layer_stride + row->offset(l, v, x, y);
+	if (row->offset3)
+		return v->base + row->offset3(l, v, x, y, z);
+	return v->base + z * v->slice_pitch + row->offset(l, v, x, y);
+}
+
 uint64_t mem_layout_addr(const struct mem_layout *l, unsigned level, uint32_t x, uint32_t y)
 {
+	if (__builtin_expect(l->volume, 0))
+		return mem_layout_addr3(l, level, x, y, 0);
 	const struct mem_layout_level *v = &l->lvl[level];
 	return v->base + layout_rows[l->cfg.kind].offset(l, v, x >> l->elem_wshift,
 							 y >> l->elem_hshift);
@@ -330,11 +522,13 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 	t->layout = *l;
 	t->levels = l->levels;
 	t->separable = mem_layout_kind_separable(l->cfg.kind);
+	t->sliced = l->volume || l->layers > 1;
 	size_t total = 0;
 	for (unsigned k = 0; k < l->levels; k++) {
 		t->width[k] = l->lvl[k].width << l->elem_wshift;
 		t->height[k] = l->lvl[k].height << l->elem_hshift;
-		total += (size_t)t->width[k] + t->height[k];
+		t->depth[k] = l->volume ? l->lvl[k].depth : l->layers;
+		total += (size_t)t->width[k] + t->height[k] + (t->sliced ? t->depth[k] : 0);
 	}
 	if (!t->separable)
 		return 0;
@@ -354,6 +548,12 @@ int mem_layout_sep_init(struct mem_layout_sep *t, const struct mem_layout *l, ch
 			at[y] = mem_layout_addr(l, k, 0, y);
 		t->row[k] = at;
 		at += t->height[k];
+		if (!t->sliced)
+			continue;
+		for (uint32_t z = 0; z < t->depth[k]; z++)
+			at[z] = mem_layout_addr3(l, k, 0, 0, z) - origin;
+		t->slc[k] = at;
+		at += t->depth[k];
 	}
 	return 0;
 }

@@ -5,7 +5,10 @@
  * Models: the address stage of a texture unit. Every op of the plan (a
  * bilinear quad or a point read) becomes one memsim op with the addresses
  * of its texels' elements, in plan order, so the traffic is exactly the
- * image's. Leaves out: time (the timed pipeline issues the same ops).
+ * image's. A tap's slice (z: array layer, cube face, 3D slice) is part of
+ * its address; a 2D texture's layout has no slices and keeps the two-term
+ * (column + row) address loop, chosen once per plan.
+ * Leaves out: time (the timed pipeline issues the same ops).
  */
 #ifndef TMU_MEM_H
 #define TMU_MEM_H
@@ -20,7 +23,10 @@
 #include "tmu_texture.h"
 
 /* Places every level of tex: its 4x4 blocks when it is block-compressed
- * and `blocks`, else its RGBA8/R8 texels. Returns 0, or -1 with a reason. */
+ * and `blocks`, else its RGBA8/R8 texels; with its slices (tex->type and
+ * level[k].depth: layers of an array, 6 faces of a cube map, a 3D level's
+ * depth; mem_layout_init_typed), at cfg->base. Returns 0, or -1 with a
+ * reason. */
 int tmu_mem_layout(struct mem_layout *l, const struct mem_layout_config *cfg,
 		   const struct tmu_texture *tex, bool blocks, char *err, size_t errlen);
 

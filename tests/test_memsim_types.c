@@ -1,0 +1,494 @@
+/* test_memsim_types.c — the memory side of texture types and of several
+ * textures: layouts with slices (arrays, cube maps, 3D) and their tables,
+ * rebasing, the allocator, and per-texture counters with their
+ * conservation laws in functional and timed mode. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "mem_hier.h"
+#include "mem_layout.h"
+#include "tmu_mem.h"
+#include "tmu_texture.h"
+#include "tmusim_alloc.h"
+#include "test.h"
+
+enum ttype { T_2D, T_ARRAY, T_CUBE, T_3D, T_COUNT };
+static const char *const ttype_names[T_COUNT] = { "2d", "array", "cube", "3d" };
+
+/* A full chain of w x h (x d for 3D; d layers for arrays and cubes). */
+static unsigned chain(enum ttype t, uint32_t w0, uint32_t h0, uint32_t d0, uint32_t *w,
+		      uint32_t *h, uint32_t *d)
+{
+	unsigned n = 0;
+	for (uint32_t x = w0, y = h0, z = t == T_3D ? d0 : 1;;) {
+		w[n] = x;
+		h[n] = y;
+		d[n++] = t == T_3D ? z : t == T_2D ? 1 : d0;
+		if (x == 1 && y == 1 && z == 1)
+			break;
+		x = x > 1 ? x / 2 : 1;
+		y = y > 1 ? y / 2 : 1;
+		z = z > 1 ? z / 2 : 1;
+	}
+	return n;
+}
+
+static int init_typed(struct mem_layout *l, const struct mem_layout_config *c, enum ttype t,
+		      unsigned n, const uint32_t *w, const uint32_t *h, const uint32_t *d,
+		      uint32_t eb, uint32_t ew, uint32_t eh)
+{
+	char msg[300];
+	int rc = mem_layout_init_typed(l, c, n, w, h, d, t == T_3D, eb, ew, eh, msg, sizeof(msg));
+	if (rc < 0)
+		fprintf(stderr, "  init: %s\n", msg);
+	return rc;
+}
+
+/*
+ * Every element of every level and slice gets a distinct, element-aligned
+ * address inside its level's extent (an array layer's level: [base + z *
+ * layer_stride, + span); a 3D level: [base, base + span)); no two elements
+ * share a byte; the levels of a layer do not overlap and keep their
+ * alignment; end and data_bytes are right.
+ */
+static bool typed_is_bijection(const struct mem_layout *l, const uint32_t *w, const uint32_t *h,
+			       const uint32_t *d)
+{
+	uint64_t total = l->end - l->cfg.base;
+	uint8_t *seen = calloc(total ? total : 1, 1);
+	if (!seen)
+		return false;
+	bool ok = true;
+	uint32_t ew = 1u << l->elem_wshift, eh = 1u << l->elem_hshift, eb = l->elem_bytes;
+	uint64_t elems = 0, prev_end = l->cfg.base;
+	for (unsigned k = 0; k < l->levels && ok; k++) {
+		const struct mem_layout_level *v = &l->lvl[k];
+		ok &= v->base >= prev_end && v->base % l->cfg.level_align == 0;
+		prev_end = v->base + v->span;
+		for (uint32_t z = 0; z < d[k] && ok; z++) {
+			uint64_t lo = v->base + (l->volume ? 0 : z * l->layer_stride);
+			uint64_t hi = lo + v->span;
+			for (uint32_t y = 0; y < h[k] && ok; y += eh) {
+				for (uint32_t x = 0; x < w[k] && ok; x += ew) {
+					uint64_t a = mem_layout_addr3(l, k, x, y, z);
+					ok &= a >= lo && a + eb <= hi && (a - v->base) % eb == 0;
+					if (!ok) {
+						fprintf(stderr, "  level %u (%u,%u,%u) at %llu outside [%llu,%llu)\n",
+							k, x, y, z, (unsigned long long)a,
+							(unsigned long long)lo, (unsigned long long)hi);
+						break;
+					}
+					for (uint32_t b = 0; b < eb; b++) {
+						ok &= !seen[a - l->cfg.base + b];
+						seen[a - l->cfg.base + b] = 1;
+					}
+					/* every texel of the element maps to it */
+					if (ew > 1 || eh > 1)
+						ok &= mem_layout_addr3(l, k, x + ew - 1 < w[k] ? x + ew - 1 : x,
+								       y + eh - 1 < h[k] ? y + eh - 1 : y,
+								       z) == a;
+					if (z == 0)
+						ok &= mem_layout_addr(l, k, x, y) == a;
+					elems++;
+				}
+			}
+		}
+	}
+	ok &= l->end == (l->layers > 1 ? prev_end + (l->layers - 1) * l->layer_stride : prev_end);
+	if (l->layers > 1)
+		ok &= l->layer_stride % l->cfg.level_align == 0 &&
+		      l->layer_stride >= prev_end - l->cfg.base;
+	ok &= l->data_bytes == elems * eb;
+	ok &= mem_layout_padding(l) >= 0;
+	free(seen);
+	return ok;
+}
+
+TEST(typed_layouts_are_bijections)
+{
+	static const uint32_t sizes[][3] = { { 16, 16, 4 }, { 37, 23, 5 }, { 7, 9, 3 }, { 1, 1, 1 },
+					     { 12, 3, 17 } };
+	static const uint32_t ebytes[] = { 1, 4, 16 };
+	static const uint32_t bds[] = { 1, 2, 4 };
+	unsigned bad = 0, runs = 0;
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (int t = 0; t < T_COUNT; t++)
+			for (size_t s = 0; s < sizeof(sizes) / sizeof(sizes[0]); s++)
+				for (size_t e = 0; e < 3; e++)
+					for (size_t b = 0; b < 3; b++) {
+						uint32_t w0 = sizes[s][0], h0 = sizes[s][1], d0 = sizes[s][2];
+						if (t == T_CUBE) {
+							h0 = w0;
+							d0 = 6;
+						}
+						struct mem_layout_config c = mem_layout_config_default();
+						c.kind = (enum mem_layout_kind)kind;
+						c.level_align = 256;
+						c.super_w = 4;
+						c.super_h = 2;
+						c.gob_blocks = 4;
+						c.block_d = bds[b];
+						uint32_t w[16], h[16], d[16];
+						unsigned n = chain((enum ttype)t, w0, h0, d0, w, h, d);
+						struct mem_layout l;
+						runs++;
+						if (!CHECK(init_typed(&l, &c, (enum ttype)t, n, w, h, d,
+								      ebytes[e], 1, 1) == 0))
+							continue;
+						if (!typed_is_bijection(&l, w, h, d)) {
+							bad++;
+							fprintf(stderr, "  %s %s %ux%ux%u %u B block_d %u\n",
+								mem_layout_kind_name(c.kind), ttype_names[t],
+								w0, h0, d0, ebytes[e], bds[b]);
+						}
+					}
+	CHECK_EQ(bad, 0);
+	CHECK(runs == MEM_LAYOUT_KIND_COUNT * T_COUNT * 5 * 3 * 3);
+	/* 4x4 compressed-block elements of 8 and 16 bytes, every kind and type */
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (int t = 0; t < T_COUNT; t++)
+			for (uint32_t eb = 8; eb <= 16; eb += 8) {
+				struct mem_layout_config c = mem_layout_config_default();
+				c.kind = (enum mem_layout_kind)kind;
+				c.block_d = 2;
+				uint32_t w[16], h[16], d[16];
+				unsigned n = chain((enum ttype)t, 64, t == T_CUBE ? 64 : 20,
+						   t == T_CUBE ? 6 : 3, w, h, d);
+				struct mem_layout l;
+				if (CHECK(init_typed(&l, &c, (enum ttype)t, n, w, h, d, eb, 4, 4) == 0) &&
+				    !CHECK(typed_is_bijection(&l, w, h, d)))
+					fprintf(stderr, "  %s %s blocks of %u B\n",
+						mem_layout_kind_name(c.kind), ttype_names[t], eb);
+			}
+}
+
+TEST(typed_2d_equals_the_2d_layout)
+{
+	/* depth 1 (NULL depths, or ones, not a volume) is mem_layout_init exactly */
+	uint32_t w[16], h[16], d[16];
+	unsigned n = chain(T_2D, 37, 23, 1, w, h, d);
+	char msg[300];
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++) {
+		struct mem_layout_config c = mem_layout_config_default();
+		c.kind = (enum mem_layout_kind)kind;
+		c.block_d = 4;   /* ignored by 2D */
+		struct mem_layout a, b, e;
+		CHECK(mem_layout_init(&a, &c, n, w, h, 4, 1, 1, msg, sizeof(msg)) == 0);
+		CHECK(mem_layout_init_typed(&b, &c, n, w, h, d, false, 4, 1, 1, msg, sizeof(msg)) == 0);
+		CHECK(mem_layout_init_typed(&e, &c, n, w, h, NULL, false, 4, 1, 1, msg, sizeof(msg)) == 0);
+		CHECK(memcmp(&a, &b, sizeof(a)) == 0);
+		CHECK(memcmp(&a, &e, sizeof(a)) == 0);
+		CHECK_EQ(a.layers, 1);
+		CHECK_EQ(a.layer_stride, 0);
+		struct mem_layout_sep t;
+		if (CHECK(mem_layout_sep_init(&t, &a, msg, sizeof(msg)) == 0)) {
+			CHECK(!t.sliced);
+			for (unsigned k = 0; k < n; k++)
+				CHECK(t.slc[k] == NULL);
+			mem_layout_sep_free(&t);
+		}
+	}
+}
+
+TEST(typed_tables_equal_the_address_function)
+{
+	/* col[x] + row[y] + slc[z] == addr3(x, y, z) at every texel of every
+	 * level and slice, every kind and type, odd sizes, texels and blocks */
+	struct { uint32_t eb, ew, eh, bw, bh, bd; } el[] = {
+		{ 4, 1, 1, 4, 4, 4 }, { 1, 1, 1, 8, 2, 2 }, { 16, 1, 1, 2, 8, 1 }, { 8, 4, 4, 4, 4, 2 },
+	};
+	char msg[300];
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (int tt = 0; tt < T_COUNT; tt++)
+			for (size_t e = 0; e < sizeof(el) / sizeof(el[0]); e++) {
+				struct mem_layout_config c = mem_layout_config_default();
+				c.kind = (enum mem_layout_kind)kind;
+				c.block_w = el[e].bw;
+				c.block_h = el[e].bh;
+				c.block_d = el[e].bd;
+				c.super_w = 2;
+				c.gob_blocks = 2;
+				uint32_t w[16], h[16], d[16];
+				unsigned n = chain((enum ttype)tt, tt == T_CUBE ? 19 : 37,
+						   19, tt == T_CUBE ? 6 : 7, w, h, d);
+				struct mem_layout l;
+				struct mem_layout_sep t;
+				if (!CHECK(init_typed(&l, &c, (enum ttype)tt, n, w, h, d, el[e].eb, el[e].ew,
+						      el[e].eh) == 0) ||
+				    !CHECK(mem_layout_sep_init(&t, &l, msg, sizeof(msg)) == 0))
+					continue;
+				CHECK(t.separable == mem_layout_kind_separable(c.kind));
+				CHECK(t.sliced == (tt != T_2D));
+				uint64_t bad = 0;
+				for (unsigned k = 0; k < n; k++) {
+					CHECK_EQ(t.depth[k], d[k]);
+					CHECK((t.slc[k] != NULL) == (t.sliced && t.separable));
+					for (uint32_t z = 0; z < d[k]; z++)
+						for (uint32_t y = 0; y < t.height[k]; y++)
+							for (uint32_t x = 0; x < t.width[k]; x++) {
+								uint64_t a = mem_layout_addr3(&l, k, x, y, z);
+								bad += mem_layout_sep_addr3(&t, k, x, y, z) != a;
+								if (t.separable && t.sliced)
+									bad += mem_layout_sep_table_addr3(&t, k, x, y, z) != a;
+								if (z == 0)
+									bad += mem_layout_sep_addr(&t, k, x, y) !=
+									       mem_layout_addr(&l, k, x, y);
+							}
+				}
+				if (!CHECK_EQ(bad, 0))
+					fprintf(stderr, "  %s %s element %zu\n", mem_layout_kind_name(c.kind),
+						ttype_names[tt], e);
+				mem_layout_sep_free(&t);
+			}
+}
+
+TEST(typed_known_addresses)
+{
+	struct mem_layout_config c = mem_layout_config_default();
+	struct mem_layout l;
+	char msg[300];
+	/* an array of 3 layers, 16x16 RGBA8 + 8x8 + ... blocked, levels at
+	 * 4096: chain = 5 levels, last at 4 * 4096, span 64 (1x1 padded to a
+	 * 4x4 block): stride = 5 * 4096 */
+	uint32_t w[16], h[16], d[16];
+	unsigned n = chain(T_ARRAY, 16, 16, 3, w, h, d);
+	CHECK_EQ(n, 5);
+	CHECK(init_typed(&l, &c, T_ARRAY, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(l.layer_stride, 5 * 4096);
+	CHECK_EQ(l.end, 2 * 5 * 4096 + 4 * 4096 + 64);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 1, 1, 2), 2 * 5 * 4096 + 20);
+	CHECK_EQ(mem_layout_addr3(&l, 1, 0, 0, 1), 5 * 4096 + 4096);
+	CHECK_EQ(l.data_bytes, 3 * 4 * (256 + 64 + 16 + 4 + 1));
+
+	/* 3D linear 10x10x3: pitch 64 B (40 rounded), slice pitch 640 */
+	c.kind = MEM_LAYOUT_LINEAR;
+	n = chain(T_3D, 10, 10, 3, w, h, d);
+	CHECK(init_typed(&l, &c, T_3D, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(l.lvl[0].slice_pitch, 640);
+	CHECK_EQ(l.lvl[0].span, 3 * 640);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 3, 1, 2), 2 * 640 + 64 + 12);
+	CHECK_EQ(l.lvl[1].depth, 1);   /* max(1, 3 >> 1) */
+
+	/* 3D blocked 4x4x2 blocks of RGBA8 (128 B) over 8x4x4: blocks in x, y, z */
+	c.kind = MEM_LAYOUT_BLOCKED;
+	c.block_d = 2;
+	n = chain(T_3D, 8, 4, 4, w, h, d);
+	CHECK(init_typed(&l, &c, T_3D, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 1, 0, 0), 4);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 1, 0), 16);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 0, 1), 64);     /* the block's second slice */
+	CHECK_EQ(mem_layout_addr3(&l, 0, 4, 0, 0), 128);    /* next block in x */
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 0, 2), 256);    /* next slab of two slices */
+	CHECK_EQ(mem_layout_addr3(&l, 0, 5, 2, 3), 256 + 128 + 64 + 2 * 16 + 4);
+	CHECK_EQ(mem_layout_align(&l), 4096);
+	/* block_d 1: 2D blocks stacked slice after slice */
+	c.block_d = 1;
+	CHECK(init_typed(&l, &c, T_3D, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 0, 1), 128);
+
+	/* 3D morton 4x4x4 RGBA8: bits x0 y0 z0 x1 y1 z1 */
+	c.kind = MEM_LAYOUT_MORTON;
+	n = chain(T_3D, 4, 4, 4, w, h, d);
+	CHECK(init_typed(&l, &c, T_3D, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 1, 0, 0), 4);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 1, 0), 8);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 0, 0, 1), 16);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 2, 0, 0), 32);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 3, 3, 3), 63 * 4);
+	/* 8x2x2: the cube's bits (x0 y0 z0), then x's two more on top */
+	n = chain(T_3D, 8, 2, 2, w, h, d);
+	CHECK(init_typed(&l, &c, T_3D, n, w, h, d, 4, 1, 1) == 0);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 2, 0, 0), 32);
+	CHECK_EQ(mem_layout_addr3(&l, 0, 4, 1, 1), (16 + 2 + 4) * 4);
+	/* a volume of depth 1 orders like 2D morton (its round-robin rule) */
+	uint32_t w2[1] = { 8 }, h2[1] = { 4 }, d1[1] = { 1 };
+	struct mem_layout m2;
+	CHECK(mem_layout_init(&m2, &c, 1, w2, h2, 4, 1, 1, msg, sizeof(msg)) == 0);
+	CHECK(init_typed(&l, &c, T_3D, 1, w2, h2, d1, 4, 1, 1) == 0);
+	unsigned diff = 0;
+	for (uint32_t y = 0; y < 4; y++)
+		for (uint32_t x = 0; x < 8; x++)
+			diff += mem_layout_addr(&m2, 0, x, y) != mem_layout_addr3(&l, 0, x, y, 0);
+	CHECK_EQ(diff, 0);
+
+	/* bad inputs */
+	c = mem_layout_config_default();
+	c.block_d = 3;
+	CHECK(mem_layout_init_typed(&l, &c, 1, w2, h2, d1, true, 4, 1, 1, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "layout.block_d");
+	c = mem_layout_config_default();
+	uint32_t dd[2] = { 6, 5 }, ww[2] = { 4, 2 }, hh[2] = { 4, 2 };
+	CHECK(mem_layout_init_typed(&l, &c, 2, ww, hh, dd, false, 4, 1, 1, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "layers");
+	dd[0] = 0;
+	CHECK(mem_layout_init_typed(&l, &c, 1, ww, hh, dd, true, 4, 1, 1, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "slices");
+	/* 65536 layers of a 65536 x 65536 level of 64 B texels: 2^54 B, from
+	 * 2^64 - 2^50 */
+	uint32_t big[1] = { 65536 }, many[1] = { 65536 };
+	c.base = UINT64_MAX - (1ull << 50) + 1;
+	msg[0] = 0;
+	CHECK(mem_layout_init_typed(&l, &c, 1, big, big, many, false, 64, 1, 1, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "64-bit");
+	c.base = 0;
+	CHECK(mem_layout_init_typed(&l, &c, 1, big, big, many, false, 64, 1, 1, msg, sizeof(msg)) == 0);
+	CHECK_EQ(l.end, 65536ull << 38);
+	/* the second level's aligned base passes 2^64 */
+	c.base = UINT64_MAX - 4095;
+	msg[0] = 0;
+	CHECK(mem_layout_init_typed(&l, &c, 2, ww, hh, NULL, false, 4, 1, 1, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "64-bit");
+}
+
+TEST(layout_rebase_equals_placing_at_the_base)
+{
+	char msg[300];
+	uint32_t w[16], h[16], d[16];
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (int t = 0; t < T_COUNT; t++) {
+			struct mem_layout_config c = mem_layout_config_default();
+			c.kind = (enum mem_layout_kind)kind;
+			c.block_d = 2;
+			unsigned n = chain((enum ttype)t, 24, t == T_CUBE ? 24 : 10, t == T_CUBE ? 6 : 3,
+					   w, h, d);
+			struct mem_layout a, b;
+			CHECK(init_typed(&a, &c, (enum ttype)t, n, w, h, d, 4, 1, 1) == 0);
+			c.base = 7 * 4096;
+			CHECK(init_typed(&b, &c, (enum ttype)t, n, w, h, d, 4, 1, 1) == 0);
+			CHECK(mem_layout_rebase(&a, 7 * 4096, msg, sizeof(msg)) == 0);
+			CHECK(memcmp(&a, &b, sizeof(a)) == 0);
+			CHECK(mem_layout_rebase(&a, 0, msg, sizeof(msg)) == 0);
+			CHECK_EQ(a.lvl[0].base, 0);
+			CHECK(mem_layout_rebase(&a, 100, msg, sizeof(msg)) < 0);
+			CHECK_CONTAINS(msg, "layout.level_align");
+			CHECK(mem_layout_rebase(&a, UINT64_MAX - 4095, msg, sizeof(msg)) < 0);
+			CHECK_CONTAINS(msg, "64-bit");
+			CHECK_EQ(a.cfg.base, 0);
+			uint64_t al = mem_layout_align(&a);
+			CHECK(al >= c.level_align && (al & (al - 1)) == 0);
+		}
+	/* a tile larger than level_align decides the alignment */
+	struct mem_layout_config c = mem_layout_config_default();
+	c.kind = MEM_LAYOUT_YTILE;
+	c.level_align = 256;
+	struct mem_layout l;
+	CHECK(mem_layout_init(&l, &c, 1, w, h, 4, 1, 1, msg, sizeof(msg)) == 0);
+	CHECK_EQ(mem_layout_align(&l), 4096);
+	c.kind = MEM_LAYOUT_MORTON;
+	CHECK(mem_layout_init(&l, &c, 1, w, h, 4, 1, 1, msg, sizeof(msg)) == 0);
+	CHECK_EQ(mem_layout_align(&l), 256);
+}
+
+/* A plan by hand: quads at (x, y) of a level and slice, a point op, and a
+ * quad whose taps sit in two slices (a cube-map quad across faces). */
+static void hand_plan(struct tmu_plan *p, struct tmu_tap *taps, struct tmu_op *ops,
+		      const struct tmu_texture *tex)
+{
+	uint32_t nt = 0, no = 0;
+	for (unsigned k = 0; k < tex->levels; k++) {
+		const struct tmu_level *lv = &tex->level[k];
+		for (uint32_t z = 0; z < lv->depth; z++) {
+			uint32_t x0 = (3 * z + k) % lv->width, y0 = (5 * z + 1) % lv->height;
+			uint32_t x1 = (x0 + 1) % lv->width, y1 = (y0 + 1) % lv->height;
+			ops[no++] = (struct tmu_op){ nt, 4, 0 };
+			uint32_t xs[4] = { x0, x1, x0, x1 }, ys[4] = { y0, y0, y1, y1 };
+			for (unsigned i = 0; i < 4; i++)
+				taps[nt++] = (struct tmu_tap){ xs[i], ys[i], 0.25f, (uint16_t)k, (uint16_t)z };
+			ops[no++] = (struct tmu_op){ nt, 1, 0 };
+			taps[nt++] = (struct tmu_tap){ x1, y0, 1.0f, (uint16_t)k, (uint16_t)z };
+		}
+	}
+	if (tex->level[0].depth > 1) {
+		ops[no++] = (struct tmu_op){ nt, 4, 0 };
+		taps[nt++] = (struct tmu_tap){ 0, 0, 0.25f, 0, 0 };
+		taps[nt++] = (struct tmu_tap){ 1, 0, 0.25f, 0, 0 };
+		taps[nt++] = (struct tmu_tap){ 0, 1, 0.25f, 0, 1 };
+		taps[nt++] = (struct tmu_tap){ 2, 2, 0.25f, 0, 1 };
+	}
+	memset(p, 0, sizeof(*p));
+	p->taps = taps;
+	p->ops = ops;
+	p->n_taps = p->cap_taps = nt;
+	p->n_ops = p->cap_ops = no;
+}
+
+TEST(tmu_mem_addresses_use_the_slice)
+{
+	static const enum tmu_tex_type types[] = { TMU_TEX_2D, TMU_TEX_2D_ARRAY, TMU_TEX_CUBE, TMU_TEX_3D };
+	static const uint32_t dims[][3] = { { 32, 16, 1 }, { 32, 16, 5 }, { 16, 16, 6 }, { 16, 8, 8 } };
+	static struct tmu_tap taps[4096];
+	static struct tmu_op ops[1024];
+	char msg[300];
+	for (int kind = 0; kind < MEM_LAYOUT_KIND_COUNT; kind++)
+		for (size_t t = 0; t < 4; t++)
+			for (int dec = 0; dec < 2; dec++) {
+				struct tmu_texture *tex = tmu_texture_create_typed(
+					TMU_FORMAT_RGBA8_SRGB, types[t], dims[t][0], dims[t][1], dims[t][2], 0,
+					msg, sizeof(msg));
+				if (!CHECK(tex != NULL))
+					continue;
+				if (dec && !CHECK(tmu_texture_compress(tex, TMU_COMPRESSION_BC1, msg,
+									 sizeof(msg)) == 0)) {
+					tmu_texture_destroy(tex);
+					continue;
+				}
+				struct mem_layout_config c = mem_layout_config_default();
+				c.kind = (enum mem_layout_kind)kind;
+				c.block_d = 2;
+				struct mem_layout l, fl;
+				struct mem_layout_sep s, fs;
+				CHECK(tmu_mem_layout(&l, &c, tex, false, msg, sizeof(msg)) == 0);
+				CHECK(tmu_mem_layout(&fl, &c, tex, true, msg, sizeof(msg)) == 0);
+				CHECK_EQ(l.volume, types[t] == TMU_TEX_3D);
+				CHECK_EQ(l.layers, types[t] == TMU_TEX_3D ? 1 : dims[t][2]);
+				CHECK(mem_layout_sep_init(&s, &l, msg, sizeof(msg)) == 0);
+				CHECK(mem_layout_sep_init(&fs, &fl, msg, sizeof(msg)) == 0);
+				struct tmu_plan p;
+				hand_plan(&p, taps, ops, tex);
+				const struct mem_layout_sep *fill = dec ? &fs : NULL;
+				struct tmu_pipe_op *buf = NULL;
+				uint32_t cap = 0;
+				int64_t n = tmu_mem_plan_ops(&p, &s, fill, &buf, &cap);
+				CHECK_EQ(n, p.n_ops);
+				unsigned bad = 0;
+				for (uint32_t i = 0; n > 0 && i < p.n_ops; i++)
+					for (unsigned k = 0; k < ops[i].count; k++) {
+						const struct tmu_tap *tp = &taps[ops[i].first + k];
+						bad += buf[i].addr[k] != mem_layout_addr3(&l, tp->level, tp->x, tp->y, tp->z);
+						if (dec)
+							bad += buf[i].fill[k] !=
+							       mem_layout_addr3(&fl, tp->level, tp->x, tp->y, tp->z);
+					}
+				if (!CHECK_EQ(bad, 0))
+					fprintf(stderr, "  %s type %zu decoded %d\n", mem_layout_kind_name(c.kind),
+						t, dec);
+				/* tmu_mem_issue_fill presents the same addresses: the same counts
+				 * as the ops given to mem_hier_op_fill directly */
+				struct mem_hier_config hc = mem_hier_config_default();
+				struct mem_hier *a = mem_hier_create(&hc, msg, sizeof(msg));
+				struct mem_hier *b = mem_hier_create(&hc, msg, sizeof(msg));
+				struct mem_op_result ra = { 0 }, rb = { 0 };
+				uint32_t eb = l.elem_bytes, fb = dec ? fl.elem_bytes : 0;
+				CHECK(tmu_mem_issue_fill(&p, &s, eb, fill, fb, a, 0, &ra) == 0);
+				for (uint32_t i = 0; n > 0 && i < p.n_ops; i++) {
+					struct mem_op_result r;
+					CHECK(mem_hier_op_fill(b, 0, buf[i].addr, dec ? buf[i].fill : NULL,
+							       buf[i].count, eb, fb, &r) == 0);
+					rb.l1_accesses += r.l1_accesses;
+					rb.l1_misses += r.l1_misses;
+					rb.l2_misses += r.l2_misses;
+				}
+				CHECK_EQ(ra.l1_accesses, rb.l1_accesses);
+				CHECK_EQ(ra.l1_misses, rb.l1_misses);
+				CHECK_EQ(ra.l2_misses, rb.l2_misses);
+				CHECK_EQ(mem_dram_stats(mem_hier_dram(a))->bytes,
+					 mem_dram_stats(mem_hier_dram(b))->bytes);
+				CHECK(ra.l1_misses > 0);
+				mem_hier_destroy(a);
+				mem_hier_destroy(b);
+				tmusim_free(buf);
+				mem_layout_sep_free(&s);
+				mem_layout_sep_free(&fs);
+				tmu_texture_destroy(tex);
+			}
+}
