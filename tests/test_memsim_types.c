@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mem_alloc.h"
 #include "mem_hier.h"
 #include "mem_layout.h"
 #include "tmu_mem.h"
@@ -491,4 +492,127 @@ TEST(tmu_mem_addresses_use_the_slice)
 				mem_layout_sep_free(&fs);
 				tmu_texture_destroy(tex);
 			}
+}
+
+TEST(alloc_places_textures_in_order_aligned_and_disjoint)
+{
+	char msg[300];
+	/* crafted items: spans and alignments */
+	const struct mem_alloc_item it[4] = {
+		{ 5000, 4096 }, { 100, 256 }, { 70000, 4096 }, { 1, 64 },
+	};
+	struct mem_alloc_config c = mem_alloc_config_default();
+	CHECK_EQ(c.row_bytes, 2048 * 4);  /* gddr6 rows of 2 KB, 4 channels */
+	CHECK_EQ(c.policy, MEM_ALLOC_ROW);
+	uint64_t b[4], end;
+	static const uint64_t want[MEM_ALLOC_POLICY_COUNT][4] = {
+		[MEM_ALLOC_ROW] = { 0, 8192, 16384, 90112 },
+		[MEM_ALLOC_PACKED] = { 0, 5120, 8192, 78208 },
+		[MEM_ALLOC_PAGE] = { 0, 65536, 131072, 262144 },
+		[MEM_ALLOC_STAGGER] = { 0, 16384, 32768, 114688 },
+	};
+	for (int p = 0; p < MEM_ALLOC_POLICY_COUNT; p++) {
+		c.policy = (enum mem_alloc_policy)p;
+		CHECK(mem_alloc_policy_parse(mem_alloc_policy_name(c.policy)) == p);
+		if (!CHECK(mem_alloc_place(&c, 4, it, b, &end, msg, sizeof(msg)) == 0))
+			continue;
+		for (unsigned i = 0; i < 4; i++) {
+			CHECK_EQ(b[i], want[p][i]);
+			uint64_t a = it[i].align;
+			if (p == MEM_ALLOC_ROW || p == MEM_ALLOC_STAGGER)
+				a = a > c.row_bytes ? a : c.row_bytes;
+			if (p == MEM_ALLOC_PAGE)
+				a = 65536;
+			CHECK(b[i] % a == 0);
+			if (i)
+				CHECK(b[i] >= b[i - 1] + it[i - 1].bytes);
+		}
+		CHECK_EQ(end, b[3] + 1);
+		/* a single texture at base 0 stays at 0 */
+		CHECK(mem_alloc_place(&c, 1, &it[2], b, &end, msg, sizeof(msg)) == 0);
+		CHECK_EQ(b[0], 0);
+		CHECK_EQ(end, 70000);
+	}
+	/* stagger: with spans of whole bank rotations the bases' banks differ */
+	struct mem_dram_config dc = mem_dram_config_default();
+	struct mem_dram *dram = mem_dram_create(&dc, msg, sizeof(msg));
+	if (CHECK(dram != NULL)) {
+		uint32_t banks = dc.bank_groups * dc.banks_per_group;
+		struct mem_alloc_item big[4];
+		for (unsigned i = 0; i < 4; i++)
+			big[i] = (struct mem_alloc_item){ (uint64_t)banks * c.row_bytes * (i + 1), 4096 };
+		c.policy = MEM_ALLOC_STAGGER;
+		CHECK(mem_alloc_place(&c, 4, big, b, NULL, msg, sizeof(msg)) == 0);
+		uint32_t seen = 0;
+		for (unsigned i = 0; i < 4; i++) {
+			struct mem_dram_addr m;
+			mem_dram_decode(dram, b[i], &m);
+			seen |= 1u << (m.bank_group * dc.banks_per_group + m.bank);
+		}
+		CHECK_EQ(__builtin_popcount(seen), 4);
+		c.policy = MEM_ALLOC_ROW;
+		CHECK(mem_alloc_place(&c, 4, big, b, NULL, msg, sizeof(msg)) == 0);
+		seen = 0;
+		for (unsigned i = 0; i < 4; i++) {
+			struct mem_dram_addr m;
+			mem_dram_decode(dram, b[i], &m);
+			seen |= 1u << (m.bank_group * dc.banks_per_group + m.bank);
+		}
+		CHECK_EQ(__builtin_popcount(seen), 1);   /* row: all in bank 0 */
+		mem_dram_destroy(dram);
+	}
+	/* errors: the space passing 2^64, a bad alignment, a bad row size */
+	c = mem_alloc_config_default();
+	const struct mem_alloc_item huge[2] = { { UINT64_MAX - 10000, 4096 }, { 9000, 4096 } };
+	CHECK(mem_alloc_place(&c, 2, huge, b, NULL, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "64-bit");
+	c.base = UINT64_MAX - 100;
+	CHECK(mem_alloc_place(&c, 1, &it[3], b, NULL, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "texture 0");
+	c = mem_alloc_config_default();
+	const struct mem_alloc_item odd[1] = { { 10, 48 } };
+	CHECK(mem_alloc_place(&c, 1, odd, b, NULL, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "alignment");
+	c.row_bytes = 3000;
+	CHECK(mem_alloc_place(&c, 1, it, b, NULL, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "row bytes");
+	c = mem_alloc_config_default();
+	c.policy = MEM_ALLOC_POLICY_COUNT;
+	CHECK(mem_alloc_config_check(&c, msg, sizeof(msg)) < 0);
+	CHECK(mem_alloc_policy_parse("nope") == -1);
+
+	/* the driver's sequence on real layouts: build at 0, place, rebase;
+	 * the first texture keeps every address, the others do not overlap */
+	struct tmu_texture *tex[3] = {
+		tmu_texture_create(TMU_FORMAT_RGBA8_SRGB, 64, 64, 0, msg, sizeof(msg)),
+		tmu_texture_create_typed(TMU_FORMAT_RGBA8_SRGB, TMU_TEX_CUBE, 32, 32, 6, 0, msg, sizeof(msg)),
+		tmu_texture_create_typed(TMU_FORMAT_R8_UNORM, TMU_TEX_3D, 16, 16, 16, 0, msg, sizeof(msg)),
+	};
+	if (!CHECK(tex[0] && tex[1] && tex[2]))
+		return;
+	struct mem_layout_config lc = mem_layout_config_default();
+	for (int p = 0; p < MEM_ALLOC_POLICY_COUNT; p++) {
+		struct mem_layout l[3], l0;
+		struct mem_alloc_item items[3];
+		for (unsigned i = 0; i < 3; i++) {
+			CHECK(tmu_mem_layout(&l[i], &lc, tex[i], true, msg, sizeof(msg)) == 0);
+			items[i] = mem_alloc_item_of(&l[i]);
+		}
+		l0 = l[0];
+		c = mem_alloc_config_default();
+		c.policy = (enum mem_alloc_policy)p;
+		CHECK(mem_alloc_place(&c, 3, items, b, NULL, msg, sizeof(msg)) == 0);
+		for (unsigned i = 0; i < 3; i++)
+			CHECK(mem_layout_rebase(&l[i], b[i], msg, sizeof(msg)) == 0);
+		CHECK(memcmp(&l0, &l[0], sizeof(l0)) == 0);
+		CHECK(l[1].cfg.base >= l[0].end && l[2].cfg.base >= l[1].end);
+		CHECK_EQ(mem_layout_addr3(&l[2], 0, 0, 0, 0), b[2]);
+	}
+	for (unsigned i = 0; i < 3; i++)
+		tmu_texture_destroy(tex[i]);
+	/* two views at one base: the larger of each */
+	struct mem_alloc_item m = mem_alloc_item_merge((struct mem_alloc_item){ 100, 4096 },
+						       (struct mem_alloc_item){ 800, 256 });
+	CHECK_EQ(m.bytes, 800);
+	CHECK_EQ(m.align, 4096);
 }
