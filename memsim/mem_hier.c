@@ -1,12 +1,14 @@
 /* mem_hier.c — L1s, shared L2 and DRAM in functional mode (see mem_hier.h). */
 #include "mem_hier.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mem_bits.h"
 #include "mem_cache_int.h"
+#include "mem_dsched.h"
 #include "mem_set.h"
 #include "tmusim_alloc.h"
 
@@ -27,7 +29,26 @@ struct mem_hier {
 	struct mem_hier_frame *frames;
 	size_t n_frames, cap_frames;
 	struct mem_hier_stats st;
+	/* per-texture counters: counted only with two regions or more */
+	unsigned n_regions;
+	uint64_t *r_base, *r_end;
+	struct mem_region_stats *rs;  /* n_regions + 1: the last is outside */
+	uint64_t timed_bursts;        /* bursts the timed controller was given */
+	/* the units whose quads may take l1_quad's road: [quad_lo, quad_hi);
+	 * empty with a sectored L1 or per-region counting, tmu 0 left out
+	 * while the line hook watches it (quad_road_update) */
+	unsigned quad_lo, quad_hi;
 };
+
+/* quad_road's range of units: every unit with an unsectored L1, not TMU 0
+ * under the line hook (which l1_quad does not call), none while regions
+ * are counted (l1_quad does not count them). */
+static void quad_road_update(struct mem_hier *h)
+{
+	bool off = h->l1_sector != h->l1_line || h->n_regions > 1;
+	h->quad_lo = h->line_hook ? 1 : 0;
+	h->quad_hi = off ? 0 : h->cfg.n_tmus;
+}
 
 struct mem_hier_config mem_hier_config_default(void)
 {
@@ -79,6 +100,9 @@ void mem_hier_destroy(struct mem_hier *h)
 	mem_dram_destroy(h->dram);
 	mem_set_free(&h->filled);
 	tmusim_free(h->frames);
+	tmusim_free(h->r_base);
+	tmusim_free(h->r_end);
+	tmusim_free(h->rs);
 	tmusim_free(h);
 }
 
@@ -122,10 +146,56 @@ struct mem_hier *mem_hier_create(const struct mem_hier_config *cfg, char *err, s
 	h->bank_mask = cfg->l1.banks - 1;
 	h->bank_bytes = cfg->l1.bank_bytes;
 	h->bank_xor = cfg->l1.bank_map == MEM_BANK_XOR;
+	quad_road_update(h);
 	return h;
 out_free:
 	mem_hier_destroy(h);
 	return NULL;
+}
+
+/* The region counting an address (only with two regions or more): the
+ * last region whose base is at or below it, or outside. */
+static struct mem_region_stats *region_of(const struct mem_hier *h, uint64_t addr)
+{
+	unsigned n = h->n_regions;
+	if (addr < h->r_base[0] || addr >= h->r_end[n - 1])
+		return &h->rs[n];
+	unsigned lo = 0, hi = n;
+	while (hi - lo > 1) {
+		unsigned mid = (lo + hi) / 2;
+		if (h->r_base[mid] <= addr)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return &h->rs[lo];
+}
+
+static inline bool per_region(const struct mem_hier *h)
+{
+	return __builtin_expect(h->n_regions > 1, 0);
+}
+
+/* An op's L1 half, for its region. */
+static MEM_NOINLINE void region_l1(struct mem_hier *h, uint64_t addr, unsigned n,
+				   uint32_t elem_bytes, unsigned lines, unsigned misses,
+				   uint64_t bytes_in)
+{
+	struct mem_region_stats *r = region_of(h, addr);
+	r->ops++;
+	r->texel_reads += n;
+	r->texel_bytes += (uint64_t)n * elem_bytes;
+	r->l1_accesses += lines;
+	r->l1_misses += misses;
+	r->l1_bytes_in += bytes_in;
+}
+
+static void region_l2_access(struct mem_hier *h, uint64_t line, uint64_t fetch)
+{
+	struct mem_region_stats *r = region_of(h, line);
+	r->l2_accesses++;
+	r->l2_misses += fetch != 0;
+	r->l2_bytes_in += (uint64_t)__builtin_popcountll(fetch) * h->l2_sector;
 }
 
 static uint64_t sector_span(uint64_t off, uint64_t size, uint32_t sector)
@@ -140,6 +210,15 @@ static void dram_fetch(struct mem_hier *h, uint64_t addr, uint64_t size)
 {
 	h->st.dram_bytes_requested += size;
 	mem_dram_read(h->dram, addr, (uint32_t)size);
+	if (per_region(h)) {
+		/* mem_dram_read's bursts: those the request's bytes touch */
+		struct mem_region_stats *r = region_of(h, addr);
+		uint64_t bb = h->cfg.dram.burst_bytes;
+		uint64_t bursts = (addr + size - 1) / bb - addr / bb + 1;
+		r->dram_bytes_requested += size;
+		r->dram_bursts += bursts;
+		r->dram_bytes += bursts * bb;
+	}
 }
 
 /* The lowest run of consecutive set bits of a mask: start and length. */
@@ -163,6 +242,8 @@ static uint64_t clear_run(uint64_t m, uint64_t lo, uint64_t n)
 static void l2_fetch(struct mem_hier *h, uint64_t addr, uint64_t size, struct mem_op_result *r)
 {
 	h->st.l2_bytes_requested += size;
+	if (per_region(h))
+		region_of(h, addr)->l2_bytes_requested += size;
 	if (!h->l2) {
 		dram_fetch(h, addr, size);
 		return;
@@ -172,7 +253,10 @@ static void l2_fetch(struct mem_hier *h, uint64_t addr, uint64_t size, struct me
 		uint64_t lo = addr > line ? addr : line;
 		uint64_t hi = end < line + h->l2_line ? end : line + h->l2_line;
 		uint64_t want = sector_span(lo - line, hi - lo, h->l2_sector), fetch;
-		if (mem_cache_access(h->l2, line, want, &fetch))
+		bool hit = mem_cache_access(h->l2, line, want, &fetch);
+		if (per_region(h))
+			region_l2_access(h, line, fetch);
+		if (hit)
 			continue;
 		r->l2_misses++;
 		uint64_t s, n;
@@ -314,12 +398,13 @@ static MEM_HOT_INLINE unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1,
 	return nl;
 }
 
-/* Whether an op takes l1_quad's road. */
+/* Whether an op takes l1_quad's road: a quad of texels no wider than a
+ * bank word, of a unit in [quad_lo, quad_hi) (the conditions that do not
+ * change per op folded in there, so the road costs two compares). */
 static inline bool quad_road(const struct mem_hier *h, unsigned tmu, unsigned n,
 			     uint32_t elem_bytes)
 {
-	return n == 4 && h->l1_sector == h->l1_line && elem_bytes <= h->bank_bytes &&
-	       tmu < h->cfg.n_tmus && !(tmu == 0 && h->line_hook);
+	return n == 4 && elem_bytes <= h->bank_bytes && tmu >= h->quad_lo && tmu < h->quad_hi;
 }
 
 int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, unsigned n,
@@ -385,6 +470,7 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 	if (tmu == 0 && h->line_hook)
 		for (unsigned j = 0; j < nl; j++)
 			h->line_hook(h->line_ctx, lines[j], h->l1_line);
+	uint64_t filled = 0;
 	for (unsigned j = 0; j < nl; j++) {
 		if (mem_cache_access(l1, lines[j], want[j], &masks[j])) {
 			masks[j] = 0;
@@ -393,10 +479,13 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 		out->n_misses++;
 		for (uint64_t f = masks[j], b; f; f &= f - 1) {
 			b = (uint64_t)__builtin_ctzll(f);
+			filled++;
 			if (mem_set_insert(&h->filled, (lines[j] + b * h->l1_sector) / h->l1_sector) > 0)
 				h->st.unique_l1_bytes += h->l1_sector;
 		}
 	}
+	if (per_region(h))
+		region_l1(h, addrs[0], n, elem_bytes, nl, out->n_misses, filled * h->l1_sector);
 	return 0;
 }
 
@@ -405,14 +494,174 @@ uint32_t mem_hier_l1_sector_bytes(const struct mem_hier *h)
 	return h->l1_sector;
 }
 
-void mem_hier_count_l2_request(struct mem_hier *h, uint64_t bytes)
+void mem_hier_count_l2_request(struct mem_hier *h, uint64_t addr, uint64_t bytes)
 {
 	h->st.l2_bytes_requested += bytes;
+	if (per_region(h))
+		region_of(h, addr)->l2_bytes_requested += bytes;
 }
 
-void mem_hier_count_dram_request(struct mem_hier *h, uint64_t bytes)
+void mem_hier_count_l2_access(struct mem_hier *h, uint64_t line, uint64_t fetch)
+{
+	if (per_region(h))
+		region_l2_access(h, line, fetch);
+}
+
+void mem_hier_count_dram_request(struct mem_hier *h, uint64_t addr, uint64_t bytes)
 {
 	h->st.dram_bytes_requested += bytes;
+	if (per_region(h))
+		region_of(h, addr)->dram_bytes_requested += bytes;
+}
+
+void mem_hier_count_dram_burst(struct mem_hier *h, uint64_t addr)
+{
+	h->timed_bursts++;
+	if (per_region(h)) {
+		struct mem_region_stats *r = region_of(h, addr);
+		r->dram_bursts++;
+		r->dram_bytes += h->cfg.dram.burst_bytes;
+	}
+}
+
+int mem_hier_set_regions(struct mem_hier *h, unsigned n, const uint64_t *bases,
+			 const uint64_t *ends, char *err, size_t errlen)
+{
+	if (h->st.ops || h->timed_bursts || h->st.l2_bytes_requested) {
+		snprintf(err, errlen, "memory: regions set after traffic (set them before the first op)");
+		return -1;
+	}
+	if (n > MEM_HIER_MAX_REGIONS) {
+		snprintf(err, errlen, "memory: %u regions (expected at most %d)", n, MEM_HIER_MAX_REGIONS);
+		return -1;
+	}
+	for (unsigned i = 0; i < n; i++) {
+		if (ends[i] <= bases[i] || (i && bases[i] < ends[i - 1])) {
+			snprintf(err, errlen, "memory: region %u [%llu, %llu) is empty, or overlaps or precedes region %u (expected sorted, disjoint regions)",
+				 i, (unsigned long long)bases[i], (unsigned long long)ends[i], i ? i - 1 : 0);
+			return -1;
+		}
+	}
+	uint64_t *b = NULL, *e = NULL;
+	struct mem_region_stats *rs = NULL;
+	if (n) {
+		b = tmusim_malloc(n * sizeof(*b));
+		e = tmusim_malloc(n * sizeof(*e));
+		rs = tmusim_calloc(n + 1, sizeof(*rs));
+		if (!b || !e || !rs) {
+			tmusim_free(b);
+			tmusim_free(e);
+			tmusim_free(rs);
+			snprintf(err, errlen, "memory: out of memory for %u regions", n);
+			return -1;
+		}
+		memcpy(b, bases, n * sizeof(*b));
+		memcpy(e, ends, n * sizeof(*e));
+	}
+	tmusim_free(h->r_base);
+	tmusim_free(h->r_end);
+	tmusim_free(h->rs);
+	h->r_base = b;
+	h->r_end = e;
+	h->rs = rs;
+	h->n_regions = n;
+	quad_road_update(h);
+	return 0;
+}
+
+unsigned mem_hier_regions(const struct mem_hier *h)
+{
+	return h->n_regions;
+}
+
+/* Every counter of struct mem_region_stats, for the check. */
+#define REGION_FIELD(f) { #f, offsetof(struct mem_region_stats, f) },
+static const struct { const char *name; size_t off; } region_fields[] = {
+	REGION_FIELD(ops) REGION_FIELD(texel_reads) REGION_FIELD(texel_bytes)
+	REGION_FIELD(l1_accesses) REGION_FIELD(l1_misses) REGION_FIELD(l1_bytes_in)
+	REGION_FIELD(l2_bytes_requested) REGION_FIELD(l2_accesses) REGION_FIELD(l2_misses)
+	REGION_FIELD(l2_bytes_in) REGION_FIELD(dram_bytes_requested) REGION_FIELD(dram_bursts)
+	REGION_FIELD(dram_bytes)
+};
+#undef REGION_FIELD
+_Static_assert(sizeof(region_fields) / sizeof(region_fields[0]) ==
+	       sizeof(struct mem_region_stats) / sizeof(uint64_t), "every counter is checked");
+
+static uint64_t *field(struct mem_region_stats *r, size_t off)
+{
+	return (uint64_t *)(void *)((char *)r + off);
+}
+
+/* The totals the region counters add up to. */
+static void region_totals(const struct mem_hier *h, struct mem_region_stats *t)
+{
+	struct mem_cache_stats l1;
+	mem_hier_l1_total(h, &l1);
+	const struct mem_dram_stats *d = mem_dram_stats(h->dram);
+	memset(t, 0, sizeof(*t));
+	t->ops = h->st.ops;
+	t->texel_reads = h->st.texel_reads;
+	t->texel_bytes = h->st.texel_bytes;
+	t->l1_accesses = l1.accesses;
+	t->l1_misses = l1.misses;
+	t->l1_bytes_in = l1.bytes_in;
+	t->l2_bytes_requested = h->st.l2_bytes_requested;
+	if (h->l2) {
+		const struct mem_cache_stats *l2 = mem_cache_stats(h->l2);
+		t->l2_accesses = l2->accesses;
+		t->l2_misses = l2->misses;
+		t->l2_bytes_in = l2->bytes_in;
+	}
+	t->dram_bytes_requested = h->st.dram_bytes_requested;
+	t->dram_bursts = d->bursts + h->timed_bursts;
+	t->dram_bytes = d->bytes + h->timed_bursts * h->cfg.dram.burst_bytes;
+}
+
+int mem_hier_region_stats(const struct mem_hier *h, unsigned i, struct mem_region_stats *out)
+{
+	memset(out, 0, sizeof(*out));
+	if (i > h->n_regions)
+		return -1;
+	if (h->n_regions == 1 && i == 0)
+		region_totals(h, out);
+	else if (h->n_regions > 1)
+		*out = h->rs[i];
+	return 0;
+}
+
+int mem_hier_region_check(const struct mem_hier *h, const struct mem_dsched_stats *timed_dram,
+			  char *err, size_t errlen)
+{
+	if (timed_dram && timed_dram->bursts != h->timed_bursts) {
+		snprintf(err, errlen, "memory regions: the DRAM controller completed %llu bursts, %llu were counted",
+			 (unsigned long long)timed_dram->bursts, (unsigned long long)h->timed_bursts);
+		return -1;
+	}
+	if (h->n_regions < 2)
+		return 0;
+	struct mem_region_stats tot, sum = { 0 };
+	region_totals(h, &tot);
+	size_t nf = sizeof(region_fields) / sizeof(region_fields[0]);
+	for (unsigned i = 0; i <= h->n_regions; i++)
+		for (size_t k = 0; k < nf; k++)
+			*field(&sum, region_fields[k].off) += *field(&h->rs[i], region_fields[k].off);
+	for (size_t k = 0; k < nf; k++) {
+		uint64_t a = *field(&sum, region_fields[k].off), b = *field(&tot, region_fields[k].off);
+		if (a != b) {
+			snprintf(err, errlen, "memory regions: %s: the regions sum to %llu, the total is %llu",
+				 region_fields[k].name, (unsigned long long)a, (unsigned long long)b);
+			return -1;
+		}
+	}
+	for (size_t k = 0; k < nf; k++) {
+		uint64_t o = *field(&h->rs[h->n_regions], region_fields[k].off);
+		if (o) {
+			snprintf(err, errlen, "memory regions: %s: %llu counted outside every region",
+				 region_fields[k].name, (unsigned long long)o);
+			return -1;
+		}
+	}
+	return 0;
 }
 
 struct mem_cache *mem_hier_l2_mut(struct mem_hier *h)
@@ -545,6 +794,7 @@ void mem_hier_set_line_hook(struct mem_hier *h, mem_hier_line_fn fn, void *ctx)
 {
 	h->line_hook = fn;
 	h->line_ctx = ctx;
+	quad_road_update(h);
 }
 
 void mem_hier_set_burst_hook(struct mem_hier *h, mem_dram_burst_fn fn, void *ctx)

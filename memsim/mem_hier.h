@@ -14,6 +14,10 @@
  * Conservation: sum of L1 bytes_in == l2_bytes_requested (== L2 bytes out);
  * L2 bytes_in == DRAM bytes requested (== dram.bytes when bursts equal
  * sectors); texel_reads == coalesced_texels + L1 accesses.
+ * Regions (per-texture counters): with mem_hier_set_regions, every counter
+ * of struct mem_region_stats is attributed by address to one texture's
+ * region, and the sums over the regions equal the totals
+ * (mem_hier_region_check; docs/memory.md, "Per-texture counters").
  */
 #ifndef MEM_HIER_H
 #define MEM_HIER_H
@@ -62,6 +66,35 @@ struct mem_op_result {
 	uint32_t array_cycles;        /* data-array cycles (1 + bank conflicts) */
 };
 
+/*
+ * One texture's share of the traffic. Each field has a total elsewhere,
+ * and the sum over the regions (and the `outside` slot) equals it:
+ *   ops, texel_reads, texel_bytes        mem_hier_stats's (texel_bytes: the
+ *                                        bytes the L1s hand the unit)
+ *   l1_accesses, l1_misses, l1_bytes_in  the L1s' sums (bytes filled, in
+ *                                        the L1's view)
+ *   l2_bytes_requested                   mem_hier_stats's: the bytes the L2
+ *                                        (or DRAM without one) supplies the L1s
+ *   l2_accesses, l2_misses, l2_bytes_in  the L2's (bytes_in: from DRAM)
+ *   dram_bytes_requested                 mem_hier_stats's
+ *   dram_bursts, dram_bytes              the functional DRAM's bursts and
+ *                                        bytes plus the timed controller's
+ *                                        bursts queued (x burst bytes)
+ * An op counts for the region of its first texel's address (an op is one
+ * texture's taps), an L2 access for its line's, a request and a burst for
+ * their first byte's.
+ */
+struct mem_region_stats {
+	uint64_t ops, texel_reads, texel_bytes;
+	uint64_t l1_accesses, l1_misses, l1_bytes_in;
+	uint64_t l2_bytes_requested;
+	uint64_t l2_accesses, l2_misses, l2_bytes_in;
+	uint64_t dram_bytes_requested;
+	uint64_t dram_bursts, dram_bytes;
+};
+
+#define MEM_HIER_MAX_REGIONS 65536
+
 /* Callback seeing every L1 line access of TMU 0 in order (din export). */
 typedef void (*mem_hier_line_fn)(void *ctx, uint64_t line_addr, uint32_t line_bytes);
 
@@ -95,10 +128,43 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 		       uint32_t elem_bytes, struct mem_l1_lookup *out);
 uint32_t mem_hier_l1_sector_bytes(const struct mem_hier *h);
 /* For the timed model, which moves the fills itself: the shared L2 (NULL
- * without one) and the byte counters of the boundaries it crosses. */
+ * without one) and the counters of the boundaries it crosses (by address,
+ * for the regions): a fill request of `bytes` at addr asked of the L2; an
+ * L2 access of line whose missing sectors were `fetch` (0: a hit); a DRAM
+ * request; one burst queued at the controller. */
 struct mem_cache *mem_hier_l2_mut(struct mem_hier *h);
-void mem_hier_count_l2_request(struct mem_hier *h, uint64_t bytes);
-void mem_hier_count_dram_request(struct mem_hier *h, uint64_t bytes);
+void mem_hier_count_l2_request(struct mem_hier *h, uint64_t addr, uint64_t bytes);
+void mem_hier_count_l2_access(struct mem_hier *h, uint64_t line, uint64_t fetch);
+void mem_hier_count_dram_request(struct mem_hier *h, uint64_t addr, uint64_t bytes);
+void mem_hier_count_dram_burst(struct mem_hier *h, uint64_t addr);
+
+/*
+ * Per-texture counters. Sets n regions, region i = texture i's addresses
+ * [bases[i], ends[i]), sorted and disjoint (the allocator's bases and the
+ * layouts' ends; a decoded texture's region covers both of its views, which
+ * share its base). An address in the gap after region i counts for region
+ * i (a line or burst starting in padding between textures); one below the
+ * first base or at or past the last end counts as outside (the slot n). Call
+ * before the first op; n = 0 removes them. With one region nothing is
+ * counted per region: its counters are the totals. Returns 0, or -1 with a
+ * reason (unsorted, overlapping, empty, too many, after traffic).
+ */
+int mem_hier_set_regions(struct mem_hier *h, unsigned n, const uint64_t *bases,
+			 const uint64_t *ends, char *err, size_t errlen);
+unsigned mem_hier_regions(const struct mem_hier *h);
+/* Region i's counters (i == mem_hier_regions(h): outside every region).
+ * Returns 0, or -1 when i is out of range (*out zeroed). */
+int mem_hier_region_stats(const struct mem_hier *h, unsigned i, struct mem_region_stats *out);
+struct mem_dsched_stats;
+/*
+ * The conservation laws of the regions: for every counter, the sum over the
+ * regions equals the total, and nothing counted outside every region. In
+ * timed mode pass the controller's statistics (timed_dram, after the run:
+ * its completed bursts must equal the bursts counted here); NULL in
+ * functional mode. Returns 0, or -1 naming the first counter that differs.
+ */
+int mem_hier_region_check(const struct mem_hier *h, const struct mem_dsched_stats *timed_dram,
+			  char *err, size_t errlen);
 
 /*
  * The same with the L1 caching a different address space than the levels

@@ -206,10 +206,11 @@ static int add_waiter(struct mem_timed *t, uint32_t mi, uint32_t ri)
 static int send_bursts(struct mem_timed *t, uint32_t mi, uint64_t addr, uint64_t size,
 		       uint64_t arrive)
 {
-	mem_hier_count_dram_request(t->h, size);
+	mem_hier_count_dram_request(t->h, addr, size);
 	for (uint64_t a = addr / t->burst * t->burst; a < addr + size; a += t->burst) {
 		if (mem_dsched_send(t->dram, a, arrive, mi) < 0)
 			return -1;
+		mem_hier_count_dram_burst(t->h, a);
 		t->m[mi].outstanding++;
 	}
 	return 0;
@@ -224,7 +225,7 @@ static uint64_t span_mask(uint64_t off, uint64_t size, uint32_t sector)
 int mem_timed_send(struct mem_timed *t, uint64_t addr, uint32_t size, uint64_t now, uint64_t tag)
 {
 	t->st.requests++;
-	mem_hier_count_l2_request(t->h, size);
+	mem_hier_count_l2_request(t->h, addr, size);
 	uint64_t lat = t->l2 ? t->cfg.l2_latency : 0;
 	int ri = new_resp(t, tag, now + lat);
 	if (ri < 0)
@@ -243,6 +244,7 @@ int mem_timed_send(struct mem_timed *t, uint64_t addr, uint32_t size, uint64_t n
 			uint64_t hi = end < line + t->l2_line ? end : line + t->l2_line;
 			uint64_t fetch;
 			mem_cache_access(t->l2, line, span_mask(lo - line, hi - lo, t->l2_sector), &fetch);
+			mem_hier_count_l2_access(t->h, line, fetch);
 			int mi = find_mshr(t, line);
 			if (mi >= 0 && !fetch)
 				t->st.l2_hits_in_flight++;

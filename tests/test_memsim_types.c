@@ -9,6 +9,7 @@
 #include "mem_hier.h"
 #include "mem_layout.h"
 #include "tmu_mem.h"
+#include "tmu_pipe.h"
 #include "tmu_texture.h"
 #include "tmusim_alloc.h"
 #include "test.h"
@@ -615,4 +616,364 @@ TEST(alloc_places_textures_in_order_aligned_and_disjoint)
 						       (struct mem_alloc_item){ 800, 256 });
 	CHECK_EQ(m.bytes, 800);
 	CHECK_EQ(m.align, 4096);
+}
+
+/* Several textures in one space, as the driver will place them: each
+ * texture's L1 view (and, decoded, its block view) built at 0, placed by
+ * the allocator, rebased, tabulated; regions [base, base + item bytes). */
+#define NTEX 4
+struct scene {
+	unsigned n;
+	struct tmu_texture *tex[NTEX];
+	bool decoded[NTEX];
+	struct mem_layout l[NTEX], fl[NTEX];
+	struct mem_layout_sep s[NTEX], fs[NTEX];
+	uint64_t base[NTEX], end[NTEX];
+};
+
+static void scene_free(struct scene *sc)
+{
+	for (unsigned i = 0; i < sc->n; i++) {
+		tmu_texture_destroy(sc->tex[i]);
+		mem_layout_sep_free(&sc->s[i]);
+		mem_layout_sep_free(&sc->fs[i]);
+	}
+	memset(sc, 0, sizeof(*sc));
+}
+
+static bool scene_make(struct scene *sc, bool with_decoded, enum mem_alloc_policy policy,
+		       uint32_t level_align)
+{
+	char msg[300];
+	memset(sc, 0, sizeof(*sc));
+	sc->n = with_decoded ? 4 : 3;
+	sc->tex[0] = tmu_texture_create(TMU_FORMAT_RGBA8_SRGB, 64, 64, 0, msg, sizeof(msg));
+	sc->tex[1] = tmu_texture_create_typed(TMU_FORMAT_RGBA8_SRGB, TMU_TEX_CUBE, 32, 32, 6, 0,
+					      msg, sizeof(msg));
+	sc->tex[2] = tmu_texture_create_typed(TMU_FORMAT_RGBA8_UNORM, TMU_TEX_3D, 16, 16, 16, 0,
+					      msg, sizeof(msg));
+	if (with_decoded) {
+		sc->tex[3] = tmu_texture_create(TMU_FORMAT_RGBA8_SRGB, 64, 32, 0, msg, sizeof(msg));
+		if (!sc->tex[3] || tmu_texture_compress(sc->tex[3], TMU_COMPRESSION_BC1, msg,
+							 sizeof(msg)) < 0)
+			return false;
+		sc->decoded[3] = true;
+	}
+	struct mem_layout_config lc = mem_layout_config_default();
+	lc.level_align = level_align;
+	lc.block_d = 2;
+	struct mem_alloc_item items[NTEX];
+	for (unsigned i = 0; i < sc->n; i++) {
+		if (!sc->tex[i] || tmu_mem_layout(&sc->l[i], &lc, sc->tex[i], !sc->decoded[i], msg,
+						  sizeof(msg)) < 0)
+			return false;
+		items[i] = mem_alloc_item_of(&sc->l[i]);
+		if (sc->decoded[i]) {
+			if (tmu_mem_layout(&sc->fl[i], &lc, sc->tex[i], true, msg, sizeof(msg)) < 0)
+				return false;
+			items[i] = mem_alloc_item_merge(items[i], mem_alloc_item_of(&sc->fl[i]));
+		}
+	}
+	struct mem_alloc_config ac = mem_alloc_config_default();
+	ac.policy = policy;
+	if (mem_alloc_place(&ac, sc->n, items, sc->base, NULL, msg, sizeof(msg)) < 0)
+		return false;
+	for (unsigned i = 0; i < sc->n; i++) {
+		sc->end[i] = sc->base[i] + items[i].bytes;
+		if (mem_layout_rebase(&sc->l[i], sc->base[i], msg, sizeof(msg)) < 0 ||
+		    mem_layout_sep_init(&sc->s[i], &sc->l[i], msg, sizeof(msg)) < 0)
+			return false;
+		if (sc->decoded[i] &&
+		    (mem_layout_rebase(&sc->fl[i], sc->base[i], msg, sizeof(msg)) < 0 ||
+		     mem_layout_sep_init(&sc->fs[i], &sc->fl[i], msg, sizeof(msg)) < 0))
+			return false;
+	}
+	return true;
+}
+
+static uint64_t rng_next(uint64_t *st)
+{
+	uint64_t x = *st;
+	x ^= x >> 12;
+	x ^= x << 25;
+	x ^= x >> 27;
+	*st = x;
+	return x * 0x2545f4914f6cdd1dull;
+}
+
+/* Pixel i's plan: texture i % n (interleaved), a few quads and a point
+ * op at pseudo-random levels, positions and slices. */
+static unsigned pixel_plan(const struct scene *sc, uint32_t i, uint64_t *rng,
+			   struct tmu_plan *p, struct tmu_tap *taps, struct tmu_op *ops)
+{
+	unsigned t = i % sc->n;
+	const struct tmu_texture *tex = sc->tex[t];
+	uint32_t nt = 0, no = 0;
+	for (unsigned q = 0; q < 3; q++) {
+		unsigned k = (unsigned)(rng_next(rng) % tex->levels);
+		const struct tmu_level *lv = &tex->level[k];
+		uint32_t x0 = (uint32_t)(rng_next(rng) % lv->width), y0 = (uint32_t)(rng_next(rng) % lv->height);
+		uint32_t z = (uint32_t)(rng_next(rng) % lv->depth);
+		uint32_t x1 = (x0 + 1) % lv->width, y1 = (y0 + 1) % lv->height;
+		uint32_t xs[4] = { x0, x1, x0, x1 }, ys[4] = { y0, y0, y1, y1 };
+		ops[no++] = (struct tmu_op){ nt, 4, 0 };
+		for (unsigned j = 0; j < 4; j++)
+			taps[nt++] = (struct tmu_tap){ xs[j], ys[j], 0.25f, (uint16_t)k, (uint16_t)z };
+		if (q == 2) {
+			ops[no++] = (struct tmu_op){ nt, 1, 0 };
+			taps[nt++] = (struct tmu_tap){ x1, y1, 1.0f, (uint16_t)k, (uint16_t)z };
+		}
+	}
+	memset(p, 0, sizeof(*p));
+	p->taps = taps;
+	p->ops = ops;
+	p->n_taps = p->cap_taps = nt;
+	p->n_ops = p->cap_ops = no;
+	return t;
+}
+
+static bool region_stats_equal_totals(const struct mem_hier *h, const struct mem_region_stats *r)
+{
+	struct mem_cache_stats l1;
+	mem_hier_l1_total(h, &l1);
+	const struct mem_hier_stats *st = mem_hier_stats(h);
+	const struct mem_dram_stats *d = mem_dram_stats(mem_hier_dram(h));
+	const struct mem_cache_stats *l2 = mem_hier_l2(h) ? mem_cache_stats(mem_hier_l2(h)) : NULL;
+	return r->ops == st->ops && r->texel_reads == st->texel_reads &&
+	       r->texel_bytes == st->texel_bytes && r->l1_accesses == l1.accesses &&
+	       r->l1_misses == l1.misses && r->l1_bytes_in == l1.bytes_in &&
+	       r->l2_bytes_requested == st->l2_bytes_requested &&
+	       r->l2_accesses == (l2 ? l2->accesses : 0) && r->l2_misses == (l2 ? l2->misses : 0) &&
+	       r->dram_bytes_requested == st->dram_bytes_requested && r->dram_bursts == d->bursts &&
+	       r->dram_bytes == d->bytes;
+}
+
+TEST(region_counters_conserve_in_functional_mode)
+{
+	static struct tmu_tap taps[64];
+	static struct tmu_op ops[16];
+	char msg[300];
+	struct variant {
+		const char *name;
+		enum mem_alloc_policy policy;
+		uint32_t level_align, sector, line;
+		bool l2, decoded;
+		unsigned tmus;
+	} vs[] = {
+		{ "row", MEM_ALLOC_ROW, 4096, 64, 64, true, true, 1 },
+		{ "packed, level_align 32, sectored L1", MEM_ALLOC_PACKED, 32, 16, 128, true, true, 1 },
+		{ "stagger, no L2, 2 units", MEM_ALLOC_STAGGER, 4096, 64, 64, false, true, 2 },
+		{ "page, sectored", MEM_ALLOC_PAGE, 256, 32, 64, true, false, 3 },
+	};
+	for (size_t v = 0; v < sizeof(vs) / sizeof(vs[0]); v++) {
+		struct scene sc;
+		if (!CHECK(scene_make(&sc, vs[v].decoded, vs[v].policy, vs[v].level_align))) {
+			scene_free(&sc);
+			continue;
+		}
+		struct mem_hier_config hc = mem_hier_config_default();
+		hc.n_tmus = vs[v].tmus;
+		hc.l1.line_bytes = vs[v].line;
+		hc.l1.sector_bytes = vs[v].sector;
+		hc.l1.size_bytes = 2048;      /* small: misses and evictions */
+		hc.l2.size_bytes = 16384;
+		hc.l2_enabled = vs[v].l2;
+		struct mem_hier *h = mem_hier_create(&hc, msg, sizeof(msg));
+		if (!CHECK(h != NULL) ||
+		    !CHECK(mem_hier_set_regions(h, sc.n, sc.base, sc.end, msg, sizeof(msg)) == 0)) {
+			mem_hier_destroy(h);
+			scene_free(&sc);
+			continue;
+		}
+		CHECK_EQ(mem_hier_regions(h), sc.n);
+		struct mem_region_stats want[NTEX];
+		memset(want, 0, sizeof(want));
+		uint64_t rng = 0x9e3779b97f4a7c15ull + v;
+		struct tmu_pipe_op *buf = NULL;
+		uint32_t cap = 0;
+		for (uint32_t i = 0; i < 3000; i++) {
+			struct tmu_plan p;
+			unsigned t = pixel_plan(&sc, i, &rng, &p, taps, ops);
+			const struct mem_layout_sep *fill = sc.decoded[t] ? &sc.fs[t] : NULL;
+			int64_t n = tmu_mem_plan_ops(&p, &sc.s[t], fill, &buf, &cap);
+			if (!CHECK(n > 0))
+				break;
+			for (int64_t j = 0; j < n; j++) {
+				struct mem_op_result r;
+				CHECK(mem_hier_op_fill(h, i % hc.n_tmus, buf[j].addr, fill ? buf[j].fill : NULL,
+						       buf[j].count, sc.l[t].elem_bytes,
+						       fill ? sc.fl[t].elem_bytes : 0, &r) == 0);
+				want[t].ops++;
+				want[t].texel_reads += buf[j].count;
+				want[t].texel_bytes += buf[j].count * sc.l[t].elem_bytes;
+				want[t].l1_accesses += r.l1_accesses;
+				want[t].l1_misses += r.l1_misses;
+				want[t].l2_misses += r.l2_misses;
+			}
+		}
+		tmusim_free(buf);
+		if (!CHECK(mem_hier_region_check(h, NULL, msg, sizeof(msg)) == 0))
+			fprintf(stderr, "  %s: %s\n", vs[v].name, msg);
+		bool aligned = vs[v].level_align >= 128;
+		for (unsigned t = 0; t < sc.n; t++) {
+			struct mem_region_stats r;
+			CHECK(mem_hier_region_stats(h, t, &r) == 0);
+			CHECK_EQ(r.ops, want[t].ops);
+			CHECK_EQ(r.texel_reads, want[t].texel_reads);
+			CHECK_EQ(r.texel_bytes, want[t].texel_bytes);
+			CHECK_EQ(r.l1_accesses, want[t].l1_accesses);
+			CHECK_EQ(r.l1_misses, want[t].l1_misses);
+			if (aligned && vs[v].l2)
+				CHECK_EQ(r.l2_misses, want[t].l2_misses);
+			CHECK(r.l1_misses > 0 && r.dram_bursts > 0);
+			CHECK(r.l2_bytes_requested >= (vs[v].decoded && t == 3 ? 8 : r.l1_bytes_in) ||
+			      !vs[v].l2);
+		}
+		struct mem_region_stats out;
+		CHECK(mem_hier_region_stats(h, sc.n, &out) == 0);
+		CHECK_EQ(out.ops + out.l2_accesses + out.dram_bursts, 0);
+		CHECK(mem_hier_region_stats(h, sc.n + 1, &out) < 0);
+		/* set after traffic: refused */
+		CHECK(mem_hier_set_regions(h, sc.n, sc.base, sc.end, msg, sizeof(msg)) < 0);
+		CHECK_CONTAINS(msg, "after traffic");
+		mem_hier_destroy(h);
+		scene_free(&sc);
+	}
+}
+
+TEST(region_counters_catch_an_unplaced_texture_and_bad_regions)
+{
+	static struct tmu_tap taps[64];
+	static struct tmu_op ops[16];
+	char msg[300];
+	struct scene sc;
+	if (!CHECK(scene_make(&sc, false, MEM_ALLOC_ROW, 4096))) {
+		scene_free(&sc);
+		return;
+	}
+	struct mem_hier_config hc = mem_hier_config_default();
+	struct mem_hier *h = mem_hier_create(&hc, msg, sizeof(msg));
+	/* bad region sets */
+	uint64_t b[2] = { 100, 50 }, e[2] = { 200, 60 };
+	CHECK(mem_hier_set_regions(h, 2, b, e, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "sorted");
+	b[1] = 150;
+	CHECK(mem_hier_set_regions(h, 2, b, e, msg, sizeof(msg)) < 0);
+	e[0] = 100;
+	CHECK(mem_hier_set_regions(h, 1, b, e, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "empty");
+	/* regions of the first two textures only: the third's traffic is outside */
+	CHECK(mem_hier_set_regions(h, 2, sc.base, sc.end, msg, sizeof(msg)) == 0);
+	struct tmu_pipe_op *buf = NULL;
+	uint32_t cap = 0;
+	uint64_t rng = 7;
+	for (uint32_t i = 0; i < 300; i++) {
+		struct tmu_plan p;
+		unsigned t = pixel_plan(&sc, i, &rng, &p, taps, ops);
+		int64_t n = tmu_mem_plan_ops(&p, &sc.s[t], NULL, &buf, &cap);
+		for (int64_t j = 0; j < n; j++)
+			mem_hier_op(h, 0, buf[j].addr, buf[j].count, 4, NULL);
+	}
+	tmusim_free(buf);
+	CHECK(mem_hier_region_check(h, NULL, msg, sizeof(msg)) < 0);
+	CHECK_CONTAINS(msg, "outside every region");
+	mem_hier_destroy(h);
+
+	/* one region: its counters are the totals, with nothing counted apart */
+	h = mem_hier_create(&hc, msg, sizeof(msg));
+	CHECK(mem_hier_set_regions(h, 1, sc.base, sc.end, msg, sizeof(msg)) == 0);
+	buf = NULL;
+	cap = 0;
+	for (uint32_t i = 0; i < 300; i++) {
+		struct tmu_plan p;
+		pixel_plan(&sc, 3 * i, &rng, &p, taps, ops);   /* texture 0 only */
+		int64_t n = tmu_mem_plan_ops(&p, &sc.s[0], NULL, &buf, &cap);
+		for (int64_t j = 0; j < n; j++)
+			mem_hier_op(h, 0, buf[j].addr, buf[j].count, 4, NULL);
+	}
+	tmusim_free(buf);
+	struct mem_region_stats r;
+	CHECK(mem_hier_region_stats(h, 0, &r) == 0);
+	CHECK(region_stats_equal_totals(h, &r));
+	CHECK(r.ops > 0 && r.dram_bursts > 0);
+	CHECK(mem_hier_region_check(h, NULL, msg, sizeof(msg)) == 0);
+	mem_hier_destroy(h);
+	scene_free(&sc);
+}
+
+/* The timed pipeline's source: the same interleaved pixels. */
+struct tstream {
+	const struct scene *sc;
+	uint32_t next, pixels;
+	uint64_t rng;
+	struct tmu_tap taps[64];
+	struct tmu_op ops[16];
+	struct mem_region_stats want[NTEX];
+};
+
+static int tstream_src(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
+{
+	struct tstream *s = ctx;
+	(void)tmu;
+	if (s->next == s->pixels)
+		return 0;
+	struct tmu_plan p;
+	unsigned t = pixel_plan(s->sc, s->next, &s->rng, &p, s->taps, s->ops);
+	int64_t n = tmu_mem_plan_ops(&p, &s->sc->s[t], NULL, &px->buf, &px->buf_cap);
+	if (n < 0)
+		return -1;
+	px->id = s->next++;
+	px->n_ops = (uint32_t)n;
+	px->ops = px->buf;
+	s->want[t].ops += (uint64_t)n;
+	s->want[t].texel_reads += p.n_taps;
+	return 1;
+}
+
+TEST(region_counters_conserve_in_timed_mode)
+{
+	char msg[300];
+	for (int l2 = 0; l2 < 2; l2++) {
+		struct scene sc;
+		if (!CHECK(scene_make(&sc, false, l2 ? MEM_ALLOC_STAGGER : MEM_ALLOC_PACKED, 4096))) {
+			scene_free(&sc);
+			continue;
+		}
+		struct mem_hier_config hc = mem_hier_config_default();
+		hc.l1.size_bytes = 2048;
+		hc.l2.size_bytes = 16384;
+		hc.l2_enabled = l2;
+		struct mem_hier *h = mem_hier_create(&hc, msg, sizeof(msg));
+		CHECK(mem_hier_set_regions(h, sc.n, sc.base, sc.end, msg, sizeof(msg)) == 0);
+		static struct tstream s;
+		memset(&s, 0, sizeof(s));
+		s.sc = &sc;
+		s.pixels = 2000;
+		s.rng = 12345;
+		struct tmu_pipe_config pc = tmu_pipe_config_default();
+		struct tmu_timed_result res;
+		if (!CHECK(tmu_timed_run(&pc, h, 4, tstream_src, NULL, &s, &res, msg, sizeof(msg)) == 0))
+			fprintf(stderr, "  %s\n", msg);
+		CHECK(res.dram.bursts > 0);
+		if (!CHECK(mem_hier_region_check(h, &res.dram, msg, sizeof(msg)) == 0))
+			fprintf(stderr, "  timed, l2 %d: %s\n", l2, msg);
+		uint64_t bursts = 0;
+		for (unsigned t = 0; t < sc.n; t++) {
+			struct mem_region_stats r;
+			mem_hier_region_stats(h, t, &r);
+			CHECK_EQ(r.ops, s.want[t].ops);
+			CHECK_EQ(r.texel_reads, s.want[t].texel_reads);
+			CHECK(r.dram_bursts > 0 && r.l1_misses > 0);
+			CHECK(!l2 || r.l2_accesses > 0);
+			bursts += r.dram_bursts;
+		}
+		CHECK_EQ(bursts, res.dram.bursts);
+		/* the controller's count must match: a wrong one is caught */
+		struct mem_dsched_stats wrong = res.dram;
+		wrong.bursts++;
+		CHECK(mem_hier_region_check(h, &wrong, msg, sizeof(msg)) < 0);
+		CHECK_CONTAINS(msg, "completed");
+		mem_hier_destroy(h);
+		scene_free(&sc);
+	}
 }
