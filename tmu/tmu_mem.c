@@ -104,6 +104,7 @@ static MEM_NOINLINE void plan_ops_sliced(const struct tmu_plan *p, const struct 
 		const struct tmu_tap *t = &p->taps[op->first];
 		struct tmu_pipe_op *o = &buf[i];
 		o->count = (uint8_t)op->count;
+		o->elem_bytes = o->fill_bytes = 0;   /* the pipeline's own sizes */
 		if (!tables) {
 			for (unsigned k = 0; k < op->count; k++) {
 				o->addr[k] = mem_layout_sep_addr3(l, t[k].level, t[k].x, t[k].y, t[k].z);
