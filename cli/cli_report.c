@@ -213,11 +213,18 @@ static void binding_items(const struct sim_result *res, struct items *it)
 			continue;
 		iu(it, sec, "base", r->base);
 		iu(it, sec, "layout_bytes", r->layout_bytes);
-		if (res->timing.enabled)
-			continue;
-		iu(it, sec, "l1_accesses", r->l1_accesses);
-		iu(it, sec, "l1_misses", r->l1_misses);
-		idbl(it, sec, "l1_hit_rate", r->l1_accesses ? 1.0 - ratio(r->l1_misses, r->l1_accesses) : NAN);
+		const struct mem_region_stats *m = &r->mem;
+		iu(it, sec, "l1_accesses", m->l1_accesses);
+		iu(it, sec, "l1_misses", m->l1_misses);
+		idbl(it, sec, "l1_hit_rate", m->l1_accesses ? 1.0 - ratio(m->l1_misses, m->l1_accesses) : NAN);
+		iu(it, sec, "l1_bytes_to_unit", m->texel_bytes);
+		iu(it, sec, "l2_bytes_to_l1", m->l2_bytes_requested);
+		iu(it, sec, "l2_accesses", m->l2_accesses);
+		iu(it, sec, "l2_misses", m->l2_misses);
+		iu(it, sec, "dram_bytes_to_l2", m->dram_bytes_requested);
+		iu(it, sec, "dram_bursts", m->dram_bursts);
+		iu(it, sec, "dram_bytes", m->dram_bytes);
+		idbl(it, sec, "dram_bytes_per_pixel", ratio(m->dram_bytes, res->covered_pixels));
 	}
 }
 

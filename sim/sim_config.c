@@ -48,6 +48,7 @@ static const char *const texformat_names[SIM_TEXFORMAT_COUNT] = {
 _Static_assert(sizeof(enum tmu_filter) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum trace_scene_kind) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_layout_kind) == sizeof(int), "enum size");
+_Static_assert(sizeof(enum mem_alloc_policy) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum tmu_miss_path) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_repl) == sizeof(int) && sizeof(enum mem_set_hash) == sizeof(int) &&
 	       sizeof(enum mem_bank_map) == sizeof(int) && sizeof(enum mem_dram_preset) == sizeof(int) &&
@@ -132,6 +133,8 @@ static const struct key key_rows[] = {
 	      "order the ops reach the L1: quad (the 4 lanes of a quad interleaved, as the sequencer issues) or pixel (functional mode only)"),
 	ENUMK("memory.l1_holds", memory.l1_holds, l1_holds_names, SIM_L1_HOLDS_COUNT,
 	      "block-compressed textures: the L1 holds compressed blocks (decode after the cache) or decoded texels (decode on fill)"),
+	ENUMK("memory.placement", memory.placement, mem_alloc_policy_names, MEM_ALLOC_POLICY_COUNT,
+	      "where the bound textures lie in the one address space: row (each base aligned to its layout's tile and a DRAM row), packed (its tile only), page (64 KiB), stagger (row, plus one row per texture so bases fall in different banks); docs/memory.md"),
 	ENUMK("layout.kind", layout.kind, mem_layout_kind_names, MEM_LAYOUT_KIND_COUNT,
 	      "texture memory layout (docs/memory.md)"),
 	{ "layout.pitch_align", K_U32, F(layout.pitch_align), 1, 1 << 20, NULL, 0, 0,
@@ -140,6 +143,8 @@ static const struct key key_rows[] = {
 	  "blocked, 6d: block width, texels (power of two)" },
 	{ "layout.block_h", K_U32, F(layout.block_h), 1, 256, NULL, 0, 0,
 	  "blocked, 6d: block height, texels (power of two)" },
+	{ "layout.block_d", K_U32, F(layout.block_d), 1, 256, NULL, 0, 0,
+	  "blocked, 3D textures: block depth, slices (power of two; 1 = 2D blocks per slice)" },
 	{ "layout.super_w", K_U32, F(layout.super_w), 1, 256, NULL, 0, 0,
 	  "6d: superblock width, blocks (power of two)" },
 	{ "layout.super_h", K_U32, F(layout.super_h), 1, 256, NULL, 0, 0,

@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "mem_alloc.h"
 #include "mem_hier.h"
 #include "mem_layout.h"
 #include "tmu_pipe.h"
@@ -82,6 +83,7 @@ struct sim_memory_config {
 	uint32_t tmu_tile;          /* screen tiles of this side go round-robin to the units */
 	int issue;                  /* enum sim_issue: the order ops reach the L1 */
 	int l1_holds;               /* enum sim_l1_holds: compressed blocks or decoded texels */
+	int placement;              /* enum mem_alloc_policy: where the textures lie */
 };
 
 /* memory.l1_holds, for block-compressed textures: the L1 caches the

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "mem_alloc.h"
 #include "mem_layout.h"
 #include "tmu_dds.h"
 #include "tmu_image.h"
@@ -367,29 +368,27 @@ struct sim_mem {
 	uint32_t tiles_x, tile;
 };
 
-/* One bound texture's layouts, placed at `base`. */
-static int bind_layout(struct sim_bind *b, const struct sim_config *cfg, unsigned i, uint64_t base,
+/* One bound texture's layouts at base 0 (the allocator places them). */
+static int bind_layout(struct sim_bind *b, const struct sim_config *cfg, unsigned i,
 		       char *err, size_t errlen)
 {
 	struct mem_layout_config lc = cfg->layout;
 	const struct sim_texture_config *tc = sim_config_texture(cfg, i);
 	if (tc->layout)
 		lc.kind = (enum mem_layout_kind)(tc->layout - 1);
-	lc.base = base;
+	lc.base = 0;
 	b->decoded = b->tex->compression != TMU_COMPRESSION_NONE && cfg->memory.l1_holds == SIM_L1_DECODED;
 	if (tmu_mem_layout(&b->layout, &lc, b->tex, !b->decoded, err, errlen) < 0 ||
-	    (b->decoded && tmu_mem_layout(&b->fill_layout, &lc, b->tex, true, err, errlen) < 0) ||
-	    mem_layout_sep_init(&b->sep, &b->layout, err, errlen) < 0 ||
-	    (b->decoded && mem_layout_sep_init(&b->fill_sep, &b->fill_layout, err, errlen) < 0))
+	    (b->decoded && tmu_mem_layout(&b->fill_layout, &lc, b->tex, true, err, errlen) < 0))
 		return -1;
 	return 0;
 }
 
-/* Where the bound textures lie in the one address space: binding 0 at
- * layout.base, each next one after the previous one's end, its base
- * aligned to PLACE_ALIGN (docs/memory.md, "One address space"). */
-#define PLACE_ALIGN (64u * 1024u)
-
+/*
+ * The memory side: every bound texture's layouts, placed in the one address
+ * space by the allocator (memory.placement, docs/memory.md "One address
+ * space"), their address tables, the hierarchy with one region per texture.
+ */
 static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bind,
 			const struct sim_config *cfg, const struct sim_opts *opts,
 			struct sim_result *res, char *err, size_t errlen)
@@ -399,23 +398,35 @@ static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bin
 		return 0;
 	if (sim_config_memory(cfg, &res->mem.cfg, err, errlen) < 0)
 		return -1;
-	uint64_t base = cfg->layout.base;
+	struct mem_alloc_item items[SIM_MAX_BINDINGS];
+	uint64_t bases[SIM_MAX_BINDINGS], ends[SIM_MAX_BINDINGS], end;
 	for (unsigned i = 0; i < n_bind; i++) {
-		if (i) {
-			const struct mem_layout *prev = &bind[i - 1].layout;
-			uint64_t end = prev->end;
-			if (bind[i - 1].decoded && bind[i - 1].fill_layout.end > end)
-				end = bind[i - 1].fill_layout.end;
-			base = (end + PLACE_ALIGN - 1) / PLACE_ALIGN * PLACE_ALIGN;
-		}
-		if (bind_layout(&bind[i], cfg, i, base, err, errlen) < 0)
+		if (bind_layout(&bind[i], cfg, i, err, errlen) < 0)
 			return -1;
-		res->textures[i].base = base;
-		res->textures[i].layout_bytes = bind[i].layout.end - bind[i].layout.cfg.base;
-		res->textures[i].texture_bytes = bind[i].layout.data_bytes;
+		items[i] = mem_alloc_item_of(&bind[i].layout);
+		if (bind[i].decoded)
+			items[i] = mem_alloc_item_merge(items[i], mem_alloc_item_of(&bind[i].fill_layout));
+	}
+	struct mem_alloc_config ac = mem_alloc_config_default();
+	ac.policy = (enum mem_alloc_policy)cfg->memory.placement;
+	ac.row_bytes = mem_alloc_dram_row_bytes(&res->mem.cfg.dram);
+	ac.base = cfg->layout.base;
+	if (mem_alloc_place(&ac, n_bind, items, bases, &end, err, errlen) < 0)
+		return -1;
+	for (unsigned i = 0; i < n_bind; i++) {
+		struct sim_bind *b = &bind[i];
+		if (mem_layout_rebase(&b->layout, bases[i], err, errlen) < 0 ||
+		    (b->decoded && mem_layout_rebase(&b->fill_layout, bases[i], err, errlen) < 0) ||
+		    mem_layout_sep_init(&b->sep, &b->layout, err, errlen) < 0 ||
+		    (b->decoded && mem_layout_sep_init(&b->fill_sep, &b->fill_layout, err, errlen) < 0))
+			return -1;
+		ends[i] = bases[i] + items[i].bytes;
+		res->textures[i].base = bases[i];
+		res->textures[i].layout_bytes = b->layout.end - b->layout.cfg.base;
+		res->textures[i].texture_bytes = b->layout.data_bytes;
 	}
 	m->hier = mem_hier_create(&res->mem.cfg, err, errlen);
-	if (!m->hier)
+	if (!m->hier || mem_hier_set_regions(m->hier, n_bind, bases, ends, err, errlen) < 0)
 		return -1;
 	if (opts && opts->line_hook)
 		mem_hier_set_line_hook(m->hier, opts->line_hook, opts->line_ctx);
@@ -464,6 +475,28 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 			 "(their counts would be low)");
 		return -1;
 	}
+	if (mem_hier_region_check(m->hier, res->timing.enabled && !res->timing.perfect_memory ?
+				  &res->timing.r.dram : NULL, err, errlen) < 0)
+		return -1;
+	for (unsigned i = 0; i < res->n_textures; i++)
+		if (res->n_textures == 1 || mem_hier_region_stats(m->hier, i, &res->textures[i].mem) < 0) {
+			/* one region: its counters are the totals */
+			struct mem_region_stats *t = &res->textures[i].mem;
+			const struct mem_hier_stats *hs = mem_hier_stats(m->hier);
+			struct mem_cache_stats l1, l2 = { 0 };
+			mem_hier_l1_total(m->hier, &l1);
+			if (mem_hier_l2(m->hier))
+				l2 = *mem_cache_stats(mem_hier_l2(m->hier));
+			const struct mem_dram_stats *d = mem_dram_stats(mem_hier_dram(m->hier));
+			*t = (struct mem_region_stats){
+				.ops = hs->ops, .texel_reads = hs->texel_reads, .texel_bytes = hs->texel_bytes,
+				.l1_accesses = l1.accesses, .l1_misses = l1.misses, .l1_bytes_in = l1.bytes_in,
+				.l2_bytes_requested = hs->l2_bytes_requested, .l2_accesses = l2.accesses,
+				.l2_misses = l2.misses, .l2_bytes_in = l2.bytes_in,
+				.dram_bytes_requested = hs->dram_bytes_requested, .dram_bursts = d->bursts,
+				.dram_bytes = d->bytes,
+			};
+		}
 	r->hier = *mem_hier_stats(m->hier);
 	mem_hier_l1_total(m->hier, &r->l1);
 	if (mem_hier_l2(m->hier))
@@ -503,7 +536,7 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
 	uint32_t n;
-	uint32_t pixel[4], frame[4], misses[4], accesses[4], tex[4];
+	uint32_t pixel[4], frame[4], misses[4], accesses[4];
 	struct tmu_pipe_op *ops[4];
 	uint32_t n_ops[4], cap[4];
 	bool point[4];                  /* the lane's request has point ops */
@@ -739,8 +772,6 @@ static int quad_flush(struct sim *s, unsigned tmu)
 	}
 	for (unsigned l = 0; l < q->n; l++) {
 		s->res->misses[q->pixel[l]] += q->misses[l];
-		s->res->textures[q->tex[l]].l1_accesses += q->accesses[l];
-		s->res->textures[q->tex[l]].l1_misses += q->misses[l];
 		tmu_hist_add(&s->res->mem.hist_l1_misses, q->misses[l]);
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, q->accesses[l]);
 	}
@@ -790,7 +821,6 @@ static int run_functional(struct sim *s)
 			q->point[l] = plan->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
 			q->frame[l] = rec.frame;
-			q->tex[l] = rec.texture;
 			if (++q->n == 4 && quad_flush(s, tmu) < 0)
 				return -1;
 			continue;
@@ -803,8 +833,6 @@ static int run_functional(struct sim *s)
 			return -1;
 		}
 		s->res->misses[pi] += acc.l1_misses;
-		s->res->textures[rec.texture].l1_accesses += acc.l1_accesses;
-		s->res->textures[rec.texture].l1_misses += acc.l1_misses;
 		tmu_hist_add(&s->res->mem.hist_l1_misses, acc.l1_misses);
 		tmu_hist_add(&s->res->mem.hist_l1_accesses, acc.l1_accesses);
 	}
@@ -1090,20 +1118,23 @@ int sim_result_check(const struct sim_result *res, char *err, size_t errlen)
 {
 	struct tmu_stats sum;
 	memset(&sum, 0, sizeof(sum));
-	uint64_t acc = 0, miss = 0;
+	uint64_t acc = 0, miss = 0, dram = 0;
 	for (unsigned b = 0; b < res->n_textures; b++) {
 		stats_add(&sum, &res->textures[b].tmu);
-		acc += res->textures[b].l1_accesses;
-		miss += res->textures[b].l1_misses;
+		acc += res->textures[b].mem.l1_accesses;
+		miss += res->textures[b].mem.l1_misses;
+		dram += res->textures[b].mem.dram_bytes_requested;
 	}
 	const struct tmu_stats *t = &res->tmu;
 	const char *bad = sum.requests != t->requests ? "requests" : sum.ops != t->ops ? "ops"
 		: sum.bilinear_ops != t->bilinear_ops ? "bilinear_ops" : sum.point_ops != t->point_ops ? "point_ops"
 		: sum.taps != t->taps ? "taps" : sum.probes != t->probes ? "probes"
 		: sum.hist_cost.sum != t->hist_cost.sum ? "cost" : NULL;
-	if (!bad && res->mem.enabled && !res->timing.enabled &&
-	    (acc != res->mem.l1.accesses || miss != res->mem.l1.misses))
-		bad = acc != res->mem.l1.accesses ? "l1 accesses" : "l1 misses";
+	if (!bad && res->mem.enabled &&
+	    (acc != res->mem.l1.accesses || miss != res->mem.l1.misses ||
+	     dram != res->mem.hier.dram_bytes_requested))
+		bad = acc != res->mem.l1.accesses ? "l1 accesses" : miss != res->mem.l1.misses ? "l1 misses"
+		      : "dram bytes requested";
 	if (bad) {
 		snprintf(err, errlen, "internal error: the textures' %s do not sum to the run's "
 			 "(a conservation law, docs/stats.md)", bad);

@@ -33,8 +33,7 @@ struct sim_texture_result {
 	uint64_t base;                   /* first byte in the address space */
 	uint64_t layout_bytes;           /* its span, padding included */
 	uint64_t texture_bytes;          /* its texel (or block) bytes, every level */
-	uint64_t l1_accesses, l1_misses; /* L1 line accesses and misses of its requests
-					  * (functional mode; 0 in timed mode) */
+	struct mem_region_stats mem;     /* its traffic at every level (docs/stats.md) */
 };
 
 struct sim_quality_result {

@@ -108,11 +108,11 @@ TEST(material_scene_per_texture_counters_sum_to_totals)
 		for (unsigned b = 0; b < 3; b++) {
 			req += res->textures[b].tmu.requests;
 			ops += res->textures[b].tmu.ops;
-			acc += res->textures[b].l1_accesses;
-			miss += res->textures[b].l1_misses;
+			acc += res->textures[b].mem.l1_accesses;
+			miss += res->textures[b].mem.l1_misses;
 			/* every binding is sampled once per covered pixel */
 			CHECK_EQ(res->textures[b].tmu.requests, res->covered_pixels);
-			CHECK(res->textures[b].l1_accesses > 0);
+			CHECK(res->textures[b].mem.l1_accesses > 0);
 		}
 		CHECK_EQ(req, res->tmu.requests);
 		CHECK_EQ(ops, res->tmu.ops);
