@@ -178,9 +178,9 @@ static void box_weights(uint32_t n_in, uint32_t n_out, struct box1d *b)
 /* Texel (x, y) of a level as the box filter reads it: decoded to linear
  * float (8-bit formats through the texture's tables, RGBA16F from halves). */
 static void level_load(const struct tmu_texture *tex, const struct tmu_level *l, unsigned ch,
-		       uint32_t x, uint32_t y, float v[4])
+		       uint32_t x, uint32_t y, uint32_t z, float v[4])
 {
-	size_t i = (size_t)y * l->width + x;
+	size_t i = ((size_t)z * l->height + y) * l->width + x;
 	if (tmu_format_is_float(tex->format)) {
 		const uint16_t *p = tmu_level_halves(l) + 4 * i;
 		for (unsigned c = 0; c < 4; c++)
@@ -196,9 +196,9 @@ static void level_load(const struct tmu_texture *tex, const struct tmu_level *l,
  * half, no clamp; 8-bit formats encoded (sRGB for colour where the format
  * says so). */
 static void level_store(const struct tmu_texture *tex, struct tmu_level *l, unsigned ch,
-			uint32_t x, uint32_t y, const double acc[4])
+			uint32_t x, uint32_t y, uint32_t z, const double acc[4])
 {
-	size_t i = (size_t)y * l->width + x;
+	size_t i = ((size_t)z * l->height + y) * l->width + x;
 	if (tmu_format_is_float(tex->format)) {
 		uint16_t *q = tmu_level_halves(l) + 4 * i;
 		for (unsigned c = 0; c < 4; c++)
@@ -211,38 +211,56 @@ static void level_store(const struct tmu_texture *tex, struct tmu_level *l, unsi
 		q[c] = (srgb && c < 3) ? tmu_srgb_encode8((float)acc[c]) : tmu_unorm_encode8((float)acc[c]);
 }
 
+/* Level k from level k - 1: the area box in x and y for every slice (an
+ * array's layers, a cube's faces: each on its own), and in z as well for a
+ * 3D texture (each output slice averages the input slices it covers). */
 static int build_level(struct tmu_texture *tex, unsigned k)
 {
 	const struct tmu_level *src = &tex->level[k - 1];
 	struct tmu_level *dst = &tex->level[k];
 	unsigned ch = tex->format == TMU_FORMAT_R8_UNORM ? 1 : 4;
+	bool vol = tex->type == TMU_TEX_3D;
 	struct box1d *bx = tmusim_malloc(sizeof(*bx) * dst->width);
 	struct box1d *by = tmusim_malloc(sizeof(*by) * dst->height);
-	if (!bx || !by) {
+	struct box1d *bz = tmusim_malloc(sizeof(*bz) * dst->depth);
+	if (!bx || !by || !bz) {
 		tmusim_free(bx);
 		tmusim_free(by);
+		tmusim_free(bz);
 		return -1;
 	}
 	box_weights(src->width, dst->width, bx);
 	box_weights(src->height, dst->height, by);
+	if (vol) {
+		box_weights(src->depth, dst->depth, bz);
+	} else {
+		for (uint32_t z = 0; z < dst->depth; z++)
+			bz[z] = (struct box1d){ z, 1, { 1.0, 0, 0 } };
+	}
 	/* the area box in linear space, summed in double */
-	for (uint32_t y = 0; y < dst->height; y++) {
-		for (uint32_t x = 0; x < dst->width; x++) {
-			double acc[4] = { 0, 0, 0, 0 };
-			for (unsigned a = 0; a < by[y].count; a++) {
-				for (unsigned b = 0; b < bx[x].count; b++) {
-					double w = by[y].w[a] * bx[x].w[b];
-					float v[4];
-					level_load(tex, src, ch, bx[x].first + b, by[y].first + a, v);
-					for (unsigned c = 0; c < ch; c++)
-						acc[c] += w * v[c];
+	for (uint32_t z = 0; z < dst->depth; z++) {
+		for (uint32_t y = 0; y < dst->height; y++) {
+			for (uint32_t x = 0; x < dst->width; x++) {
+				double acc[4] = { 0, 0, 0, 0 };
+				for (unsigned e = 0; e < bz[z].count; e++) {
+					for (unsigned a = 0; a < by[y].count; a++) {
+						for (unsigned b = 0; b < bx[x].count; b++) {
+							double w = bz[z].w[e] * by[y].w[a] * bx[x].w[b];
+							float v[4];
+							level_load(tex, src, ch, bx[x].first + b, by[y].first + a,
+								   bz[z].first + e, v);
+							for (unsigned c = 0; c < ch; c++)
+								acc[c] += w * v[c];
+						}
+					}
 				}
+				level_store(tex, dst, ch, x, y, z, acc);
 			}
-			level_store(tex, dst, ch, x, y, acc);
 		}
 	}
 	tmusim_free(bx);
 	tmusim_free(by);
+	tmusim_free(bz);
 	return 0;
 }
 
@@ -266,6 +284,7 @@ int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *
 	uint8_t in[64], out[64], block[16];
 	for (unsigned k = 0; k < tex->levels; k++) {
 		struct tmu_level *l = &tex->level[k];
+		for (uint32_t z = 0; z < l->depth; z++)   /* each slice in blocks of its own */
 		for (uint32_t by = 0; by < l->height; by += 4) {
 			for (uint32_t bx = 0; bx < l->width; bx += 4) {
 				/* texels past the edge repeat the last row and column */
@@ -273,14 +292,14 @@ int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *
 					uint32_t x = bx + i % 4, y = by + i / 4;
 					x = x < l->width ? x : l->width - 1;
 					y = y < l->height ? y : l->height - 1;
-					memcpy(in + 4 * i, l->data + 4 * ((size_t)y * l->width + x), 4);
+					memcpy(in + 4 * i, l->data + 4 * (((size_t)z * l->height + y) * l->width + x), 4);
 				}
 				tmu_bc_encode(c, in, block);
 				tmu_bc_decode(c, block, out);
 				for (unsigned i = 0; i < 16; i++) {
 					uint32_t x = bx + i % 4, y = by + i / 4;
 					if (x < l->width && y < l->height)
-						memcpy(l->data + 4 * ((size_t)y * l->width + x), out + 4 * i, 4);
+						memcpy(l->data + 4 * (((size_t)z * l->height + y) * l->width + x), out + 4 * i, 4);
 				}
 			}
 		}

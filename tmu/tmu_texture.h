@@ -104,20 +104,21 @@ struct tmu_texture *tmu_texture_create_typed(enum tmu_format format, enum tmu_te
 void tmu_texture_destroy(struct tmu_texture *tex);
 
 /*
- * Compresses every level to c (BC1, BC3, BC7, BC4, BC5) and replaces the
+ * Compresses every level (every slice of it) to c (BC1, BC3, BC7, BC4, BC5) and replaces the
  * texels by their decoded blocks, so the filters see exactly what the
  * hardware would (BC4: (r, 0, 0, 255), BC5: (r, g, 0, 255)).
  * Needs an RGBA8 texture. Returns 0, or -1 with a reason.
  */
 int tmu_texture_compress(struct tmu_texture *tex, enum tmu_compression c, char *err, size_t errlen);
 
-/* Rebuilds levels 1..levels-1 from level 0 (area box, linear space).
+/* Rebuilds levels 1..levels-1 from level 0 (area box, linear space): each
+ * slice of an array or cube on its own in 2D, a 3D texture's in x, y and z.
  * Returns 0, or -1 if scratch memory could not be allocated. */
 int tmu_texture_build_mips(struct tmu_texture *tex);
 
 /*
- * Decoded linear RGBA of one texel; x, y must already be wrapped into the
- * level (0 <= x < width, 0 <= y < height).
+ * Decoded linear RGBA of one texel; x, y, z must already be wrapped into the
+ * level (0 <= x < width, 0 <= y < height, 0 <= z < depth).
  */
 static inline void tmu_texel_fetch_z(const struct tmu_texture *tex, unsigned level,
 				     uint32_t x, uint32_t y, uint32_t z, float rgba[4])
