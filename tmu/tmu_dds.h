@@ -1,6 +1,6 @@
 /*
  * tmu_dds.h — DDS texture input (legacy and DX10 headers; RGBA8, BC1, BC3,
- * BC7, BC4, BC5; mip chains). The texture keeps its compression: its levels hold the
+ * BC7, BC4, BC5; mip chains; 2D textures, 2D arrays, cube maps and volumes). The texture keeps its compression: its levels hold the
  * decoded texels, the memory model places 4x4 blocks.
  */
 #ifndef TMU_DDS_H
