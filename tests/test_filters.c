@@ -68,6 +68,7 @@ TEST(constant_texture_every_filter_level_wrap)
 	tmu_texel_fetch(tex, 0, 0, 0, want);
 	struct tmu_sampler_config smp;
 	tmu_sampler_config_default(&smp);
+	memcpy(smp.border, want, sizeof(want));   /* clamp-to-border: the same constant */
 	int bad = 0;
 	for (int f = 0; f < TMU_FILTER_COUNT; f++) {
 		for (int w = 0; w < TMU_WRAP_COUNT; w++) {

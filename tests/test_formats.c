@@ -387,6 +387,7 @@ TEST(one_and_two_channel_formats_filter_to_r001_and_rg01)
 		const float want[4] = { r, k == 0 ? 0.0f : g, 0.0f, 1.0f };
 		struct tmu_sampler_config smp;
 		tmu_sampler_config_default(&smp);
+		memcpy(smp.border, want, sizeof(want));   /* clamp-to-border: the same constant */
 		int bad = 0;
 		for (int f = 0; f < TMU_FILTER_COUNT; f++)
 			for (int w = 0; w < TMU_WRAP_COUNT; w++)
@@ -594,6 +595,7 @@ TEST(rgba16f_constant_through_every_filter_is_exact)
 		CHECK(!bad);
 		struct tmu_sampler_config smp;
 		tmu_sampler_config_default(&smp);
+		memcpy(smp.border, want, sizeof(want));   /* clamp-to-border: the same constant */
 		unsigned n = 0;
 		for (int f = 0; f < TMU_FILTER_COUNT; f++)
 			for (int w = 0; w < TMU_WRAP_COUNT; w++)

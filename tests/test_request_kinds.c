@@ -115,6 +115,7 @@ TEST(every_request_kind_on_a_constant_texture_returns_the_constant)
 			smp.filter = (enum tmu_filter)f;
 			smp.wrap_s = smp.wrap_t = (enum tmu_wrap)w;
 			smp.mip = (enum tmu_mip)m;
+			memcpy(smp.border, want, sizeof(want));   /* clamp-to-border: the same constant */
 			struct tmu_unit *u = tmu_unit_create(&smp, tex, err, sizeof(err));
 			if (!CHECK(u != NULL))
 				continue;
@@ -276,8 +277,11 @@ static float texel_c(const struct tmu_texture *tex, unsigned level, uint32_t i, 
 	return v[c];
 }
 
+/* -1: clamp-to-border and outside (the border colour) */
 static int wrap_ref(int64_t i, int64_t n, enum tmu_wrap w)
 {
+	if (w == TMU_WRAP_BORDER)
+		return i < 0 || i >= n ? -1 : (int)i;
 	if (w == TMU_WRAP_CLAMP)
 		return (int)(i < 0 ? 0 : i >= n ? n - 1 : i);
 	int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n);
@@ -324,8 +328,12 @@ TEST(gather_returns_the_four_texels_in_gl_order)
 		CHECK(out[0] == A && out[1] == A && out[2] == C && out[3] == C);
 	}
 	CHECK(texel_c(t2, 0, 0, 0, 0) != texel_c(t2, 0, 1, 0, 0));   /* distinct indeed */
-	/* 4x4, every wrap mode, texel centres and off-centre positions, levels 0..2 */
+	/* 4x4, every wrap mode, texel centres and off-centre positions, levels 0..2;
+	 * a border tap gathers the border colour's component */
 	int bad = 0;
+	const float border[4] = { 0.125f, 0.25f, 0.5f, 0.75f };
+	memcpy(smp.border, border, sizeof(border));
+#define GATHERED(x, y, c) ((x) < 0 || (y) < 0 ? border[c] : texel_c(t4, level, (uint32_t)(x), (uint32_t)(y), c))
 	for (int w = 0; w < TMU_WRAP_COUNT; w++) {
 		smp.wrap_s = smp.wrap_t = (enum tmu_wrap)w;
 		for (unsigned level = 0; level < t4->levels; level++) {
@@ -340,15 +348,16 @@ TEST(gather_returns_the_four_texels_in_gl_order)
 					for (unsigned c = 0; c < 4; c++) {
 						struct tmu_request g = gather_req(s, t, (int32_t)level, c);
 						bad |= sample1(&smp, t4, &g, out, NULL, NULL) != TMU_SAMPLE_OK;
-						bad |= out[0] != texel_c(t4, level, x0, y1, c) ||
-						       out[1] != texel_c(t4, level, x1, y1, c) ||
-						       out[2] != texel_c(t4, level, x1, y0, c) ||
-						       out[3] != texel_c(t4, level, x0, y0, c);
+						bad |= out[0] != GATHERED(x0, y1, c) ||
+						       out[1] != GATHERED(x1, y1, c) ||
+						       out[2] != GATHERED(x1, y0, c) ||
+						       out[3] != GATHERED(x0, y0, c);
 					}
 				}
 			}
 		}
 	}
+#undef GATHERED
 	CHECK(!bad);
 	/* the level is clamped to the chain */
 	smp.wrap_s = smp.wrap_t = TMU_WRAP_REPEAT;

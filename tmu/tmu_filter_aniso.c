@@ -43,7 +43,7 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 		n = fp.r_minor > 0 ? tap_count(fp.r_major / fp.r_minor, smp) : smp->max_aniso;
 		double rl = fp.r_major / smp->max_aniso;
 		double r = fp.r_minor > rl ? fp.r_minor : rl;
-		lambda = r > 0 ? log2(r) + smp->lod_bias : -1024.0;
+		lambda = tmu_lod_clamp(smp, r > 0 ? log2(r) + smp->lod_bias : -1024.0);
 		du = fp.r_major * cos(fp.theta);
 		dv = fp.r_major * sin(fp.theta);
 	} else {
@@ -55,10 +55,10 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 		dv = px >= py ? gxv : gyv;
 		if (!(pmax > 0.0)) {
 			n = 1;
-			lambda = -1024.0;
+			lambda = tmu_lod_clamp(smp, -1024.0);
 		} else {
 			n = pmin > 0 ? tap_count(pmax / pmin, smp) : smp->max_aniso;
-			lambda = log2(pmax / n) + smp->lod_bias;
+			lambda = tmu_lod_clamp(smp, log2(pmax / n) + smp->lod_bias);
 		}
 	}
 	uint16_t probe = (uint16_t)plan->n_probes++;

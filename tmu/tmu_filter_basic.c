@@ -27,7 +27,8 @@ static unsigned select_level(const struct tmu_plan_ctx *ctx, const struct tmu_fo
 {
 	if (ctx->smp->mip == TMU_MIP_NONE)
 		return 0;
-	return tmu_level_nearest(tmu_lod_isotropic(fp, ctx->smp->lod_bias), ctx->tex->levels);
+	return tmu_level_nearest(tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias)),
+				 ctx->tex->levels);
 }
 
 /* The same for a given lambda (bias applied): an explicit-LOD request. */
@@ -58,8 +59,8 @@ static void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx,
 				      const struct tmu_footprint *fp, double s, double t, struct tmu_plan *plan)
 {
 	plan->n_probes = 1;
-	tmu_plan_trilinear(plan, ctx->tex, ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias),
-			   s, t, 1.0f, 0);
+	tmu_plan_trilinear(plan, ctx->tex, ctx->smp,
+			   tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias)), s, t, 1.0f, 0);
 }
 
 /* Explicit LOD (docs/math.md 10): the same lookups at the given lambda. */
@@ -86,14 +87,39 @@ void tmu_plan_lod_trilinear(const struct tmu_plan_ctx *ctx, double lambda, doubl
 	tmu_plan_trilinear(plan, ctx->tex, ctx->smp, lambda, s, t, 1.0f, 0);
 }
 
+/* 3D textures (docs/math.md 11): the same level choice, lookups in 3D. */
+static void nearest_3d(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+		       double r, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_point_3d(plan, ctx->tex, ctx->smp, select_level_lod(ctx, lambda), s, t, r, 1.0f, 0);
+}
+
+static void bilinear_3d(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			double r, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	plan->n_samples = 1;
+	tmu_plan_linear_3d(plan, ctx->tex, ctx->smp, select_level_lod(ctx, lambda), s, t, r, 1.0f, 0);
+}
+
+static void trilinear_3d(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			 double r, struct tmu_plan *plan)
+{
+	plan->n_probes = 1;
+	tmu_plan_trilinear_3d(plan, ctx->tex, ctx->smp, lambda, s, t, r, 1.0f, 0);
+}
+
 /* The isotropic filters' keys (sampler.mip, sampler.lod_bias) are the
  * sampler's own, not theirs. */
 const struct tmu_filter_row tmu_filter_row_nearest = {
-	.plan = tmu_plan_nearest, .plan_lod = nearest_lod,
+	.plan = tmu_plan_nearest, .plan_lod = nearest_lod, .plan_3d = nearest_3d,
 };
 const struct tmu_filter_row tmu_filter_row_bilinear = {
-	.plan = tmu_plan_bilinear_filter, .plan_lod = bilinear_lod,
+	.plan = tmu_plan_bilinear_filter, .plan_lod = bilinear_lod, .plan_3d = bilinear_3d,
 };
 const struct tmu_filter_row tmu_filter_row_trilinear = {
 	.plan = tmu_plan_trilinear_filter, .plan_lod = tmu_plan_lod_trilinear,
+	.plan_3d = trilinear_3d,
 };

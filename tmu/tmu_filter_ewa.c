@@ -50,7 +50,7 @@ static double reduce_centre(double c, uint32_t n, enum tmu_wrap mode)
 {
 	const double limit = 1e12;
 	if (!(fabs(c) < limit)) {
-		if (mode == TMU_WRAP_CLAMP || !isfinite(c))
+		if (mode == TMU_WRAP_CLAMP || mode == TMU_WRAP_BORDER || !isfinite(c))
 			return c < 0 ? -limit : limit;
 		return fmod(c, 2.0 * n);
 	}
@@ -89,7 +89,6 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 		      unsigned k, double s, double t, double total,
 		      enum tmu_ewa_weights kind, struct tmu_plan *plan)
 {
-	const struct tmu_level *l = &ctx->tex->level[k];
 	struct conic q;
 	level_conic(ctx, fp, k, s, t, &q);
 	if (box_texels(&q) > TMU_EWA_HARD_CAP) {
@@ -100,6 +99,8 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 		return;
 	}
 	uint32_t first = plan->n_taps;
+	double border0 = plan->border_weight;   /* border taps' weights are normalised too */
+	bool edge = tmu_plan_edge_path(ctx->tex, ctx->smp);
 	double sum = 0.0, inv_f = 1.0 / q.F, ra = sqrt(q.A);
 	int64_t v0 = (int64_t)floor(q.vc - ra), v1 = (int64_t)ceil(q.vc + ra);
 	for (int64_t v = v0; v <= v1; v++) {
@@ -119,7 +120,7 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 				continue;
 			double w = tmu_ewa_weight(Q * inv_f, kind);
 			sum += w;
-			tmu_plan_texel(plan, ctx->smp, l, k, u, v, (float)w, 0);
+			tmu_plan_texel(plan, ctx->tex, ctx->smp, k, u, v, (float)w, 0, edge);
 		}
 	}
 	if (plan->oom)
@@ -132,6 +133,7 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 	double scale = total / sum;
 	for (uint32_t i = first; i < plan->n_taps; i++)
 		plan->taps[i].weight = (float)(plan->taps[i].weight * scale);
+	plan->border_weight = border0 + (plan->border_weight - border0) * scale;
 }
 
 /* Moves k coarser while the level's box exceeds the cap; counts each move,
@@ -165,7 +167,7 @@ static void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu
 	double lo = smp->ewa.level == TMU_EWA_LEVEL_EIGEN ? fp->r_minor : fp->pmin;
 	double clamp = hi / smp->ewa.max_aniso;
 	double m = lo > clamp ? lo : clamp;
-	double lambda = m > 0 ? log2(m) + smp->lod_bias : -1024.0;
+	double lambda = tmu_lod_clamp(smp, m > 0 ? log2(m) + smp->lod_bias : -1024.0);
 	plan->n_probes = 1;
 	plan->n_samples = 1;
 	if (smp->ewa.levels == 1 || !(lambda > 0) || lambda >= top) {

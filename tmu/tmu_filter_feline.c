@@ -26,7 +26,7 @@ static void feline_plan(const struct tmu_plan_ctx *ctx, const struct tmu_footpri
 		n = n_max;
 	if (n < n_f)
 		b = 2.0 * a / (n + 1);
-	double lambda = log2(b) + smp->lod_bias;
+	double lambda = tmu_lod_clamp(smp, log2(b) + smp->lod_bias);
 	double spacing = n > 1 ? 2.0 * (a - b) / (n - 1) : 0.0;
 	double c = cos(fp->theta), sn = sin(fp->theta);
 	double w[MAX_PROBES], sum = 0;

@@ -37,9 +37,22 @@ typedef void (*tmu_planner_fn)(const struct tmu_plan_ctx *ctx,
 typedef void (*tmu_lod_planner_fn)(const struct tmu_plan_ctx *ctx, double lambda,
 				   double s, double t, struct tmu_plan *plan);
 
+/* A 3D planner (a filter row's plan_3d): lambda with bias and min/max LOD
+ * applied, from the 3D footprint or an explicit LOD. */
+typedef void (*tmu_3d_planner_fn)(const struct tmu_plan_ctx *ctx, double lambda, double s,
+				  double t, double r, struct tmu_plan *plan);
+
 /* LOD of the isotropic filters: log2(max(Px, Py)) + lod_bias, unclamped
  * (-inf-free: a zero footprint gives -1024). */
 double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias);
+/* GL 4.6 8.14's clamp of a biased lambda to [min_lod, max_lod] (NaN stays
+ * NaN). Every filter applies it where it adds lod_bias, and so do explicit-LOD
+ * requests; the defaults (-1000, 1000) leave every lambda a filter computes
+ * at the same level. */
+static inline double tmu_lod_clamp(const struct tmu_sampler_config *smp, double lambda)
+{
+	return lambda < smp->min_lod ? smp->min_lod : lambda > smp->max_lod ? smp->max_lod : lambda;
+}
 /* An explicit-LOD request's default plan (a filter row's plan_lod NULL):
  * one trilinear lookup at lambda (GL's LINEAR_MIPMAP_LINEAR), one probe. */
 void tmu_plan_lod_trilinear(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,

@@ -5,6 +5,8 @@
 #include "tmu_plan.h"
 
 #include <math.h>
+
+#include "tmu_cube.h"
 #include <stdlib.h>
 #include <string.h>
 #include "tmusim_alloc.h"
@@ -40,6 +42,9 @@ void tmu_plan_reset(struct tmu_plan *p)
 	p->n_bilinear = p->n_point = 0;
 	p->ewa_cap_hits = 0;
 	p->oom = false;
+	p->slice = 0;
+	p->border_quad = 0;
+	p->border_weight = 0.0;
 }
 
 /* Grows the arrays to hold `taps` more taps and `ops` more ops (doubling,
@@ -101,6 +106,7 @@ uint32_t tmu_wrap_coord_any(int64_t i, uint32_t n, enum tmu_wrap mode)
 	int64_t m;
 	switch (mode) {
 	case TMU_WRAP_CLAMP:
+	case TMU_WRAP_BORDER:
 		return i < 0 ? 0 : i >= (int64_t)n ? n - 1 : (uint32_t)i;
 	case TMU_WRAP_MIRROR:
 		m = i % (2 * (int64_t)n);
@@ -122,6 +128,92 @@ static double clamp_coord(double u)
 	return u < COORD_LIMIT ? u : COORD_LIMIT;
 }
 
+bool tmu_plan_edge_path(const struct tmu_texture *tex, const struct tmu_sampler_config *smp)
+{
+	return tex->type == TMU_TEX_CUBE || smp->wrap_s == TMU_WRAP_BORDER ||
+	       smp->wrap_t == TMU_WRAP_BORDER;
+}
+
+#define edge_path tmu_plan_edge_path
+
+static uint32_t clamp_index(int64_t i, uint32_t n)
+{
+	return i < 0 ? 0 : i >= (int64_t)n ? n - 1 : (uint32_t)i;
+}
+
+/* What the edge path made of a texel index pair. */
+enum { TEXEL_IN, TEXEL_BORDER, TEXEL_CORNER };
+
+/* The edge path's addressing of texel (i, j) of a level (docs/math.md 11):
+ * a cube map's face clamps (non-seamless) or continues on the adjacent face
+ * (seamless; a corner region gives the face's corner texel, TEXEL_CORNER);
+ * otherwise each axis wraps, and one that is clamp-to-border and outside
+ * makes the tap a border tap (TEXEL_BORDER) at the clamped address. */
+static int resolve_texel(const struct tmu_plan *p, const struct tmu_texture *tex,
+			 const struct tmu_sampler_config *smp, const struct tmu_level *l,
+			 int64_t i, int64_t j, struct tmu_tap *tap)
+{
+	tap->z = p->slice;
+	if (tex->type == TMU_TEX_CUBE) {
+		if (smp->cube_seamless)
+			return tmu_cube_texel(p->slice, l->width, i, j, &tap->z, &tap->x, &tap->y)
+				? TEXEL_CORNER : TEXEL_IN;
+		tap->x = clamp_index(i, l->width);
+		tap->y = clamp_index(j, l->height);
+		return TEXEL_IN;
+	}
+	bool out = false;
+	if (smp->wrap_s == TMU_WRAP_BORDER)
+		out |= i < 0 || i >= (int64_t)l->width;
+	if (smp->wrap_t == TMU_WRAP_BORDER)
+		out |= j < 0 || j >= (int64_t)l->height;
+	tap->x = tmu_wrap_coord(i, l->width, smp->wrap_s);
+	tap->y = tmu_wrap_coord(j, l->height, smp->wrap_t);
+	return out ? TEXEL_BORDER : TEXEL_IN;
+}
+
+static void add_border(struct tmu_plan *p, const struct tmu_sampler_config *smp, double w)
+{
+	p->border_weight += w;
+	for (int c = 0; c < 4; c++)
+		p->border[c] = smp->border[c];
+}
+
+/* The edge path's point op at texel (i, j), into room already reserved: a
+ * corner tap keeps the corner texel and its weight, a border tap gives its
+ * weight to the border colour. */
+static void emit_point_edge(struct tmu_plan *p, const struct tmu_texture *tex,
+			    const struct tmu_sampler_config *smp, unsigned level, int64_t i,
+			    int64_t j, float weight, uint16_t probe)
+{
+	struct tmu_tap *tap = &p->taps[p->n_taps];
+	tap->weight = weight;
+	tap->level = (uint16_t)level;
+	if (resolve_texel(p, tex, smp, &tex->level[level], i, j, tap) == TEXEL_BORDER) {
+		add_border(p, smp, weight);
+		tap->weight = 0.0f;
+	}
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
+	p->n_taps += 1;
+	p->n_point++;
+}
+
+/* One point op at texel (i, j) of level l, wrapped, into room already reserved. */
+static HOT_INLINE void emit_point(struct tmu_plan *p, const struct tmu_level *l,
+				  const struct tmu_sampler_config *smp, unsigned level,
+				  int64_t i, int64_t j, float weight, uint16_t probe)
+{
+	struct tmu_tap *tap = &p->taps[p->n_taps];
+	tap->x = tmu_wrap_coord(i, l->width, smp->wrap_s);
+	tap->y = tmu_wrap_coord(j, l->height, smp->wrap_t);
+	tap->weight = weight;
+	tap->level = (uint16_t)level;
+	tap->z = p->slice;
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
+	p->n_taps += 1;
+	p->n_point++;
+}
+
 void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 		    const struct tmu_sampler_config *smp, unsigned level,
 		    double s, double t, float weight, uint16_t probe)
@@ -130,32 +222,67 @@ void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 		return;
 	const struct tmu_level *l = &tex->level[level];
 	double u = clamp_coord(s * l->width), v = clamp_coord(t * l->height);
-	struct tmu_tap *tap = &p->taps[p->n_taps];
-	tap->x = tmu_wrap_coord(floor_i64(u), l->width, smp->wrap_s);
-	tap->y = tmu_wrap_coord(floor_i64(v), l->height, smp->wrap_t);
-	tap->weight = weight;
-	tap->level = (uint16_t)level;
-	tap->z = 0;
-	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
-	p->n_taps += 1;
-	p->n_point++;
+	if (edge_path(tex, smp))
+		emit_point_edge(p, tex, smp, level, floor_i64(u), floor_i64(v), weight, probe);
+	else
+		emit_point(p, l, smp, level, floor_i64(u), floor_i64(v), weight, probe);
 }
 
-void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
-		    const struct tmu_level *l, unsigned level, int64_t x, int64_t y,
-		    float weight, uint16_t probe)
+void tmu_plan_texel(struct tmu_plan *p, const struct tmu_texture *tex,
+		    const struct tmu_sampler_config *smp, unsigned level, int64_t x, int64_t y,
+		    float weight, uint16_t probe, bool edge)
 {
 	if (!reserve(p, 1))
 		return;
-	struct tmu_tap *tap = &p->taps[p->n_taps];
-	tap->x = tmu_wrap_coord(x, l->width, smp->wrap_s);
-	tap->y = tmu_wrap_coord(y, l->height, smp->wrap_t);
-	tap->weight = weight;
-	tap->level = (uint16_t)level;
-	tap->z = 0;
-	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
-	p->n_taps += 1;
-	p->n_point++;
+	if (edge)
+		emit_point_edge(p, tex, smp, level, x, y, weight, probe);
+	else
+		emit_point(p, &tex->level[level], smp, level, x, y, weight, probe);
+}
+
+/* The edge path's bilinear op: each tap addressed by resolve_texel. A
+ * seamless cube quad with one tap in a corner region (the quad straddles
+ * the cube's corner) gives that tap's weight to the other three equally
+ * (GL 4.6 8.13.1's average of the three texels there); the corner tap keeps
+ * weight 0 and the face's corner texel. More than one corner tap (a
+ * footprint reaching far past a corner): each reads the face's corner
+ * texel with its own weight. Border taps give their weight to the border
+ * colour. */
+static void emit_bilinear_edge(struct tmu_plan *p, const struct tmu_texture *tex,
+			       const struct tmu_level *l, const struct tmu_sampler_config *smp,
+			       unsigned level, int64_t i0, int64_t j0, double a, double b,
+			       double weight, uint16_t probe)
+{
+	struct tmu_tap *q = &p->taps[p->n_taps];
+	double w[4] = { weight * (1 - a) * (1 - b), weight * a * (1 - b), weight * (1 - a) * b,
+			weight * a * b };
+	int kind[4];
+	unsigned corners = 0, corner = 0;
+	for (unsigned k = 0; k < 4; k++) {
+		kind[k] = resolve_texel(p, tex, smp, l, i0 + (k & 1), j0 + (k >> 1), &q[k]);
+		q[k].level = (uint16_t)level;
+		if (kind[k] == TEXEL_CORNER) {
+			corners++;
+			corner = k;
+		}
+	}
+	if (corners == 1) {
+		double share = w[corner] / 3;
+		for (unsigned k = 0; k < 4; k++)
+			w[k] = k == corner ? 0.0 : w[k] + share;
+	}
+	p->border_quad = 0;
+	for (unsigned k = 0; k < 4; k++) {
+		if (kind[k] == TEXEL_BORDER) {
+			add_border(p, smp, w[k]);
+			p->border_quad |= (uint8_t)(1u << k);
+			w[k] = 0.0;
+		}
+		q[k].weight = (float)w[k];
+	}
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
+	p->n_taps += 4;
+	p->n_bilinear++;
 }
 
 /* The two texel indices i and i + 1 along one axis of n texels, wrapped;
@@ -172,23 +299,29 @@ static HOT_INLINE void wrap_pair(int64_t i, uint32_t n, enum tmu_wrap mode, uint
 	}
 }
 
-/* One bilinear op into room already reserved. */
-static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_level *l,
-				 const struct tmu_sampler_config *smp, unsigned level,
-				 double s, double t, float weight, uint16_t probe)
+/* One bilinear op into room already reserved; `edge`: edge_path(). */
+static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
+				     const struct tmu_level *l,
+				     const struct tmu_sampler_config *smp, unsigned level,
+				     double s, double t, float weight, uint16_t probe, bool edge)
 {
 	double u = clamp_coord(s * l->width - 0.5), v = clamp_coord(t * l->height - 0.5);
 	int64_t i0 = floor_i64(u), j0 = floor_i64(v);
 	double a = u - (double)i0, b = v - (double)j0;
+	if (edge) {
+		emit_bilinear_edge(p, tex, l, smp, level, i0, j0, a, b, weight, probe);
+		return;
+	}
 	uint32_t x0, y0, x1, y1;
+	uint16_t z = p->slice;
 	wrap_pair(i0, l->width, smp->wrap_s, &x0, &x1);
 	wrap_pair(j0, l->height, smp->wrap_t, &y0, &y1);
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w = weight;
-	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level, 0 };
-	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level, 0 };
-	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level, 0 };
-	q[3] = (struct tmu_tap){ x1, y1, (float)(w * a * b), level, 0 };
+	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level, z };
+	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level, z };
+	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level, z };
+	q[3] = (struct tmu_tap){ x1, y1, (float)(w * a * b), level, z };
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
 	p->n_taps += 4;
 	p->n_bilinear++;
@@ -199,7 +332,8 @@ void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		       double s, double t, float weight, uint16_t probe)
 {
 	if (reserve(p, 4))
-		emit_bilinear(p, &tex->level[level], smp, level, s, t, weight, probe);
+		emit_bilinear(p, tex, &tex->level[level], smp, level, s, t, weight, probe,
+			      edge_path(tex, smp));
 }
 
 void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
@@ -256,13 +390,79 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 	if (!reserve_ops(p, 8 * n, 2 * n))
 		return;
 	const struct tmu_level *l0 = &tex->level[k], *l1 = &tex->level[k + two];
+	bool edge = edge_path(tex, smp);
 	for (unsigned i = 1; i <= n; i++) {
 		double off = (double)i / (n + 1) - 0.5;
 		double si = s + ds * off, ti = t + dt * off;
-		emit_bilinear(p, l0, smp, k, si, ti, w0, probe);
+		emit_bilinear(p, tex, l0, smp, k, si, ti, w0, probe, edge);
 		if (two)
-			emit_bilinear(p, l1, smp, k + 1, si, ti, w1, probe);
+			emit_bilinear(p, tex, l1, smp, k + 1, si, ti, w1, probe, edge);
 	}
+}
+
+/* A 3D slice index k of n slices under wrap_r: the slice, and whether it
+ * is a border slice (clamp-to-border and outside: the slice is clamped). */
+static uint32_t wrap_slice(int64_t k, uint32_t n, enum tmu_wrap mode, bool *border)
+{
+	*border = mode == TMU_WRAP_BORDER && (k < 0 || k >= (int64_t)n);
+	return tmu_wrap_coord(k, n, mode);
+}
+
+void tmu_plan_point_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+		       const struct tmu_sampler_config *smp, unsigned level,
+		       double s, double t, double r, float weight, uint16_t probe)
+{
+	const struct tmu_level *l = &tex->level[level];
+	bool border;
+	p->slice = (uint16_t)wrap_slice(floor_i64(clamp_coord(r * l->depth)), l->depth,
+					smp->wrap_r, &border);
+	if (border)
+		add_border(p, smp, weight);
+	tmu_plan_point(p, tex, smp, level, s, t, border ? 0.0f : weight, probe);
+}
+
+void tmu_plan_linear_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+			const struct tmu_sampler_config *smp, unsigned level,
+			double s, double t, double r, float weight, uint16_t probe)
+{
+	const struct tmu_level *l = &tex->level[level];
+	double w = clamp_coord(r * l->depth - 0.5);
+	int64_t k0 = floor_i64(w);
+	double c = w - (double)k0;
+	for (int k = 0; k < 2; k++) {
+		bool border;
+		float wk = (float)(weight * (k ? c : 1.0 - c));
+		p->slice = (uint16_t)wrap_slice(k0 + k, l->depth, smp->wrap_r, &border);
+		if (border) {
+			add_border(p, smp, wk);
+			wk = 0.0f;
+		}
+		tmu_plan_bilinear(p, tex, smp, level, s, t, wk, probe);
+	}
+}
+
+void tmu_plan_trilinear_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+			   const struct tmu_sampler_config *smp, double lambda,
+			   double s, double t, double r, float weight, uint16_t probe)
+{
+	double top = (double)(tex->levels - 1);
+	p->n_samples++;
+	if (!(lambda > 0.0)) {
+		tmu_plan_linear_3d(p, tex, smp, 0, s, t, r, weight, probe);
+		return;
+	}
+	if (lambda >= top) {
+		tmu_plan_linear_3d(p, tex, smp, tex->levels - 1, s, t, r, weight, probe);
+		return;
+	}
+	double l0 = floor(lambda), f = lambda - l0;
+	unsigned k = (unsigned)l0;
+	if (f == 0.0) {
+		tmu_plan_linear_3d(p, tex, smp, k, s, t, r, weight, probe);
+		return;
+	}
+	tmu_plan_linear_3d(p, tex, smp, k, s, t, r, (float)(weight * (1.0 - f)), probe);
+	tmu_plan_linear_3d(p, tex, smp, k + 1, s, t, r, (float)(weight * f), probe);
 }
 
 /* RGBA16F: the same sums in tap order over the halves' exact float
@@ -276,13 +476,22 @@ static void execute_f16(const struct tmu_plan *p, const struct tmu_texture *tex,
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0, ws = 0;
 	for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
 		const struct tmu_level *l = &tex->level[tap->level];
-		const uint16_t *h = tmu_level_halves(l) + 4 * ((size_t)tap->y * l->width + tap->x);
+		const uint16_t *h = tmu_level_halves(l) +
+			4 * (((size_t)tap->z * l->height + tap->y) * l->width + tap->x);
 		double w = tap->weight;
 		ws += w;
 		a0 += w * tmu_half_to_float(h[0]);
 		a1 += w * tmu_half_to_float(h[1]);
 		a2 += w * tmu_half_to_float(h[2]);
 		a3 += w * tmu_half_to_float(h[3]);
+	}
+	if (p->border_weight != 0) {
+		double bw = p->border_weight;
+		ws += bw;
+		a0 += bw * p->border[0];
+		a1 += bw * p->border[1];
+		a2 += bw * p->border[2];
+		a3 += bw * p->border[3];
 	}
 	if (ws > 0) {
 		a0 /= ws;
@@ -296,13 +505,9 @@ static void execute_f16(const struct tmu_plan *p, const struct tmu_texture *tex,
 	rgba[3] = (float)a3;
 }
 
-void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
-		      float rgba[4])
+/* A 2D texture's 8-bit formats (every tap's z is 0). */
+static void execute_8bit_2d(const struct tmu_plan *p, const struct tmu_texture *tex, float rgba[4])
 {
-	if (tex->format == TMU_FORMAT_RGBA16F) {   /* once per plan: the 8-bit paths stay as they are */
-		execute_f16(p, tex, rgba);
-		return;
-	}
 	/* the sum in tap order, as tmu_texel_fetch decodes each texel; the
 	 * double tables hold exactly the float values */
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
@@ -364,6 +569,57 @@ void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 	rgba[3] = (float)a3;
 }
 
+/* The 8-bit formats with slices: tap by tap, each at its slice (a seamless
+ * cube quad may take its taps from several faces). Not the 2D hot path. */
+static void execute_8bit_sliced(const struct tmu_plan *p, const struct tmu_texture *tex,
+				float rgba[4])
+{
+	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+	const double *dec = tex->decode_d, *dec_a = tex->decode_alpha_d;
+	bool r8 = tex->format == TMU_FORMAT_R8_UNORM;
+	for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
+		const struct tmu_level *l = &tex->level[tap->level];
+		size_t i = ((size_t)tap->z * l->height + tap->y) * l->width + tap->x;
+		double w = tap->weight;
+		if (r8) {
+			double v = dec[l->data[i]];
+			a0 += w * v;
+			a1 += w * v;
+			a2 += w * v;
+			a3 += w * 1.0;
+			continue;
+		}
+		const uint8_t *px = l->data + 4 * i;
+		a0 += w * dec[px[0]];
+		a1 += w * dec[px[1]];
+		a2 += w * dec[px[2]];
+		a3 += w * dec_a[px[3]];
+	}
+	rgba[0] = (float)a0;
+	rgba[1] = (float)a1;
+	rgba[2] = (float)a2;
+	rgba[3] = (float)a3;
+}
+
+void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
+		      float rgba[4])
+{
+	if (tex->format == TMU_FORMAT_RGBA16F) {   /* once per plan: the 8-bit paths stay as they are */
+		execute_f16(p, tex, rgba);
+		return;
+	}
+	if (tex->depth == 1)
+		execute_8bit_2d(p, tex, rgba);
+	else
+		execute_8bit_sliced(p, tex, rgba);
+	/* The border colour's share is added to the float sums: added to the
+	 * double sums in the loops' function it kept gcc from pairing the
+	 * channels' sums (+3 instructions a tap on every 2D plan). */
+	if (p->border_weight != 0)
+		for (int c = 0; c < 4; c++)
+			rgba[c] = (float)(rgba[c] + p->border_weight * p->border[c]);
+}
+
 void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture *tex,
 			     unsigned comp, float out[4])
 {
@@ -374,7 +630,10 @@ void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture 
 		float rgba[4] = { 0, 0, 0, 0 };
 		if (q && p->ops[0].count == 4) {
 			const struct tmu_tap *tap = &q[gl_order[k]];
-			tmu_texel_fetch_z(tex, tap->level, tap->x, tap->y, tap->z, rgba);
+			if (p->border_quad >> gl_order[k] & 1)
+				memcpy(rgba, p->border, sizeof(rgba));
+			else
+				tmu_texel_fetch_z(tex, tap->level, tap->x, tap->y, tap->z, rgba);
 		}
 		out[k] = rgba[comp & 3];
 	}

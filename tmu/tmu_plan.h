@@ -2,13 +2,18 @@
  * tmu_plan.h — the tap plan: the fixed sequence of texel reads a filter turns
  * one request into, grouped into operations.
  *
- * A tap is one weighted texel read (level, x, y, weight), with x and y already
- * wrapped into the level. Taps are grouped into ops: a bilinear op is the 2x2
+ * A tap is one weighted texel read (level, x, y, z, weight), with x and y
+ * already wrapped into the level and z its slice (array layer, cube face, 3D
+ * slice; 0 for 2D). Taps are grouped into ops: a bilinear op is the 2x2
  * quad of one bilinear lookup (4 taps, order (x0,y0) (x1,y0) (x0,y1) (x1,y1));
  * a point op is one texel (nearest filtering, EWA, a texel fetch); a gather is
  * a bilinear op executed by tmu_plan_execute_gather. Ops are what the memory
  * model coalesces and what the timed pipeline issues at its rate. Weights of a
- * plan sum to 1 (within float rounding); the executor needs no normalisation.
+ * plan and its border_weight sum to 1 (within float rounding); the executor
+ * needs no normalisation. Clamp-to-border (docs/math.md 11): a tap outside
+ * the level keeps the clamped texel's address with weight 0 and its weight
+ * goes to border_weight; the executor adds border_weight * the border
+ * colour. The memory model still reads the clamped texel (a shortcut).
  * A lookup (sample) is one nearest/bilinear/trilinear evaluation at one
  * position; a probe is one anisotropic probe (a line of lookups). The same plan
  * drives the image and the memory traffic.
@@ -46,6 +51,15 @@ struct tmu_plan {
 	uint32_t n_point;       /* ops with 1 tap */
 	uint32_t ewa_cap_hits;  /* EWA levels moved coarser by the texel cap */
 	bool oom;               /* a push failed to grow the arrays */
+	uint16_t slice;         /* z of the taps the lookups emit: array layer, cube
+				   face, 3D slice; the caller sets it after
+				   tmu_plan_reset (which sets 0, a 2D texture's) */
+	uint8_t border_quad;    /* bit k: tap k of the last 4-tap op lay outside a
+				   clamp-to-border level (a gather returns the
+				   border colour's component for it) */
+	double border_weight;   /* weight of the border colour, >= 0 */
+	float border[4];        /* the sampler's border colour (linear RGBA), copied
+				   when border_weight grows */
 };
 
 void tmu_plan_init(struct tmu_plan *p);
@@ -53,7 +67,8 @@ void tmu_plan_free(struct tmu_plan *p);
 /* Empties the plan, keeping its storage. */
 void tmu_plan_reset(struct tmu_plan *p);
 
-/* Wraps a texel index into [0, n) by the wrap mode. */
+/* Wraps a texel index into [0, n) by the wrap mode (border: clamped, the
+ * address a border tap keeps). */
 uint32_t tmu_wrap_coord_any(int64_t i, uint32_t n, enum tmu_wrap mode);
 static inline uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
 {
@@ -67,10 +82,16 @@ static inline uint32_t tmu_wrap_coord(int64_t i, uint32_t n, enum tmu_wrap mode)
 void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 		    const struct tmu_sampler_config *smp, unsigned level,
 		    double s, double t, float weight, uint16_t probe);
-/* Emits one point op reading texel (x, y) of a level (wrapped here). */
-void tmu_plan_texel(struct tmu_plan *p, const struct tmu_sampler_config *smp,
-		    const struct tmu_level *l, unsigned level, int64_t x, int64_t y,
-		    float weight, uint16_t probe);
+/* Whether lookups on tex with smp take the edge path (a cube map, or
+ * clamp-to-border on s or t: docs/math.md 11) rather than the plain wrap. */
+bool tmu_plan_edge_path(const struct tmu_texture *tex, const struct tmu_sampler_config *smp);
+/* Emits one point op reading texel (x, y) of a level (wrapped here; on a
+ * cube map, clamped to the face or, seamless, taken from the adjacent face).
+ * edge must be tmu_plan_edge_path(tex, smp), which a caller emitting many
+ * texels (EWA) computes once. */
+void tmu_plan_texel(struct tmu_plan *p, const struct tmu_texture *tex,
+		    const struct tmu_sampler_config *smp, unsigned level, int64_t x, int64_t y,
+		    float weight, uint16_t probe, bool edge);
 /* Emits one bilinear op at normalised (s, t) on a level, times weight. */
 void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		       const struct tmu_sampler_config *smp, unsigned level,
@@ -89,7 +110,27 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 			     const struct tmu_sampler_config *smp, double lambda, double s,
 			     double t, double ds, double dt, unsigned n, float weight, uint16_t probe);
 
-/* Accumulates a plan: sum of weight * decoded texel, in double. */
+/*
+ * 3D textures (docs/math.md 11), the slice coordinate r wrapped by wrap_r:
+ * the point op at texel (floor(s Wk), floor(t Hk), floor(r Dk)) of level k;
+ * linear in 3D at level k: bilinear ops at slices z0 = floor(r Dk - 1/2) and
+ * z1 = z0 + 1 weighted 1 - c and c (c the fraction), always two ops; and
+ * trilinear: that at floor(lambda) and floor(lambda) + 1 blended as
+ * tmu_plan_trilinear blends (lambda with bias and min/max LOD applied),
+ * counting one sample. Each leaves p->slice at the last slice emitted.
+ */
+void tmu_plan_point_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+		       const struct tmu_sampler_config *smp, unsigned level,
+		       double s, double t, double r, float weight, uint16_t probe);
+void tmu_plan_linear_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+			const struct tmu_sampler_config *smp, unsigned level,
+			double s, double t, double r, float weight, uint16_t probe);
+void tmu_plan_trilinear_3d(struct tmu_plan *p, const struct tmu_texture *tex,
+			   const struct tmu_sampler_config *smp, double lambda,
+			   double s, double t, double r, float weight, uint16_t probe);
+
+/* Accumulates a plan: sum of weight * decoded texel, in double, plus
+ * border_weight * the border colour. */
 void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
 		      float rgba[4]);
 
@@ -98,7 +139,8 @@ void tmu_plan_execute(const struct tmu_plan *p, const struct tmu_texture *tex,
  * the same 4 taps in quad order, the same bilinear weights, counted as one
  * bilinear op — but executed by this function instead of being blended: it
  * writes component comp (0..3) of the plan's first op's four decoded texels,
- * in GL's order (i0j1, i1j1, i1j0, i0j0), i.e. taps 2, 3, 1, 0. The weights
+ * in GL's order (i0j1, i1j1, i1j0, i0j0), i.e. taps 2, 3, 1, 0 (a tap
+ * outside a clamp-to-border level gives the border colour's component). The weights
  * are not used (tmu_plan_execute on the same plan gives the bilinear value).
  */
 void tmu_plan_execute_gather(const struct tmu_plan *p, const struct tmu_texture *tex,

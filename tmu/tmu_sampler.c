@@ -54,7 +54,7 @@ void tmu_filter_spec_list(char *buf, size_t n, const char *sep, const char *coun
 		used += (size_t)w;
 	}
 }
-const char *const tmu_wrap_names[TMU_WRAP_COUNT] = { "repeat", "clamp", "mirror" };
+const char *const tmu_wrap_names[TMU_WRAP_COUNT] = { "repeat", "clamp", "mirror", "border" };
 const char *const tmu_mip_names[TMU_MIP_COUNT] = { "none", "nearest" };
 const char *const tmu_aniso_lod_names[TMU_ANISO_LOD_COUNT] = { "ext", "eigen" };
 const char *const tmu_ewa_weights_names[TMU_EWA_WEIGHTS_COUNT] = { "table", "exact" };
@@ -70,6 +70,10 @@ void tmu_sampler_config_default(struct tmu_sampler_config *cfg)
 	cfg->filter = TMU_FILTER_ME;
 	cfg->wrap_s = TMU_WRAP_REPEAT;
 	cfg->wrap_t = TMU_WRAP_REPEAT;
+	cfg->wrap_r = TMU_WRAP_REPEAT;
+	cfg->min_lod = -1000.0;
+	cfg->max_lod = 1000.0;
+	cfg->cube_seamless = true;
 	cfg->mip = TMU_MIP_NEAREST;
 	cfg->lod_bias = 0.0;
 	for (int f = 0; f < TMU_FILTER_COUNT; f++)
@@ -83,9 +87,13 @@ int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, si
 		snprintf(err, errlen, "sampler.filter: unknown filter %d", (int)cfg->filter);
 		return -1;
 	}
-	if ((unsigned)cfg->wrap_s >= TMU_WRAP_COUNT || (unsigned)cfg->wrap_t >= TMU_WRAP_COUNT) {
-		snprintf(err, errlen, "sampler.wrap_s/wrap_t: unknown wrap mode");
-		return -1;
+	const enum tmu_wrap wraps[3] = { cfg->wrap_s, cfg->wrap_t, cfg->wrap_r };
+	for (int i = 0; i < 3; i++) {
+		if ((unsigned)wraps[i] >= TMU_WRAP_COUNT) {
+			snprintf(err, errlen, "sampler.wrap_%c: unknown wrap mode (got %d, expected 0..%d)",
+				 "str"[i], (int)wraps[i], TMU_WRAP_COUNT - 1);
+			return -1;
+		}
 	}
 	if ((unsigned)cfg->mip >= TMU_MIP_COUNT) {
 		snprintf(err, errlen, "sampler.mip: unknown mip mode %d", (int)cfg->mip);
@@ -95,6 +103,23 @@ int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, si
 		snprintf(err, errlen, "sampler.lod_bias: out of range (got %g, expected -16..16)",
 			 cfg->lod_bias);
 		return -1;
+	}
+	if (!(cfg->min_lod >= -1000.0 && cfg->min_lod <= 1000.0)) {
+		snprintf(err, errlen, "sampler.min_lod: out of range (got %g, expected -1000..1000)",
+			 cfg->min_lod);
+		return -1;
+	}
+	if (!(cfg->max_lod >= cfg->min_lod && cfg->max_lod <= 1000.0)) {
+		snprintf(err, errlen, "sampler.max_lod: out of range (got %g, expected min_lod %g..1000)",
+			 cfg->max_lod, cfg->min_lod);
+		return -1;
+	}
+	for (int c = 0; c < 4; c++) {
+		if (!isfinite(cfg->border[c])) {
+			snprintf(err, errlen, "sampler.border[%d]: not finite (got %g)", c,
+				 (double)cfg->border[c]);
+			return -1;
+		}
 	}
 	for (int f = 0; f < TMU_FILTER_COUNT; f++)
 		if (rows[f]->check && rows[f]->check(cfg, err, errlen) < 0)

@@ -45,6 +45,8 @@ enum tmu_wrap {
 	TMU_WRAP_REPEAT,
 	TMU_WRAP_CLAMP,         /* clamp-to-edge */
 	TMU_WRAP_MIRROR,        /* mirrored repeat */
+	TMU_WRAP_BORDER,        /* clamp-to-border: a texel outside the level takes
+	                           the sampler's border colour (docs/math.md 11) */
 	TMU_WRAP_COUNT
 };
 
@@ -107,8 +109,17 @@ struct tmu_me_config {
 struct tmu_sampler_config {
 	enum tmu_filter filter;
 	enum tmu_wrap wrap_s, wrap_t;
+	enum tmu_wrap wrap_r;   /* the third axis of a 3D texture */
 	enum tmu_mip mip;
 	double lod_bias;        /* added to lambda before clamping, levels; |bias| <= 16 */
+	double min_lod, max_lod;/* lambda' = clamp(lambda_base + lod_bias, min_lod, max_lod)
+	                           (GL 4.6 8.14), levels; defaults -1000, 1000;
+	                           -1000 <= min_lod <= max_lod <= 1000 */
+	float border[4];        /* border colour of TMU_WRAP_BORDER: linear RGBA,
+	                           default (0, 0, 0, 0); finite */
+	bool cube_seamless;     /* cube maps: filter across faces (GL 4.6 8.13.1,
+	                           D3D10+; default true); false: GL's default,
+	                           clamp-to-edge on each face whatever wrap_s/t say */
 	unsigned max_aniso;     /* hardware probe: largest tap count, 1..16 */
 	bool aniso_pow2;        /* round the tap count up to a power of two */
 	enum tmu_aniso_lod aniso_lod;
@@ -167,6 +178,12 @@ struct tmu_filter_row {
 	 * the filters that need a footprint do */
 	void (*plan_lod)(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
 			 struct tmu_plan *plan);
+	/* the planner of a 3D texture (docs/math.md 11) at lambda (bias and
+	 * min/max LOD applied: from the 3D footprint, or an explicit LOD) and
+	 * (s, t, r); NULL: the filter does not sample 3D textures
+	 * (tmu_unit_create refuses them) */
+	void (*plan_3d)(const struct tmu_plan_ctx *ctx, double lambda, double s, double t,
+			double r, struct tmu_plan *plan);
 	/* sets the filter's own fields to their defaults */
 	void (*defaults)(struct tmu_sampler_config *cfg);
 	/* checks the filter's own fields (whatever the filter selected):

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tmu_cube.h"
 #include "tmu_filters.h"
 #include "tmusim_alloc.h"
 
@@ -23,9 +24,10 @@ struct tmu_unit {
 	const struct tmu_texture *tex;
 	tmu_planner_fn planner;
 	tmu_lod_planner_fn plan_lod;
+	tmu_3d_planner_fn plan_3d;      /* NULL: the filter samples no 3D texture */
 	struct tmu_plan plan;
 	struct tmu_stats stats;
-	/* distinct-texel counting: open addressing over (stamp << 32 | key),
+	/* distinct-texel counting: open addressing over (stamp << 43 | key),
 	 * an entry valid when its stamp is the current request's */
 	uint64_t *set;
 	uint32_t set_cap, set_bits, stamp;
@@ -38,6 +40,23 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 {
 	if (tmu_sampler_config_check(cfg, err, errlen) < 0)
 		return NULL;
+	const struct tmu_filter_row *row = tmu_filter_row(cfg->filter);
+	if (tex->type == TMU_TEX_3D && !row->plan_3d) {
+		char list[200] = "";
+		size_t used = 0;
+		for (int f = 0; f < TMU_FILTER_COUNT; f++) {
+			if (!tmu_filter_row((enum tmu_filter)f)->plan_3d)
+				continue;
+			int w = snprintf(list + used, sizeof(list) - used, "%s%s", used ? ", " : "",
+					 tmu_filter_names[f]);
+			if (w < 0 || (size_t)w >= sizeof(list) - used)
+				break;
+			used += (size_t)w;
+		}
+		snprintf(err, errlen, "sampler.filter: %s does not sample 3D textures (got a 3D texture; the filters that do: %s)",
+			 tmu_filter_names[cfg->filter], list);
+		return NULL;
+	}
 	struct tmu_unit *u = tmusim_calloc(1, sizeof(*u));
 	if (!u) {
 		snprintf(err, errlen, "out of memory for a texture unit");
@@ -45,8 +64,8 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 	}
 	u->cfg = *cfg;
 	u->tex = tex;
-	const struct tmu_filter_row *row = tmu_filter_row(cfg->filter);
 	u->planner = row->plan;
+	u->plan_3d = row->plan_3d;
 	u->plan_lod = row->plan_lod ? row->plan_lod : tmu_plan_lod_trilinear;
 	tmu_plan_init(&u->plan);
 	return u;
@@ -61,9 +80,24 @@ void tmu_unit_destroy(struct tmu_unit *u)
 	tmusim_free(u);
 }
 
-/* Distinct (level, x, y) among the plan's taps; -1 on allocation failure.
- * A texel packs into 32 bits (level < 16, x and y < 2^14 = TMU_MAX_DIM). */
-static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
+/* Distinct (level, x, y, z) among the plan's taps; -1 on allocation failure.
+ * A texel packs into 43 bits: level < 16, x and y < 2^14 = TMU_MAX_DIM in
+ * the low 32 (as before slices), z < 2^11 = TMU_MAX_LAYERS above them; the
+ * stamp takes the 21 bits above the key. A 2D texel (z = 0) hashes as it
+ * always did. */
+#define KEY_BITS 43
+#define STAMP_LIMIT (1u << (64 - KEY_BITS))
+_Static_assert(TMU_MAX_LAYERS <= 2048 && TMU_MAX_DEPTH <= 2048, "z fits 11 bits");
+#if defined(__GNUC__)
+#define HOT_INLINE inline __attribute__((always_inline))
+#else
+#define HOT_INLINE inline
+#endif
+
+/* `sliced`: the texture has slices; constant in each instance, so a 2D
+ * texture's loop does not read z. */
+static HOT_INLINE int64_t count_distinct_in(struct tmu_unit *u, const struct tmu_plan *p,
+					    const bool sliced)
 {
 	uint32_t need = 16, bits = 4;
 	while (need < 2 * p->n_taps) {
@@ -80,22 +114,22 @@ static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 		u->set_bits = bits;
 		u->stamp = 0;
 	}
-	if (++u->stamp == 0) {      /* wrapped: clear once every 2^32 requests */
+	if (++u->stamp == STAMP_LIMIT) {   /* wrapped: clear once every 2^21 requests */
 		memset(u->set, 0, sizeof(*u->set) * u->set_cap);
 		u->stamp = 1;
 	}
 	uint32_t mask = u->set_cap - 1, n = 0, shift = 32 - u->set_bits;
-	uint64_t st = (uint64_t)u->stamp << 32;
+	uint64_t st = (uint64_t)u->stamp << KEY_BITS;
 	for (uint32_t i = 0; i < p->n_taps; i++) {
 		const struct tmu_tap *t = &p->taps[i];
 		uint32_t key = t->level << 28 | t->y << 14 | t->x;
-		uint64_t e = st | key;
-		uint32_t h = (key * 0x9e3779b1u) >> shift;
+		uint64_t e = st | (sliced ? (uint64_t)t->z << 32 : 0) | key;
+		uint32_t h = ((sliced ? key + t->z * 0x85ebca6bu : key) * 0x9e3779b1u) >> shift;
 		for (;;) {
 			uint64_t v = u->set[h];
 			if (v == e)
 				break;
-			if ((v >> 32) != u->stamp) {
+			if ((v >> KEY_BITS) != u->stamp) {
 				u->set[h] = e;
 				n++;
 				break;
@@ -104,6 +138,11 @@ static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 		}
 	}
 	return n;
+}
+
+static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
+{
+	return u->tex->depth == 1 ? count_distinct_in(u, p, false) : count_distinct_in(u, p, true);
 }
 
 /* Counts the request whose plan is u->plan (already executed): 0, or -1
@@ -149,41 +188,156 @@ int tmu_request_check(const struct tmu_request *req, char *err, size_t errlen)
 	return 0;
 }
 
+int tmu_request_check_tex(const struct tmu_request *req, const struct tmu_texture *tex,
+			  char *err, size_t errlen)
+{
+	if (tmu_request_check(req, err, errlen) < 0)
+		return -1;
+	switch (tex->type) {
+	case TMU_TEX_2D_ARRAY:
+		if (req->layer < 0 || (uint32_t)req->layer >= tex->depth) {
+			snprintf(err, errlen, "request layer: out of range (got %d, expected 0..%u for an array of %u layers)",
+				 (int)req->layer, tex->depth - 1, tex->depth);
+			return -1;
+		}
+		break;
+	case TMU_TEX_CUBE:
+		if (req->kind == TMU_REQ_FETCH) {
+			snprintf(err, errlen, "request kind: fetch on a cube map (GL has no texelFetch of a cube; expected implicit, grad, lod or gather)");
+			return -1;
+		}
+		break;
+	case TMU_TEX_3D:
+		if (req->kind == TMU_REQ_GATHER) {
+			snprintf(err, errlen, "request kind: gather on a 3D texture (GL gathers 2D, array and cube textures; expected implicit, grad, lod or fetch)");
+			return -1;
+		}
+		break;
+	default:
+		break;
+	}
+	return 0;
+}
+
+/* lambda for a non-finite explicit LOD: above every chain, so the coarsest level */
+#define LOD_STAND_IN 1024.0
+
 /* The kinds other than implicit and gradients (docs/math.md 10): each plans
  * into u->plan and returns TMU_SAMPLE_OK or TMU_SAMPLE_OUT_OF_RANGE, setting
  * *bad for non-finite input (then filtered with the stand-ins of
  * docs/decisions.md: coordinate (0, 0), the coarsest level). */
 typedef int (*kind_plan_fn)(struct tmu_unit *u, const struct tmu_request *req, bool *bad);
 
-/* lambda for a non-finite explicit LOD: above every chain, so the coarsest level */
-#define LOD_STAND_IN 1024.0
 
-static void request_coords(const struct tmu_request *req, double *s, double *t, bool *bad)
+/* A request's coordinates on the texture's 2D slice (or in 3D), with the
+ * slice set in the plan: an array's layer, a cube's face (the direction
+ * projected, docs/math.md 11; `cc` gets the face derivatives too). */
+struct coords {
+	double s, t, r;
+	struct tmu_cube_coord cc;
+};
+
+static void request_coords(struct tmu_unit *u, const struct tmu_request *req, struct coords *c,
+			   bool *bad)
 {
-	*s = req->s;
-	*t = req->t;
-	if (!isfinite(*s) || !isfinite(*t)) {
+	c->s = req->s;
+	c->t = req->t;
+	c->r = req->r;
+	switch (u->tex->type) {
+	case TMU_TEX_2D_ARRAY:
+		u->plan.slice = (uint16_t)req->layer;   /* checked by tmu_request_check_tex */
+		break;
+	case TMU_TEX_CUBE: {
+		const double dir[3] = { req->s, req->t, req->r };
+		const double ddx[3] = { req->dsdx, req->dtdx, req->drdx };
+		const double ddy[3] = { req->dsdy, req->dtdy, req->drdy };
+		tmu_cube_project(dir, ddx, ddy, &c->cc);
+		*bad |= c->cc.bad;
+		c->s = c->cc.s;
+		c->t = c->cc.t;
+		u->plan.slice = (uint16_t)c->cc.face;
+		return;
+	}
+	case TMU_TEX_3D:
+		if (!isfinite(c->r)) {
+			*bad = true;
+			c->s = c->t = c->r = 0.0;
+		}
+		break;
+	default:
+		break;
+	}
+	if (!isfinite(c->s) || !isfinite(c->t)) {
 		*bad = true;
-		*s = *t = 0.0;
+		c->s = c->t = c->r = 0.0;
 	}
 }
 
-/* textureLod: the filter row's explicit-LOD planner at lod + lod_bias. */
+/* lambda of a 3D texture from its derivatives (GL 4.6 eq. 8.7 with the w
+ * terms): rho = max of the lengths of (W ds, H dt, D dr) along x and y,
+ * level-0 sizes; lambda = log2(rho) + bias, clamped to min/max LOD. */
+static double lod_3d(const struct tmu_unit *u, const struct tmu_request *req, bool *bad)
+{
+	const struct tmu_texture *tex = u->tex;
+	double ux = tex->width * req->dsdx, vx = tex->height * req->dtdx, wx = tex->depth * req->drdx;
+	double uy = tex->width * req->dsdy, vy = tex->height * req->dtdy, wy = tex->depth * req->drdy;
+	double px = sqrt(ux * ux + vx * vx + wx * wx), py = sqrt(uy * uy + vy * vy + wy * wy);
+	double rho = px > py ? px : py;
+	if (!isfinite(rho)) {
+		*bad = true;
+		return tmu_lod_clamp(&u->cfg, LOD_STAND_IN);
+	}
+	return tmu_lod_clamp(&u->cfg, rho > 0 ? log2(rho) + u->cfg.lod_bias : -1024.0);
+}
+
+/* texture() and textureGrad() on the texture types: an array's layer and a
+ * cube's face are planned in 2D by the filter on the footprint (a cube's
+ * from the face derivatives, face size = level 0's width); a 3D texture by
+ * the filter's 3D planner at the 3D lambda. */
+static int plan_derivs(struct tmu_unit *u, const struct tmu_request *req, bool *bad)
+{
+	struct tmu_plan_ctx ctx = { &u->cfg, u->tex, req->frame };
+	struct coords c;
+	request_coords(u, req, &c, bad);
+	if (u->tex->type == TMU_TEX_3D) {
+		u->plan_3d(&ctx, lod_3d(u, req, bad), c.s, c.t, c.r, &u->plan);
+		return TMU_SAMPLE_OK;
+	}
+	struct tmu_footprint fp;
+	if (u->tex->type == TMU_TEX_CUBE)
+		tmu_footprint_from_derivs(c.cc.dsdx, c.cc.dtdx, c.cc.dsdy, c.cc.dtdy, u->tex->width,
+					  u->tex->width, &fp);
+	else
+		tmu_footprint_from_derivs(req->dsdx, req->dtdx, req->dsdy, req->dtdy,
+					  u->tex->width, u->tex->height, &fp);
+	*bad |= fp.bad;
+	u->planner(&ctx, &fp, c.s, c.t, &u->plan);
+	return TMU_SAMPLE_OK;
+}
+
+/* textureLod: the filter row's explicit-LOD planner (3D: its 3D planner)
+ * at clamp(lod + lod_bias, min_lod, max_lod). */
 static int plan_lod(struct tmu_unit *u, const struct tmu_request *req, bool *bad)
 {
 	struct tmu_plan_ctx ctx = { &u->cfg, u->tex, req->frame };
-	double s, t, lambda = req->lod + u->cfg.lod_bias;
-	request_coords(req, &s, &t, bad);
+	struct coords c;
+	double lambda = req->lod + u->cfg.lod_bias;
+	request_coords(u, req, &c, bad);
 	if (!isfinite(req->lod)) {
 		*bad = true;
 		lambda = LOD_STAND_IN;
 	}
-	u->plan_lod(&ctx, lambda, s, t, &u->plan);
+	lambda = tmu_lod_clamp(&u->cfg, lambda);
+	if (u->tex->type == TMU_TEX_3D)
+		u->plan_3d(&ctx, lambda, c.s, c.t, c.r, &u->plan);
+	else
+		u->plan_lod(&ctx, lambda, c.s, c.t, &u->plan);
 	return TMU_SAMPLE_OK;
 }
 
-/* texelFetch: one point op of weight 1 at (x, y) of the level, unwrapped;
- * outside the level or the chain, an empty plan (result 0). */
+/* texelFetch: one point op of weight 1 at (x, y) of the level, unwrapped,
+ * on an array's layer or at slice `layer` of a 3D level; outside the level
+ * (3D: its slices) or the chain, an empty plan (result 0). */
 static int plan_fetch(struct tmu_unit *u, const struct tmu_request *req, bool *bad)
 {
 	(void)bad;
@@ -193,10 +347,18 @@ static int plan_fetch(struct tmu_unit *u, const struct tmu_request *req, bool *b
 	const struct tmu_level *l = &tex->level[req->level];
 	if (req->x < 0 || req->y < 0 || (uint32_t)req->x >= l->width || (uint32_t)req->y >= l->height)
 		return TMU_SAMPLE_OUT_OF_RANGE;
+	if (tex->type == TMU_TEX_3D) {
+		if (req->layer < 0 || (uint32_t)req->layer >= l->depth)
+			return TMU_SAMPLE_OUT_OF_RANGE;
+		u->plan.slice = (uint16_t)req->layer;
+	} else if (tex->type == TMU_TEX_2D_ARRAY) {
+		u->plan.slice = (uint16_t)req->layer;   /* checked by tmu_request_check_tex */
+	}
 	u->plan.n_probes = 1;
 	u->plan.n_samples = 1;
 	/* in range, every wrap mode leaves (x, y) as it is */
-	tmu_plan_texel(&u->plan, &u->cfg, l, (unsigned)req->level, req->x, req->y, 1.0f, 0);
+	tmu_plan_texel(&u->plan, tex, &u->cfg, (unsigned)req->level, req->x, req->y, 1.0f, 0,
+		       tmu_plan_edge_path(tex, &u->cfg));
 	return TMU_SAMPLE_OK;
 }
 
@@ -205,13 +367,13 @@ static int plan_fetch(struct tmu_unit *u, const struct tmu_request *req, bool *b
 static int plan_gather(struct tmu_unit *u, const struct tmu_request *req, bool *bad)
 {
 	const struct tmu_texture *tex = u->tex;
-	double s, t;
-	request_coords(req, &s, &t, bad);
+	struct coords c;
+	request_coords(u, req, &c, bad);
 	unsigned level = req->level < 0 ? 0
 		: (uint32_t)req->level >= tex->levels ? tex->levels - 1 : (unsigned)req->level;
 	u->plan.n_probes = 1;
 	u->plan.n_samples = 1;
-	tmu_plan_bilinear(&u->plan, tex, &u->cfg, level, s, t, 1.0f, 0);
+	tmu_plan_bilinear(&u->plan, tex, &u->cfg, level, c.s, c.t, 1.0f, 0);
 	return TMU_SAMPLE_OK;
 }
 
@@ -219,6 +381,8 @@ static const struct {
 	kind_plan_fn plan;
 	bool gather;            /* executed by tmu_plan_execute_gather */
 } kind_rows[TMU_REQ_KIND_COUNT] = {
+	[TMU_REQ_IMPLICIT] = { plan_derivs, false },   /* the texture types' (2D: below) */
+	[TMU_REQ_GRAD] = { plan_derivs, false },
 	[TMU_REQ_LOD] = { plan_lod, false },
 	[TMU_REQ_FETCH] = { plan_fetch, false },
 	[TMU_REQ_GATHER] = { plan_gather, true },
@@ -226,7 +390,7 @@ static const struct {
 
 static int sample_kind(struct tmu_unit *u, const struct tmu_request *req, float rgba[4])
 {
-	if (tmu_request_check(req, NULL, 0) < 0) {
+	if (tmu_request_check_tex(req, u->tex, NULL, 0) < 0) {
 		rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
 		return TMU_SAMPLE_INVALID;
 	}
@@ -250,8 +414,9 @@ static int sample_kind(struct tmu_unit *u, const struct tmu_request *req, float 
 int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgba[4])
 {
 	/* implicit derivatives and explicit gradients are one path: the
-	 * derivatives given are the footprint's either way */
-	if ((unsigned)req->kind > TMU_REQ_GRAD)
+	 * derivatives given are the footprint's either way; the other kinds
+	 * and the other texture types are the general path's */
+	if ((unsigned)req->kind > TMU_REQ_GRAD || u->tex->type != TMU_TEX_2D)
 		return sample_kind(u, req, rgba);
 	struct tmu_footprint fp;
 	struct tmu_plan *p = &u->plan;

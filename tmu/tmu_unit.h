@@ -59,12 +59,21 @@ struct tmu_request {
  * Out-of-range texel fetches are not invalid (see tmu_unit_sample). */
 int tmu_request_check(const struct tmu_request *req, char *err, size_t errlen);
 
+/* tmu_request_check and the fields the texture's type makes invalid: an
+ * array's layer outside 0..layers-1 (every kind), a fetch of a cube map, a
+ * gather of a 3D texture. 0, or -1 naming the field and the range in err.
+ * tmu_unit_sample returns TMU_SAMPLE_INVALID for these (a 3D fetch outside
+ * the level's slices is out of range, as a 2D fetch outside the level). */
+int tmu_request_check_tex(const struct tmu_request *req, const struct tmu_texture *tex,
+			  char *err, size_t errlen);
+
 struct tmu_unit;
 
 /*
  * Creates a unit filtering `tex` (borrowed; must outlive the unit) with the
- * sampler configuration (copied). NULL with a reason on a bad configuration
- * or allocation failure.
+ * sampler configuration (copied). NULL with a reason on a bad configuration,
+ * a filter that does not sample the texture's type (3D: only nearest,
+ * bilinear and trilinear; the message names them) or allocation failure.
  */
 struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 				 const struct tmu_texture *tex,
@@ -78,7 +87,7 @@ enum {
 				       * rgba = (0, 0, 0, 0), no taps, counted in
 				       * tmu.fetch_out_of_range */
 	TMU_SAMPLE_NOMEM = -1,        /* the plan could not grow */
-	TMU_SAMPLE_INVALID = -2,      /* tmu_request_check fails: nothing counted */
+	TMU_SAMPLE_INVALID = -2,      /* tmu_request_check_tex fails: nothing counted */
 };
 
 /*
