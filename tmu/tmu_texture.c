@@ -177,7 +177,13 @@ static void box_weights(uint32_t n_in, uint32_t n_out, struct box1d *b)
 
 /* Texel (x, y) of a level as the box filter reads it: decoded to linear
  * float (8-bit formats through the texture's tables, RGBA16F from halves). */
-static void level_load(const struct tmu_texture *tex, const struct tmu_level *l, unsigned ch,
+#if defined(__GNUC__)
+#define HOT_INLINE inline __attribute__((always_inline))
+#else
+#define HOT_INLINE inline
+#endif
+
+static HOT_INLINE void level_load(const struct tmu_texture *tex, const struct tmu_level *l, unsigned ch,
 		       uint32_t x, uint32_t y, uint32_t z, float v[4])
 {
 	size_t i = ((size_t)z * l->height + y) * l->width + x;
@@ -195,7 +201,7 @@ static void level_load(const struct tmu_texture *tex, const struct tmu_level *l,
 /* The filtered value back into the level: RGBA16F rounded to the nearest
  * half, no clamp; 8-bit formats encoded (sRGB for colour where the format
  * says so). */
-static void level_store(const struct tmu_texture *tex, struct tmu_level *l, unsigned ch,
+static HOT_INLINE void level_store(const struct tmu_texture *tex, struct tmu_level *l, unsigned ch,
 			uint32_t x, uint32_t y, uint32_t z, const double acc[4])
 {
 	size_t i = ((size_t)z * l->height + y) * l->width + x;
@@ -231,17 +237,27 @@ static int build_level(struct tmu_texture *tex, unsigned k)
 	}
 	box_weights(src->width, dst->width, bx);
 	box_weights(src->height, dst->height, by);
-	if (vol) {
+	if (vol)
 		box_weights(src->depth, dst->depth, bz);
-	} else {
-		for (uint32_t z = 0; z < dst->depth; z++)
-			bz[z] = (struct box1d){ z, 1, { 1.0, 0, 0 } };
-	}
-	/* the area box in linear space, summed in double */
+	/* the area box in linear space, summed in double; slices of an array
+	 * or cube each in 2D (the loop of a 2D texture, z = 0) */
 	for (uint32_t z = 0; z < dst->depth; z++) {
 		for (uint32_t y = 0; y < dst->height; y++) {
 			for (uint32_t x = 0; x < dst->width; x++) {
 				double acc[4] = { 0, 0, 0, 0 };
+				if (!vol) {
+					for (unsigned a = 0; a < by[y].count; a++) {
+						for (unsigned b = 0; b < bx[x].count; b++) {
+							double w = by[y].w[a] * bx[x].w[b];
+							float v[4];
+							level_load(tex, src, ch, bx[x].first + b, by[y].first + a, z, v);
+							for (unsigned c = 0; c < ch; c++)
+								acc[c] += w * v[c];
+						}
+					}
+					level_store(tex, dst, ch, x, y, z, acc);
+					continue;
+				}
 				for (unsigned e = 0; e < bz[z].count; e++) {
 					for (unsigned a = 0; a < by[y].count; a++) {
 						for (unsigned b = 0; b < bx[x].count; b++) {
