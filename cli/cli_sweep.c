@@ -333,13 +333,14 @@ int cli_merge_main(int argc, char **argv, FILE *out, FILE *err)
 static void ref_key(const struct sim_config *cfg, char *buf, size_t n)
 {
 	static const char *const prefixes[] = { "scene.", "texture", "sampler.wrap", "sampler.lod_bias",
-						"sampler.mip" };
+						"sampler.mip", "sampler.min_lod", "sampler.max_lod",
+						"sampler.border", "sampler.cube_seamless" };
 	size_t used = 0;
 	buf[0] = '\0';
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
 		const char *k = sim_config_key_name(i);
 		bool want = false;
-		for (size_t p = 0; p < 5; p++)
+		for (size_t p = 0; p < sizeof(prefixes) / sizeof(prefixes[0]); p++)
 			want |= strncmp(k, prefixes[p], strlen(prefixes[p])) == 0;
 		if (!sim_config_key_in_use(cfg, i))
 			continue;

@@ -19,7 +19,7 @@
  * integer kept as a uint64_t; K_FILTER_KEYS: a placeholder row where the
  * filters' own keys go */
 enum ktype { K_U32, K_DOUBLE, K_ENUM, K_STRING, K_ORDER, K_BOOL, K_FILTER, K_WAYS, K_MEGA, K_KB,
-	     K_U64, K_FILTER_KEYS, K_BFILTER };
+	     K_U64, K_FILTER_KEYS, K_BFILTER, K_RGBA };
 
 struct key {
 	const char *name;
@@ -109,6 +109,16 @@ static const struct key key_rows[] = {
 	      "wrap mode along t"),
 	ENUMK("sampler.mip", sampler.mip, tmu_mip_names, TMU_MIP_COUNT,
 	      "level selection of nearest and bilinear: none (level 0) or nearest (GL *_MIPMAP_NEAREST)"),
+	ENUMK("sampler.wrap_r", sampler.wrap_r, tmu_wrap_names, TMU_WRAP_COUNT,
+	      "wrap mode along r (3D textures)"),
+	{ "sampler.min_lod", K_DOUBLE, F(sampler.min_lod), -1000, 1000, NULL, 0, 0,
+	  "the LOD after the bias is clamped to min_lod..max_lod (GL's TEXTURE_MIN_LOD), levels" },
+	{ "sampler.max_lod", K_DOUBLE, F(sampler.max_lod), -1000, 1000, NULL, 0, 0,
+	  "the LOD's upper clamp (GL's TEXTURE_MAX_LOD), levels" },
+	{ "sampler.border", K_RGBA, F(sampler.border), -65504, 65504, NULL, 0, 0,
+	  "border colour of wrap mode border: linear r,g,b,a" },
+	{ "sampler.cube_seamless", K_BOOL, F(sampler.cube_seamless), 0, 0, NULL, 0, 0,
+	  "cube maps: filter across face edges and corners (true, as D3D10+ hardware), or clamp each face to its edge (false, GL's default)" },
 	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
 	  "added to the LOD before clamping, levels" },
 	/* every filter's own keys, from its row (tmu_filter_key), in registry order */
@@ -578,8 +588,13 @@ void sim_config_sampler(const struct sim_config *cfg, unsigned b,
 	*out = *run;
 	out->wrap_s = sb->s.wrap_s;
 	out->wrap_t = sb->s.wrap_t;
+	out->wrap_r = sb->s.wrap_r;
 	out->mip = sb->s.mip;
 	out->lod_bias = sb->s.lod_bias;
+	out->min_lod = sb->s.min_lod;
+	out->max_lod = sb->s.max_lod;
+	memcpy(out->border, sb->s.border, sizeof(out->border));
+	out->cube_seamless = sb->s.cube_seamless;
 }
 
 unsigned sim_config_key_binding(size_t i)
@@ -759,6 +774,30 @@ int sim_config_set(struct sim_config *cfg, const char *name, const char *value,
 			return 0;
 		snprintf(err, errlen, "%s: %s: %s", where, name, why);
 		return -1;
+	}
+	case K_RGBA: {
+		float v[4];
+		const char *p = value;
+		int i = 0;
+		for (; i < 4; i++) {
+			char *end;
+			errno = 0;
+			double d = strtod(p, &end);
+			if (end == p || errno || !isfinite(d) || d < k->lo || d > k->hi)
+				break;
+			v[i] = (float)d;
+			p = end;
+			while (*p == ' ')
+				p++;
+			if (i < 3 && *p++ != ',')
+				break;
+		}
+		if (i == 4 && !*p) {
+			memcpy(field, v, sizeof(v));
+			return 0;
+		}
+		snprintf(expect, sizeof(expect), "four finite numbers r,g,b,a, each %g..%g", k->lo, k->hi);
+		break;
 	}
 	case K_BFILTER: {
 		struct sim_sampler_binding *sb = (struct sim_sampler_binding *)(void *)field;
@@ -1014,6 +1053,7 @@ const char *sim_config_key_type(size_t i)
 	case K_BOOL: return "bool";
 	case K_FILTER: return "filter";
 	case K_BFILTER: return "run|filter";
+	case K_RGBA: return "r,g,b,a";
 	default: return "enum";
 	}
 }
@@ -1059,6 +1099,14 @@ void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, si
 	case K_FILTER:
 		tmu_sampler_label((const struct tmu_sampler_config *)field, buf, n);
 		break;
+	case K_RGBA: {
+		const float *v = (const float *)(const void *)field;
+		char a[4][32];
+		for (int c = 0; c < 4; c++)
+			snprintf(a[c], sizeof(a[c]), "%.9g", (double)v[c]);
+		snprintf(buf, n, "%s,%s,%s,%s", a[0], a[1], a[2], a[3]);
+		break;
+	}
 	case K_BFILTER: {
 		const struct sim_sampler_binding *sb = (const void *)field;
 		if (sb->filter_run)

@@ -302,16 +302,8 @@ bool sim_requests_next(struct sim_requests *rq, struct trace_record *rec)
 static bool sim_request_error(const struct tmu_request *req, const struct tmu_texture *tex,
 			      char *why, size_t n)
 {
-	if (tmu_request_check(req, why, n) < 0)
+	if (tmu_request_check_tex(req, tex, why, n) < 0)
 		return true;
-	if (tex->type == TMU_TEX_2D_ARRAY && (req->layer < 0 || (uint32_t)req->layer >= tex->depth)) {
-		snprintf(why, n, "layer %d outside the texture's %u layers", req->layer, tex->depth);
-		return true;
-	}
-	if (tex->type == TMU_TEX_CUBE && req->kind == TMU_REQ_FETCH) {
-		snprintf(why, n, "a texel fetch on a cube map (GL has none)");
-		return true;
-	}
 	snprintf(why, n, "the texture unit refused the request");
 	return true;
 }
@@ -632,8 +624,12 @@ static struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
 		struct tmu_sampler_config sc;
 		char why[400];
 		sim_config_sampler(s->cfg, k, s->run_smp, &sc);
-		if (s->reference)
+		/* the reference: the ideal filter, where it applies; a 3D texture
+		 * keeps its own isotropic filter (trilinear if it has none) */
+		if (s->reference && b->tex->type != TMU_TEX_3D)
 			sc.filter = s->run_smp->filter;
+		else if (s->reference && !tmu_filter_row(sc.filter)->plan_3d)
+			sc.filter = TMU_FILTER_TRILINEAR;
 		b->unit[k] = tmu_unit_create(&sc, b->tex, why, sizeof(why));
 		if (!b->unit[k]) {
 			char sec[24];

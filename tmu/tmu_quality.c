@@ -158,6 +158,9 @@ unsigned tmu_supersample(const struct tmu_texture *tex, const struct tmu_sampler
 			for (int m = 0; m < 4; m++)
 				acc[m] += (double)tap->weight * c[m];
 		}
+		/* clamp-to-border: the taps outside gave their weight to the border colour */
+		for (int m = 0; m < 4; m++)
+			acc[m] += plan.border_weight * plan.border[m];
 	}
 	tmu_plan_free(&plan);
 	for (int m = 0; m < 4; m++)
