@@ -75,6 +75,8 @@ static const struct key key_rows[] = {
 	  "frames: the camera moves scene.move per frame (caches stay warm across frames)" },
 	{ "scene.move", K_DOUBLE, F(scene.move), -1e4, 1e4, NULL, 0, 0,
 	  "camera motion per frame: world units along the view (plane, plane45, tunnel), texels along u (quad), degrees of yaw (sky)" },
+	{ "scene.material_bindings", K_U32, F(scene.material_bindings), 0, SIM_MAX_BINDINGS, NULL, 0, 0,
+	  "material mode: sample the first N bound textures per pixel; 0 = all of them" },
 	{ "scene.material", K_BOOL, F(scene.material), 0, 0, NULL, 0, 0,
 	  "every pixel samples every bound texture (texture, texture1, ...) at the scene's coordinates times its uv_scale, with its sampler; the image shows their mean" },
 	{ "raster.order", K_ORDER, F(raster.kind), 0, 0, trace_order_names,
@@ -926,6 +928,8 @@ static int parse_ini(struct sim_config *cfg, const char *text, size_t len, const
 		if (!*s || *s == ';' || *s == '#')
 			continue;
 		if (*s == '[') {
+			cut_comment(s);   /* "[texture1]   ; the normal map" */
+			s = trim(s);
 			char *close = strchr(s, ']');
 			if (!close || trim(close + 1)[0] != '\0') {
 				snprintf(err, errlen, "%s: bad section header (got \"%.100s\", expected [section])",

@@ -258,6 +258,8 @@ void sim_requests_start(struct sim_requests *rq, const struct sim_config *cfg,
 	memset(rq, 0, sizeof(*rq));
 	rq->material = cfg->scene.material;
 	rq->n = rq->material ? sim_config_n_textures(cfg) : 1;
+	if (rq->material && cfg->scene.material_bindings && cfg->scene.material_bindings < rq->n)
+		rq->n = cfg->scene.material_bindings;
 	for (unsigned b = 0; b < rq->n; b++) {
 		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
 		rq->uv[b] = tc->uv_scale;

@@ -57,6 +57,7 @@ struct trace_scene_config {
 	double move;                /* camera motion per frame: world units (plane, tunnel), texels (quad),
 				     * degrees of yaw (sky) */
 	bool material;              /* sample every bound texture per pixel (the driver's; scenes ignore it) */
+	uint32_t material_bindings; /* material: the first N bindings, 0 = all (the driver's) */
 };
 
 extern const char *const trace_scene_names[TRACE_SCENE_KIND_COUNT];
