@@ -196,7 +196,25 @@ fuzz-run: fuzz
 	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \
 	   printf '\310\144\002\000\000\000\000\000\012\062\001\000\000\000\000\000'; } \
 	    > build/fuzz/corpus_dds/seed_bc5.dds
+	@{ printf 'DDS \174\000\000\000\007\020\000\000\001\000\000\000\001\000\000\000'; head -c 56 /dev/zero; \
+	   printf '\040\000\000\000\101\000\000\000\000\000\000\000\040\000\000\000\377\000\000\000\000\377\000\000\000\000\377\000\000\000\000\377'; \
+	   printf '\000\020\000\000\000\376\000\000'; head -c 12 /dev/zero; \
+	   printf '\001\002\003\004\005\006\007\010\011\012\013\014\015\016\017\020\021\022\023\024\025\026\027\030'; } \
+	    > build/fuzz/corpus_dds/seed_cube.dds
+	@{ printf 'DDS \174\000\000\000\007\020\000\000\002\000\000\000\002\000\000\000'; head -c 56 /dev/zero; \
+	   printf '\040\000\000\000\004\000\000\000DX10'; head -c 20 /dev/zero; printf '\000\020\000\000'; \
+	   head -c 16 /dev/zero; printf '\034\000\000\000\003\000\000\000\000\000\000\000\002\000\000\000\000\000\000\000'; \
+	   head -c 32 /dev/zero; } > build/fuzz/corpus_dds/seed_array.dds
+	@{ printf 'DDS \174\000\000\000\007\020\200\000\001\000\000\000\001\000\000\000\000\000\000\000\002\000\000\000'; \
+	   head -c 48 /dev/zero; \
+	   printf '\040\000\000\000\101\000\000\000\000\000\000\000\040\000\000\000\377\000\000\000\000\377\000\000\000\000\377\000\000\000\000\377'; \
+	   printf '\000\020\000\000\000\000\040\000'; head -c 12 /dev/zero; printf '\001\002\003\004\005\006\007\010'; } \
+	    > build/fuzz/corpus_dds/seed_volume.dds
 	@./tmusim trace gen --quiet --width 8 --height 6 -o build/fuzz/corpus_trace/seed.trace
+	@printf 'TMUSIM-TRACE 2\nscreen 4 4\nframes 2\nsamplers 2\ntexture 0 format=rgba8_srgb size=8x8 source=checker\ntexture 1 format=bc5 size=8x8x3 type=array source=noise\ntexture 2 format=rgba8_srgb size=8x8x6 type=cube levels=2 source=grid\ntexture 3 format=r8_unorm size=8x8x4 type=3d layout=morton source=noise:2\nrecords\n0 0 0 0 0 implicit 0.5 0.5 0.01 0 0 0.01\n1 0 1 1 1 grad 0.5 0.5 0.01 0 0 0.01 2\n2 0 0 2 0 lod 1 0.5 -0.5 1.5\n3 0 0 3 1 fetch 1 2 0 3\n0 1 1 2 0 gather 0.2 0.9 0 3 -1\n1 1 0 3 0 implicit 0.5 0.5 0.01 0 0 0.01 0.5 0 0\n' \
+	    > build/fuzz/corpus_trace/seed_v2.trace
+	@printf 'x,y,kind,s,t,lod,ix,iy,level,comp,sampler,texture\n0,0,lod,0.5,0.5,2,0,0,0,0,1,0\n1,0,fetch,0,0,0,3,4,1,0,0,0\n2,1,gather,0.1,0.9,0,0,0,0,3,0,0\n' \
+	    > build/fuzz/corpus_csv/seed_kinds.csv
 	@printf 'dtdy, dsdy ,y,x,t,s,dtdx,dsdx,frame,texture,extra\n0.001,0,0.5,0.5,0.25,0.25,0,0.002,0,0,7\n\n3,0,1.5,2,0.5,0.75,0,1e-3,1,0,x\n' \
 	    > build/fuzz/corpus_csv/seed.csv
 	@./tmusim trace gen --quiet --width 8 --height 6 -o build/fuzz/corpus_trace/seed.tmt

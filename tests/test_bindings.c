@@ -460,3 +460,103 @@ TEST(trace_v1_replays_identically_and_material_traces_replay)
 		       "--set", "texture1.source=", NULL) != 0);
 	CHECK_CONTAINS(err, "the header binds 2 textures but the run 1");
 }
+
+/* Bad bindings, types and sampler state: one line naming the key, non-zero exit. */
+TEST(bindings_and_types_bad_input_is_a_clear_error)
+{
+	static const char *const cases[][3] = {
+		{ "texture2.source=checker", NULL, "texture1.source: empty, but texture2 is bound" },
+		{ "scene.name=sky", NULL, "scene.name: sky samples cube maps" },
+		{ "texture.type=3d", "texture.size=16", "me does not sample 3D textures" },
+		{ "texture.type=cube", "texture.source=textures/brick.pgm", "texture.type: a cube texture comes from a DDS file or a procedural source" },
+		{ "texture.layers=0", NULL, "texture.layers: bad value" },
+		{ "sampler1.filter=nope", NULL, "sampler1.filter: unknown filter" },
+		{ "sampler.border=1,2,3", NULL, "sampler.border: bad value (got \"1,2,3\", expected four finite numbers" },
+		{ "sampler.border=nan,0,0,0", NULL, "sampler.border: bad value" },
+		{ "sampler.min_lod=5", "sampler.max_lod=1", "sampler.max_lod: out of range" },
+		{ "texture.type=cube", "texture.size=32", "a cube map (texture 0) is sampled by the sky scene only" },
+		{ "texture1.source=checker", "texture1.type=sphere", "texture1.type: bad value" },
+		{ "scene.material_bindings=9", NULL, "scene.material_bindings: bad value" },
+	};
+	const char *dir = test_tmpdir("bindings_bad");
+	char o[1100];
+	snprintf(o, sizeof(o), "%s/o", dir);
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		const char *argv[12];
+		int n = 0;
+		argv[n++] = "run";
+		argv[n++] = "--quiet";
+		argv[n++] = "--width";
+		argv[n++] = "16";
+		argv[n++] = "--height";
+		argv[n++] = "16";
+		argv[n++] = "--out";
+		argv[n++] = o;
+		for (int k = 0; k < 2 && cases[i][k]; k++) {
+			argv[n++] = "--set";
+			argv[n++] = cases[i][k];
+		}
+		CHECK(test_cli_args(out, sizeof(out), err, sizeof(err), n, argv) != 0);
+		if (!CHECK_CONTAINS(err, cases[i][2]))
+			fprintf(stderr, "  case %zu\n", i);
+		CHECK(strchr(err, '\n') == err + strlen(err) - 1);   /* one line */
+		char rep[1200];
+		snprintf(rep, sizeof(rep), "%s/report.txt", o);
+		CHECK(!test_file_exists(rep));   /* nothing written */
+	}
+}
+
+/* The sky scene through a cube map: seamless and per-face clamped differ
+ * only near the face edges; both conserve; a 3D texture under trilinear
+ * and an array in a material run. */
+TEST(sky_cube_array_and_3d_runs_conserve)
+{
+	char msg[600];
+	static const char *const sets[][6] = {
+		{ "scene.name=sky", "texture.type=cube", "texture.size=32", "sampler.filter=trilinear", NULL },
+		{ "scene.name=sky", "texture.type=cube", "texture.size=32", "sampler.filter=trilinear",
+		  "sampler.cube_seamless=false", NULL },
+		{ "texture.type=3d", "texture.layers=8", "texture.size=32", "sampler.filter=trilinear", NULL },
+		{ "scene.material=true", "texture1.source=noise:4", "texture1.type=array", "texture1.layers=3",
+		  "texture1.size=64", NULL },
+	};
+	uint8_t *img[2] = { NULL, NULL };
+	size_t np = 0;
+	for (size_t c = 0; c < sizeof(sets) / sizeof(sets[0]); c++) {
+		struct sim_config cfg;
+		sim_config_default(&cfg);
+		cfg.scene.width = 64;
+		cfg.scene.height = 48;
+		for (int k = 0; k < 6 && sets[c][k]; k++)
+			CHECK(sim_config_set_assignment(&cfg, sets[c][k], "test", msg, sizeof(msg)) == 0);
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		struct sim_result *res = calloc(1, sizeof(*res));
+		if (!CHECK(tex && res) || !CHECK(sim_run(&cfg, NULL, tex, res, msg, sizeof(msg)) == 0)) {
+			fprintf(stderr, "  case %zu: %s\n", c, msg);
+			tmu_texture_destroy(tex);
+			free(res);
+			continue;
+		}
+		const struct tmu_stats *t = &res->tmu;
+		CHECK_EQ(t->taps, 4 * t->bilinear_ops + t->point_ops);
+		CHECK_EQ(t->requests, res->covered_pixels * (c == 3 ? 2 : 1));
+		CHECK(sim_result_check(res, msg, sizeof(msg)) == 0);
+		if (c < 2) {
+			np = (size_t)res->width * res->height * 3;
+			img[c] = malloc(np);
+			memcpy(img[c], res->image, np);
+			CHECK_EQ(res->covered_pixels, 64 * 48);   /* the sky covers every pixel */
+		}
+		sim_result_free(res);
+		free(res);
+		tmu_texture_destroy(tex);
+	}
+	if (img[0] && img[1]) {
+		size_t diff = 0;
+		for (size_t i = 0; i < np; i++)
+			diff += img[0][i] != img[1][i];
+		CHECK(diff > 0 && diff < np / 4);   /* the seams only */
+	}
+	free(img[0]);
+	free(img[1]);
+}
