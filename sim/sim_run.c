@@ -268,11 +268,15 @@ void sim_requests_start(struct sim_requests *rq, const struct sim_config *cfg,
 		rq->layers[b] = tex[b] ? tex[b]->depth : 1;
 	}
 	rq->next = rq->n;
+	rq->plain = rq->n == 1 && rq->uv[0] == 1.0 && rq->smp[0] == 0 && rq->type[0] == TMU_TEX_2D;
 	trace_scene_stream_start(&rq->st, &cfg->scene, &cfg->raster, tex[0]->width, tex[0]->height);
 }
 
 bool sim_requests_next(struct sim_requests *rq, struct trace_record *rec)
 {
+	if (rq->plain) {   /* one 2D binding, sampler 0, no scale: the scene's records */
+		return trace_scene_stream_next(&rq->st, rec);
+	}
 	if (rq->next == rq->n) {
 		if (!trace_scene_stream_next(&rq->st, &rq->base))
 			return false;
@@ -544,7 +548,7 @@ struct rqueue {
 
 /* The pixel whose requests are being filtered: consecutive requests of the
  * same pixel and frame (a material's lookups) make one image pixel, their
- * mean. */
+ * mean (kept up to date in the image as they come). */
 struct pgroup {
 	bool open;
 	size_t pi;
@@ -564,6 +568,7 @@ struct sim {
 	struct sim_requests rq;
 	struct trace_reader *trace;     /* replay: the requests come from a file */
 	const char *trace_path;
+	uint16_t eb0, fb0;              /* binding 0's element and fill sizes (ops' 0) */
 	bool reference;                 /* opts->reference */
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
@@ -594,20 +599,6 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 	return r;
 }
 
-/* Writes the open pixel group into the image. */
-static void group_close(struct sim *s)
-{
-	struct pgroup *g = &s->g;
-	if (!g->open)
-		return;
-	uint8_t *px = s->res->image + 3 * g->pi;
-	for (int c = 0; c < 3; c++) {
-		float v = (float)(g->n == 1 ? g->sum[c] : g->sum[c] / g->n);
-		px[c] = g->srgb ? tmu_srgb_encode8(v) : tmu_unorm_encode8(v);
-	}
-	g->open = false;
-}
-
 /* The record's names in messages: the trace and record, or the pixel. */
 static void where_of(const struct sim *s, const struct trace_record *rec, char *buf, size_t n)
 {
@@ -618,11 +609,12 @@ static void where_of(const struct sim *s, const struct trace_record *rec, char *
 		snprintf(buf, n, "pixel (%u, %u)", rec->x, rec->y);
 }
 
-/* The unit filtering texture binding t with sampler binding k. */
-static struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
+/* The unit filtering texture binding t with sampler binding k, made on
+ * first use. */
+static struct tmu_unit *unit_make(struct sim *s, uint32_t t, uint32_t k)
 {
 	struct sim_bind *b = &s->bind[t];
-	if (!b->unit[k]) {
+	{
 		struct tmu_sampler_config sc;
 		char why[400];
 		sim_config_sampler(s->cfg, k, s->run_smp, &sc);
@@ -643,6 +635,12 @@ static struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
 		}
 	}
 	return b->unit[k];
+}
+
+static inline struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
+{
+	struct tmu_unit *u = s->bind[t].unit[k];
+	return __builtin_expect(u != NULL, 1) ? u : unit_make(s, t, k);
 }
 
 /* Filters one request into the image; returns its plan, NULL on failure. */
@@ -682,9 +680,12 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	s->n_rec++;
 	size_t pi = (size_t)rec->y * res->width + rec->x;
 	struct pgroup *g = &s->g;
-	if (!g->open || g->pi != pi || g->frame != rec->frame) {
-		group_close(s);
-		*g = (struct pgroup){ .open = true, .pi = pi, .frame = rec->frame,
+	uint8_t *px = res->image + 3 * pi;
+	if (__builtin_expect(!g->open || g->pi != pi || g->frame != rec->frame, 1)) {
+		/* a new pixel: its first request's colour (a group of one is
+		 * exactly the request's colour, as before groups) */
+		*g = (struct pgroup){ .open = true, .pi = pi, .frame = rec->frame, .n = 1,
+				      .sum = { rgba[0], rgba[1], rgba[2] },
 				      .srgb = s->bind[rec->texture].srgb };
 		res->mask[pi] = 1;
 		res->hi_mask[pi] = 0;
@@ -694,10 +695,17 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 		if (res->latency)
 			res->latency[pi] = 0;
 		res->covered_pixels++;
+		for (int c = 0; c < 3; c++)
+			px[c] = g->srgb ? tmu_srgb_encode8(rgba[c]) : tmu_unorm_encode8(rgba[c]);
+	} else {
+		/* another request of the pixel: the image holds the running mean */
+		g->n++;
+		for (int c = 0; c < 3; c++) {
+			g->sum[c] += rgba[c];
+			float v = (float)(g->sum[c] / g->n);
+			px[c] = g->srgb ? tmu_srgb_encode8(v) : tmu_unorm_encode8(v);
+		}
 	}
-	for (int c = 0; c < 3; c++)
-		g->sum[c] += rgba[c];
-	g->n++;
 	const struct tmu_plan *plan = tmu_unit_last_plan(u);
 	const struct tmu_texture *tex = s->bind[rec->texture].tex;
 	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_CUBE && tex->type != TMU_TEX_3D) {
@@ -716,8 +724,8 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 	struct qbuf *q = &s->qb[s->flush_tmu];
 	const struct tmu_pipe_op *o = &q->ops[lane][op];
 	struct mem_op_result r;
-	mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, o->fill_bytes ? o->fill : NULL, o->count,
-			 o->elem_bytes, o->fill_bytes, &r);
+	uint32_t eb = o->elem_bytes ? o->elem_bytes : s->eb0, fb = o->elem_bytes ? o->fill_bytes : s->fb0;
+	mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, fb ? o->fill : NULL, o->count, eb, fb, &r);
 	q->misses[lane] += r.l1_misses;
 	q->accesses[lane] += r.l1_accesses;
 }
@@ -756,12 +764,13 @@ static int quad_flush(struct sim *s, unsigned tmu)
 			for (unsigned l = 0; l < q->n; l++)
 				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++) {
 					const struct tmu_pipe_op *o = &q->ops[l][i];
-					if (o->fill_bytes) {
+					if (o->elem_bytes ? o->fill_bytes : s->fb0) {
 						quad_op(s, l, i);
 						continue;
 					}
 					struct mem_op_result r;
-					mem_hier_op_fill(h, tmu, o->addr, NULL, 4, o->elem_bytes, 0, &r);
+					mem_hier_op_fill(h, tmu, o->addr, NULL, 4, o->elem_bytes ? o->elem_bytes : s->eb0,
+							 0, &r);
 					q->misses[l] += r.l1_misses;
 					q->accesses[l] += r.l1_accesses;
 				}
@@ -779,11 +788,17 @@ static int quad_flush(struct sim *s, unsigned tmu)
 
 /* The ops of a request's plan for the pipeline or the quad buffer, with
  * its texture's element sizes. -1: out of memory. */
-static int64_t plan_ops(const struct sim_bind *b, const struct tmu_plan *plan,
+/* Ops of binding 0's sizes keep 0 (the pipeline's and the quad buffer's
+ * default, binding 0's), so a one-texture run writes no sizes per op. */
+static int64_t plan_ops(const struct sim *s, const struct sim_bind *b, const struct tmu_plan *plan,
 			struct tmu_pipe_op **buf, uint32_t *cap)
 {
 	int64_t n = tmu_mem_plan_ops(plan, &b->sep, b->decoded ? &b->fill_sep : NULL, buf, cap);
+	if (b == s->bind)
+		return n;
 	uint16_t eb = (uint16_t)b->layout.elem_bytes, fb = b->decoded ? (uint16_t)b->fill_layout.elem_bytes : 0;
+	if (eb == s->eb0 && fb == s->fb0)
+		return n;
 	for (int64_t i = 0; i < n; i++) {
 		(*buf)[i].elem_bytes = eb;
 		(*buf)[i].fill_bytes = fb;
@@ -809,7 +824,7 @@ static int run_functional(struct sim *s)
 		if (quad) {
 			struct qbuf *q = &s->qb[tmu];
 			unsigned l = q->n;
-			int64_t n = plan_ops(b, plan, &q->ops[l], &q->cap[l]);
+			int64_t n = plan_ops(s, b, plan, &q->ops[l], &q->cap[l]);
 			if (n < 0) {
 				snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)",
 					 rec.x, rec.y);
@@ -893,7 +908,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		snprintf(s->err, s->errlen, "out of memory for the frame records");
 		return -1;
 	}
-	int64_t n = plan_ops(&s->bind[rec.texture], plan, &px->buf, &px->buf_cap);
+	int64_t n = plan_ops(s, &s->bind[rec.texture], plan, &px->buf, &px->buf_cap);
 	if (n < 0) {
 		snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec.x, rec.y);
 		return -1;
@@ -1017,6 +1032,8 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		goto out;
 	if (sim_mem_open(&s.mem, bind, s.n_bind, cfg, opts, res, err, errlen) < 0)
 		goto out;
+	s.eb0 = (uint16_t)bind[0].layout.elem_bytes;
+	s.fb0 = bind[0].decoded ? (uint16_t)bind[0].fill_layout.elem_bytes : 0;
 	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->width = w;
@@ -1067,7 +1084,6 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	}
 	if ((timed ? run_timed(&s, opts && opts->perfect_memory) : run_functional(&s)) < 0)
 		goto out;
-	group_close(&s);
 	for (unsigned b = 0; b < s.n_bind; b++) {
 		struct sim_texture_result *tr = &res->textures[b];
 		for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++)

@@ -143,6 +143,7 @@ void sim_textures_free(struct tmu_texture *tex[SIM_MAX_BINDINGS]);
 struct sim_requests {
 	struct trace_scene_stream st;
 	bool material;
+	bool plain;                      /* the scene's records as they are */
 	unsigned n, next;
 	double uv[SIM_MAX_BINDINGS];
 	uint32_t smp[SIM_MAX_BINDINGS], layers[SIM_MAX_BINDINGS];

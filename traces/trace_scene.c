@@ -150,12 +150,13 @@ static bool eval_quad(const struct trace_scene_config *cfg, uint32_t tw, uint32_
 static bool eval_sky(double xi, double yi, uint32_t w, uint32_t h, double yaw,
 		     struct trace_record *rec)
 {
+	/* Rx(15 deg) by hand: rotate() stays specialised for the planes' pitch */
 	double f = (h / 2.0) / tan(30.0 * DEG);
-	double pitch = 15.0 * DEG, cy = cos(yaw), sy = sin(yaw);
+	double cp = cos(15.0 * DEG), sp = sin(15.0 * DEG), cy = cos(yaw), sy = sin(yaw);
 	struct vec3 v[3] = { { xi - w / 2.0, h / 2.0 - yi, -f }, { 1, 0, 0 }, { 0, -1, 0 } };
 	struct vec3 d[3];
 	for (int i = 0; i < 3; i++) {
-		struct vec3 a = rotate(v[i], pitch, 0.0);
+		struct vec3 a = { v[i].x, cp * v[i].y - sp * v[i].z, sp * v[i].y + cp * v[i].z };
 		d[i] = (struct vec3){ cy * a.x + sy * a.z, a.y, -sy * a.x + cy * a.z };
 	}
 	rec->s = (float)d[0].x;
@@ -175,7 +176,7 @@ bool trace_scene_eval_frame(const struct trace_scene_config *cfg, uint32_t tex_w
 {
 	double xi = x + 0.5, yi = y + 0.5, shift = (double)frame * cfg->move;
 	bool hit;
-	memset(rec, 0, sizeof(*rec));
+	*rec = (struct trace_record){ 0 };
 	switch (cfg->name) {
 	case TRACE_SCENE_PLANE: hit = eval_plane(cfg, xi, yi, 0.0, shift / 2.0, rec); break;
 	case TRACE_SCENE_PLANE45: hit = eval_plane(cfg, xi, yi, 45.0 * DEG, shift / 2.0, rec); break;
