@@ -474,7 +474,7 @@ void tmu_plan_trilinear_3d(struct tmu_plan *p, const struct tmu_texture *tex,
 static void execute_f16(const struct tmu_plan *p, const struct tmu_texture *tex, float rgba[4])
 {
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0, ws = 0;
-	for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
+	for (const struct tmu_tap *tap = p->taps, *end = p->n_taps ? tap + p->n_taps : tap; tap < end; tap++) {
 		const struct tmu_level *l = &tex->level[tap->level];
 		const uint16_t *h = tmu_level_halves(l) +
 			4 * (((size_t)tap->z * l->height + tap->y) * l->width + tap->x);
@@ -513,7 +513,7 @@ static void execute_8bit_2d(const struct tmu_plan *p, const struct tmu_texture *
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
 	const double *dec = tex->decode_d, *dec_a = tex->decode_alpha_d;
 	if (tex->format == TMU_FORMAT_R8_UNORM) {
-		for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
+		for (const struct tmu_tap *tap = p->taps, *end = p->n_taps ? tap + p->n_taps : tap; tap < end; tap++) {
 			const struct tmu_level *l = &tex->level[tap->level];
 			double w = tap->weight, v = dec[l->data[(size_t)tap->y * l->width + tap->x]];
 			a0 += w * v;
@@ -577,7 +577,7 @@ static void execute_8bit_sliced(const struct tmu_plan *p, const struct tmu_textu
 	double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
 	const double *dec = tex->decode_d, *dec_a = tex->decode_alpha_d;
 	bool r8 = tex->format == TMU_FORMAT_R8_UNORM;
-	for (const struct tmu_tap *tap = p->taps, *end = tap + p->n_taps; tap < end; tap++) {
+	for (const struct tmu_tap *tap = p->taps, *end = p->n_taps ? tap + p->n_taps : tap; tap < end; tap++) {
 		const struct tmu_level *l = &tex->level[tap->level];
 		size_t i = ((size_t)tap->z * l->height + tap->y) * l->width + tap->x;
 		double w = tap->weight;

@@ -122,7 +122,7 @@ static HOT_INLINE int64_t count_distinct_in(struct tmu_unit *u, const struct tmu
 	uint64_t st = (uint64_t)u->stamp << KEY_BITS;
 	for (uint32_t i = 0; i < p->n_taps; i++) {
 		const struct tmu_tap *t = &p->taps[i];
-		uint32_t key = t->level << 28 | t->y << 14 | t->x;
+		uint32_t key = (uint32_t)t->level << 28 | t->y << 14 | t->x;
 		uint64_t e = st | (sliced ? (uint64_t)t->z << 32 : 0) | key;
 		uint32_t h = ((sliced ? key + t->z * 0x85ebca6bu : key) * 0x9e3779b1u) >> shift;
 		for (;;) {
