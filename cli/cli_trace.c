@@ -581,8 +581,19 @@ int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 		struct sim_texture_config *tc = b ? &cfg->textures[b - 1] : &cfg->texture;
 		if (t->width == t->height && t->width <= TMU_MAX_DIM)
 			tc->size = t->width;
-		if ((t->type == TRACE_TEX_ARRAY || t->type == TRACE_TEX_3D) && t->depth <= TMU_MAX_LAYERS)
-			tc->layers = t->depth;
+		/* an array's layers or a 3D depth the run cannot bind is named
+		 * here (not later as a mismatch with the run's default of 1) */
+		if (t->type == TRACE_TEX_ARRAY || t->type == TRACE_TEX_3D) {
+			if (b)
+				snprintf(key, sizeof(key), "texture%u.layers", b);
+			else
+				snprintf(key, sizeof(key), "texture.layers");
+			snprintf(num, sizeof(num), "%u", t->depth);
+			if (sim_config_set(cfg, key, num, where, msg, sizeof(msg)) < 0) {
+				fprintf(err, "tmusim: %s\n", msg);
+				return EXIT_USAGE;
+			}
+		}
 	}
 	for (uint32_t i = 0; i < h.n_sets; i++) {
 		snprintf(where, sizeof(where), "%s: header set", path);
