@@ -627,8 +627,9 @@ static int check_bindings(const struct sim_config *cfg, char *err, size_t errlen
 	unsigned n = sim_config_n_textures(cfg);
 	for (unsigned b = 1; b < n; b++)
 		if (!cfg->textures[b - 1].source[0]) {
-			snprintf(err, errlen, "texture%u.source: empty, but texture%u is bound (bindings count up from 0 without gaps)",
-				 b, n - 1);
+			/* the bound one first: the front end names where it was set */
+			snprintf(err, errlen, "texture%u.source: bound, but texture%u.source is empty (bindings count up from 0 without gaps)",
+				 n - 1, b);
 			return -1;
 		}
 	for (unsigned b = 1; b < SIM_MAX_BINDINGS; b++) {

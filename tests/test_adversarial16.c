@@ -36,3 +36,18 @@ TEST(adv16_trace_header_layers_beyond_the_limit_are_named)
 	CHECK_CONTAINS(err, "header texture 0: texture.layers: bad value (got \"65536\"");
 	CHECK(!test_file_exists(o));
 }
+
+/* A gap in the bindings names where the bound texture was set (the INI
+ * file and line), not whatever option came last (it said "--out: ..."). */
+TEST(adv16_binding_gap_names_the_file_that_bound_the_texture)
+{
+	const char *dir = test_tmpdir("adv16_gap");
+	char ini[1100], o[1100];
+	snprintf(ini, sizeof(ini), "%s/t3.ini", dir);
+	snprintf(o, sizeof(o), "%s/o", dir);
+	write_text(ini, "[texture3]\nsource = grid:8\n");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--config", ini, "--width", "16",
+			  "--height", "12", "--quiet", "--out", o, NULL), 2);
+	CHECK_CONTAINS(err, "t3.ini:2: texture3.source: bound, but texture1.source is empty");
+	CHECK(!strstr(err, "--out"));
+}

@@ -38,7 +38,7 @@ TEST(bindings_keys_rules_and_echo)
 	/* a gap in the bindings names the empty one */
 	CHECK(sim_config_set(&cfg, "texture2.source", "checker", "test", msg, sizeof(msg)) == 0);
 	CHECK(sim_config_check(&cfg, msg, sizeof(msg)) < 0);
-	CHECK_CONTAINS(msg, "texture1.source: empty, but texture2 is bound");
+	CHECK_CONTAINS(msg, "texture2.source: bound, but texture1.source is empty");
 	CHECK(sim_config_set(&cfg, "texture1.source", "grid", "test", msg, sizeof(msg)) == 0);
 	CHECK(sim_config_check(&cfg, msg, sizeof(msg)) == 0);
 	CHECK_EQ(sim_config_n_textures(&cfg), 3);
@@ -465,7 +465,7 @@ TEST(trace_v1_replays_identically_and_material_traces_replay)
 TEST(bindings_and_types_bad_input_is_a_clear_error)
 {
 	static const char *const cases[][3] = {
-		{ "texture2.source=checker", NULL, "texture1.source: empty, but texture2 is bound" },
+		{ "texture2.source=checker", NULL, "texture2.source: bound, but texture1.source is empty" },
 		{ "scene.name=sky", NULL, "scene.name: sky samples cube maps" },
 		{ "texture.type=3d", "texture.size=16", "me does not sample 3D textures" },
 		{ "texture.type=cube", "texture.source=textures/brick.pgm", "texture.type: a cube texture comes from a DDS file or a procedural source" },
