@@ -111,40 +111,50 @@ uint32_t cli_mem_result_bpp(bool memory_model, bool timed)
 	return CLI_MEM_RESULT_BPP + (memory_model ? 4u : 0u) + (memory_model && timed ? 4u : 0u);
 }
 
-/* Level-0 texels of the texture at most, and bytes of one texel as stored. */
-static uint64_t texture_texels(const struct sim_config *cfg, uint64_t *file_bytes)
+/* Level-0 texels of binding tc at most, every slice (an array's layers, a
+ * cube's 6 faces, a 3D texture's depth), and the bytes of its file. */
+static uint64_t texture_texels(const struct sim_texture_config *tc, uint64_t *file_bytes)
 {
 	*file_bytes = 0;
-	if (tmu_procedural_is(cfg->texture.source))
-		return (uint64_t)cfg->texture.size * cfg->texture.size;
+	if (tmu_procedural_is(tc->source)) {
+		uint64_t slices = tc->type == TMU_TEX_CUBE ? 6
+			: tc->type == TMU_TEX_2D_ARRAY || tc->type == TMU_TEX_3D ? tc->layers : 1;
+		return (uint64_t)tc->size * tc->size * (slices ? slices : 1);
+	}
 	struct stat st;
-	if (stat(cfg->texture.source, &st) != 0 || !S_ISREG(st.st_mode))
+	if (stat(tc->source, &st) != 0 || !S_ISREG(st.st_mode))
 		return 0;   /* the load fails with its own message */
 	*file_bytes = (uint64_t)st.st_size;
 	/* a netpbm file holds at least 1 byte a texel; a DDS file at least
-	 * half a byte (BC1) */
-	size_t n = strlen(cfg->texture.source);
-	bool dds = n >= 4 && (strcmp(cfg->texture.source + n - 4, ".dds") == 0 ||
-			      strcmp(cfg->texture.source + n - 4, ".DDS") == 0);
+	 * half a byte (BC1), and it may hold an array, a cube or a volume */
+	size_t n = strlen(tc->source);
+	bool dds = n >= 4 && (strcmp(tc->source + n - 4, ".dds") == 0 ||
+			      strcmp(tc->source + n - 4, ".DDS") == 0);
 	uint64_t texels = dds ? 2 * *file_bytes : *file_bytes;
-	uint64_t most = (uint64_t)TMU_MAX_DIM * TMU_MAX_DIM;
+	uint64_t most = (uint64_t)TMU_MAX_DIM * TMU_MAX_DIM * (dds ? TMU_MAX_LAYERS : 1);
 	return texels < most ? texels : most;
 }
 
-static uint64_t chain_bytes(const struct sim_config *cfg, uint64_t texels)
+static uint64_t chain_bytes(const struct sim_texture_config *tc, uint64_t texels)
 {
-	uint32_t bpp = cfg->texture.format == SIM_TEXFORMAT_R8_UNORM ? 1 : 4;
+	uint32_t bpp = tc->format == SIM_TEXFORMAT_R8_UNORM ? 1
+		: tc->format == SIM_TEXFORMAT_RGBA16F ? 8 : 4;
 	/* the mip chain adds at most a third, plus a texel a row and column */
 	return texels * bpp * 4 / 3 + 64 * KIB;
 }
 
 uint64_t cli_mem_texture_bytes(const struct sim_config *cfg)
 {
-	uint64_t file;
-	uint64_t texels = texture_texels(cfg, &file);
-	/* a file is read whole, decoded into an image (at most 4 bytes for each
-	 * 3 read) and made into the texture while both are held */
-	return chain_bytes(cfg, texels) + file + file * 4 / 3;
+	uint64_t sum = 0;
+	for (unsigned b = 0; b < sim_config_n_textures(cfg); b++) {
+		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
+		uint64_t file;
+		uint64_t texels = texture_texels(tc, &file);
+		/* a file is read whole, decoded into an image (at most 4 bytes
+		 * for each 3 read) and made into the texture while both are held */
+		sum += chain_bytes(tc, texels) + file + file * 4 / 3;
+	}
+	return sum;
 }
 
 /* Tag and replacement state of one cache (mem_cache.c): per line the tag,
@@ -173,10 +183,12 @@ uint64_t cli_mem_sim_bytes(const struct sim_config *cfg, bool memory_model)
 	/* the set of L1 sectors ever filled: at most every sector of the
 	 * laid-out texture (layout padding at most doubles it), 8 bytes a
 	 * slot, at most 4 slots an entry and 6 while it grows */
-	uint64_t file, texels = texture_texels(cfg, &file);
 	uint32_t sector = cfg->mem.l1.sector_bytes ? cfg->mem.l1.sector_bytes : cfg->mem.l1.line_bytes;
-	if (sector)
-		b += 2 * chain_bytes(cfg, texels) / sector * 48;
+	for (unsigned t = 0; sector && t < sim_config_n_textures(cfg); t++) {
+		const struct sim_texture_config *tc = sim_config_texture(cfg, t);
+		uint64_t file, texels = texture_texels(tc, &file);
+		b += 2 * chain_bytes(tc, texels) / sector * 48;
+	}
 	b += (uint64_t)cfg->scene.frames * 2 * 128;   /* per-frame records */
 	if (cfg->timing.mode == SIM_MODE_TIMED) {
 		b += TIMED_BYTES;
@@ -230,8 +242,12 @@ void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct sim_config *c
 		(n_filters ? (uint64_t)(4 * 392 + 8) * ((n_filters + 4) / 4 * 146 + 8) * 3 : 0),
 	     "quality, heat maps and PNG rows (%u B/column%s)", PASS_BYTES_PER_COLUMN,
 	     n_filters ? ", contact sheet" : "");
-	term(e, cli_mem_texture_bytes(cfg), "texture %.100s with mips and load buffers",
-	     cfg->texture.source);
+	if (sim_config_n_textures(cfg) > 1)
+		term(e, cli_mem_texture_bytes(cfg), "%u textures (%.100s, ...) with mips and load buffers",
+		     sim_config_n_textures(cfg), cfg->texture.source);
+	else
+		term(e, cli_mem_texture_bytes(cfg), "texture %.100s with mips and load buffers",
+		     cfg->texture.source);
 	size_t running = jobs < threads ? jobs : threads;
 	size_t running_model = model_jobs < running ? model_jobs : running;
 	uint64_t sim = cli_mem_sim_bytes(cfg, true), plain = cli_mem_sim_bytes(cfg, false);
