@@ -210,7 +210,10 @@ static int send_bursts(struct mem_timed *t, uint32_t mi, uint64_t addr, uint64_t
 	for (uint64_t a = addr / t->burst * t->burst; a < addr + size; a += t->burst) {
 		if (mem_dsched_send(t->dram, a, arrive, mi) < 0)
 			return -1;
-		mem_hier_count_dram_burst(t->h, a);
+		/* counted for the request's region, as the functional path
+		 * counts them: a line's last bursts may lie past the end of
+		 * the texture that ends inside it */
+		mem_hier_count_dram_burst(t->h, addr);
 		t->m[mi].outstanding++;
 	}
 	return 0;

@@ -92,3 +92,44 @@ TEST(adv16_memory_estimate_counts_bindings_slices_and_texel_size)
 	CHECK(e.total >= 4 * chain);
 	CHECK(e.total >= one + 3 * chain);
 }
+
+/* Timed mode counted a DRAM burst for the region of the burst's address:
+ * the last level of a 3D r8 texture placed last ends 16 bytes into its L2
+ * line, the line's second burst fell outside every region and the
+ * conservation check stopped the run ("dram_bursts: 1 counted outside
+ * every region"). Bursts count for the request's region, as in the
+ * functional path, so both modes give the binding the same bursts. */
+TEST(adv16_timed_bursts_past_a_texture_end_count_for_its_region)
+{
+	const char *dir = test_tmpdir("adv16_bursts");
+	char tr[1100], of[1100], ot[1100], rf[1200], rt[1200];
+	snprintf(tr, sizeof(tr), "%s/two.trace", dir);
+	snprintf(of, sizeof(of), "%s/f", dir);
+	snprintf(ot, sizeof(ot), "%s/t", dir);
+	write_text(tr, "TMUSIM-TRACE 2\nscreen 1 1\n"
+		   "texture 0 format=r8_unorm size=16x16x1 type=2d source=grid:4\n"
+		   "texture 1 format=r8_unorm size=16x16x8 type=3d source=grid:4\n"
+		   "set sampler.filter=nearest\n"
+		   "records\n0 0 0 1 0 lod 0.44 0.32 4 0.94\n");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", of, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", ot,
+			  "--mode", "timed", NULL), 0);
+	CHECK(!strstr(err, "outside every region"));
+	snprintf(rf, sizeof(rf), "%s/report.txt", of);
+	snprintf(rt, sizeof(rt), "%s/report.txt", ot);
+	size_t lf, lt;
+	char *a = test_read_file(rf, &lf), *b = test_read_file(rt, &lt);
+	CHECK(a && b);
+	if (a && b) {
+		const char *sa = strstr(a, "[result.binding1]"), *sb = strstr(b, "[result.binding1]");
+		CHECK(sa && sb);
+		if (sa && sb) {
+			const char *da = strstr(sa, "\ndram_bursts = "), *db = strstr(sb, "\ndram_bursts = ");
+			CHECK(da && db);
+			if (da && db)
+				CHECK_EQ(strtoull(da + 15, NULL, 10), strtoull(db + 15, NULL, 10));
+		}
+	}
+	free(a);
+	free(b);
+}
