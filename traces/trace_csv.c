@@ -244,8 +244,8 @@ int trace_csv_next(struct trace_csv *c, struct trace_record *rec, char *err, siz
 		};
 		for (const int *n = need[(int)v[C_KIND]]; *n >= 0; n++)
 			if (c->col[*n] < 0) {
-				snprintf(err, errlen, "%s:%llu: a %s row needs a column %s", c->name, ln,
-					 trace_kind_names[(int)v[C_KIND]], names[*n]);
+				snprintf(err, errlen, "%s:%llu: a%s %s row needs a column %s", c->name, ln,
+					 (int)v[C_KIND] == 0 ? "n" : "", trace_kind_names[(int)v[C_KIND]], names[*n]);
 				return -1;
 			}
 		static const int floats[10] = { C_S, C_T, C_DSDX, C_DTDX, C_DSDY, C_DTDY, C_R, C_DRDX,

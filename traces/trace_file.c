@@ -750,7 +750,7 @@ static int check_record_v2(const struct trace_header *h, const struct trace_reco
 		return -1;
 	}
 	if (rec->kind == 4 && rec->comp > 3) {
-		snprintf(err, errlen, "%s: gather component %u (expected 0..3)", where, rec->comp);
+		snprintf(err, errlen, "%s: gather component %d (expected 0..3)", where, (int32_t)rec->comp);
 		return -1;
 	}
 	return 0;
@@ -843,15 +843,17 @@ static int text_payload(const struct trace_header *h, struct trace_record *rec, 
 				strncat(list, " ", sizeof(list) - strlen(list) - 1);
 				strncat(list, field_names[f[j]], sizeof(list) - strlen(list) - 1);
 			}
-			snprintf(err, errlen, "%s: bad %s (a%s %s record on a %s texture is \"x y frame texture sampler %s%s\")",
+			snprintf(err, errlen, "%s: bad %s (a%s %s record on a%s %s texture is \"x y frame texture sampler %s%s\")",
 				 where, field_names[f[i]], rec->kind == 0 ? "n" : "", trace_kind_names[rec->kind],
+				 texture_type(h, rec->texture) == TRACE_TEX_ARRAY ? "n" : "",
 				 trace_tex_type_names[texture_type(h, rec->texture)], trace_kind_names[rec->kind], list);
 			return -1;
 		}
 	}
 	if (*skip_ws(p)) {
-		snprintf(err, errlen, "%s: bad record: more fields than a%s %s record on a %s texture has (%u after the kind)",
-			 where, rec->kind == 0 ? "n" : "", trace_kind_names[rec->kind], trace_tex_type_names[texture_type(h, rec->texture)], n);
+		snprintf(err, errlen, "%s: bad record: more fields than a%s %s record on a%s %s texture has (%u after the kind)",
+			 where, rec->kind == 0 ? "n" : "", trace_kind_names[rec->kind],
+			 texture_type(h, rec->texture) == TRACE_TEX_ARRAY ? "n" : "", trace_tex_type_names[texture_type(h, rec->texture)], n);
 		return -1;
 	}
 	return 0;
