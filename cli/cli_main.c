@@ -448,7 +448,7 @@ static void render_jobs(struct render_job *jobs, size_t n, unsigned threads)
 static void ideal_job(struct render_job *j)
 {
 	j->smp = j->cfg->sampler;
-	j->smp.filter = TMU_FILTER_EWA_IDEAL;
+	j->smp.filter = sim_reference_filter(j->cfg);
 	j->opts.no_memory = true;
 	j->opts.reference = true;
 }
@@ -963,12 +963,32 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		"texel_reads_mean,texel_reads_p99,probes_mean,distinct_texels_mean,"
 		"hi_aniso_pixels,hi_aniso_psnr_db,hi_aniso_ssim,l1_accesses_per_pixel,l1_hit_rate,"
 		"l1_bytes_per_pixel,l2_hit_rate,l2_bytes_per_pixel,dram_bytes_per_pixel,"
-		"dram_row_hit_rate,cycles,cycles_per_pixel,bilinear_ops_per_cycle\n");
-	if (!quiet)
-		fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8s %5s %5s | %9s %7s %7s | %6s %7s %7s%s\n",
-			"filter", "mse", "psnr_db", "ssim", "psnr>16", "ssim>16", "cost/px", "p99",
+		"dram_row_hit_rate,cycles,cycles_per_pixel,bilinear_ops_per_cycle");
+	/* the eccentricity bands' columns, after the fixed ones */
+	const struct sim_quality_result *q0 = &res[1].quality;
+	for (unsigned b = 0; b < q0->n_bands; b++) {
+		char bn[32];
+		cli_report_band_name(&q0->band[b], bn, sizeof(bn));
+		fprintf(csv.f, ",%s_pixels,%s_psnr_db,%s_ssim", bn, bn, bn);
+	}
+	fprintf(csv.f, "\n");
+	if (!quiet) {
+		fprintf(out, "%-14s %9s %8s %7s |", "filter", "mse", "psnr_db", "ssim");
+		for (unsigned b = 0; b < q0->n_bands; b++) {
+			char h[64];
+			if (b == 0)
+				snprintf(h, sizeof(h), "psnr<%g", q0->band[b].hi);
+			else if (isinf(q0->band[b].hi))
+				snprintf(h, sizeof(h), "psnr>%g", q0->band[b].lo);
+			else
+				snprintf(h, sizeof(h), "%g-%g", q0->band[b].lo, q0->band[b].hi);
+			fprintf(out, " %8s", h);
+		}
+		fprintf(out, " %7s | %8s %5s %5s | %9s %7s %7s | %6s %7s %7s%s\n",
+			"ssim>16", "cost/px", "p99",
 			"max", "texels/px", "probes", "distinct", "L1 hit", "L1 B/px", "DRAM/px",
 			cfg.timing.mode == SIM_MODE_TIMED ? " | cyc/px" : "");
+	}
 	for (size_t i = 1; i <= n; i++) {
 		const struct tmu_stats *t = &res[i].tmu;
 		const struct sim_quality_result *q = &res[i].quality;
@@ -996,16 +1016,28 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			m->l1.bytes_in / px, l2_hit, m->l2.bytes_in / px, m->dram.bytes / px, row_hit);
 		const struct tmu_timed_result *tr = &res[i].timing.r;
 		if (res[i].timing.enabled)
-			fprintf(csv.f, ",%llu,%.6f,%.6f\n", (unsigned long long)tr->cycles,
+			fprintf(csv.f, ",%llu,%.6f,%.6f", (unsigned long long)tr->cycles,
 				tr->cycles / px, tr->cycles ? (double)tr->pipe.bilinear_ops / tr->cycles : 0.0);
 		else
-			fprintf(csv.f, ",,,\n");
-		if (!quiet)
-			fprintf(out, "%-14s %9s %8s %7s | %8s %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
-				specs[i - 1], cli_report_metric(qv[5], 32, "%.3f", q->mse),
+			fprintf(csv.f, ",,,");
+		for (unsigned b = 0; b < q->n_bands; b++) {
+			const struct sim_quality_band *qb = &q->band[b];
+			char bv[2][32];
+			fprintf(csv.f, ",%llu,%s,%s", (unsigned long long)qb->pixels,
+				cli_report_metric(bv[0], 32, "%.6f", isinf(qb->psnr_db) ? 999.0 : qb->psnr_db),
+				cli_report_metric(bv[1], 32, "%.6f", qb->ssim));
+		}
+		fprintf(csv.f, "\n");
+		if (!quiet) {
+			fprintf(out, "%-14s %9s %8s %7s |", specs[i - 1],
+				cli_report_metric(qv[5], 32, "%.3f", q->mse),
 				cli_report_metric(qv[6], 32, "%.3f", q->psnr_db),
-				cli_report_metric(qv[7], 32, "%.4f", q->ssim),
-				cli_report_metric(qv[8], 32, "%.3f", q->hi_psnr_db),
+				cli_report_metric(qv[7], 32, "%.4f", q->ssim));
+			for (unsigned b = 0; b < q->n_bands; b++)
+				fprintf(out, " %8s", cli_report_metric(qv[8], 32, "%.3f", q->band[b].psnr_db));
+		}
+		if (!quiet)
+			fprintf(out, " %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
 				cli_report_metric(qv[9], 32, "%.4f", q->hi_ssim),
 				mean_of(&t->hist_cost),
 				(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
@@ -1048,7 +1080,12 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			 trace_scene_names[cfg.scene.name], cfg.texture.source);
 		snprintf(chart->xlabel, sizeof(chart->xlabel),
 			 "cost per pixel, bilinear ops (point ops count 4 to an op, rounded up)");
-		snprintf(chart->ylabel, sizeof(chart->ylabel), "PSNR against ideal EWA, dB");
+		const struct sim_quality_band *last = q0->n_bands ? &q0->band[q0->n_bands - 1] : NULL;
+		if (last)
+			snprintf(chart->ylabel, sizeof(chart->ylabel),
+				 "PSNR against ideal EWA where eccentricity > %g, dB", last->lo);
+		else
+			snprintf(chart->ylabel, sizeof(chart->ylabel), "PSNR against ideal EWA, dB");
 		chart->scatter = true;
 		chart->n_series = 1;
 		snprintf(chart->s[0].name, sizeof(chart->s[0].name), "filters");
@@ -1057,7 +1094,9 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			double cost = mean_of(&t->hist_cost);   /* the summary's and compare.csv's */
 			struct cli_svg_series *s = &chart->s[0];
 			s->x[s->n] = cost;
-			s->y[s->n] = isfinite(res[i].quality.psnr_db) ? res[i].quality.psnr_db : NAN;
+			const struct sim_quality_result *qq = &res[i].quality;
+			double y = qq->n_bands ? qq->band[qq->n_bands - 1].psnr_db : qq->psnr_db;
+			s->y[s->n] = isfinite(y) ? y : NAN;
 			snprintf(s->label[s->n++], sizeof(s->label[0]), "%.47s", specs[i - 1]);
 		}
 		if (cli_outset_path(&set, "quality_cost.svg", path, sizeof(path)) < 0 ||

@@ -49,7 +49,17 @@ struct items {
 	int n;
 	char stall_keys[TMU_STALL_COUNT][48];   /* the keys' text lives with the items:
 						 * reports are built on several threads */
+	char band_keys[SIM_MAX_BANDS][5][48];
 };
+
+/* A band's name in keys: e1_8, e8_16, e16_inf (edges as %g). */
+void cli_report_band_name(const struct sim_quality_band *b, char *buf, size_t n)
+{
+	if (isinf(b->hi))
+		snprintf(buf, n, "e%g_inf", b->lo);
+	else
+		snprintf(buf, n, "e%g_%g", b->lo, b->hi);
+}
 
 static void iu(struct items *it, const char *sec, const char *key, uint64_t u)
 {
@@ -269,7 +279,7 @@ static void result_items(const struct sim_result *res, struct items *it)
 	istr(it, "tmu", "filter", res->filter_label);
 	if (res->quality.valid) {
 		const struct sim_quality_result *q = &res->quality;
-		istr(it, "quality", "reference", "ewa_ideal");
+		istr(it, "quality", "reference", res->quality.reference_name);
 		idbl(it, "quality", "mse", q->mse);
 		idbl(it, "quality", "psnr_db", q->psnr_db);
 		idbl(it, "quality", "ssim", q->ssim);
@@ -277,6 +287,18 @@ static void result_items(const struct sim_result *res, struct items *it)
 		idbl(it, "quality", "hi_aniso_mse", q->hi_mse);
 		idbl(it, "quality", "hi_aniso_psnr_db", q->hi_psnr_db);
 		idbl(it, "quality", "hi_aniso_ssim", q->hi_ssim);
+		/* the eccentricity bands of quality.bands */
+		static const char *const what[5] = { "pixels", "mse", "psnr_db", "ssim", "range" };
+		for (unsigned b = 0; b < q->n_bands && b < SIM_MAX_BANDS; b++) {
+			char name[32];
+			cli_report_band_name(&q->band[b], name, sizeof(name));
+			for (int k = 0; k < 4; k++)
+				snprintf(it->band_keys[b][k], sizeof(it->band_keys[b][k]), "%s_%s", name, what[k]);
+			iu(it, "quality", it->band_keys[b][0], q->band[b].pixels);
+			idbl(it, "quality", it->band_keys[b][1], q->band[b].mse);
+			idbl(it, "quality", it->band_keys[b][2], q->band[b].psnr_db);
+			idbl(it, "quality", it->band_keys[b][3], q->band[b].ssim);
+		}
 	}
 	ihist(it, "workload", "bilinear_ops_per_pixel", &t->hist_bilinear);
 	ihist(it, "workload", "texel_reads_per_pixel", &t->hist_taps);
@@ -523,12 +545,23 @@ void cli_report_summary(FILE *out, const struct sim_config *cfg,
 	if (res->quality.valid) {
 		const struct sim_quality_result *q = &res->quality;
 		char v[5][32];
-		fprintf(out, "  quality against the ideal EWA reference: PSNR %s, SSIM %s, MSE %s;"
-			" where eccentricity > 16 (%llu px): PSNR %s, SSIM %s\n",
+		fprintf(out, "  quality against the %s reference: PSNR %s, SSIM %s, MSE %s;"
+			" by eccentricity:",
+			strcmp(q->reference_name, "ewa_ideal") ? "band-limited" : "ideal EWA",
 			cli_report_metric(v[0], 32, "%.2f dB", q->psnr_db), cli_report_metric(v[1], 32, "%.4f", q->ssim),
-			cli_report_metric(v[2], 32, "%.3f", q->mse), (unsigned long long)q->hi_pixels,
-			cli_report_metric(v[3], 32, "%.2f dB", q->hi_psnr_db),
-			cli_report_metric(v[4], 32, "%.4f", q->hi_ssim));
+			cli_report_metric(v[2], 32, "%.3f", q->mse));
+		for (unsigned b = 0; b < q->n_bands; b++) {
+			const struct sim_quality_band *qb = &q->band[b];
+			char lo[24], hi[24];
+			snprintf(lo, sizeof(lo), "%g", qb->lo);
+			snprintf(hi, sizeof(hi), "%g", qb->hi);
+			fprintf(out, "%s %s%s%s (%llu px) PSNR %s SSIM %s", b ? ";" : "",
+				b == 0 ? "< " : isinf(qb->hi) ? "> " : lo, b == 0 ? hi : isinf(qb->hi) ? lo : "-",
+				b == 0 || isinf(qb->hi) ? "" : hi, (unsigned long long)qb->pixels,
+				cli_report_metric(v[3], 32, "%.2f dB", qb->psnr_db),
+				cli_report_metric(v[4], 32, "%.4f", qb->ssim));
+		}
+		fprintf(out, "\n");
 	}
 	const struct sim_mem_result *m = &res->mem;
 	if (m->enabled) {

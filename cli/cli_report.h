@@ -24,4 +24,8 @@ void cli_report_summary(FILE *out, const struct sim_config *cfg,
  * "inf" for an infinite PSNR (identical images). Returns buf. */
 const char *cli_report_metric(char *buf, size_t n, const char *fmt, double v);
 
+/* A quality band's name in report keys and compare.csv columns: e1_8,
+ * e8_16, e16_inf. */
+void cli_report_band_name(const struct sim_quality_band *b, char *buf, size_t n);
+
 #endif

@@ -334,7 +334,8 @@ static void ref_key(const struct sim_config *cfg, char *buf, size_t n)
 {
 	static const char *const prefixes[] = { "scene.", "texture", "sampler.wrap", "sampler.lod_bias",
 						"sampler.mip", "sampler.min_lod", "sampler.max_lod",
-						"sampler.border", "sampler.cube_seamless" };
+						"sampler.border", "sampler.cube_seamless", "quality.bands",
+						"quality.reference_filter" };
 	size_t used = 0;
 	buf[0] = '\0';
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
@@ -486,7 +487,7 @@ static void *ref_worker(void *arg)
 		p++;
 	struct sim_config cfg = w->s->cfg[p];
 	struct tmu_sampler_config smp = cfg.sampler;
-	smp.filter = TMU_FILTER_EWA_IDEAL;
+	smp.filter = sim_reference_filter(&cfg);
 	struct sim_opts o = { .no_memory = true, .reference = true, .stop = cli_interrupted_cb };
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;

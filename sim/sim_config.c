@@ -39,6 +39,13 @@ static const char *const issue_names[SIM_ISSUE_COUNT] = { "quad", "pixel" };
 static const char *const mode_names[SIM_MODE_COUNT] = { "functional", "timed" };
 
 static const char *const l1_holds_names[SIM_L1_HOLDS_COUNT] = { "compressed", "decoded" };
+static const char *const reference_names[SIM_REFERENCE_COUNT] = { "ideal", "bandlimited" };
+
+enum tmu_filter sim_reference_filter(const struct sim_config *cfg)
+{
+	return cfg->quality.reference_filter == SIM_REFERENCE_BANDLIMITED ? TMU_FILTER_IDEAL_BL
+									  : TMU_FILTER_EWA_IDEAL;
+}
 
 static const char *const texformat_names[SIM_TEXFORMAT_COUNT] = {
 	"auto", "r8_unorm", "rgba8_unorm", "rgba8_srgb", "bc1", "bc3", "bc7", "bc4", "bc5", "rg8_unorm", "rgba16f",
@@ -133,6 +140,10 @@ static const struct key key_rows[] = {
 	  "run, compare, sweep: also write a self-contained index.html (= --html)" },
 	{ "out.preset", K_STRING, F(out.preset), 0, 0, NULL, 0, 32,
 	  "the preset applied with --preset (informative: the keys hold its values)" },
+	{ "quality.bands", K_STRING, F(quality.bands), 0, 0, NULL, 0, 64,
+	  "eccentricity (R_major / R_minor) band edges quality is also reported in, increasing, comma-separated: 8,16 = e < 8, 8-16, > 16" },
+	ENUMK("quality.reference_filter", quality.reference_filter, reference_names, SIM_REFERENCE_COUNT,
+	      "the reference: ideal (ewa_ideal: Heckbert's unit-radius reconstruction everywhere) or bandlimited (ideal_bl: bilinear reconstruction where the footprint is at most 8 texels, so magnified pixels do not rank filters by their reconstruction); docs/math.md 4"),
 	{ "quality.reference", K_BOOL, F(quality.reference), 0, 0, NULL, 0, 0,
 	  "run: render the ideal EWA reference and report quality (false: faster, no reference.png / error.png)" },
 	{ "memory.enabled", K_BOOL, F(memory.enabled), 0, 0, NULL, 0, 0,
@@ -365,6 +376,7 @@ void sim_config_default(struct sim_config *cfg)
 	strcpy(cfg->out.preset, "default");
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;
+	strcpy(cfg->quality.bands, "8,16");
 	cfg->timing = (struct sim_timing_config){
 		.mode = SIM_MODE_FUNCTIONAL, .efficiency = true, .pipe = tmu_pipe_config_default(),
 	};
@@ -513,6 +525,27 @@ static int check_rows(const struct sim_config *cfg, char *err, size_t errlen)
 
 static int check_bindings(const struct sim_config *cfg, char *err, size_t errlen);
 
+int sim_quality_bands(const struct sim_config *cfg, double *edges, unsigned *n, char *err,
+		      size_t errlen)
+{
+	const char *p = cfg->quality.bands;
+	*n = 0;
+	while (*p) {
+		char *end;
+		errno = 0;
+		double v = strtod(p, &end);
+		if (end == p || errno || !isfinite(v) || v <= 1.0 || (*n && v <= edges[*n - 1]) ||
+		    *n == SIM_MAX_BANDS - 1 || (*end && *end != ',') || (*end == ',' && !end[1])) {
+			snprintf(err, errlen, "quality.bands: bad value (got \"%.60s\", expected up to %d increasing eccentricities above 1, comma-separated, e.g. 8,16)",
+				 cfg->quality.bands, SIM_MAX_BANDS - 1);
+			return -1;
+		}
+		edges[(*n)++] = v;
+		p = *end ? end + 1 : end;
+	}
+	return 0;
+}
+
 int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 {
 	if (check_rows(cfg, err, errlen) < 0)
@@ -526,6 +559,10 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 		return -1;
 	}
 	if (check_bindings(cfg, err, errlen) < 0)
+		return -1;
+	double edges[SIM_MAX_BANDS];
+	unsigned n_edges;
+	if (sim_quality_bands(cfg, edges, &n_edges, err, errlen) < 0)
 		return -1;
 	if (!cfg->out.dir[0]) {
 		snprintf(err, errlen, "out.dir: empty (expected a folder)");

@@ -108,10 +108,21 @@ struct sim_timing_config {
 };
 
 
-/* quality.*: the reference render. */
+/* quality.*: the reference render and the eccentricity bands it is
+ * measured in. */
+#define SIM_MAX_BANDS 8
 struct sim_quality_config {
 	bool reference;             /* render the ideal EWA reference and measure against it */
+	char bands[64];             /* band edges in eccentricity R_major / R_minor, increasing,
+				     * comma-separated ("8,16": e < 8, 8..16, > 16) */
+	int reference_filter;       /* enum sim_reference: the reference's filter */
 };
+
+/* quality.reference_filter: ewa_ideal, or the band-limited reference that
+ * reconstructs bilinearly where the footprint is small (docs/math.md 4). */
+enum sim_reference { SIM_REFERENCE_IDEAL, SIM_REFERENCE_BANDLIMITED, SIM_REFERENCE_COUNT };
+
+
 
 struct sim_config {
 	struct trace_scene_config scene;
@@ -136,6 +147,13 @@ struct sim_config {
 };
 
 void sim_config_default(struct sim_config *cfg);
+/* The reference's filter for a configuration. */
+enum tmu_filter sim_reference_filter(const struct sim_config *cfg);
+
+/* The band edges of quality.bands: *n of them (at most SIM_MAX_BANDS - 1),
+ * increasing, each > 1. 0, or -1 with a reason naming the key. */
+int sim_quality_bands(const struct sim_config *cfg, double *edges, unsigned *n, char *err,
+		      size_t errlen);
 
 /* Texture binding b's configuration (b < SIM_MAX_BINDINGS). */
 const struct sim_texture_config *sim_config_texture(const struct sim_config *cfg, unsigned b);

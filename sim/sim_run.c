@@ -10,6 +10,7 @@
 
 #include "mem_alloc.h"
 #include "mem_layout.h"
+#include "tmu_cube.h"
 #include "tmu_dds.h"
 #include "tmu_image.h"
 #include "tmu_mem.h"
@@ -689,6 +690,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 				      .srgb = s->bind[rec->texture].srgb };
 		res->mask[pi] = 1;
 		res->hi_mask[pi] = 0;
+		res->band[pi] = 0;
 		res->work[pi] = 0;
 		if (res->misses)
 			res->misses[pi] = 0;
@@ -708,11 +710,27 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	}
 	const struct tmu_plan *plan = tmu_unit_last_plan(u);
 	const struct tmu_texture *tex = s->bind[rec->texture].tex;
-	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_CUBE && tex->type != TMU_TEX_3D) {
+	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_3D) {
+		/* the footprint's eccentricity: of the face for a cube map */
 		struct tmu_footprint fp;
-		tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
-					  tex->height, &fp);
+		if (tex->type == TMU_TEX_CUBE) {
+			const double d[3] = { rec->s, rec->t, rec->r };
+			const double dx[3] = { rec->dsdx, rec->dtdx, rec->drdx };
+			const double dy[3] = { rec->dsdy, rec->dtdy, rec->drdy };
+			struct tmu_cube_coord cc;
+			tmu_cube_project(d, dx, dy, &cc);
+			tmu_footprint_from_derivs(cc.dsdx, cc.dtdx, cc.dsdy, cc.dtdy, tex->width,
+						  tex->height, &fp);
+		} else {
+			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
+						  tex->height, &fp);
+		}
 		res->hi_mask[pi] |= fp.r_major > 16.0 * fp.r_minor;
+		unsigned b = 0;
+		while (b < res->n_bands - 1 && !(fp.r_major < res->band_edges[b] * fp.r_minor))
+			b++;
+		if (b > res->band[pi])
+			res->band[pi] = (uint8_t)b;
 	}
 	res->work[pi] += (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
 	return plan;
@@ -1043,6 +1061,13 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	res->image = tmusim_malloc((size_t)w * h * 3);
 	res->mask = tmusim_calloc((size_t)w * h, 1);
 	res->hi_mask = tmusim_calloc((size_t)w * h, 1);
+	res->band = tmusim_calloc((size_t)w * h, 1);
+	{
+		unsigned ne;
+		if (sim_quality_bands(cfg, res->band_edges, &ne, err, errlen) < 0)
+			goto out;
+		res->n_bands = ne + 1;
+	}
 	res->work = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (timed)
 		res->latency = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
@@ -1051,7 +1076,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		s.qb = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.qb));
 		s.q = tmusim_calloc(res->mem.cfg.n_tmus, sizeof(*s.q));
 	}
-	if (!res->image || !res->mask || !res->hi_mask || !res->work ||
+	if (!res->image || !res->mask || !res->hi_mask || !res->band || !res->work ||
 	    (s.mem.hier && (!res->misses || !s.qb || !s.q)) || (timed && !res->latency)) {
 		snprintf(err, errlen, "out of memory for a %ux%u image", w, h);
 		goto out;
@@ -1162,6 +1187,8 @@ void sim_result_free(struct sim_result *res)
 	tmusim_free(res->image);
 	tmusim_free(res->mask);
 	tmusim_free(res->hi_mask);
+	tmusim_free(res->band);
+	res->band = NULL;
 	tmusim_free(res->work);
 	tmusim_free(res->misses);
 	tmusim_free(res->latency);
@@ -1176,14 +1203,87 @@ void sim_result_free(struct sim_result *res)
 	res->work = NULL;
 }
 
+/* A copy of an RGB image low-passed by a separable Gaussian of sigma 1
+ * pixel (radius 3, edges clamped), rounded back to 8 bits: the band-limited
+ * comparison's view (docs/math.md 4). NULL when out of memory. */
+static uint8_t *lowpass_copy(const uint8_t *img, uint32_t w, uint32_t h)
+{
+	static const double g[7] = { 0.004433, 0.054006, 0.242036, 0.399050, 0.242036, 0.054006, 0.004433 };
+	size_t n3 = (size_t)w * h * 3;
+	if (!n3)
+		n3 = 1;
+	uint8_t *out = tmusim_malloc(n3);
+	float *tmp = tmusim_malloc(n3 * sizeof(float));
+	if (!out || !tmp) {
+		tmusim_free(out);
+		tmusim_free(tmp);
+		return NULL;
+	}
+	for (uint32_t y = 0; y < h; y++)
+		for (uint32_t x = 0; x < w; x++)
+			for (int c = 0; c < 3; c++) {
+				double a = 0;
+				for (int k = -3; k <= 3; k++) {
+					int64_t xx = (int64_t)x + k;
+					xx = xx < 0 ? 0 : xx >= w ? w - 1 : xx;
+					a += g[k + 3] * img[((size_t)y * w + (size_t)xx) * 3 + c];
+				}
+				tmp[((size_t)y * w + x) * 3 + c] = (float)a;
+			}
+	for (uint32_t y = 0; y < h; y++)
+		for (uint32_t x = 0; x < w; x++)
+			for (int c = 0; c < 3; c++) {
+				double a = 0;
+				for (int k = -3; k <= 3; k++) {
+					int64_t yy = (int64_t)y + k;
+					yy = yy < 0 ? 0 : yy >= h ? h - 1 : yy;
+					a += g[k + 3] * tmp[((size_t)yy * w + x) * 3 + c];
+				}
+				long v = lround(a);
+				out[((size_t)y * w + x) * 3 + c] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
+			}
+	tmusim_free(tmp);
+	return out;
+}
+
+static int sim_quality_views(struct sim_result *res, const struct sim_result *ref,
+			     const uint8_t *img, const uint8_t *rimg, bool (*stop)(void *ctx),
+			     void *stop_ctx, char *err, size_t errlen);
+
 int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*stop)(void *ctx),
 		void *stop_ctx, char *err, size_t errlen)
+{
+	/* the band-limited reference is compared band-limited: both images
+	 * low-passed, so the filters' and the reference's pixel filters (how
+	 * sharp an edge is drawn) do not decide the figures; aliasing does */
+	if (strcmp(ref->filter_label, "ideal_bl") != 0)
+		return sim_quality_views(res, ref, res->image, ref->image, stop, stop_ctx, err, errlen);
+	uint8_t *a = lowpass_copy(res->image, res->width, res->height);
+	uint8_t *b = a ? lowpass_copy(ref->image, ref->width, ref->height) : NULL;
+	int rc;
+	if (!b) {
+		snprintf(err, errlen, "out of memory for the low-passed images of a %ux%u screen",
+			 res->width, res->height);
+		rc = -1;
+	} else {
+		rc = sim_quality_views(res, ref, a, b, stop, stop_ctx, err, errlen);
+	}
+	tmusim_free(a);
+	tmusim_free(b);
+	return rc;
+}
+
+/* sim_quality on the images img (the run's) and rimg (the reference's). */
+static int sim_quality_views(struct sim_result *res, const struct sim_result *ref,
+			     const uint8_t *img, const uint8_t *rimg, bool (*stop)(void *ctx),
+			     void *stop_ctx, char *err, size_t errlen)
 {
 	/* NaN (reports: n/a, JSON: null) where a figure cannot be computed: a
 	 * subset without pixels, or no SSIM window inside the image over a
 	 * pixel of the subset (the library's value below -1) */
 	struct sim_quality_result *q = &res->quality;
 	q->valid = true;
+	snprintf(q->reference_name, sizeof(q->reference_name), "%s", ref->filter_label);
 	uint64_t n = 0, hi = 0;
 	for (size_t i = 0; i < (size_t)res->width * res->height; i++) {
 		n += ref->mask[i];
@@ -1191,9 +1291,9 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 	}
 	q->mse = q->psnr_db = q->ssim = NAN;
 	if (n) {
-		q->mse = tmu_quality_mse(res->image, ref->image, ref->mask, res->width, res->height);
+		q->mse = tmu_quality_mse(img, rimg, ref->mask, res->width, res->height);
 		q->psnr_db = tmu_quality_psnr(q->mse);
-		q->ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->mask, res->width,
+		q->ssim = tmu_quality_ssim_stop(img, rimg, ref->mask, res->width,
 						res->height, stop, stop_ctx);
 		if (q->ssim == -4)
 			goto oom;
@@ -1202,13 +1302,44 @@ int sim_quality(struct sim_result *res, const struct sim_result *ref, bool (*sto
 	q->hi_pixels = hi;
 	q->hi_mse = q->hi_psnr_db = q->hi_ssim = NAN;
 	if (hi) {
-		q->hi_mse = tmu_quality_mse(res->image, ref->image, ref->hi_mask, res->width, res->height);
+		q->hi_mse = tmu_quality_mse(img, rimg, ref->hi_mask, res->width, res->height);
 		q->hi_psnr_db = tmu_quality_psnr(q->hi_mse);
-		q->hi_ssim = tmu_quality_ssim_stop(res->image, ref->image, ref->hi_mask, res->width,
+		q->hi_ssim = tmu_quality_ssim_stop(img, rimg, ref->hi_mask, res->width,
 						   res->height, stop, stop_ctx);
 		if (q->hi_ssim == -4)
 			goto oom;
 		q->hi_ssim = q->hi_ssim >= -1 ? q->hi_ssim : NAN;
+	}
+	/* the eccentricity bands, from the reference's map (the same requests) */
+	q->n_bands = ref->n_bands && ref->band ? ref->n_bands : 0;
+	if (q->n_bands) {
+		size_t np = (size_t)res->width * res->height;
+		uint8_t *m = tmusim_malloc(np ? np : 1);
+		if (!m)
+			goto oom;
+		for (unsigned b = 0; b < q->n_bands; b++) {
+			struct sim_quality_band *qb = &q->band[b];
+			qb->lo = b ? ref->band_edges[b - 1] : 1.0;
+			qb->hi = b + 1 < q->n_bands ? ref->band_edges[b] : INFINITY;
+			qb->pixels = 0;
+			for (size_t i = 0; i < np; i++) {
+				m[i] = ref->mask[i] && ref->band[i] == b;
+				qb->pixels += m[i];
+			}
+			qb->mse = qb->psnr_db = qb->ssim = NAN;
+			if (!qb->pixels)
+				continue;
+			qb->mse = tmu_quality_mse(img, rimg, m, res->width, res->height);
+			qb->psnr_db = tmu_quality_psnr(qb->mse);
+			qb->ssim = tmu_quality_ssim_stop(img, rimg, m, res->width, res->height,
+							 stop, stop_ctx);
+			if (qb->ssim == -4) {
+				tmusim_free(m);
+				goto oom;
+			}
+			qb->ssim = qb->ssim >= -1 ? qb->ssim : NAN;
+		}
+		tmusim_free(m);
 	}
 	if (stop && stop(stop_ctx)) {
 		snprintf(err, errlen, "interrupted");

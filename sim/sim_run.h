@@ -36,11 +36,21 @@ struct sim_texture_result {
 	struct mem_region_stats mem;     /* its traffic at every level (docs/stats.md) */
 };
 
+/* The quality of one eccentricity band [lo, hi). */
+struct sim_quality_band {
+	double lo, hi;               /* eccentricity; the last band's hi is INFINITY */
+	uint64_t pixels;
+	double mse, psnr_db, ssim;   /* NaN when not computable */
+};
+
 struct sim_quality_result {
 	bool valid;                  /* a reference was rendered */
+	char reference_name[64];     /* its filter: ewa_ideal or ideal_bl */
 	double mse, psnr_db, ssim;   /* against the ideal EWA reference, textured pixels */
 	uint64_t hi_pixels;          /* pixels whose footprint eccentricity exceeds 16 */
 	double hi_mse, hi_psnr_db, hi_ssim;   /* the same over those pixels only */
+	unsigned n_bands;            /* quality.bands's edges + 1 */
+	struct sim_quality_band band[SIM_MAX_BANDS];
 };
 
 /* The memory model's counters after a run. */
@@ -100,6 +110,10 @@ struct sim_result {
 	uint8_t *image;              /* width * height * 3, sRGB-encoded RGB */
 	uint8_t *mask;               /* width * height: 1 where a request was made */
 	uint8_t *hi_mask;            /* width * height: 1 where R_major / R_minor > 16 */
+	uint8_t *band;               /* width * height: the pixel's eccentricity band (quality.bands;
+				      * a pixel of several requests: the most eccentric's) */
+	unsigned n_bands;
+	double band_edges[SIM_MAX_BANDS];
 	uint32_t *work;              /* width * height: the cost, tmu_cost_ops (hist_cost's values) */
 	uint64_t screen_pixels;      /* width * height */
 	uint64_t covered_pixels;     /* pixels that received a request */

@@ -385,12 +385,15 @@ TEST(quality_not_computable_is_na_and_null)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "8", "--height", "8", "--out",
 			  d, NULL), 0);
 	CHECK_CONTAINS(out, "SSIM n/a, MSE ");
-	CHECK_CONTAINS(out, "(0 px): PSNR n/a, SSIM n/a\n");
+	CHECK_CONTAINS(out, "> 16 (0 px) PSNR n/a SSIM n/a\n");
 	reports_of(d, &txt, &json);
 	CHECK_CONTAINS(txt, "\nssim = n/a\nhi_aniso_pixels = 0\nhi_aniso_mse = n/a\nhi_aniso_psnr_db = n/a\nhi_aniso_ssim = n/a\n");
 	CHECK_CONTAINS(json, "\"ssim\": null,");
-	CHECK_CONTAINS(json, "\"hi_aniso_ssim\": null\n");
-	CHECK(!strstr(txt, "-2.0") && !strstr(json, "-2.0") && !strstr(txt, "= inf"));
+	CHECK_CONTAINS(json, "\"hi_aniso_ssim\": null,\n");
+	CHECK_CONTAINS(json, "\"e16_inf_pixels\": 0,\n");
+	CHECK_CONTAINS(json, "\"e16_inf_ssim\": null\n");
+	/* (a band whose pixels all match the reference has PSNR inf, as identical images do) */
+	CHECK(!strstr(txt, "-2.0") && !strstr(json, "-2.0") && !strstr(txt, "\npsnr_db = inf"));
 	free(txt);
 	free(json);
 	/* no textured pixel at all */
@@ -413,7 +416,8 @@ TEST(quality_not_computable_is_na_and_null)
 	/* the compare table and compare.csv */
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "8", "--height", "8",
 			  "--filters", "bilinear,ewa", "--out", d, NULL), 0);
-	CHECK_CONTAINS(out, "     n/a |      n/a     n/a |");
+	CHECK_CONTAINS(out, "     n/a |");        /* SSIM: no window fits */
+	CHECK_CONTAINS(out, "      n/a     n/a |");  /* > 16: no pixel; its SSIM */
 	snprintf(p, sizeof(p), "%s/compare.csv", d);
 	size_t len;
 	txt = test_read_file(p, &len);

@@ -160,7 +160,7 @@ TEST(presets_and_html_reports)
 			  "--height", "32", "--filters", "bilinear,trilinear,me5", "--html", "--out", c,
 			  NULL), 0);
 	char *svg = read_in(c, "quality_cost.svg", &n);
-	CHECK_CONTAINS(svg, "PSNR against ideal EWA, dB");
+	CHECK_CONTAINS(svg, "PSNR against ideal EWA where eccentricity &gt; 16, dB");
 	CHECK_CONTAINS(svg, ">me5</text>");
 	free(svg);
 	char *ini = read_in(c, "compare.ini", &n);

@@ -31,7 +31,8 @@
 	X(FELINE, feline)       /* McCormack et al.'s Feline (5) */                      \
 	P(feline, struct tmu_feline_config { unsigned n_max; /* odd, 1..31 */ })         \
 	X(ME, me)               /* multi-ellipse, Mavridis & Papaioannou (6) */          \
-	P(me, struct tmu_me_config)
+	P(me, struct tmu_me_config)                                                      \
+	X(IDEAL_BL, ideal_bl)   /* the band-limited reference (4): bilinear reconstruction */
 
 #define TMU_FILTER_ENUM_(e, name) TMU_FILTER_##e,
 #define TMU_FILTER_SKIP_(...)
