@@ -40,6 +40,13 @@ static const char *const mode_names[SIM_MODE_COUNT] = { "functional", "timed" };
 
 static const char *const l1_holds_names[SIM_L1_HOLDS_COUNT] = { "compressed", "decoded" };
 static const char *const reference_names[SIM_REFERENCE_COUNT] = { "ideal", "bandlimited" };
+static const char *const cost_model_names[SIM_COST_MODEL_COUNT] = { "hardware", "shader" };
+
+void sim_config_cost_model(const struct sim_config *cfg, struct tmu_cost_model *out)
+{
+	out->shader = cfg->workload.cost_model == SIM_COST_SHADER;
+	out->alu_per_texel = cfg->workload.alu_per_texel;
+}
 
 enum tmu_filter sim_reference_filter(const struct sim_config *cfg)
 {
@@ -140,6 +147,10 @@ static const struct key key_rows[] = {
 	  "run, compare, sweep: also write a self-contained index.html (= --html)" },
 	{ "out.preset", K_STRING, F(out.preset), 0, 0, NULL, 0, 32,
 	  "the preset applied with --preset (informative: the keys hold its values)" },
+	ENUMK("workload.cost_model", workload.cost_model, cost_model_names, SIM_COST_MODEL_COUNT,
+	      "how point reads are costed: hardware (the filter unit reads four a step: bilinear ops + point ops / 4) or shader (a shader's texelFetch per texel: one issue each plus workload.alu_per_texel); the workload figures, the work map and the timed data stage"),
+	{ "workload.alu_per_texel", K_DOUBLE, F(workload.alu_per_texel), 0, 1000, NULL, 0, 0,
+	  "shader cost model: ALU issue slots per point texel beyond its fetch (distance, weight, accumulate)" },
 	{ "quality.bands", K_STRING, F(quality.bands), 0, 0, NULL, 0, 64,
 	  "eccentricity (R_major / R_minor) band edges quality is also reported in, increasing, comma-separated: 8,16 = e < 8, 8-16, > 16" },
 	ENUMK("quality.reference_filter", quality.reference_filter, reference_names, SIM_REFERENCE_COUNT,
@@ -377,6 +388,8 @@ void sim_config_default(struct sim_config *cfg)
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;
 	strcpy(cfg->quality.bands, "8,16");
+	cfg->workload.cost_model = SIM_COST_HARDWARE;
+	cfg->workload.alu_per_texel = 1.0;
 	cfg->timing = (struct sim_timing_config){
 		.mode = SIM_MODE_FUNCTIONAL, .efficiency = true, .pipe = tmu_pipe_config_default(),
 	};
@@ -411,6 +424,9 @@ void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *o)
 {
 	*o = cfg->timing.pipe;
 	o->n_tmus = cfg->memory.n_tmus;
+	struct tmu_cost_model cm;
+	sim_config_cost_model(cfg, &cm);
+	o->point_op_quarters = tmu_cost_model_point_quarters(&cm);
 }
 
 int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *h,

@@ -108,6 +108,13 @@ struct sim_timing_config {
 };
 
 
+/* workload.*: how the work is costed (docs/filters.md "Cost models"). */
+enum sim_cost_model { SIM_COST_HARDWARE, SIM_COST_SHADER, SIM_COST_MODEL_COUNT };
+struct sim_workload_config {
+	int cost_model;             /* enum sim_cost_model */
+	double alu_per_texel;       /* shader: ALU slots per point texel */
+};
+
 /* quality.*: the reference render and the eccentricity bands it is
  * measured in. */
 #define SIM_MAX_BANDS 8
@@ -133,6 +140,7 @@ struct sim_config {
 	struct sim_sampler_binding samplers[SIM_MAX_BINDINGS - 1]; /* [sampler1] .. */
 	struct sim_out_config out;
 	struct sim_quality_config quality;
+	struct sim_workload_config workload;
 	struct sim_memory_config memory;
 	struct mem_layout_config layout;
 	/* The memory model's own configuration: every l1.*, l2.* and dram.* key
@@ -175,6 +183,8 @@ int sim_config_memory(const struct sim_config *cfg, struct mem_hier_config *out,
 		      char *err, size_t errlen);
 /* The pipeline the keys describe. */
 void sim_config_pipe(const struct sim_config *cfg, struct tmu_pipe_config *out);
+/* The cost model workload.* describes. */
+void sim_config_cost_model(const struct sim_config *cfg, struct tmu_cost_model *out);
 /* Whole-configuration check after parsing; err names the key. */
 int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen);
 

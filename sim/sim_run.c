@@ -570,6 +570,7 @@ struct sim {
 	struct trace_reader *trace;     /* replay: the requests come from a file */
 	const char *trace_path;
 	uint16_t eb0, fb0;              /* binding 0's element and fill sizes (ops' 0) */
+	struct tmu_cost_model cost;     /* workload.* */
 	bool reference;                 /* opts->reference */
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
@@ -626,6 +627,8 @@ static struct tmu_unit *unit_make(struct sim *s, uint32_t t, uint32_t k)
 		else if (s->reference && !tmu_filter_row(sc.filter)->plan_3d)
 			sc.filter = TMU_FILTER_TRILINEAR;
 		b->unit[k] = tmu_unit_create(&sc, b->tex, why, sizeof(why));
+		if (b->unit[k])
+			tmu_unit_set_cost_model(b->unit[k], &s->cost);
 		if (!b->unit[k]) {
 			char sec[24];
 			if (k)
@@ -732,7 +735,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 		if (b > res->band[pi])
 			res->band[pi] = (uint8_t)b;
 	}
-	res->work[pi] += (uint32_t)tmu_cost_ops(plan->n_bilinear, plan->n_point);
+	res->work[pi] += (uint32_t)tmu_cost_model_ops(&s->cost, plan->n_bilinear, plan->n_point);
 	return plan;
 }
 
@@ -1014,6 +1017,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference };
 	err[0] = '\0';
 	int rc = -1;
+	sim_config_cost_model(cfg, &s.cost);
 	/* the bound textures: binding 0 is the caller's, the others the
 	 * caller's too (opts->textures) or loaded here */
 	s.n_bind = sim_config_n_textures(cfg);

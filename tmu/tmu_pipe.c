@@ -57,7 +57,7 @@ struct tmu_pipe_config tmu_pipe_config_default(void)
 		.fragment_fifo = 128, .request_fifo = 8, .reorder_buffer = 128,
 		.misses_per_clock = 1, .filter_fifo = 16, .warp_pixels = 32,
 		.warps_in_flight = 16, .l2_hit_latency = 120, .l2_banks = 8, .core_ghz = 1.0,
-		.perfect_memory = false, .max_cycles = 0,
+		.perfect_memory = false, .max_cycles = 0, .point_op_quarters = 1,
 	};
 	return c;
 }
@@ -79,6 +79,7 @@ int tmu_pipe_config_check(const struct tmu_pipe_config *c, char *err, size_t err
 		{ "filter_fifo", c->filter_fifo, 1, 65536 },
 		{ "warps_in_flight", c->warps_in_flight, 1, 4096 },
 		{ "l2_hit_latency", c->l2_hit_latency, 0, 100000 },
+		{ "point_op_quarters", c->point_op_quarters, 1, 4096 },
 	};
 	for (size_t i = 0; i < sizeof(r) / sizeof(r[0]); i++) {
 		if (r[i].v < r[i].lo || r[i].v > r[i].hi) {

@@ -64,6 +64,9 @@ struct tmu_pipe_config {
 	                                  a missing line fetches its texels' blocks of this size;
 	                                  0 = the line itself */
 	uint64_t max_cycles;           /* safety stop (error), 0 = none */
+	uint32_t point_op_quarters;    /* data stage units of a point op (a bilinear op is 4):
+					* 1 = four point reads a step (hardware), 4 + = one
+					* issue each plus ALU (shader; tmu_cost_model_point_quarters) */
 };
 
 struct tmu_pipe_config tmu_pipe_config_default(void);

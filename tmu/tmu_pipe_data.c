@@ -48,7 +48,7 @@ void tmu_pipe_data_step(struct tmu_pipe_unit *p, uint64_t now)
 	while (budget && !ring_empty(&p->frag)) {
 		uint32_t id = *(uint32_t *)ring_peek(&p->frag);
 		struct pop *op = &p->pool[id];
-		uint32_t unit = op->count == 4 ? 4 : 1;
+		uint32_t unit = op->count == 4 ? 4 : p->cfg->point_op_quarters;
 		if (!op->cost_left) {
 			if (!op_ready(p, op, now)) {
 				stall(p, TMU_STALL_DATA_WAIT);

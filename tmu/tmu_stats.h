@@ -18,6 +18,7 @@
 #ifndef TMU_STATS_H
 #define TMU_STATS_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #define TMU_HIST_EXACT 1024u
@@ -70,6 +71,42 @@ struct tmu_stats {
 static inline uint64_t tmu_cost_ops(uint64_t n_bilinear, uint64_t n_point)
 {
 	return n_bilinear + (n_point + 3) / 4;
+}
+
+/*
+ * How a point read is paid for (workload.cost_model, docs/filters.md "Cost
+ * models"). Hardware: the texture unit's filter reads four point texels a
+ * step (tmu_cost_ops). Shader: the filter is a shader issuing one texelFetch
+ * per texel (one texture-unit issue slot per lane, like a bilinear op) and
+ * alu_per_texel more slots of ALU work per texel (its distance, weight and
+ * accumulation), counted in the same unit; bilinear ops cost 1 in both.
+ */
+struct tmu_cost_model {
+	bool shader;
+	double alu_per_texel;     /* shader: slots per point texel beyond its fetch, >= 0 */
+};
+
+static inline uint64_t tmu_cost_model_ops(const struct tmu_cost_model *m, uint64_t n_bilinear,
+					  uint64_t n_point)
+{
+	if (!m || !m->shader)
+		return tmu_cost_ops(n_bilinear, n_point);
+	/* whole slots per request, rounded up (1e-9: an exact product stays exact) */
+	double extra = (double)n_point * m->alu_per_texel;
+	uint64_t alu = (uint64_t)extra;
+	if ((double)alu < extra - 1e-9)
+		alu++;
+	return n_bilinear + n_point + alu;
+}
+
+/* The data stage's quarter-op units of a point op under a model (a
+ * bilinear op is 4 units): hardware 1, shader 4 + 4 alu_per_texel rounded. */
+static inline uint32_t tmu_cost_model_point_quarters(const struct tmu_cost_model *m)
+{
+	if (!m || !m->shader)
+		return 1;
+	double q = 4.0 + 4.0 * m->alu_per_texel;
+	return (uint32_t)(q + 0.5);
 }
 
 #endif

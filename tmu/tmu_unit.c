@@ -32,7 +32,13 @@ struct tmu_unit {
 	uint64_t *set;
 	uint32_t set_cap, set_bits, stamp;
 	uint32_t last_distinct;
+	struct tmu_cost_model cost;     /* hist_cost's model (hardware by default) */
 };
+
+void tmu_unit_set_cost_model(struct tmu_unit *u, const struct tmu_cost_model *m)
+{
+	u->cost = m ? *m : (struct tmu_cost_model){ false, 0.0 };
+}
 
 struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 				 const struct tmu_texture *tex,
@@ -169,7 +175,8 @@ static inline int count_request(struct tmu_unit *u, bool bad, unsigned kind)
 	st->distinct_texels += (uint64_t)distinct;
 	tmu_hist_add(&st->hist_bilinear, p->n_bilinear);
 	tmu_hist_add(&st->hist_taps, p->n_taps);
-	tmu_hist_add(&st->hist_cost, tmu_cost_ops(p->n_bilinear, p->n_point));
+	tmu_hist_add(&st->hist_cost, u->cost.shader ? tmu_cost_model_ops(&u->cost, p->n_bilinear, p->n_point)
+						     : tmu_cost_ops(p->n_bilinear, p->n_point));
 	return 0;
 }
 

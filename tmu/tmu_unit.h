@@ -79,6 +79,8 @@ struct tmu_unit *tmu_unit_create(const struct tmu_sampler_config *cfg,
 				 const struct tmu_texture *tex,
 				 char *err, size_t errlen);
 void tmu_unit_destroy(struct tmu_unit *u);
+/* The cost model of the unit's hist_cost (copied; NULL: hardware, the default). */
+void tmu_unit_set_cost_model(struct tmu_unit *u, const struct tmu_cost_model *m);
 
 /* tmu_unit_sample's results. */
 enum {
