@@ -30,6 +30,8 @@
 /* The headline metrics of a CSV row: section.key of report.txt. */
 static const char *const metrics[] = {
 	"quality.psnr_db", "quality.ssim", "quality.hi_aniso_psnr_db", "quality.hi_aniso_ssim",
+	/* the default quality.bands' (empty with other edges) */
+	"quality.e1_8_psnr_db", "quality.e8_16_psnr_db", "quality.e16_inf_psnr_db",
 	"workload.cost_per_pixel.mean", "workload.texel_reads_per_pixel.mean",
 	"l1.hit_rate", "l1.bytes_per_pixel", "l2.hit_rate", "l2.bytes_per_pixel",
 	"dram.bytes_per_pixel", "dram.row_hit_rate", "timing.cycles", "timing.cycles_per_pixel",
