@@ -1,4 +1,4 @@
-/* cli_png.c — PNG encoding with stored deflate blocks. */
+/* cli_png.c — PNG encoding: per-row filters and DEFLATE (cli_deflate.c). */
 #include "cli_png.h"
 
 #include <pthread.h>
@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_deflate.h"
 #include "cli_output.h"
 
 static uint32_t crc_table[256];
@@ -69,41 +70,106 @@ static void chunk(FILE *f, const char *type, const uint8_t *data, size_t n)
 	fwrite(c, 1, 4, f);
 }
 
-/* A stored-block zlib stream written straight to the file, one row at a
- * time: the stream's length is known up front (2 + raw + 5 per block + 4),
- * so the IDAT chunk's header is written first and its CRC-32 and the
- * Adler-32 are kept running; nothing image-sized is held. */
-struct zstream {
+/* The zlib stream (RFC 1950) of the filtered rows, compressed by
+ * cli_deflate and written as IDAT chunks of up to 64 KB as it comes: nothing
+ * image-sized is held. */
+struct idat {
 	FILE *f;
-	uint32_t crc, adler;
-	size_t raw, off;             /* filtered bytes in all, and so far */
-	size_t block_left;           /* bytes left in the current stored block */
+	uint8_t buf[65536];
+	size_t n;
 };
 
-static void z_put(struct zstream *z, const uint8_t *p, size_t n)
+static void idat_flush(struct idat *o)
 {
-	fwrite(p, 1, n, z->f);
-	z->crc = cli_crc32(z->crc, p, n);
+	if (o->n)
+		chunk(o->f, "IDAT", o->buf, o->n);
+	o->n = 0;
 }
 
-/* Appends filtered bytes: block headers where a block starts. */
-static void z_data(struct zstream *z, const uint8_t *p, size_t n)
+static int idat_out(void *ctx, const uint8_t *p, size_t n)
 {
+	struct idat *o = ctx;
 	while (n) {
-		if (!z->block_left) {
-			size_t m = z->raw - z->off < 65535 ? z->raw - z->off : 65535;
-			uint8_t h[5] = { (uint8_t)(z->off + m == z->raw), /* BFINAL, BTYPE 00 */
-					 (uint8_t)m, (uint8_t)(m >> 8), (uint8_t)~m, (uint8_t)(~m >> 8) };
-			z_put(z, h, 5);
-			z->block_left = m;
-		}
-		size_t k = n < z->block_left ? n : z->block_left;
-		z_put(z, p, k);
-		z->adler = cli_adler32(z->adler, p, k);
-		z->off += k;
-		z->block_left -= k;
+		size_t k = sizeof(o->buf) - o->n < n ? sizeof(o->buf) - o->n : n;
+		memcpy(o->buf + o->n, p, k);
+		o->n += k;
 		p += k;
 		n -= k;
+		if (o->n == sizeof(o->buf))
+			idat_flush(o);
+	}
+	return 0;
+}
+
+static inline uint8_t paeth(int a, int b, int c)
+{
+	int p = a + b - c, pa = abs(p - a), pb = abs(p - b), pc = abs(p - c);
+	return (uint8_t)(pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
+}
+
+/*
+ * Row filter choice (PNG spec 12.8's heuristic): each of the five filters
+ * applied to the row, the one whose bytes, read as signed, have the least
+ * sum of absolute values; out[0] the filter type, out[1..] the bytes. Each
+ * filter is its own loop (no per-byte choice), the first bpp bytes apart.
+ */
+static inline uint64_t sad(const uint8_t *v, size_t n)
+{
+	uint64_t sum = 0;
+	for (size_t i = 0; i < n; i++)
+		sum += v[i] < 128 ? v[i] : 256u - v[i];
+	return sum;
+}
+
+static void filter_row(const uint8_t *cur, const uint8_t *prev, size_t n, unsigned bpp,
+		       uint8_t *out, uint8_t *tmp)
+{
+	uint64_t best = sad(cur, n);
+	out[0] = 0;
+	memcpy(out + 1, cur, n);
+	for (unsigned ft = 1; ft < 5; ft++) {
+		if (!prev && ft >= 2 && ft != 3 && ft != 4)
+			continue;
+		const uint8_t *up = prev;
+		size_t k = bpp < n ? bpp : n;
+		/* the first pixel: no left neighbour */
+		for (size_t i = 0; i < k; i++) {
+			int b = up ? up[i] : 0;
+			tmp[i] = (uint8_t)(cur[i] - (ft == 1 ? 0 : ft == 2 ? b : ft == 3 ? b / 2 : b));
+		}
+		switch (ft) {
+		case 1:
+			for (size_t i = k; i < n; i++)
+				tmp[i] = (uint8_t)(cur[i] - cur[i - bpp]);
+			break;
+		case 2:
+			for (size_t i = k; i < n; i++)
+				tmp[i] = (uint8_t)(cur[i] - up[i]);
+			break;
+		case 3:
+			if (up)
+				for (size_t i = k; i < n; i++)
+					tmp[i] = (uint8_t)(cur[i] - ((cur[i - bpp] + up[i]) >> 1));
+			else
+				for (size_t i = k; i < n; i++)
+					tmp[i] = (uint8_t)(cur[i] - (cur[i - bpp] >> 1));
+			break;
+		default:
+			if (!up) {   /* Paeth without a row above is Sub */
+				for (size_t i = k; i < n; i++)
+					tmp[i] = (uint8_t)(cur[i] - cur[i - bpp]);
+				break;
+			}
+			for (size_t i = k; i < n; i++)
+				tmp[i] = (uint8_t)(cur[i] - paeth(cur[i - bpp], up[i], up[i - bpp]));
+			break;
+		}
+		uint64_t sum = sad(tmp, n);
+		if (sum < best) {
+			best = sum;
+			out[0] = (uint8_t)ft;
+			memcpy(out + 1, tmp, n);
+		}
 	}
 }
 
@@ -114,25 +180,25 @@ int cli_png_write_rows(const char *path, uint32_t width, uint32_t height, unsign
 		snprintf(err, errlen, "%s: bad image shape %ux%u x %u", path, width, height, channels);
 		return -1;
 	}
-	size_t row = (size_t)width * channels + 1;
-	size_t raw = row * height;
-	size_t nblocks = (raw + 65534) / 65535;
-	uint64_t zlen = 2 + (uint64_t)raw + 5 * (uint64_t)nblocks + 4;
-	if (zlen > 0x7fffffffu) {
-		snprintf(err, errlen, "%s: a %ux%u image is beyond a PNG chunk (%llu bytes, limit 2^31 - 1)",
-			 path, width, height, (unsigned long long)zlen);
-		return -1;
-	}
-	uint8_t *buf = malloc(row);
-	if (!buf) {
-		snprintf(err, errlen, "%s: out of memory for a %ux%u image row", path, width, height);
+	size_t row = (size_t)width * channels;
+	uint8_t *cur = malloc(row), *prev = malloc(row), *out_row = malloc(row + 1), *tmp = malloc(row);
+	struct idat *o = malloc(sizeof(*o));
+	struct cli_deflate *z = cli_deflate_create(idat_out, o);
+	if (!cur || !prev || !out_row || !tmp || !o || !z) {
+		snprintf(err, errlen, "%s: out of memory for a %ux%u image's rows and compressor", path,
+			 width, height);
+		free(cur);
+		free(prev);
+		free(out_row);
+		free(tmp);
+		free(o);
+		cli_deflate_destroy(z);
 		return -1;
 	}
 	struct cli_output out;
-	if (cli_output_open(&out, path, err, errlen) < 0) {
-		free(buf);
-		return -1;
-	}
+	int rc = -1;
+	if (cli_output_open(&out, path, err, errlen) < 0)
+		goto done;
 	static const uint8_t sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
 	fwrite(sig, 1, 8, out.f);
 	uint8_t ihdr[13];
@@ -144,29 +210,37 @@ int cli_png_write_rows(const char *path, uint32_t width, uint32_t height, unsign
 	chunk(out.f, "IHDR", ihdr, 13);
 	static const uint8_t srgb_intent[1] = { 0 };  /* values are sRGB-encoded */
 	chunk(out.f, "sRGB", srgb_intent, 1);
-
-	uint8_t hdr[8];
-	be32(hdr, (uint32_t)zlen);
-	memcpy(hdr + 4, "IDAT", 4);
-	fwrite(hdr, 1, 8, out.f);
-	struct zstream z = { out.f, cli_crc32(0, hdr + 4, 4), 1, raw, 0, 0 };
-	static const uint8_t zhdr[2] = { 0x78, 0x01 };  /* CM 8, CINFO 7; FLEVEL 0, 0x7801 % 31 == 0 */
-	z_put(&z, zhdr, 2);
+	o->f = out.f;
+	o->n = 0;
+	static const uint8_t zhdr[2] = { 0x78, 0x9c };  /* CM 8, CINFO 7; FLEVEL 2; 0x789c % 31 == 0 */
+	idat_out(o, zhdr, 2);
+	uint32_t adler = 1;
 	for (uint32_t y = 0; y < height; y++) {
 		if (cli_interrupted())
 			break;   /* the commit below refuses and removes the file */
-		buf[0] = 0;   /* filter type None */
-		row_fn(ctx, y, buf + 1);
-		z_data(&z, buf, row);
+		row_fn(ctx, y, cur);
+		filter_row(cur, y ? prev : NULL, row, channels, out_row, tmp);
+		adler = cli_adler32(adler, out_row, row + 1);
+		cli_deflate_write(z, out_row, row + 1);
+		uint8_t *t = prev;
+		prev = cur;
+		cur = t;
 	}
-	free(buf);
-	uint8_t a[4], c[4];
-	be32(a, z.adler);
-	z_put(&z, a, 4);
-	be32(c, z.crc);
-	fwrite(c, 1, 4, out.f);
+	cli_deflate_finish(z);
+	uint8_t a[4];
+	be32(a, adler);
+	idat_out(o, a, 4);
+	idat_flush(o);
 	chunk(out.f, "IEND", NULL, 0);
-	return cli_output_commit(&out, err, errlen);
+	rc = cli_output_commit(&out, err, errlen);
+done:
+	free(cur);
+	free(prev);
+	free(out_row);
+	free(tmp);
+	free(o);
+	cli_deflate_destroy(z);
+	return rc;
 }
 
 struct plain_rows {
