@@ -126,7 +126,7 @@ static void mem_items(const struct sim_result *res, struct items *it)
 		iu(it, "l2", "bytes_out", h->l2_bytes_requested);
 	}
 	istr(it, "dram", "preset", mem_dram_preset_name(m->cfg.dram.preset));
-	iu(it, "dram", "reads", m->dram.reads);
+	iu(it, "dram", "requests", m->dram.requests);
 	iu(it, "dram", "bursts", m->dram.bursts);
 	iu(it, "dram", "bytes", m->dram.bytes);
 	idbl(it, "dram", "bytes_per_pixel", ratio(m->dram.bytes, px));

@@ -259,7 +259,7 @@ void mem_dram_read(struct mem_dram *d, uint64_t addr, uint32_t size)
 	uint64_t bb = d->cfg.burst_bytes;
 	uint64_t first = addr / bb, last = (addr + size - 1) / bb;
 	bool banked = mem_dram_is_banked(d);
-	d->st.reads++;
+	d->st.requests++;
 	for (uint64_t b = first; b <= last; b++) {
 		uint64_t a = b * bb;
 		d->st.bursts++;
@@ -288,6 +288,11 @@ void mem_dram_read(struct mem_dram *d, uint64_t addr, uint32_t size)
 			*open = m.row;
 		}
 	}
+}
+
+void mem_dram_count_request(struct mem_dram *d)
+{
+	d->st.requests++;
 }
 
 const struct mem_dram_config *mem_dram_cfg(const struct mem_dram *d)

@@ -89,7 +89,9 @@ struct mem_dram_config {
 };
 
 struct mem_dram_stats {
-	uint64_t reads;           /* requests received */
+	uint64_t requests;        /* requests received (mem_dram_read, or counted by
+	                           * mem_dram_count_request in timed mode): the same
+	                           * unit in both modes */
 	uint64_t bursts;          /* burst transactions */
 	uint64_t bytes;           /* = bursts * burst_bytes */
 	uint64_t row_hits, row_misses, row_conflicts;
@@ -159,6 +161,10 @@ typedef void (*mem_dram_timed_burst_fn)(void *ctx, uint64_t addr, uint32_t bytes
 /* Functional read of [addr, addr + size): split into bursts and classified in
  * order. */
 void mem_dram_read(struct mem_dram *d, uint64_t addr, uint32_t size);
+
+/* Counts one request without modelling it (timed mode: the controller
+ * models the bursts; this keeps dram.requests in the functional unit). */
+void mem_dram_count_request(struct mem_dram *d);
 
 bool mem_dram_is_banked(const struct mem_dram *d);
 const struct mem_dram_config *mem_dram_cfg(const struct mem_dram *d);

@@ -510,6 +510,7 @@ void mem_hier_count_l2_access(struct mem_hier *h, uint64_t line, uint64_t fetch)
 void mem_hier_count_dram_request(struct mem_hier *h, uint64_t addr, uint64_t bytes)
 {
 	h->st.dram_bytes_requested += bytes;
+	mem_dram_count_request(h->dram);
 	if (per_region(h))
 		region_of(h, addr)->dram_bytes_requested += bytes;
 }

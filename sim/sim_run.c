@@ -504,7 +504,6 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 	if (res->timing.enabled && !res->timing.perfect_memory) {
 		/* the controller's order, not the functional request order */
 		const struct mem_dsched_stats *d = &res->timing.r.dram;
-		r->dram.reads = d->bursts;
 		r->dram.bursts = d->bursts;
 		r->dram.bytes = d->bursts * r->cfg.dram.burst_bytes;
 		r->dram.row_hits = d->row_hits;

@@ -649,7 +649,7 @@ TEST(dram_row_outcomes_on_crafted_streams)
 	mem_dram_read(d, 0, 32);      /* conflict */
 	mem_dram_read(d, 256, 32);    /* other channel: miss */
 	const struct mem_dram_stats *s = mem_dram_stats(d);
-	CHECK_EQ(s->reads, 5);
+	CHECK_EQ(s->requests, 5);
 	CHECK_EQ(s->bursts, 6);
 	CHECK_EQ(s->bytes, 6 * 32);
 	CHECK_EQ(s->row_hits, 2);
