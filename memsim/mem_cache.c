@@ -16,6 +16,7 @@ const char *const mem_repl_names[MEM_REPL_COUNT] = {
 };
 const char *const mem_bank_map_names[MEM_BANK_MAP_COUNT] = { "linear", "xor" };
 const char *const mem_set_hash_names[MEM_SET_HASH_COUNT] = { "mod", "xor" };
+const char *const mem_classify_shadow_names[MEM_CLASSIFY_SHADOW_COUNT] = { "policy", "lru" };
 
 const char *mem_repl_name(enum mem_repl r)
 {
@@ -104,6 +105,16 @@ int mem_cache_config_check(const struct mem_cache_config *c, const char *p,
 	if (!mem_is_pow2(c->bank_bytes) || c->bank_bytes > c->line_bytes) {
 		snprintf(err, errlen, "%s.bank_bytes: not a power of two up to line_bytes (got %u)",
 			 p, c->bank_bytes);
+		return -1;
+	}
+	if ((unsigned)c->classify_shadow >= MEM_CLASSIFY_SHADOW_COUNT) {
+		snprintf(err, errlen, "%s.classify_shadow: unknown shadow", p);
+		return -1;
+	}
+	if (c->classify && c->classify_shadow == MEM_CLASSIFY_POLICY &&
+	    mem_repl_policies[c->repl].pow2_ways && !mem_is_pow2(lines)) {
+		snprintf(err, errlen, "%s.classify_shadow: a fully associative %s shadow needs a power-of-two number of lines (got %llu; classify_shadow = lru works)",
+			 p, mem_repl_policies[c->repl].pow2_ways, (unsigned long long)lines);
 		return -1;
 	}
 	if ((unsigned)c->bank_map >= MEM_BANK_MAP_COUNT) {
@@ -200,7 +211,11 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 	if (cfg->classify) {
 		struct mem_cache_config sc = *cfg;
 		sc.ways = (uint32_t)c->lines;
-		sc.repl = MEM_REPL_LRU;
+		/* Dinero IV's shadow replaces as the cache does; its random
+		 * stream is the cache's seed's own (a different stream) */
+		sc.repl = cfg->classify_shadow == MEM_CLASSIFY_LRU ? MEM_REPL_LRU : cfg->repl;
+		sc.set_hash = MEM_SET_MOD;
+		sc.seed = cfg->seed ^ 0x5bd1e995u;
 		sc.sector_bytes = cfg->line_bytes;
 		sc.classify = false;
 		c->shadow = mem_cache_create(&sc, prefix, err, errlen);

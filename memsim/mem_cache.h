@@ -11,8 +11,9 @@
  * present); a banked data array (bank of a byte = (addr / bank_bytes) mod
  * banks, or that word index XOR-folded so a 2x2 quad of a 4-wide block lands
  * in four banks); optional classification of line misses as cold, capacity or
- * conflict with a shadow fully associative LRU cache of the same capacity and
- * a set of lines ever seen (as Dinero IV does).
+ * conflict with a shadow fully associative cache of the same capacity (its
+ * replacement the cache's own policy, as Dinero IV's, or LRU) and a set of
+ * lines ever seen.
  * One access is one line with a mask of touched sectors; the caller coalesces
  * the texels of one filter op per line first.
  * Leaves out: writes (textures are read-only), time (the timed pipeline adds
@@ -55,6 +56,16 @@ enum mem_set_hash {
 	MEM_SET_HASH_COUNT
 };
 
+/* The replacement of classify's fully associative shadow cache: the cache's
+ * own policy (Dinero IV's definition of capacity and conflict misses) or
+ * always LRU (tmusim's before issue 18). */
+enum mem_classify_shadow {
+	MEM_CLASSIFY_POLICY,
+	MEM_CLASSIFY_LRU,
+	MEM_CLASSIFY_SHADOW_COUNT
+};
+extern const char *const mem_classify_shadow_names[MEM_CLASSIFY_SHADOW_COUNT];
+
 /* Largest cache modelled: 2^20 lines (64 MB of 64 B lines), ~60 MB of state. */
 #define MEM_CACHE_MAX_LINES (1u << 20)
 
@@ -69,6 +80,7 @@ struct mem_cache_config {
 	uint32_t bank_bytes;      /* bank word width, power of two */
 	enum mem_bank_map bank_map;
 	bool classify;            /* count cold / capacity / conflict misses */
+	enum mem_classify_shadow classify_shadow; /* the shadow's replacement */
 	uint64_t seed;            /* random replacement */
 };
 

@@ -179,7 +179,10 @@ static const struct key key_rows[] = {
 	{ #L ".sector_bytes", K_U32, F(mem.L.sector_bytes), 0, 4096, NULL, 0, 0,              \
 	  what " sector size, bytes (a miss fetches only touched sectors); 0 = whole line" }, \
 	{ #L ".classify", K_BOOL, F(mem.L.classify), 0, 0, NULL, 0, 0,                       \
-	  what " count cold / capacity / conflict misses (shadow fully associative LRU)" }, \
+	  what " count cold / capacity / conflict misses (a shadow fully associative cache)" }, \
+	ENUMK(#L ".classify_shadow", mem.L.classify_shadow, mem_classify_shadow_names,           \
+	      MEM_CLASSIFY_SHADOW_COUNT,                                                       \
+	      what " the 3C shadow's replacement: policy (the cache's own, Dinero IV's) or lru"), \
 	{ #L ".seed", K_U64, F(mem.L.seed), 0, UINT32_MAX, NULL, 0, 0,                        \
 	  what " seed of random replacement" }
 	CACHE_KEYS(l1, "L1 (per texture unit):"),
