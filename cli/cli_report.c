@@ -177,6 +177,8 @@ static void mem_items(const struct sim_result *res, struct items *it)
 		idbl(it, "timing", "dram_bandwidth_gb_s", ns > 0 ? (double)m->dram.bytes / ns : 0.0);
 		idbl(it, "timing", "dram_bus_utilisation", ratio(t->dram.bus_busy_cycles,
 			t->cycles * m->cfg.dram.channels));
+		iu(it, "timing", "dram_refreshes", t->dram.refreshes);
+		iu(it, "timing", "dram_refresh_precharges", t->dram.refresh_precharges);
 		iu(it, "timing", "l2_bank_busy", t->l2.bank_busy);
 		iu(it, "timing", "dram_queue_full", t->l2.dram_busy);
 		iu(it, "timing", "l2_hits_in_flight", t->l2.l2_hits_in_flight);

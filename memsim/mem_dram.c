@@ -10,6 +10,8 @@
 
 struct mem_dram {
 	struct mem_dram_config cfg;
+	struct mem_dram_map map;
+	uint32_t burst_shift;
 	uint32_t banks_per_channel;
 	int64_t *open_row;        /* per flat bank: open row or -1 */
 	mem_dram_burst_fn hook;
@@ -22,6 +24,7 @@ const char *const mem_dram_preset_names[MEM_DRAM_PRESET_COUNT] = {
 };
 const char *const mem_page_policy_names[MEM_PAGE_POLICY_COUNT] = { "open", "close" };
 const char *const mem_dram_sched_names[MEM_SCHED_COUNT] = { "frfcfs", "fifo" };
+const char *const mem_dram_refresh_names[MEM_REFRESH_COUNT] = { "all", "bank", "off" };
 
 static int parse_name(const char *s, const char *const *names, int n)
 {
@@ -68,24 +71,36 @@ int mem_dram_sched_parse(const char *s)
  * gddr5 values and lpddr4 uses tCCD = BL/2, tRRD = 10 ns, tFAW = 40 ns
  * (choices, docs/decisions.md). Row bytes: 2 KB pages, 1 KB for an HBM2
  * pseudo channel. memsim/devices/ holds the banked rows as device files.
+ * Refresh (tREFI, tRFC all-bank; tREFIb, tRFCb per bank): gddr5 is
+ * DRAMsim3's GDDR5_8Gb_x32 and gddr6 reuses it (as for tCCD); hbm2's tREFI,
+ * tRFC and tREFIb are DRAMsim3's HBM2_8Gb_x128, its tRFCb 160 ns (the
+ * single-bank refresh of an 8 Gb HBM2 die, a choice); lpddr4 is JESD209-4's
+ * 8 Gb die: tREFI 3.904 us, tRFCab 280 ns, tRFCpb 140 ns, tREFIpb = tREFI / 8,
+ * rounded up to whole tCK.
  */
 #define DEV(tck, bl_, groups, banks, cl_, trcd_, trp_, tras_, burst, tccds, tccdl, trrds,  \
-	    trrdl, tfaw_, rowb, rows_)                                                     \
+	    trrdl, tfaw_, rowb, rows_, refi, rfc, refib, rfcb)                             \
 	{ .tck_ns = tck, .bl = bl_, .bank_groups = groups, .banks_per_group = banks,      \
 	  .rows = rows_, .row_bytes = rowb, .burst_bytes = burst, .cl = cl_, .trcd = trcd_, \
 	  .trp = trp_, .tras = tras_, .tccd_s = tccds, .tccd_l = tccdl, .trrd_s = trrds,   \
-	  .trrd_l = trrdl, .tfaw = tfaw_ }
+	  .trrd_l = trrdl, .tfaw = tfaw_, .trefi = refi, .trfc = rfc, .trefib = refib,      \
+	  .trfcb = rfcb }
 
 static const struct mem_dram_device presets[MEM_DRAM_PRESET_COUNT] = {
-	/*                   tCK    BL  BG  B  CL tRCD tRP tRAS burst CCD_S/L RRD_S/L FAW row B  rows */
-	[MEM_DRAM_GDDR6]  = DEV(0.66, 16, 4, 4, 24, 24, 24, 54, 32, 2, 3, 10, 10, 40, 2048, 16384),
-	[MEM_DRAM_GDDR5]  = DEV(0.667, 8, 4, 4, 24, 24, 24, 56, 32, 2, 3, 10, 10, 40, 2048, 16384),
-	[MEM_DRAM_LPDDR4] = DEV(0.83, 16, 2, 4, 17, 15, 15, 32, 32, 8, 8, 12, 12, 48, 2048, 16384),
-	[MEM_DRAM_HBM2]   = DEV(1.0, 4, 4, 4, 14, 14, 14, 34, 32, 1, 2, 4, 6, 30, 1024, 32768),
+	/*                   tCK    BL  BG  B  CL tRCD tRP tRAS burst CCD_S/L RRD_S/L FAW row B  rows
+	 *                   tREFI tRFC tREFIb tRFCb */
+	[MEM_DRAM_GDDR6]  = DEV(0.66, 16, 4, 4, 24, 24, 24, 54, 32, 2, 3, 10, 10, 40, 2048, 16384,
+				3800, 74, 238, 30),
+	[MEM_DRAM_GDDR5]  = DEV(0.667, 8, 4, 4, 24, 24, 24, 56, 32, 2, 3, 10, 10, 40, 2048, 16384,
+				3800, 74, 238, 30),
+	[MEM_DRAM_LPDDR4] = DEV(0.83, 16, 2, 4, 17, 15, 15, 32, 32, 8, 8, 12, 12, 48, 2048, 16384,
+				4704, 338, 588, 169),
+	[MEM_DRAM_HBM2]   = DEV(1.0, 4, 4, 4, 14, 14, 14, 34, 32, 1, 2, 4, 6, 30, 1024, 32768,
+				3900, 260, 128, 160),
 	/* fixed and perfect: no banks are modelled; the geometry only maps
 	 * addresses for the export. */
-	[MEM_DRAM_FIXED]  = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384),
-	[MEM_DRAM_PERFECT] = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384),
+	[MEM_DRAM_FIXED]  = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384, 0, 0, 0, 0),
+	[MEM_DRAM_PERFECT] = DEV(1.0, 2, 1, 1, 0, 0, 0, 0, 32, 0, 0, 0, 0, 0, 2048, 16384, 0, 0, 0, 0),
 };
 #undef DEV
 
@@ -105,7 +120,8 @@ void mem_dram_apply_device(struct mem_dram_config *c, const struct mem_dram_devi
 		.tck_ns = r->tck_ns, .bl = r->bl, .cl = r->cl, .trcd = r->trcd,
 		.trp = r->trp, .tras = r->tras, .tccd_s = r->tccd_s, .tccd_l = r->tccd_l,
 		.trrd_s = r->trrd_s, .trrd_l = r->trrd_l, .tfaw = r->tfaw,
-		.burst_cycles = r->bl / 2,
+		.burst_cycles = r->bl / 2, .trefi = r->trefi, .trfc = r->trfc,
+		.trefib = r->trefib, .trfcb = r->trfcb,
 	};
 }
 
@@ -125,6 +141,8 @@ struct mem_dram_config mem_dram_config_default(void)
 		.page_policy = MEM_PAGE_OPEN,
 		.bank_xor = false,
 		.sched = MEM_SCHED_FRFCFS,
+		.refresh = MEM_REFRESH_ALL,
+		.address_map = "interleave",
 		.queue_depth = 64,
 		.fixed_latency_ns = 100.0,
 	};
@@ -172,6 +190,31 @@ int mem_dram_config_check(const struct mem_dram_config *c, char *err, size_t err
 		snprintf(err, errlen, "dram.sched: unknown scheduler");
 		return -1;
 	}
+	if ((unsigned)c->refresh >= MEM_REFRESH_COUNT) {
+		snprintf(err, errlen, "dram.refresh: unknown refresh");
+		return -1;
+	}
+	bool banked = c->preset != MEM_DRAM_FIXED && c->preset != MEM_DRAM_PERFECT;
+	const struct mem_dram_timing *t = &c->timing;
+	if (banked && c->refresh == MEM_REFRESH_BANK && !(t->trefib && t->trfcb)) {
+		snprintf(err, errlen, "dram.refresh: the device has no per-bank refresh (got bank, tREFIb %u, tRFCb %u; expected all or off)",
+			 t->trefib, t->trfcb);
+		return -1;
+	}
+	if (banked && c->refresh == MEM_REFRESH_ALL && t->trefi && t->trfc >= t->trefi) {
+		snprintf(err, errlen, "dram.refresh: tRFC is not below tREFI (got %u and %u DRAM clocks)",
+			 t->trfc, t->trefi);
+		return -1;
+	}
+	if (banked && c->refresh == MEM_REFRESH_BANK && t->trfcb >= t->trefib *
+	    (uint64_t)c->bank_groups * c->banks_per_group) {
+		snprintf(err, errlen, "dram.refresh: tRFCb is not below a bank's refresh period, tREFIb x banks (got %u and %u x %u)",
+			 t->trfcb, t->trefib, c->bank_groups * c->banks_per_group);
+		return -1;
+	}
+	struct mem_dram_map map;
+	if (mem_dram_map_resolve(c, &map, err, errlen) < 0)
+		return -1;
 	if (c->queue_depth < 1 || c->queue_depth > 4096) {
 		snprintf(err, errlen, "dram.queue_depth: out of range (got %u, expected 1..4096)",
 			 c->queue_depth);
@@ -184,6 +227,172 @@ int mem_dram_config_check(const struct mem_dram_config *c, char *err, size_t err
 		return -1;
 	}
 	return 0;
+}
+
+static const char field_names[MEM_F_COUNT][3] = { "ch", "ra", "bg", "ba", "ro", "co" };
+
+/* The bits of each field under cfg's geometry (ra: one rank, no bits). */
+static void field_bits(const struct mem_dram_config *c, uint32_t bits[MEM_F_COUNT])
+{
+	bits[MEM_F_CH] = mem_log2(c->channels);
+	bits[MEM_F_RA] = 0;
+	bits[MEM_F_BG] = mem_log2(c->bank_groups);
+	bits[MEM_F_BA] = mem_log2(c->banks_per_group);
+	bits[MEM_F_RO] = mem_log2(c->rows);
+	bits[MEM_F_CO] = mem_log2(c->row_bytes / c->burst_bytes);
+}
+
+static void push(struct mem_dram_map *m, enum mem_dram_field f, uint32_t shift, uint32_t bits,
+		 uint32_t vshift)
+{
+	if (!bits)
+		return;
+	m->fld[m->n].f = f;
+	m->fld[m->n].shift = shift;
+	m->fld[m->n].bits = bits;
+	m->fld[m->n].vshift = vshift;
+	m->n++;
+}
+
+/* The interleave mapping: the channel-local address is column : bank group :
+ * bank : row (low to high), the channel's bits inserted at interleave_bytes. */
+static void map_interleave(const struct mem_dram_config *c, struct mem_dram_map *m)
+{
+	uint32_t bits[MEM_F_COUNT];
+	field_bits(c, bits);
+	static const enum mem_dram_field local[] = { MEM_F_CO, MEM_F_BG, MEM_F_BA, MEM_F_RO };
+	uint32_t at = mem_log2(c->interleave_bytes / c->burst_bytes);  /* local bits below the channel */
+	uint32_t pos = 0, lbit = 0;
+	bool ch_done = false;
+	m->n = 0;
+	for (size_t i = 0; i < 4; i++) {
+		uint32_t b = bits[local[i]], v = 0;
+		if (!ch_done && lbit + b > at) {
+			uint32_t low = at - lbit;
+			push(m, local[i], pos, low, 0);
+			pos += low;
+			push(m, MEM_F_CH, pos, bits[MEM_F_CH], 0);
+			pos += bits[MEM_F_CH];
+			ch_done = true;
+			v = low;
+		}
+		push(m, local[i], pos, b - v, v);
+		pos += b - v;
+		lbit += b;
+	}
+	if (!ch_done)
+		push(m, MEM_F_CH, pos, bits[MEM_F_CH], 0);
+}
+
+static int map_error(char *err, size_t errlen, const char *s, const char *problem,
+		     const char *expected)
+{
+	snprintf(err, errlen, "dram.address_map: %s (got \"%.63s\", expected %s)", problem, s,
+		 expected);
+	return -1;
+}
+
+int mem_dram_map_resolve(const struct mem_dram_config *c, struct mem_dram_map *m,
+			 char *err, size_t errlen)
+{
+	const char *s = c->address_map;
+	const char *fields = "fields of ch, ra, bg, ba, ro, co (most significant first), "
+			     "each optionally with a bit count, or interleave";
+	if (!memchr(s, '\0', MEM_DRAM_MAP_MAX))
+		return map_error(err, errlen, "", "too long", "at most 63 characters");
+	if (!strcmp(s, "interleave")) {
+		map_interleave(c, m);
+		return 0;
+	}
+	uint32_t bits[MEM_F_COUNT];
+	field_bits(c, bits);
+	/* tokens, most significant first */
+	struct { enum mem_dram_field f; int width; } tok[MEM_DRAM_MAP_FIELDS];
+	unsigned nt = 0;
+	char what[96];
+	if (!*s)
+		return map_error(err, errlen, s, "empty", fields);
+	for (size_t i = 0; s[i];) {
+		int f = -1;
+		for (int k = 0; k < MEM_F_COUNT && s[i + 1]; k++)
+			if (s[i] == field_names[k][0] && s[i + 1] == field_names[k][1])
+				f = k;
+		if (f < 0) {
+			snprintf(what, sizeof(what), "unknown field \"%.2s\" at character %zu", s + i, i + 1);
+			return map_error(err, errlen, s, what, fields);
+		}
+		if (nt == MEM_DRAM_MAP_FIELDS)
+			return map_error(err, errlen, s, "too many fields", "at most 16");
+		i += 2;
+		int w = -1;
+		if (s[i] >= '0' && s[i] <= '9') {
+			w = 0;
+			while (s[i] >= '0' && s[i] <= '9' && w < 100)
+				w = 10 * w + (s[i++] - '0');
+			if (s[i] >= '0' && s[i] <= '9')
+				return map_error(err, errlen, s, "a bit count above 99", "a few bits");
+		}
+		tok[nt].f = (enum mem_dram_field)f;
+		tok[nt++].width = w;
+	}
+	/* every field's bits: sized occurrences, and at most one unsized that
+	 * takes the rest */
+	uint32_t used[MEM_F_COUNT] = { 0 }, unsized[MEM_F_COUNT] = { 0 }, seen[MEM_F_COUNT] = { 0 };
+	for (unsigned t = 0; t < nt; t++) {
+		seen[tok[t].f]++;
+		if (tok[t].width < 0)
+			unsized[tok[t].f]++;
+		else
+			used[tok[t].f] += (uint32_t)tok[t].width;
+	}
+	for (int k = 0; k < MEM_F_COUNT; k++) {
+		const char *n = field_names[k];
+		if (!seen[k] && bits[k]) {
+			snprintf(what, sizeof(what), "no %s field (the geometry has %u bits of it)", n,
+				 bits[k]);
+			return map_error(err, errlen, s, what,
+					 "each of ch, bg, ba, ro and co once at least (one of no bits may be left out)");
+		}
+		if (unsized[k] > 1) {
+			snprintf(what, sizeof(what), "%s appears %u times without a bit count", n, unsized[k]);
+			return map_error(err, errlen, s, what, "a bit count on all but one");
+		}
+		if (used[k] > bits[k] || (!unsized[k] && seen[k] && used[k] != bits[k])) {
+			snprintf(what, sizeof(what), "%s has %u bits in the string but %u in the geometry",
+				 n, used[k], bits[k]);
+			return map_error(err, errlen, s, what,
+					 k == MEM_F_RA ? "ra with no bits (one rank)" :
+					 "bit counts that add up to the field's");
+		}
+	}
+	/* place them, least significant (the string's end) first */
+	uint32_t vsh[MEM_F_COUNT] = { 0 }, pos = 0;
+	m->n = 0;
+	for (unsigned t = nt; t-- > 0;) {
+		enum mem_dram_field f = tok[t].f;
+		uint32_t w = tok[t].width >= 0 ? (uint32_t)tok[t].width : bits[f] - used[f];
+		push(m, f, pos, w, vsh[f]);
+		pos += w;
+		vsh[f] += w;
+	}
+	return 0;
+}
+
+void mem_dram_map_string(const struct mem_dram_map *m, char *buf, size_t len)
+{
+	unsigned count[MEM_F_COUNT] = { 0 };
+	for (unsigned i = 0; i < m->n; i++)
+		count[m->fld[i].f]++;
+	size_t at = 0;
+	buf[0] = '\0';
+	for (unsigned i = m->n; i-- > 0 && at < len;) {
+		int n = count[m->fld[i].f] > 1 ?
+			snprintf(buf + at, len - at, "%s%u", field_names[m->fld[i].f], m->fld[i].bits) :
+			snprintf(buf + at, len - at, "%s", field_names[m->fld[i].f]);
+		if (n < 0)
+			break;
+		at += (size_t)n;
+	}
 }
 
 void mem_dram_destroy(struct mem_dram *d)
@@ -211,6 +420,8 @@ struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, s
 		return NULL;
 	}
 	d->cfg = *cfg;
+	mem_dram_map_resolve(cfg, &d->map, err, errlen);   /* checked above */
+	d->burst_shift = mem_log2(cfg->burst_bytes);
 	d->banks_per_channel = cfg->bank_groups * cfg->banks_per_group;
 	d->open_row = tmusim_malloc((size_t)cfg->channels * d->banks_per_channel * sizeof(*d->open_row));
 	if (!d->open_row) {
@@ -225,21 +436,23 @@ struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, s
 void mem_dram_decode(const struct mem_dram *d, uint64_t addr, struct mem_dram_addr *o)
 {
 	const struct mem_dram_config *c = &d->cfg;
-	uint64_t ilv = c->interleave_bytes;
-	uint64_t chunk = addr / ilv;
-	uint64_t local = (chunk / c->channels) * ilv + addr % ilv;
-	uint64_t r = local / c->row_bytes;
+	uint64_t v[MEM_F_COUNT] = { 0 };
+	uint64_t a = addr >> d->burst_shift;
+	for (unsigned i = 0; i < d->map.n; i++)
+		v[d->map.fld[i].f] |= ((a >> d->map.fld[i].shift) & ((1ull << d->map.fld[i].bits) - 1))
+				      << d->map.fld[i].vshift;
 	uint32_t nb = d->banks_per_channel;
-	uint32_t fb = (uint32_t)(r % nb);
-	uint32_t row = (uint32_t)((r / nb) % c->rows);
+	uint32_t row = (uint32_t)v[MEM_F_RO];
+	/* the flat bank: bank-group bits lowest, so consecutive rows of the
+	 * interleave mapping alternate groups */
+	uint32_t fb = (uint32_t)(v[MEM_F_BA] * c->bank_groups + v[MEM_F_BG]);
 	if (c->bank_xor)
 		fb ^= row % nb;
-	o->channel = (uint32_t)(chunk % c->channels);
-	/* Bank-group bits lowest, so consecutive rows alternate groups. */
+	o->channel = (uint32_t)v[MEM_F_CH];
 	o->bank_group = fb % c->bank_groups;
 	o->bank = fb / c->bank_groups;
 	o->row = row;
-	o->column = (uint32_t)(local % c->row_bytes);
+	o->column = (uint32_t)((v[MEM_F_CO] << d->burst_shift) | (addr & (c->burst_bytes - 1)));
 	o->flat_bank = o->channel * nb + fb;
 }
 

@@ -3,19 +3,21 @@
  * and, in functional mode, row-buffer outcomes in request order.
  *
  * Models: channels x bank groups x banks x rows, a row (page) of row_bytes per
- * bank, bursts of burst_bytes. Address mapping (low to high bits):
- * column-low (interleave_bytes) : channel : column-high : bank : row, with an
- * optional bank XOR of the low row bits (permutation-based interleaving,
- * Zhang et al. 2000). Open page keeps a row open until a conflicting access;
+ * bank, bursts of burst_bytes. Address mapping: a bit-order string in
+ * DRAMsim3's manner (`address_map`, fields most significant first, above the
+ * byte offset within a burst), or `interleave` (the default): low to high
+ * column-low (interleave_bytes) : channel : column-high : bank (bank-group
+ * bits lowest) : row; either with an optional bank XOR of the low row bits
+ * (permutation-based interleaving, Zhang et al. 2000). Open page keeps a row open until a conflicting access;
  * close page precharges after every access. Every request is split into
  * bursts; each burst is classified as a row hit (its row open), a row miss
  * (bank closed: activate) or a row conflict (another row open: precharge and
  * activate). The `fixed` and `perfect` presets have no banks: every burst is
  * counted, none is classified.
- * The timing table (tCK, CL, tRCD, tRP, tRAS, tCCD_S/L, tRRD_S/L, tFAW) is
- * computed once per preset for the timed pipeline; functional mode ignores it.
- * Leaves out: refresh, writes (textures are read-only), rank switching,
- * power. Conservation: bursts == row_hits + row_misses + row_conflicts
+ * The timing table (tCK, CL, tRCD, tRP, tRAS, tCCD_S/L, tRRD_S/L, tFAW,
+ * tREFI/tRFC all-bank and per-bank) is computed once per preset for the timed
+ * pipeline; functional mode ignores it (it has no time, so no refresh).
+ * Leaves out: writes (textures are read-only), rank switching, power. Conservation: bursts == row_hits + row_misses + row_conflicts
  * (banked presets); activates == row_misses + row_conflicts; bytes ==
  * bursts * burst_bytes.
  * References: docs/memory.md preset table; DRAMsim3 configs (GDDR5_8Gb_x32,
@@ -50,7 +52,20 @@ struct mem_dram_timing {
 	uint32_t trrd_s, trrd_l;  /* ACT to ACT, other / same bank group */
 	uint32_t tfaw;            /* four-activate window */
 	uint32_t burst_cycles;    /* data-bus cycles per burst (BL / 2, DDR) */
+	uint32_t trefi, trfc;     /* all-bank refresh: interval and its busy time; 0 = none */
+	uint32_t trefib, trfcb;   /* per-bank refresh: interval between two (each the next
+	                           * bank) and the bank's busy time; 0 = none */
 };
+
+/* Refresh in the timed controller: all-bank REF every tREFI, per-bank REFpb
+ * every tREFIb (banks in turn), or none. */
+enum mem_dram_refresh { MEM_REFRESH_ALL, MEM_REFRESH_BANK, MEM_REFRESH_OFF, MEM_REFRESH_COUNT };
+extern const char *const mem_dram_refresh_names[MEM_REFRESH_COUNT];
+
+/* Longest address_map string, with its NUL. */
+#define MEM_DRAM_MAP_MAX 64
+/* Most fields a mapping string may have. */
+#define MEM_DRAM_MAP_FIELDS 16
 
 /*
  * A DRAM device: the fields a preset or a device file gives (the system
@@ -69,6 +84,7 @@ struct mem_dram_device {
 	uint32_t burst_bytes;     /* bytes per burst, power of two */
 	uint32_t cl, trcd, trp, tras;
 	uint32_t tccd_s, tccd_l, trrd_s, trrd_l, tfaw;
+	uint32_t trefi, trfc, trefib, trfcb;  /* refresh; 0 = the device has none */
 };
 
 struct mem_dram_config {
@@ -83,6 +99,8 @@ struct mem_dram_config {
 	enum mem_page_policy page_policy;
 	bool bank_xor;
 	enum mem_dram_sched sched;/* used by the timed pipeline */
+	enum mem_dram_refresh refresh; /* used by the timed pipeline */
+	char address_map[MEM_DRAM_MAP_MAX]; /* "interleave" or a bit-order string */
 	uint32_t queue_depth;     /* used by the timed pipeline */
 	double fixed_latency_ns;  /* `fixed` preset: latency of every request */
 	struct mem_dram_timing timing;
@@ -102,6 +120,15 @@ struct mem_dram_stats {
 struct mem_dram_addr {
 	uint32_t channel, bank_group, bank, row, column;  /* bank: within its group */
 	uint32_t flat_bank;       /* channel * banks per channel + group * banks_per_group + bank */
+};
+
+/* One field of a resolved mapping: `bits` address bits from bit `shift`
+ * (counted above the burst offset) give bits [vshift, vshift + bits) of the
+ * field's value. */
+enum mem_dram_field { MEM_F_CH, MEM_F_RA, MEM_F_BG, MEM_F_BA, MEM_F_RO, MEM_F_CO, MEM_F_COUNT };
+struct mem_dram_map {
+	unsigned n;
+	struct { enum mem_dram_field f; uint32_t shift, bits, vshift; } fld[MEM_DRAM_MAP_FIELDS];
 };
 
 struct mem_dram;
@@ -147,6 +174,21 @@ struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, s
 void mem_dram_destroy(struct mem_dram *d);
 /* Closes every bank and zeroes the counters. */
 void mem_dram_reset(struct mem_dram *d);
+
+/*
+ * Resolves cfg's address_map against its geometry into *map (fields low to
+ * high). "interleave" gives the interleave mapping; a string is fields of
+ * two letters, most significant first (ch channel, ra rank, bg bank group,
+ * ba bank, ro row, co column in bursts), each optionally followed by a
+ * number of bits; a field may appear several times if all but one of its
+ * occurrences give their bits (the one without takes the rest). Returns 0,
+ * or -1 with "dram.address_map: problem (got X, expected Y)".
+ */
+int mem_dram_map_resolve(const struct mem_dram_config *cfg, struct mem_dram_map *map,
+			 char *err, size_t errlen);
+/* The string spelling a resolved mapping (sized fields where one is split),
+ * e.g. "robabgco3chco3" for the default gddr6 with 4 channels. */
+void mem_dram_map_string(const struct mem_dram_map *map, char *buf, size_t len);
 
 /* Decodes the burst holding byte address addr. */
 void mem_dram_decode(const struct mem_dram *d, uint64_t addr, struct mem_dram_addr *out);

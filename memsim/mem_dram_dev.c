@@ -33,6 +33,8 @@ struct dev_key {
 
 #define U(k, f, p2, l, h) { k, offsetof(struct mem_dram_device, f), false, p2, l, h, D_REQUIRED, 0, NULL }
 #define CLK(k, f) U(k, f, false, 0, 10000)
+/* refresh: optional, 0 (absent) = the device has none of that kind */
+#define REF(k, f) { k, offsetof(struct mem_dram_device, f), false, false, 0, 1000000, D_VALUE, 0, NULL }
 
 static const struct dev_key keys[] = {
 	{ "tCK_ns", offsetof(struct mem_dram_device, tck_ns), true, false, 0, 0, D_REQUIRED, 0, NULL },
@@ -51,12 +53,17 @@ static const struct dev_key keys[] = {
 	CLK("tRRD_S", trrd_s),
 	{ "tRRD_L", offsetof(struct mem_dram_device, trrd_l), false, false, 0, 10000, D_SAME_AS, 0, "tRRD_S" },
 	CLK("tFAW", tfaw),
+	REF("tREFI", trefi),
+	REF("tRFC", trfc),
+	REF("tREFIb", trefib),
+	REF("tRFCb", trfcb),
 };
 #undef U
 #undef CLK
+#undef REF
 
 #define N_KEYS (sizeof(keys) / sizeof(keys[0]))
-_Static_assert(N_KEYS == 16, "one key per field of struct mem_dram_device");
+_Static_assert(N_KEYS == 20, "one key per field of struct mem_dram_device");
 
 static void key_list(char *buf, size_t len)
 {

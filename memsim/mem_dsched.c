@@ -25,6 +25,8 @@ struct dchan {
 	uint32_t last_rd_group;
 	bool rd_seen;
 	uint64_t bus_free;        /* first cycle the data bus is free */
+	uint64_t ref_due;         /* next refresh due (UINT64_MAX: none) */
+	uint32_t ref_bank;        /* per-bank refresh: the next bank */
 };
 
 struct dbank {
@@ -81,6 +83,11 @@ void mem_dram_core_timing(const struct mem_dram_config *c, double ghz,
 	o->burst = to_core(t->burst_cycles, tck, ghz);
 	if (o->burst < 1)
 		o->burst = 1;
+	bool all = c->refresh == MEM_REFRESH_ALL && t->trefi, bank = c->refresh == MEM_REFRESH_BANK;
+	o->trefi = all ? to_core(t->trefi, tck, ghz) : 0;
+	o->trfc = all ? to_core(t->trfc, tck, ghz) : 0;
+	o->trefib = bank ? to_core(t->trefib, tck, ghz) : 0;
+	o->trfcb = bank ? to_core(t->trfcb, tck, ghz) : 0;
 	o->fixed = c->preset == MEM_DRAM_PERFECT ? 0 :
 		   (uint32_t)ceil(c->fixed_latency_ns * ghz - 1e-9);
 }
@@ -129,6 +136,9 @@ struct mem_dsched *mem_dsched_create(const struct mem_dram_config *cfg, double c
 	}
 	for (uint32_t i = 0; i < cfg->channels * d->nb; i++)
 		d->bank[i].open = -1;
+	uint64_t first = d->t.trefi ? d->t.trefi : d->t.trefib ? d->t.trefib : UINT64_MAX;
+	for (uint32_t i = 0; i < cfg->channels; i++)
+		d->ch[i].ref_due = d->banked ? first : UINT64_MAX;
 	return d;
 out_free:
 	mem_dsched_destroy(d);
@@ -261,6 +271,8 @@ static void issue(struct mem_dsched *d, struct dchan *c, uint32_t qi, uint64_t n
 	}
 	if (k == CMD_ACT) {
 		uint32_t g = r->a.bank_group;
+		if (r->did_act)
+			d->st.refresh_reopens++;
 		b->open = r->a.row;
 		b->rd_ok = now + d->t.trcd;
 		b->pre_ok = now + d->t.tras;
@@ -302,12 +314,62 @@ static void issue(struct mem_dsched *d, struct dchan *c, uint32_t qi, uint64_t n
 	c->n--;
 }
 
+/* Precharges bank b for a refresh no earlier than t; returns the cycle the
+ * bank may be refreshed (it may activate). */
+static uint64_t refresh_close(struct mem_dsched *d, struct dbank *b, uint64_t t)
+{
+	if (b->open < 0)
+		return max64(t, b->act_ok);
+	uint64_t pre = max64(t, b->pre_ok);
+	b->open = -1;
+	b->act_ok = pre + d->t.trp;
+	d->st.precharges++;
+	d->st.refresh_precharges++;
+	return b->act_ok;
+}
+
+/* The refresh of channel ci due at cycle due (docs in mem_dsched.h). */
+static void refresh(struct mem_dsched *d, uint32_t ci, uint64_t due)
+{
+	struct dchan *c = &d->ch[ci];
+	struct dbank *bk = &d->bank[(size_t)ci * d->nb];
+	d->st.refreshes++;
+	if (d->t.trefib) {
+		struct dbank *b = &bk[c->ref_bank];
+		b->act_ok = refresh_close(d, b, due) + d->t.trfcb;   /* REFpb, then busy */
+		c->ref_bank = (c->ref_bank + 1) % d->nb;
+		c->ref_due = due + d->t.trefib;
+		return;
+	}
+	/* precharge the open banks, one command a cycle, the earliest legal first */
+	uint64_t t = due, ready = due;
+	for (;;) {
+		uint32_t pick = UINT32_MAX;
+		for (uint32_t i = 0; i < d->nb; i++)
+			if (bk[i].open >= 0 && (pick == UINT32_MAX || bk[i].pre_ok < bk[pick].pre_ok))
+				pick = i;
+		if (pick == UINT32_MAX)
+			break;
+		uint64_t pre = max64(t, bk[pick].pre_ok);
+		ready = max64(ready, refresh_close(d, &bk[pick], t));
+		t = pre + 1;
+	}
+	for (uint32_t i = 0; i < d->nb; i++)
+		ready = max64(ready, bk[i].act_ok);
+	uint64_t ref = max64(ready, t);   /* REF takes the cycle after the last PRE at least */
+	for (uint32_t i = 0; i < d->nb; i++)
+		bk[i].act_ok = ref + d->t.trfc;
+	c->ref_due = due + d->t.trefi;
+}
+
 void mem_dsched_step(struct mem_dsched *d, uint64_t now)
 {
 	if (!d->banked)
 		return;
 	for (uint32_t ci = 0; ci < d->cfg.channels; ci++) {
 		struct dchan *c = &d->ch[ci];
+		while (c->ref_due <= now)
+			refresh(d, ci, c->ref_due);
 		if (!c->n)
 			continue;
 		int pick = -1;

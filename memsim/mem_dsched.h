@@ -15,13 +15,27 @@
  *         previous burst on the channel's data bus; completes CL + burst later
  *   PRE   another row open; legal at >= bank.pre_ok (tRAS after ACT, a burst
  *         after RD); ACT legal tRP later
+ *   REF   (refresh = all) due every tREFI on every channel (at k x tREFI,
+ *         k = 1, 2, ...): from the due cycle no other command issues on the
+ *         channel; its open banks are precharged one command per cycle, each
+ *         at its earliest legal cycle (the earliest pre_ok first), REF issues
+ *         when every bank may activate (tRP after its PRE), and every bank
+ *         may activate again tRFC after REF. Refresh closes every row
+ *   REFpb (refresh = bank) due every tREFIb, the channel's banks in turn
+ *         (flat index order): the bank is precharged if open, REFpb issues
+ *         tRP later (or when the bank may activate), the bank is busy tRFCb;
+ *         the other banks go on (a shortcut: the PRE and REFpb do not take a
+ *         command slot from them)
  * Close page precharges automatically after each RD. FR-FCFS issues the
  * oldest arrived request whose RD is legal now (a row hit) before the oldest
  * request's ACT/PRE; FIFO considers only the oldest. The fixed preset
  * completes every request fixed_latency_ns after it arrives, perfect at once,
  * without banks or bus.
  * An assert checks every command against its legal cycle.
- * Leaves out: refresh, writes, rank switching, power, read-to-precharge
+ * A refresh is applied at the first step at or after its due cycle, with its
+ * commands timed from the due cycle: nothing else issues on the channel (or
+ * the bank) meanwhile, so this equals stepping every cycle.
+ * Leaves out: writes, rank switching, power, read-to-precharge
  * beyond the burst (tRTP), the command/address bus beyond one command per
  * channel per cycle.
  * References: DRAMsim3 timing.cc and bankstate.h (structure); docs/memory.md.
@@ -38,6 +52,8 @@
 /* The timing table in core cycles. */
 struct mem_dram_core_timing {
 	uint32_t cl, trcd, trp, tras, tccd_s, tccd_l, trrd_s, trrd_l, tfaw, burst;
+	uint32_t trefi, trfc;     /* all-bank refresh (0: none, or refresh is not all) */
+	uint32_t trefib, trfcb;   /* per-bank refresh (0: none, or refresh is not bank) */
 	uint32_t fixed;           /* fixed preset: latency */
 };
 
@@ -45,6 +61,11 @@ struct mem_dsched_stats {
 	uint64_t bursts;          /* completed */
 	uint64_t row_hits, row_misses, row_conflicts;
 	uint64_t activates, precharges, reads;  /* commands issued */
+	uint64_t refreshes;       /* REF (all-bank) or REFpb commands issued */
+	uint64_t refresh_precharges; /* of precharges: those closing rows for a refresh */
+	uint64_t refresh_reopens; /* of activates: a second ACT of a burst whose row a
+	                           * refresh closed between its ACT and its RD, so
+	                           * activates == row_misses + row_conflicts + this */
 	uint64_t bus_busy_cycles; /* data-bus cycles carrying bursts, all channels */
 	uint64_t latency_sum;     /* arrival to completion, core cycles */
 	uint64_t latency_max;

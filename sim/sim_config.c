@@ -52,7 +52,8 @@ _Static_assert(sizeof(enum mem_alloc_policy) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum tmu_miss_path) == sizeof(int), "enum size");
 _Static_assert(sizeof(enum mem_repl) == sizeof(int) && sizeof(enum mem_set_hash) == sizeof(int) &&
 	       sizeof(enum mem_bank_map) == sizeof(int) && sizeof(enum mem_dram_preset) == sizeof(int) &&
-	       sizeof(enum mem_page_policy) == sizeof(int) && sizeof(enum mem_dram_sched) == sizeof(int),
+	       sizeof(enum mem_page_policy) == sizeof(int) && sizeof(enum mem_dram_sched) == sizeof(int) && sizeof(enum mem_dram_refresh) == sizeof(int) &&
+	       sizeof(enum mem_classify_shadow) == sizeof(int),
 	       "enum size");
 
 #define F(field) offsetof(struct sim_config, field)
@@ -182,7 +183,7 @@ static const struct key key_rows[] = {
 	  what " count cold / capacity / conflict misses (a shadow fully associative cache)" }, \
 	ENUMK(#L ".classify_shadow", mem.L.classify_shadow, mem_classify_shadow_names,           \
 	      MEM_CLASSIFY_SHADOW_COUNT,                                                       \
-	      what " the 3C shadow's replacement: policy (the cache's own, Dinero IV's) or lru"), \
+	      what " replacement of the 3C shadow: policy (the cache's own, as Dinero IV) or lru (always LRU, the Hill and Smith split)"), \
 	{ #L ".seed", K_U64, F(mem.L.seed), 0, UINT32_MAX, NULL, 0, 0,                        \
 	  what " seed of random replacement" }
 	CACHE_KEYS(l1, "L1 (per texture unit):"),
@@ -203,6 +204,10 @@ static const struct key key_rows[] = {
 	  "XOR the bank index with the low row bits" },
 	{ "dram.interleave_bytes", K_U32, F(mem.dram.interleave_bytes), 4, 1 << 20, NULL, 0, 0,
 	  "channel interleave granularity, bytes (power of two, at least a burst)" },
+	{ "dram.address_map", K_STRING, F(mem.dram.address_map), 0, 0, NULL, 0, MEM_DRAM_MAP_MAX,
+	  "address bits to DRAM fields: interleave (by interleave_bytes) or a DRAMsim3-style string, e.g. rochrababgco (docs/memory.md)" },
+	ENUMK("dram.refresh", mem.dram.refresh, mem_dram_refresh_names, MEM_REFRESH_COUNT,
+	      "timed model: all (all-bank REF every tREFI), bank (per-bank REFpb every tREFIb) or off"),
 	ENUMK("dram.sched", mem.dram.sched, mem_dram_sched_names, MEM_SCHED_COUNT,
 	      "request scheduling of the timed model: frfcfs or fifo"),
 	{ "dram.queue_depth", K_U32, F(mem.dram.queue_depth), 1, 4096, NULL, 0, 0,
