@@ -29,10 +29,12 @@ struct lines {
 	size_t n, cap;
 };
 
-static void keep_line(void *ctx, uint64_t addr, uint32_t bytes)
+static void keep_line(void *ctx, const struct mem_l1_access *acc)
 {
 	struct lines *l = ctx;
-	(void)bytes;
+	uint64_t addr = acc->line;
+	if (acc->tmu)
+		return;
 	if (l->n == l->cap) {
 		size_t ncap = l->cap ? 2 * l->cap : 1 << 20;
 		uint64_t *n = realloc(l->a, ncap * sizeof(*n));

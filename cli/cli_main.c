@@ -21,6 +21,7 @@
 #include "cli_sweep.h"
 #include "cli_trace.h"
 #include "trace_export.h"
+#include "cli_din.h"
 
 
 struct shortcut {
@@ -73,7 +74,8 @@ static void usage(FILE *f)
 		"  --out DIR              = --set out.dir=DIR (default out)\n"
 		"  --mode MODE            = --set timing.mode=MODE (functional, timed)\n"
 		"  --frames N             = --set scene.frames=N (the camera moves scene.move a frame)\n"
-		"  --export-din FILE      run: TMU 0's L1 line requests, Dinero IV din format\n"
+		"  --export-din FILE      run: each L1's requests, Dinero IV din format (sectors as\n"
+		"                         sub-blocks; units 0.. in FILE.0.EXT, FILE.1.EXT, ...)\n"
 		"  --export-dram FILE     run: DRAM bursts; --dram-format dramsim3|ramulator\n"
 		"  --quiet                no summary on stdout\n"
 		"  --preset NAME          a named configuration under --config and --set\n"
@@ -529,11 +531,6 @@ static int write_count_map(const char *path, const struct sim_result *a,
 	return cli_heatmap_write(path, count_row, &c, a->mask, a->width, a->height, vmax, label, msg, n);
 }
 
-static void export_line(void *ctx, uint64_t addr, uint32_t bytes)
-{
-	trace_export_write(ctx, addr, bytes);
-}
-
 /* run's request-stream exports (struct run_exports below). */
 struct dram_export {
 	struct trace_export e;
@@ -592,8 +589,8 @@ static int take_threads(int *argc, char **argv, unsigned *threads, FILE *err)
 struct run_exports {
 	const char *din_path, *dram_path;
 	enum trace_export_format dram_format;
-	struct cli_output din_out, dram_out;
-	struct trace_export din;
+	struct cli_output dram_out;
+	struct cli_din din;           /* one stream per unit */
 	struct dram_export dram;
 	int din_open, dram_open;
 };
@@ -642,14 +639,11 @@ static int open_exports(struct run_exports *x, const struct sim_config *cfg,
 		return -1;
 	}
 	if (x->din_path) {
-		if (cli_output_open(&x->din_out, x->din_path, msg, sizeof(msg)) < 0) {
-			fprintf(err, "tmusim: --export-din: %s\n", msg);
+		struct mem_hier_config h;
+		unsigned units = sim_config_memory(cfg, &h, msg, sizeof(msg)) == 0 ? h.n_tmus : 1;
+		if (cli_din_open(&x->din, x->din_path, units, opts, err) < 0)
 			return -1;
-		}
 		x->din_open = 1;
-		x->din = (struct trace_export){ x->din_out.f, TRACE_EXPORT_DIN, 0 };
-		opts->line_hook = export_line;
-		opts->line_ctx = &x->din;
 	}
 	if (x->dram_path) {
 		if (cli_output_open(&x->dram_out, x->dram_path, msg, sizeof(msg)) < 0) {
@@ -674,9 +668,12 @@ static int close_exports(struct run_exports *x, int ok, FILE *err)
 {
 	char msg[1400];
 	int rc = 0;
-	struct cli_output *o[2] = { &x->din_out, &x->dram_out };
-	int *open[2] = { &x->din_open, &x->dram_open };
-	for (int i = 0; i < 2; i++) {
+	if (x->din_open && cli_din_close(&x->din, ok, err) < 0)
+		rc = -1;
+	x->din_open = 0;
+	struct cli_output *o[1] = { &x->dram_out };
+	int *open[1] = { &x->dram_open };
+	for (int i = 0; i < 1; i++) {
 		if (!*open[i])
 			continue;
 		*open[i] = 0;

@@ -40,13 +40,13 @@ struct mem_hier {
 	unsigned quad_lo, quad_hi;
 };
 
-/* quad_road's range of units: every unit with an unsectored L1, not TMU 0
- * under the line hook (which l1_quad does not call), none while regions
- * are counted (l1_quad does not count them). */
+/* quad_road's range of units: every unit with an unsectored L1; none
+ * under the line hook (which l1_quad does not call) or while regions are
+ * counted (l1_quad does not count them). */
 static void quad_road_update(struct mem_hier *h)
 {
-	bool off = h->l1_sector != h->l1_line || h->n_regions > 1;
-	h->quad_lo = h->line_hook ? 1 : 0;
+	bool off = h->l1_sector != h->l1_line || h->n_regions > 1 || h->line_hook;
+	h->quad_lo = 0;
 	h->quad_hi = off ? 0 : h->cfg.n_tmus;
 }
 
@@ -467,15 +467,18 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 		h->st.bank_conflict_cycles += cycles - 1;
 	}
 
-	if (tmu == 0 && h->line_hook)
-		for (unsigned j = 0; j < nl; j++)
-			h->line_hook(h->line_ctx, lines[j], h->l1_line);
 	uint64_t filled = 0;
 	for (unsigned j = 0; j < nl; j++) {
-		if (mem_cache_access(l1, lines[j], want[j], &masks[j])) {
+		bool hit = mem_cache_access(l1, lines[j], want[j], &masks[j]);
+		if (hit)
 			masks[j] = 0;
-			continue;
+		if (h->line_hook) {
+			struct mem_l1_access a = { tmu, lines[j], h->l1_line, h->l1_sector,
+						   h->l1_sector == h->l1_line ? 1 : want[j], masks[j] };
+			h->line_hook(h->line_ctx, &a);
 		}
+		if (hit)
+			continue;
 		out->n_misses++;
 		for (uint64_t f = masks[j], b; f; f &= f - 1) {
 			b = (uint64_t)__builtin_ctzll(f);

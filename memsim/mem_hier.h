@@ -95,8 +95,19 @@ struct mem_region_stats {
 
 #define MEM_HIER_MAX_REGIONS 65536
 
-/* Callback seeing every L1 line access of TMU 0 in order (din export). */
-typedef void (*mem_hier_line_fn)(void *ctx, uint64_t line_addr, uint32_t line_bytes);
+/* One L1 line access as the cache saw it: the sectors the op touched
+ * (`want`, bit i = sector i) and those it had to fetch (`fetch`, 0 on a
+ * hit). */
+struct mem_l1_access {
+	unsigned tmu;
+	uint64_t line;            /* line address */
+	uint32_t line_bytes, sector_bytes;
+	uint64_t want, fetch;
+};
+/* Callback seeing every L1 line access of every unit, each unit's in its
+ * order, after the access (din export). Setting it sends every op down the
+ * general L1 road. */
+typedef void (*mem_hier_line_fn)(void *ctx, const struct mem_l1_access *a);
 
 struct mem_hier;
 

@@ -540,11 +540,10 @@ TEST(bank_conflicts_on_crafted_quads)
 	}
 }
 
-static void no_line(void *ctx, uint64_t line, uint32_t bytes)
+static void no_line(void *ctx, const struct mem_l1_access *a)
 {
 	(void)ctx;
-	(void)line;
-	(void)bytes;
+	(void)a;
 }
 
 static uint64_t xorshift(uint64_t *s)
