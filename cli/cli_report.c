@@ -136,7 +136,7 @@ static void mem_items(const struct sim_result *res, struct items *it)
 		iu(it, "l2", "bytes_out", h->l2_bytes_requested);
 	}
 	istr(it, "dram", "preset", mem_dram_preset_name(m->cfg.dram.preset));
-	iu(it, "dram", "reads", m->dram.reads);
+	iu(it, "dram", "requests", m->dram.requests);
 	iu(it, "dram", "bursts", m->dram.bursts);
 	iu(it, "dram", "bytes", m->dram.bytes);
 	idbl(it, "dram", "bytes_per_pixel", ratio(m->dram.bytes, px));
@@ -187,6 +187,8 @@ static void mem_items(const struct sim_result *res, struct items *it)
 		idbl(it, "timing", "dram_bandwidth_gb_s", ns > 0 ? (double)m->dram.bytes / ns : 0.0);
 		idbl(it, "timing", "dram_bus_utilisation", ratio(t->dram.bus_busy_cycles,
 			t->cycles * m->cfg.dram.channels));
+		iu(it, "timing", "dram_refreshes", t->dram.refreshes);
+		iu(it, "timing", "dram_refresh_precharges", t->dram.refresh_precharges);
 		iu(it, "timing", "l2_bank_busy", t->l2.bank_busy);
 		iu(it, "timing", "dram_queue_full", t->l2.dram_busy);
 		iu(it, "timing", "l2_hits_in_flight", t->l2.l2_hits_in_flight);

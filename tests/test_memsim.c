@@ -540,11 +540,10 @@ TEST(bank_conflicts_on_crafted_quads)
 	}
 }
 
-static void no_line(void *ctx, uint64_t line, uint32_t bytes)
+static void no_line(void *ctx, const struct mem_l1_access *a)
 {
 	(void)ctx;
-	(void)line;
-	(void)bytes;
+	(void)a;
 }
 
 static uint64_t xorshift(uint64_t *s)
@@ -649,7 +648,7 @@ TEST(dram_row_outcomes_on_crafted_streams)
 	mem_dram_read(d, 0, 32);      /* conflict */
 	mem_dram_read(d, 256, 32);    /* other channel: miss */
 	const struct mem_dram_stats *s = mem_dram_stats(d);
-	CHECK_EQ(s->reads, 5);
+	CHECK_EQ(s->requests, 5);
 	CHECK_EQ(s->bursts, 6);
 	CHECK_EQ(s->bytes, 6 * 32);
 	CHECK_EQ(s->row_hits, 2);
