@@ -121,6 +121,8 @@ static const struct key key_rows[] = {
 	  "border colour of wrap mode border: linear r,g,b,a" },
 	{ "sampler.cube_seamless", K_BOOL, F(sampler.cube_seamless), 0, 0, NULL, 0, 0,
 	  "cube maps: filter across face edges and corners (true, as D3D10+ hardware), or clamp each face to its edge (false, GL's default)" },
+	ENUMK("sampler.lod_formula", sampler.lod_formula, tmu_lod_formula_names, TMU_LOD_FORMULA_COUNT,
+	      "how lambda (and the probe's Pmax/Pmin, EWA's Pmin) is computed: exact (the spec's rho), maxcomp (largest derivative component), mesa (softpipe: component max, fast log2), hw (squared lengths, Mitchell log2, 8 fraction bits); docs/math.md 2a"),
 	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
 	  "added to the LOD before clamping, levels" },
 	/* every filter's own keys, from its row (tmu_filter_key), in registry order */

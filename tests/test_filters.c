@@ -200,9 +200,12 @@ TEST(lod_selection_and_bias)
 	CHECK_EQ(tmu_level_nearest(40, 10), 9);
 	CHECK_EQ(tmu_level_nearest(-3, 10), 0);
 	struct tmu_footprint fp;
+	struct tmu_sampler_config lsmp;
+	tmu_sampler_config_default(&lsmp);
 	tmu_footprint_from_jacobian(8, 0, 0, 2, &fp);
-	CHECK_NEAR(tmu_lod_isotropic(&fp, 0), 3, 1e-12);
-	CHECK_NEAR(tmu_lod_isotropic(&fp, -1.5), 1.5, 1e-12);
+	CHECK_NEAR(tmu_lod_isotropic(&fp, &lsmp), 3, 1e-12);
+	lsmp.lod_bias = -1.5;
+	CHECK_NEAR(tmu_lod_isotropic(&fp, &lsmp), 1.5, 1e-12);
 	/* A bias moves the tap plan's level. */
 	struct tmu_texture *tex = noise_tex(64);
 	if (!CHECK(tex != NULL))

@@ -47,18 +47,22 @@ void tmu_plan_aniso_grad(const struct tmu_plan_ctx *ctx, double s, double t,
 		du = fp.r_major * cos(fp.theta);
 		dv = fp.r_major * sin(fp.theta);
 	} else {
-		/* The same expressions as tmu_footprint, so an isotropic probe is
-		 * bit-identical to the trilinear filter. */
-		double px = sqrt(gxu * gxu + gxv * gxv), py = sqrt(gyu * gyu + gyv * gyv);
+		/* Exact: the same expressions as tmu_footprint, so an isotropic
+		 * probe is bit-identical to the trilinear filter. The other
+		 * formulas measure the lengths and take the log as tmu_lod.h
+		 * says. */
+		double px, py;
+		tmu_lod_lengths(smp->lod_formula, gxu, gxv, gyu, gyv, &px, &py);
 		double pmax = px > py ? px : py, pmin = px > py ? py : px;
 		du = px >= py ? gxu : gyu;
 		dv = px >= py ? gxv : gyv;
 		if (!(pmax > 0.0)) {
 			n = 1;
-			lambda = tmu_lod_clamp(smp, -1024.0);
+			lambda = tmu_lod_clamp(smp, tmu_lod_log2_len(smp->lod_formula, 0.0));
 		} else {
 			n = pmin > 0 ? tap_count(pmax / pmin, smp) : smp->max_aniso;
-			lambda = tmu_lod_clamp(smp, log2(pmax / n) + smp->lod_bias);
+			lambda = tmu_lod_clamp(smp, tmu_lod_log2_len(smp->lod_formula, pmax / n) +
+						       smp->lod_bias);
 		}
 	}
 	uint16_t probe = (uint16_t)plan->n_probes++;

@@ -6,11 +6,14 @@
 
 #include <math.h>
 
-double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias)
+double tmu_lod_isotropic(const struct tmu_footprint *fp, const struct tmu_sampler_config *smp)
 {
-	if (!(fp->pmax > 0.0))
-		return -1024.0;
-	return log2(fp->pmax) + lod_bias;
+	if (smp->lod_formula == TMU_LOD_EXACT) {
+		if (!(fp->pmax > 0.0))
+			return -1024.0;
+		return log2(fp->pmax) + smp->lod_bias;
+	}
+	return tmu_lod_rho_log2(smp->lod_formula, fp->ux, fp->vx, fp->uy, fp->vy) + smp->lod_bias;
 }
 
 unsigned tmu_level_nearest(double lambda, unsigned levels)
@@ -27,7 +30,7 @@ static unsigned select_level(const struct tmu_plan_ctx *ctx, const struct tmu_fo
 {
 	if (ctx->smp->mip == TMU_MIP_NONE)
 		return 0;
-	return tmu_level_nearest(tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias)),
+	return tmu_level_nearest(tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp)),
 				 ctx->tex->levels);
 }
 
@@ -60,7 +63,7 @@ static void tmu_plan_trilinear_filter(const struct tmu_plan_ctx *ctx,
 {
 	plan->n_probes = 1;
 	tmu_plan_trilinear(plan, ctx->tex, ctx->smp,
-			   tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp->lod_bias)), s, t, 1.0f, 0);
+			   tmu_lod_clamp(ctx->smp, tmu_lod_isotropic(fp, ctx->smp)), s, t, 1.0f, 0);
 }
 
 /* Explicit LOD (docs/math.md 10): the same lookups at the given lambda. */

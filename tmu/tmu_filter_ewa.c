@@ -23,10 +23,15 @@
 static float weight_table[TABLE_SIZE];
 static pthread_once_t table_once = PTHREAD_ONCE_INIT;
 
+/* Mesa's table exactly: r^2 = i/1023 and exp(-2 r^2) both in float (softpipe's
+ * create_filter_table); 246 of the 1024 entries differ by one ulp from the
+ * double expression rounded once. */
 static void build_table(void)
 {
-	for (int i = 0; i < TABLE_SIZE; i++)
-		weight_table[i] = (float)exp(-2.0 * i / (TABLE_SIZE - 1));
+	for (int i = 0; i < TABLE_SIZE; i++) {
+		float r2 = (float)i / (float)(TABLE_SIZE - 1);
+		weight_table[i] = expf(-2.0f * r2);
+	}
 }
 
 double tmu_ewa_weight(double q, enum tmu_ewa_weights kind)
@@ -87,7 +92,7 @@ static double box_texels(const struct conic *q)
  * texel lies inside (cannot happen with the +1 fix, kept as a guard). */
 static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 		      unsigned k, double s, double t, double total,
-		      enum tmu_ewa_weights kind, struct tmu_plan *plan)
+		      enum tmu_ewa_weights kind, bool mesa_edge, struct tmu_plan *plan)
 {
 	struct conic q;
 	level_conic(ctx, fp, k, s, t, &q);
@@ -102,21 +107,30 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 	double border0 = plan->border_weight;   /* border taps' weights are normalised too */
 	bool edge = tmu_plan_edge_path(ctx->tex, ctx->smp);
 	double sum = 0.0, inv_f = 1.0 / q.F, ra = sqrt(q.A);
+	/* Mesa's edge: inside while the table index q = Q 1023/F is below 1024,
+	 * over the Q < F ellipse's bounding box only (softpipe scans that box) */
+	double f_in = mesa_edge ? q.F * (TABLE_SIZE / (double)(TABLE_SIZE - 1)) : q.F;
+	double rc = sqrt(q.C);
+	int64_t box_u0 = (int64_t)floor(q.uc - rc), box_u1 = (int64_t)ceil(q.uc + rc);
 	int64_t v0 = (int64_t)floor(q.vc - ra), v1 = (int64_t)ceil(q.vc + ra);
 	for (int64_t v = v0; v <= v1; v++) {
 		double V = (double)v - q.vc;
 		/* A U^2 + (B V) U + (C V^2 - F) < 0 */
-		double bb = q.B * V, cc = q.C * V * V - q.F;
+		double bb = q.B * V, cc = q.C * V * V - f_in;
 		double disc = bb * bb - 4.0 * q.A * cc;
 		if (disc < 0)
 			continue;
 		double root = sqrt(disc);
 		int64_t u0 = (int64_t)floor(q.uc + (-bb - root) / (2.0 * q.A));
 		int64_t u1 = (int64_t)ceil(q.uc + (-bb + root) / (2.0 * q.A));
+		if (mesa_edge) {
+			u0 = u0 < box_u0 ? box_u0 : u0;
+			u1 = u1 > box_u1 ? box_u1 : u1;
+		}
 		for (int64_t u = u0; u <= u1; u++) {
 			double U = (double)u - q.uc;
 			double Q = (q.A * U + q.B * V) * U + q.C * V * V;
-			if (!(Q < q.F))
+			if (!(Q < f_in))
 				continue;
 			double w = tmu_ewa_weight(Q * inv_f, kind);
 			sum += w;
@@ -158,32 +172,55 @@ static unsigned apply_cap(const struct tmu_plan_ctx *ctx, const struct tmu_footp
 	return k;
 }
 
+double tmu_ewa_lambda(const struct tmu_sampler_config *smp, const struct tmu_footprint *fp)
+{
+	if (smp->ewa.level == TMU_EWA_LEVEL_MESA && smp->lod_formula == TMU_LOD_MESA)
+		return tmu_lod_ewa_mesa(fp->ux, fp->vx, fp->uy, fp->vy, smp->ewa.max_aniso) +
+		       smp->lod_bias;
+	double hi, lo;
+	enum tmu_lod_formula f = smp->lod_formula;
+	if (smp->ewa.level == TMU_EWA_LEVEL_EIGEN) {
+		hi = fp->r_major;   /* the radii are exact; the formula's log only */
+		lo = fp->r_minor;
+	} else if (f == TMU_LOD_EXACT) {
+		hi = fp->pmax;
+		lo = fp->pmin;
+	} else {
+		double px, py;
+		tmu_lod_lengths(f, fp->ux, fp->vx, fp->uy, fp->vy, &px, &py);
+		hi = px > py ? px : py;
+		lo = px > py ? py : px;
+	}
+	double clamp = hi / smp->ewa.max_aniso;
+	double m = lo > clamp ? lo : clamp;
+	if (f == TMU_LOD_EXACT)
+		return m > 0 ? log2(m) + smp->lod_bias : -1024.0;
+	return tmu_lod_log2_len(f, m) + smp->lod_bias;
+}
+
 static void tmu_plan_ewa_filter(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
 				double s, double t, struct tmu_plan *plan)
 {
 	const struct tmu_sampler_config *smp = ctx->smp;
 	double top = ctx->tex->levels - 1;
-	double hi = smp->ewa.level == TMU_EWA_LEVEL_EIGEN ? fp->r_major : fp->pmax;
-	double lo = smp->ewa.level == TMU_EWA_LEVEL_EIGEN ? fp->r_minor : fp->pmin;
-	double clamp = hi / smp->ewa.max_aniso;
-	double m = lo > clamp ? lo : clamp;
-	double lambda = tmu_lod_clamp(smp, m > 0 ? log2(m) + smp->lod_bias : -1024.0);
+	double lambda = tmu_lod_clamp(smp, tmu_ewa_lambda(smp, fp));
+	bool mesa_edge = smp->ewa.edge == TMU_EWA_EDGE_MESA;
 	plan->n_probes = 1;
 	plan->n_samples = 1;
 	if (smp->ewa.levels == 1 || !(lambda > 0) || lambda >= top) {
 		double l = lambda > 0 ? trunc(lambda) : 0;
 		unsigned k = l >= top ? (unsigned)top : (unsigned)l;
 		k = apply_cap(ctx, fp, k, s, t, smp->ewa.max_texels, plan);
-		ewa_level(ctx, fp, k, s, t, 1.0, smp->ewa.weights, plan);
+		ewa_level(ctx, fp, k, s, t, 1.0, smp->ewa.weights, mesa_edge, plan);
 		return;
 	}
 	unsigned k = (unsigned)floor(lambda);
 	double f = lambda - k;
 	unsigned k0 = apply_cap(ctx, fp, k, s, t, smp->ewa.max_texels, plan);
 	unsigned k1 = apply_cap(ctx, fp, k + 1, s, t, smp->ewa.max_texels, plan);
-	ewa_level(ctx, fp, k0, s, t, 1.0 - f, smp->ewa.weights, plan);
+	ewa_level(ctx, fp, k0, s, t, 1.0 - f, smp->ewa.weights, mesa_edge, plan);
 	if (f > 0)
-		ewa_level(ctx, fp, k1, s, t, f, smp->ewa.weights, plan);
+		ewa_level(ctx, fp, k1, s, t, f, smp->ewa.weights, mesa_edge, plan);
 }
 
 static void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_footprint *fp,
@@ -198,7 +235,7 @@ static void tmu_plan_ewa_ideal(const struct tmu_plan_ctx *ctx, const struct tmu_
 	plan->n_probes = 1;
 	plan->n_samples = 1;
 	k = apply_cap(ctx, fp, k, s, t, 0, plan);
-	ewa_level(ctx, fp, k, s, t, 1.0, TMU_EWA_WEIGHTS_EXACT, plan);
+	ewa_level(ctx, fp, k, s, t, 1.0, TMU_EWA_WEIGHTS_EXACT, false, plan);
 }
 
 static void ewa_defaults(struct tmu_sampler_config *cfg)
@@ -208,12 +245,14 @@ static void ewa_defaults(struct tmu_sampler_config *cfg)
 	cfg->ewa.levels = 1;
 	cfg->ewa.max_texels = 0;
 	cfg->ewa.max_aniso = 16.0;
+	cfg->ewa.edge = TMU_EWA_EDGE_INSIDE;
 }
 
 static int ewa_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
 {
 	if ((unsigned)cfg->ewa.weights >= TMU_EWA_WEIGHTS_COUNT ||
-	    (unsigned)cfg->ewa.level >= TMU_EWA_LEVEL_COUNT) {
+	    (unsigned)cfg->ewa.level >= TMU_EWA_LEVEL_COUNT ||
+	    (unsigned)cfg->ewa.edge >= TMU_EWA_EDGE_COUNT) {
 		snprintf(err, errlen, "sampler: unknown enum value");
 		return -1;
 	}
@@ -240,6 +279,10 @@ static bool ewa_option(struct tmu_sampler_config *cfg, const char *opt)
 		cfg->ewa.level = (enum tmu_ewa_level)v;
 		return true;
 	}
+	if (strcmp(opt, "mesa_edge") == 0) {
+		cfg->ewa.edge = TMU_EWA_EDGE_MESA;
+		return true;
+	}
 	if (strcmp(opt, "1") == 0 || strcmp(opt, "2") == 0) {
 		cfg->ewa.levels = (unsigned)(opt[0] - '0');
 		return true;
@@ -259,6 +302,8 @@ static const struct tmu_filter_key ewa_keys[] = {
 	  "EWA: box texels per level before moving one level coarser; 0 = no cap" },
 	{ "ewa.max_aniso", TMU_KEY_DOUBLE, OFF(ewa.max_aniso), 1, 1e6, NULL, 0,
 	  "EWA: eccentricity clamp of the level choice" },
+	{ "ewa.edge", TMU_KEY_ENUM, OFF(ewa.edge), 0, 0, tmu_ewa_edge_names, TMU_EWA_EDGE_COUNT,
+	  "EWA texels read at the edge: inside (Q < F) or mesa (Q < F 1024/1023 within the box, softpipe's table test; spec option :mesa_edge)" },
 };
 
 const struct tmu_filter_row tmu_filter_row_ewa = {

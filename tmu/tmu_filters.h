@@ -42,9 +42,10 @@ typedef void (*tmu_lod_planner_fn)(const struct tmu_plan_ctx *ctx, double lambda
 typedef void (*tmu_3d_planner_fn)(const struct tmu_plan_ctx *ctx, double lambda, double s,
 				  double t, double r, struct tmu_plan *plan);
 
-/* LOD of the isotropic filters: log2(max(Px, Py)) + lod_bias, unclamped
- * (-inf-free: a zero footprint gives -1024). */
-double tmu_lod_isotropic(const struct tmu_footprint *fp, double lod_bias);
+/* LOD of the isotropic filters: log2(rho) + lod_bias, unclamped, rho as
+ * sampler.lod_formula computes it (exact: max(Px, Py); tmu_lod.h);
+ * -inf-free: a zero footprint gives -1024 (-127 under mesa). */
+double tmu_lod_isotropic(const struct tmu_footprint *fp, const struct tmu_sampler_config *smp);
 /* GL 4.6 8.14's clamp of a biased lambda to [min_lod, max_lod] (NaN stays
  * NaN). Every filter applies it where it adds lod_bias, and so do explicit-LOD
  * requests; the defaults (-1000, 1000) leave every lambda a filter computes
@@ -87,6 +88,12 @@ struct tmu_me_geometry {
 };
 void tmu_me_geometry(const struct tmu_sampler_config *smp, const struct tmu_footprint *fp,
 		     unsigned n_max, enum tmu_me_mode mode, struct tmu_me_geometry *g);
+
+/* EWA's lambda (bias added, not clamped) from ewa.level, ewa.max_aniso and
+ * sampler.lod_formula: log2(max(lo, hi / max_aniso)) with (hi, lo) the
+ * formula's (Pmax, Pmin) or the radii (eigen); Mesa's level with the mesa
+ * formula is softpipe's computation bit for bit (tmu_lod_ewa_mesa). */
+double tmu_ewa_lambda(const struct tmu_sampler_config *smp, const struct tmu_footprint *fp);
 
 /* EWA Gaussian weight of a normalised radius q = Q/F in [0, 1): exp(-2 q)
  * exactly, or from Mesa's 1024-entry table. */

@@ -59,6 +59,7 @@ const char *const tmu_mip_names[TMU_MIP_COUNT] = { "none", "nearest" };
 const char *const tmu_aniso_lod_names[TMU_ANISO_LOD_COUNT] = { "ext", "eigen" };
 const char *const tmu_ewa_weights_names[TMU_EWA_WEIGHTS_COUNT] = { "table", "exact" };
 const char *const tmu_ewa_level_names[TMU_EWA_LEVEL_COUNT] = { "mesa", "eigen" };
+const char *const tmu_ewa_edge_names[TMU_EWA_EDGE_COUNT] = { "inside", "mesa" };
 const char *const tmu_me_mode_names[TMU_ME_MODE_COUNT] = { "fixed", "adaptive" };
 const char *const tmu_me_variant_names[TMU_ME_VARIANT_COUNT] = {
 	"standard", "demo", "spatial", "temporal",
@@ -112,6 +113,11 @@ int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, si
 	if (!(cfg->max_lod >= cfg->min_lod && cfg->max_lod <= 1000.0)) {
 		snprintf(err, errlen, "sampler.max_lod: out of range (got %g, expected min_lod %g..1000)",
 			 cfg->max_lod, cfg->min_lod);
+		return -1;
+	}
+	if ((unsigned)cfg->lod_formula >= TMU_LOD_FORMULA_COUNT) {
+		snprintf(err, errlen, "sampler.lod_formula: unknown formula (got %d, expected 0..%d)",
+			 (int)cfg->lod_formula, TMU_LOD_FORMULA_COUNT - 1);
 		return -1;
 	}
 	for (int c = 0; c < 4; c++) {
@@ -196,6 +202,18 @@ int tmu_sampler_apply_spec(struct tmu_sampler_config *cfg, const char *spec,
 		row->count(&c, (unsigned)count);
 	}
 	while ((tok = strtok_r(NULL, ":", &save)) != NULL) {
+		/* lod=NAME: the sampler's LOD formula, an option of every filter
+		 * (so compare can set it per filter) */
+		if (strncmp(tok, "lod=", 4) == 0) {
+			int v = tmu_name_find(tmu_lod_formula_names, TMU_LOD_FORMULA_COUNT, tok + 4);
+			if (v < 0) {
+				snprintf(err, errlen, "unknown LOD formula '%s' (got \"%s\", expected "
+					 "lod=exact|maxcomp|mesa|hw)", tok + 4, spec);
+				return -1;
+			}
+			c.lod_formula = (enum tmu_lod_formula)v;
+			continue;
+		}
 		if (!row->option || !row->option(&c, tok)) {
 			snprintf(err, errlen, "unknown option '%s' for filter %s (got \"%s\")", tok,
 				 tmu_filter_names[f], spec);
@@ -215,4 +233,9 @@ void tmu_sampler_label(const struct tmu_sampler_config *cfg, char *buf, size_t n
 		row->label(cfg, buf, n);
 	else
 		snprintf(buf, n, "%s", tmu_filter_name(cfg->filter));
+	if (cfg->lod_formula != TMU_LOD_EXACT && (unsigned)cfg->lod_formula < TMU_LOD_FORMULA_COUNT) {
+		size_t used = strlen(buf);
+		if (used < n)
+			snprintf(buf + used, n - used, ":lod=%s", tmu_lod_formula_names[cfg->lod_formula]);
+	}
 }

@@ -10,6 +10,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "tmu_lod.h"
+
 /*
  * The filter registry: one line per filter, in the order of the enum, of the
  * names and of the filters' own keys in reports. X(ENUM, name) names the
@@ -77,6 +79,15 @@ enum tmu_ewa_level {
 	TMU_EWA_LEVEL_COUNT
 };
 
+/* Which texels EWA reads at the ellipse's edge. */
+enum tmu_ewa_edge {
+	TMU_EWA_EDGE_INSIDE,    /* Q < F (Heckbert) */
+	TMU_EWA_EDGE_MESA,      /* Q < F 1024/1023, inside the Q < F box: softpipe's
+	                           test on the table index (q < 1024 with F scaled
+	                           to 1023), the extra rim weighted table[1023] */
+	TMU_EWA_EDGE_COUNT
+};
+
 enum tmu_me_mode {
 	TMU_ME_MODE_FIXED,      /* always n_max probes beyond the hardware ratio */
 	TMU_ME_MODE_ADAPTIVE,   /* the smallest odd count that covers, up to n_max */
@@ -97,6 +108,7 @@ struct tmu_ewa_config {
 	unsigned levels;        /* 1 (Mesa) or 2 (blend of two levels, pbrt) */
 	unsigned max_texels;    /* texels per level before moving one level coarser; 0 = no cap */
 	double max_aniso;       /* eccentricity clamp of the level choice, >= 1 */
+	enum tmu_ewa_edge edge;
 };
 
 struct tmu_me_config {
@@ -112,6 +124,9 @@ struct tmu_sampler_config {
 	enum tmu_wrap wrap_r;   /* the third axis of a 3D texture */
 	enum tmu_mip mip;
 	double lod_bias;        /* added to lambda before clamping, levels; |bias| <= 16 */
+	enum tmu_lod_formula lod_formula; /* how lambda (and the probe's Pmax/Pmin,
+	                           EWA's Pmin) is computed: exact (default), maxcomp,
+	                           mesa, hw (tmu_lod.h, docs/math.md 2a) */
 	double min_lod, max_lod;/* lambda' = clamp(lambda_base + lod_bias, min_lod, max_lod)
 	                           (GL 4.6 8.14), levels; defaults -1000, 1000;
 	                           -1000 <= min_lod <= max_lod <= 1000 */
@@ -220,6 +235,7 @@ extern const char *const tmu_mip_names[TMU_MIP_COUNT];
 extern const char *const tmu_aniso_lod_names[TMU_ANISO_LOD_COUNT];
 extern const char *const tmu_ewa_weights_names[TMU_EWA_WEIGHTS_COUNT];
 extern const char *const tmu_ewa_level_names[TMU_EWA_LEVEL_COUNT];
+extern const char *const tmu_ewa_edge_names[TMU_EWA_EDGE_COUNT];
 extern const char *const tmu_me_mode_names[TMU_ME_MODE_COUNT];
 extern const char *const tmu_me_variant_names[TMU_ME_VARIANT_COUNT];
 

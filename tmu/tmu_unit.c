@@ -287,6 +287,9 @@ static double lod_3d(const struct tmu_unit *u, const struct tmu_request *req, bo
 		*bad = true;
 		return tmu_lod_clamp(&u->cfg, LOD_STAND_IN);
 	}
+	if (u->cfg.lod_formula != TMU_LOD_EXACT)
+		return tmu_lod_clamp(&u->cfg, tmu_lod_rho_log2_3d(u->cfg.lod_formula, ux, vx, wx, uy,
+								    vy, wy) + u->cfg.lod_bias);
 	return tmu_lod_clamp(&u->cfg, rho > 0 ? log2(rho) + u->cfg.lod_bias : -1024.0);
 }
 
