@@ -239,9 +239,12 @@ TEST(isotropic_footprint_reduces_to_trilinear_exactly)
 	struct tmu_unit *u = NULL;
 	if (!CHECK(tex))
 		return;
-	static const char *const specs[] = { "aniso2", "aniso16", "aniso16:pow2", "me3", "me5",
-					     "me7", "me9", "me5:adaptive", "me5:demo",
-					     "me5:spatial", "me5:temporal", "feline", "feline3" };
+	/* the multi-ellipse filter with me.below = own: the paper's single
+	 * probe of the pixel's own derivatives (the default's is the next test) */
+	static const char *const specs[] = { "aniso2", "aniso16", "aniso16:pow2", "me3:own",
+					     "me5:own", "me7:own", "me9:own", "me5:adaptive:own",
+					     "me5:demo", "me5:spatial", "me5:temporal", "feline",
+					     "feline3" };
 	int bad = 0;
 	for (double d = 0.3; d < 300; d *= 1.37) {
 		float want[4], got[4];
@@ -264,6 +267,48 @@ TEST(isotropic_footprint_reduces_to_trilinear_exactly)
 				fprintf(stderr, "  %s differs from trilinear at d = %g rotated\n", specs[i], d);
 				bad = 1;
 			}
+		}
+	}
+	CHECK(!bad);
+	tmu_unit_destroy(u);
+	tmu_texture_destroy(tex);
+}
+
+/* me.below = ellipse (the default): below e = alpha one probe fed
+ * (A_hw/alpha R_major d_major, R_minor d_minor); an isotropic footprint
+ * (theta = 0) is the probe of gradients (2 d, 0), (0, d), bit for bit */
+TEST(me_below_alpha_is_the_ellipse_probe)
+{
+	struct tmu_texture *tex = noise(128, 128, 3);
+	struct tmu_unit *u = NULL;
+	if (!CHECK(tex))
+		return;
+	int bad = 0;
+	for (double d = 0.3; d < 300; d *= 1.37) {
+		float want[4], got[4];
+		struct tmu_request r = req_j(tex, 0.41, 0.77, 2 * d, 0, 0, d);
+		if (!CHECK(run(&u, "aniso16", tex, &r, want, NULL)))
+			break;
+		double c = cos(0.7), s = sin(0.7);
+		struct tmu_request iso[2] = { req_j(tex, 0.41, 0.77, d, 0, 0, d),
+					      req_j(tex, 0.41, 0.77, d * c, d * s, -d * s, d * c) };
+		for (int k = 0; k < 2; k++) {
+			if (!run(&u, "me5", tex, &iso[k], got, NULL) || memcmp(got, want, sizeof(got)) != 0) {
+				fprintf(stderr, "  me5 differs from the (2d, d) probe at d = %g (%d)\n", d, k);
+				bad = 1;
+			}
+		}
+		/* e = 4 along u: gradients 2 R_major d_major, R_minor d_minor of
+		 * the footprint (the radii and angle as tmu_footprint rounds them) */
+		struct tmu_footprint fp;
+		tmu_footprint_from_jacobian(4 * d, 0, 0, d, &fp);
+		double fc = cos(fp.theta), fs = sin(fp.theta), gm = 2 * fp.r_major;
+		r = req_j(tex, 0.41, 0.77, gm * fc, gm * fs, -fp.r_minor * fs, fp.r_minor * fc);
+		run(&u, "aniso16", tex, &r, want, NULL);
+		struct tmu_request r4 = req_j(tex, 0.41, 0.77, 4 * d, 0, 0, d);
+		if (!run(&u, "me5", tex, &r4, got, NULL) || memcmp(got, want, sizeof(got)) != 0) {
+			fprintf(stderr, "  me5 differs from the (8d, d) probe at d = %g\n", d);
+			bad = 1;
 		}
 	}
 	CHECK(!bad);

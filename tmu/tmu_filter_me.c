@@ -73,7 +73,15 @@ static void me_standard(const struct tmu_plan_ctx *ctx, const struct tmu_footpri
 	struct tmu_me_geometry g;
 	tmu_me_geometry(ctx->smp, fp, ctx->smp->me.n_max, ctx->smp->me.mode, &g);
 	if (g.single) {
-		tmu_plan_aniso_grad(ctx, s, t, fp->ux, fp->vx, fp->uy, fp->vy, total, plan);
+		if (ctx->smp->me.below == TMU_ME_BELOW_OWN) {
+			tmu_plan_aniso_grad(ctx, s, t, fp->ux, fp->vx, fp->uy, fp->vy, total, plan);
+			return;
+		}
+		/* the probe the N probes of the multi-ellipse branch collapse to at
+		 * e = alpha, scaled to the ellipse: it spans +-R_major */
+		double c = cos(fp->theta), sn = sin(fp->theta);
+		double gmaj = ctx->smp->max_aniso / me_alpha(ctx->smp) * g.r_major;
+		tmu_plan_aniso_grad(ctx, s, t, gmaj * c, gmaj * sn, -g.r * sn, g.r * c, total, plan);
 		return;
 	}
 	double w[MAX_PROBES], sum = 0;
@@ -166,12 +174,14 @@ static void me_defaults(struct tmu_sampler_config *cfg)
 	cfg->me.mode = TMU_ME_MODE_FIXED;
 	cfg->me.alpha = 0.0;
 	cfg->me.variant = TMU_ME_VARIANT_STANDARD;
+	cfg->me.below = TMU_ME_BELOW_ELLIPSE;
 }
 
 static int me_check(const struct tmu_sampler_config *cfg, char *err, size_t errlen)
 {
 	if ((unsigned)cfg->me.mode >= TMU_ME_MODE_COUNT ||
-	    (unsigned)cfg->me.variant >= TMU_ME_VARIANT_COUNT) {
+	    (unsigned)cfg->me.variant >= TMU_ME_VARIANT_COUNT ||
+	    (unsigned)cfg->me.below >= TMU_ME_BELOW_COUNT) {
 		snprintf(err, errlen, "sampler: unknown enum value");
 		return -1;
 	}
@@ -206,15 +216,20 @@ static bool me_option(struct tmu_sampler_config *cfg, const char *opt)
 		cfg->me.variant = (enum tmu_me_variant)v;
 		return true;
 	}
+	if ((v = tmu_name_find(tmu_me_below_names, TMU_ME_BELOW_COUNT, opt)) >= 0) {
+		cfg->me.below = (enum tmu_me_below)v;
+		return true;
+	}
 	return tmu_aniso_option(cfg, opt);
 }
 
 static void me_label(const struct tmu_sampler_config *cfg, char *buf, size_t n)
 {
-	snprintf(buf, n, "me%u%s%s%s", cfg->me.n_max,
+	snprintf(buf, n, "me%u%s%s%s%s", cfg->me.n_max,
 		 cfg->me.mode == TMU_ME_MODE_ADAPTIVE ? ":adaptive" : "",
 		 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? ":" : "",
-		 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? tmu_me_variant_names[cfg->me.variant] : "");
+		 cfg->me.variant != TMU_ME_VARIANT_STANDARD ? tmu_me_variant_names[cfg->me.variant] : "",
+		 cfg->me.below == TMU_ME_BELOW_OWN ? ":own" : "");
 }
 
 #define OFF(field) offsetof(struct tmu_sampler_config, field)
@@ -227,6 +242,8 @@ static const struct tmu_filter_key me_keys[] = {
 	  "multi-ellipse: probe half-length per unit minor radius; 0 = max_aniso/2" },
 	{ "me.variant", TMU_KEY_ENUM, OFF(me.variant), 0, 0, tmu_me_variant_names,
 	  TMU_ME_VARIANT_COUNT, "multi-ellipse: standard, demo (the authors' shader), spatial, temporal" },
+	{ "me.below", TMU_KEY_ENUM, OFF(me.below), 0, 0, tmu_me_below_names, TMU_ME_BELOW_COUNT,
+	  "multi-ellipse below e = alpha (standard variant): ellipse (one probe fed (A_hw/alpha R_major, R_minor): continuous in e) or own (the pixel's own derivatives, = aniso16, a seam at e = alpha; option :own)" },
 };
 
 const struct tmu_filter_row tmu_filter_row_me = {

@@ -65,6 +65,8 @@ const char *const tmu_me_variant_names[TMU_ME_VARIANT_COUNT] = {
 	"standard", "demo", "spatial", "temporal",
 };
 
+const char *const tmu_me_below_names[TMU_ME_BELOW_COUNT] = { "ellipse", "own" };
+
 void tmu_sampler_config_default(struct tmu_sampler_config *cfg)
 {
 	memset(cfg, 0, sizeof(*cfg));

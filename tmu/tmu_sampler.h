@@ -111,11 +111,22 @@ struct tmu_ewa_config {
 	enum tmu_ewa_edge edge;
 };
 
+/* The multi-ellipse filter below its threshold (R_major <= alpha R_minor). */
+enum tmu_me_below {
+	TMU_ME_BELOW_ELLIPSE,   /* one probe fed (A_hw/alpha R_major d_major, R_minor d_minor):
+	                           what the N probes collapse to at e = alpha, so the
+	                           filter is continuous in eccentricity (default) */
+	TMU_ME_BELOW_OWN,       /* one probe with the pixel's own derivatives (the
+	                           paper; aniso16 exactly; a seam at e = alpha) */
+	TMU_ME_BELOW_COUNT
+};
+
 struct tmu_me_config {
 	unsigned n_max;         /* probes: 1, 3, 5, 7 or 9 */
 	enum tmu_me_mode mode;
 	double alpha;           /* half-length of a probe per unit minor radius; 0 = max_aniso/2 */
 	enum tmu_me_variant variant;
+	enum tmu_me_below below;
 };
 
 struct tmu_sampler_config {
@@ -238,6 +249,7 @@ extern const char *const tmu_ewa_level_names[TMU_EWA_LEVEL_COUNT];
 extern const char *const tmu_ewa_edge_names[TMU_EWA_EDGE_COUNT];
 extern const char *const tmu_me_mode_names[TMU_ME_MODE_COUNT];
 extern const char *const tmu_me_variant_names[TMU_ME_VARIANT_COUNT];
+extern const char *const tmu_me_below_names[TMU_ME_BELOW_COUNT];
 
 const char *tmu_filter_name(enum tmu_filter f);
 const char *tmu_wrap_name(enum tmu_wrap w);
