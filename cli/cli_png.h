@@ -1,11 +1,11 @@
 /*
- * cli_png.h — a small PNG writer of our own: 8-bit RGB or grey, filter type 0
- * per row, the zlib stream made of stored (uncompressed) deflate blocks with
- * its Adler-32, and a CRC-32 on every chunk (PNG spec, RFC 1950, RFC 1951).
- * Stored blocks make writing fast and the format trivially checkable; the
- * price is file size (width * height * channels bytes plus ~0.1%). The file
- * is streamed row by row: the writer holds one row, never the image, and
- * stops at the next row once SIGINT/SIGTERM is seen (nothing is committed).
+ * cli_png.h — a small PNG writer of our own: 8-bit RGB or grey, each row's
+ * filter chosen of the five (the least sum of absolute values), the zlib
+ * stream compressed by cli_deflate with its Adler-32, IDAT chunks of up to
+ * 64 KB, a CRC-32 on every chunk (PNG spec, RFC 1950, RFC 1951). The file is
+ * streamed row by row: the writer holds two rows and the compressor's
+ * window, never the image, and stops at the next row once SIGINT/SIGTERM is
+ * seen (nothing is committed).
  */
 #ifndef CLI_PNG_H
 #define CLI_PNG_H
