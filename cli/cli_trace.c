@@ -252,6 +252,28 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 		sim_textures_free(tex);
 		return rc ? rc : EXIT_USAGE;
 	}
+	/* a big export is said before it is written: frame 0's covered pixels
+	 * (the scene evaluated once) x frames x the bindings sampled, 40 B a 2D
+	 * record, 52 B a cube or 3D one in binary, about 2.5 times as text */
+	if (!quiet) {
+		unsigned nb = cfg.scene.material ? sim_config_n_textures(&cfg) : 1;
+		if (cfg.scene.material && cfg.scene.material_bindings && cfg.scene.material_bindings < nb)
+			nb = cfg.scene.material_bindings;
+		double per_px = 0;
+		for (unsigned b = 0; b < nb; b++)
+			per_px += tex[b]->type == TMU_TEX_CUBE || tex[b]->type == TMU_TEX_3D ? 52.0 : 40.0;
+		if (!trace_path_is_binary(fl.out))
+			per_px *= 2.5;
+		uint64_t covered = 0;
+		struct trace_record r0;
+		for (uint32_t y = 0; y < cfg.scene.height; y++)
+			for (uint32_t x = 0; x < cfg.scene.width; x++)
+				covered += trace_scene_eval(&cfg.scene, tex[0]->width, tex[0]->height, x, y, &r0);
+		double mb = (double)covered * cfg.scene.frames * per_px / 1e6;
+		if (mb > 100.0)
+			fprintf(err, "tmusim trace gen: %s: about %.0f MB (%llu pixels x %u frames x %u texture%s); fewer frames or a smaller screen make it smaller\n",
+				fl.out, mb, (unsigned long long)covered, cfg.scene.frames, nb, nb == 1 ? "" : "s");
+	}
 	struct sim_requests rq;
 	sim_requests_start(&rq, &cfg, (const struct tmu_texture *const *)tex);
 	uint64_t n;
