@@ -38,6 +38,8 @@ static const struct shortcut shortcuts[] = {
 };
 #define NSHORT (sizeof(shortcuts) / sizeof(shortcuts[0]))
 
+static void shared_options(FILE *f);
+
 static void usage(FILE *f)
 {
 	fprintf(f,
@@ -62,10 +64,33 @@ static void usage(FILE *f)
 		"  version    print the version\n"
 		"  help       this text\n"
 		"\n"
-		"options (run, compare, replay, sweep, trace gen/import):\n"
+		"options (run, compare, replay, sweep, trace gen/import; tmusim COMMAND --help\n"
+		"for one command's):\n");
+	shared_options(f);
+	fprintf(f,
+		"\n"
+		"keys (section.key = default):\n");
+	struct sim_config def;
+	sim_config_default(&def);
+	for (size_t i = 0; i < sim_config_key_count(); i++) {
+		if (sim_config_key_binding(i))
+			continue;
+		char val[SIM_PATH_MAX + 8];
+		sim_config_key_format(&def, i, val, sizeof(val));
+		fprintf(f, "  %-18s = %-12s %s\n", sim_config_key_name(i), val, sim_config_key_doc(i));
+	}
+	fprintf(f, "  texture1..%u.*, sampler1..%u.*: bindings 1..%u, the keys of texture.* and sampler.*\n"
+		"                         (samplerN.filter = run or a spec; docs/config.md, \"Bindings\")\n",
+		SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1);
+}
+
+/* The options every run-like command takes. */
+static void shared_options(FILE *f)
+{
+	fprintf(f,
 		"  --config FILE.ini      read keys from an INI file (repeatable; applied first)\n"
 		"  --set SECTION.KEY=VAL  set one key (repeatable; applied in order)\n"
-		"  --scene NAME           = --set scene.name=NAME (plane, plane45, tunnel, quad)\n"
+		"  --scene NAME           = --set scene.name=NAME (plane, plane45, tunnel, quad, sky)\n"
 		"  --texture SPEC         = --set texture.source=SPEC\n"
 		"  --filter NAME          = --set sampler.filter=NAME\n"
 		"  --width N, --height N  = --set scene.width=N / scene.height=N\n"
@@ -87,21 +112,7 @@ static void usage(FILE *f)
 		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
 		"                         default half the physical memory)\n"
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
-		"                         nearest,...,ewa: the list in docs/filters.md)\n"
-		"\n"
-		"keys (section.key = default):\n");
-	struct sim_config def;
-	sim_config_default(&def);
-	for (size_t i = 0; i < sim_config_key_count(); i++) {
-		if (sim_config_key_binding(i))
-			continue;
-		char val[SIM_PATH_MAX + 8];
-		sim_config_key_format(&def, i, val, sizeof(val));
-		fprintf(f, "  %-18s = %-12s %s\n", sim_config_key_name(i), val, sim_config_key_doc(i));
-	}
-	fprintf(f, "  texture1..%u.*, sampler1..%u.*: bindings 1..%u, the keys of texture.* and sampler.*\n"
-		"                         (samplerN.filter = run or a spec; docs/config.md, \"Bindings\")\n",
-		SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1, SIM_MAX_BINDINGS - 1);
+		"                         nearest,...,ewa: the list in docs/filters.md)\n");
 }
 
 static int cmd_keys(int argc, char **argv, FILE *out, FILE *err)
@@ -1200,22 +1211,90 @@ static int cmd_help(int argc, char **argv, FILE *out, FILE *err)
 	return 0;
 }
 
-/* The commands: one row each (a name and its aliases, and the function). */
+/* Each command's own help (tmusim COMMAND --help): what it does, its
+ * options beyond the shared ones, what it writes, one example. */
+static const char help_run[] =
+	"usage: tmusim run [options]\n"
+	"Renders the configured scene (scene.*, texture bindings, sampler) through the\n"
+	"texture unit and the memory model (timed with --mode timed).\n"
+	"options: the shared options below; --export-din FILE, --export-dram FILE\n"
+	"         [--dram-format dramsim3|ramulator]\n"
+	"writes (--out DIR, default out/): image.png, reference.png, error.png,\n"
+	"  workload.png, misses.png (latency.png when timed), report.txt, report.json\n"
+	"  (index.html with --html); a summary on stdout\n"
+	"example: tmusim run --filter aniso16 --set l1.size_kb=8 --out out/aniso16\n";
+static const char help_compare[] =
+	"usage: tmusim compare [options] [--filters a,b,...]\n"
+	"One scene, many filters: each filter's run against one shared reference.\n"
+	"options: the shared options below; --filters LIST (default: the list of\n"
+	"         docs/filters.md)\n"
+	"writes (--out DIR): compare.csv (quality per eccentricity band next to cost and\n"
+	"  memory), contact.png, quality_cost.svg, compare.ini (index.html with --html);\n"
+	"  the table on stdout\n"
+	"example: tmusim compare --filters trilinear,aniso16,me5,ewa --out out/cmp\n";
+static const char help_replay[] =
+	"usage: tmusim replay FILE [options]\n"
+	"Runs the whole model on the requests of a trace (docs/trace-format.md), its\n"
+	"header's screen, texture table and sampler keys first, then the options.\n"
+	"options: the shared options below\n"
+	"writes: the outputs of run\n"
+	"example: tmusim replay plane.tmt --set l2.size_kb=1024 --out out/replay\n";
+static const char help_sweep[] =
+	"usage: tmusim sweep [options] --set KEY=V1,V2,... [--set ...] [--filters LIST]\n"
+	"The cartesian product of the swept keys, one run a point (no images), the\n"
+	"reference shared by the points that can share it.\n"
+	"options: the shared options below; --plot-y METRIC (sweep.csv's column to plot);\n"
+	"         --emit-jobs FILE (one command per point instead of running them)\n"
+	"writes (--out DIR): sweep.csv, sweep.svg, sweep.ini, points/NNNN/report.txt\n"
+	"  (index.html with --html); progress on stderr\n"
+	"example: tmusim sweep --set l1.size_kb=1,4,16,64 --set layout.kind=linear,blocked\n";
+static const char help_merge[] =
+	"usage: tmusim merge DIR -o FILE.csv\n"
+	"The CSV of a sweep's points (after --emit-jobs jobs ran, or to re-read them).\n"
+	"writes: FILE.csv, as sweep.csv\n"
+	"example: tmusim merge out/sweep -o out/sweep/merged.csv\n";
+static const char help_keys[] =
+	"usage: tmusim keys [--markdown]\n"
+	"Every configuration key with its default (--markdown: docs/config.md's table;\n"
+	"bindings 1..7 repeat texture.* and sampler.* and are listed there once).\n"
+	"example: tmusim keys | grep ^l1.\n";
+static const char help_presets[] =
+	"usage: tmusim presets\n"
+	"The named configurations --preset NAME applies (docs/presets.md).\n"
+	"example: tmusim run --preset hakura97\n";
+static const char help_version[] = "usage: tmusim version\nPrints tmusim's version.\n";
+static const char help_help[] = "usage: tmusim help\nThe commands, the shared options and every key.\n";
+
+/* The commands: one row each (a name and its aliases, the function, its help). */
 static const struct command {
 	const char *names[3];
 	int (*fn)(int argc, char **argv, FILE *out, FILE *err);
+	const char *help;   /* NULL: the command prints its own (trace) */
 } commands[] = {
-	{ { "run" }, cmd_run_scene },
-	{ { "compare" }, cmd_compare },
-	{ { "replay" }, cmd_replay },
-	{ { "trace" }, cli_trace_main },
-	{ { "sweep" }, cli_sweep_main },
-	{ { "merge" }, cli_merge_main },
-	{ { "presets" }, cmd_presets },
-	{ { "keys" }, cmd_keys },
-	{ { "version", "--version" }, cmd_version },
-	{ { "help", "--help", "-h" }, cmd_help },
+	{ { "run" }, cmd_run_scene, help_run },
+	{ { "compare" }, cmd_compare, help_compare },
+	{ { "replay" }, cmd_replay, help_replay },
+	{ { "trace" }, cli_trace_main, NULL },
+	{ { "sweep" }, cli_sweep_main, help_sweep },
+	{ { "merge" }, cli_merge_main, help_merge },
+	{ { "presets" }, cmd_presets, help_presets },
+	{ { "keys" }, cmd_keys, help_keys },
+	{ { "version", "--version" }, cmd_version, help_version },
+	{ { "help", "--help", "-h" }, cmd_help, help_help },
 };
+
+/* tmusim COMMAND --help: the command's help, then the shared options when
+ * it takes them. */
+static int command_help(const struct command *c, FILE *out)
+{
+	fputs(c->help, out);
+	if (c->fn == cmd_run_scene || c->fn == cmd_compare || c->fn == cmd_replay ||
+	    c->fn == cli_sweep_main) {
+		fprintf(out, "\nshared options:\n");
+		shared_options(out);
+	}
+	return 0;
+}
 
 static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 {
@@ -1225,8 +1304,12 @@ static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 	}
 	for (size_t c = 0; c < sizeof(commands) / sizeof(commands[0]); c++)
 		for (size_t a = 0; a < 3 && commands[c].names[a]; a++)
-			if (!strcmp(argv[1], commands[c].names[a]))
+			if (!strcmp(argv[1], commands[c].names[a])) {
+				if (argc >= 3 && commands[c].help &&
+				    (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h")))
+					return command_help(&commands[c], out);
 				return commands[c].fn(argc, argv, out, err);
+			}
 	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, sweep, merge, presets, keys, version or help)\n", argv[1]);
 	return EXIT_USAGE;
 }

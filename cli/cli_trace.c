@@ -27,6 +27,7 @@ static void trace_usage(FILE *f)
 		"                                a CSV dump with a header naming the columns\n"
 		"                                x, y, s, t, dsdx, dtdx, dsdy, dtdy (any order;\n"
 		"                                optional frame, texture; others ignored)\n"
+		"example: tmusim trace gen --set scene.frames=4 -o plane.tmt\n"
 		"docs/trace-format.md describes the formats.\n");
 }
 
@@ -556,7 +557,7 @@ int cli_trace_main(int argc, char **argv, FILE *out, FILE *err)
 		return cmd_convert(argc, argv, out, err);
 	if (strcmp(sub, "import") == 0)
 		return cmd_import(argc, argv, out, err);
-	if (strcmp(sub, "help") == 0) {
+	if (strcmp(sub, "help") == 0 || strcmp(sub, "--help") == 0 || strcmp(sub, "-h") == 0) {
 		trace_usage(out);
 		return 0;
 	}

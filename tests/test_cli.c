@@ -382,3 +382,27 @@ TEST(dram_device_file_key_equals_its_preset)
 		       "--out", tmp, (char *)NULL) != 0);
 	CHECK_CONTAINS(err, "dram.device_file: the fixed preset has no banks");
 }
+
+/* tmusim COMMAND --help: every command's own help on stdout, exit 0, with
+ * its usage line and an example; the run-like ones list the shared options. */
+TEST(every_command_has_its_help)
+{
+	static const char *const cmds[] = { "run", "compare", "replay", "sweep", "merge", "keys",
+					    "presets", "version", "help", "trace" };
+	for (size_t i = 0; i < sizeof(cmds) / sizeof(cmds[0]); i++) {
+		for (int form = 0; form < 2; form++) {
+			int rc = test_cli(out, sizeof(out), err, sizeof(err), cmds[i], form ? "-h" : "--help", NULL);
+			if (!CHECK_EQ(rc, 0))
+				fprintf(stderr, "  %s: %s", cmds[i], err);
+			char want[64];
+			snprintf(want, sizeof(want), "usage: tmusim %s", cmds[i]);
+			CHECK_CONTAINS(out, want);
+		}
+		if (strcmp(cmds[i], "version") && strcmp(cmds[i], "help"))
+			CHECK_CONTAINS(out, "example: tmusim ");
+	}
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--help", NULL), 0);
+	CHECK_CONTAINS(out, "--plot-y");
+	CHECK_CONTAINS(out, "shared options:");
+	CHECK_CONTAINS(out, "--max-memory");
+}
