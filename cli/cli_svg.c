@@ -83,6 +83,17 @@ void cli_svg_write(FILE *f, const struct cli_svg_chart *c)
 		y0 -= fmax(0.5, fabs(y0) * 0.1);
 		y1 += fmax(0.5, fabs(y1) * 0.1);
 	}
+	/* a positive quantity's axis starts at zero, unless its values lie in a
+	 * band so far from zero that zero would flatten them: then the axis is
+	 * marked as broken (a zigzag on it and "axis from ..." in its label),
+	 * so a 2% difference is not read as a large one */
+	bool broken = false;
+	if (y0 > 0) {
+		if (y0 < 0.5 * y1)
+			y0 = 0;
+		else
+			broken = true;
+	}
 	double ystep = nice_step(y1 - y0, 6);
 	y0 = floor(y0 / ystep) * ystep;
 	y1 = ceil(y1 / ystep) * ystep;
@@ -140,7 +151,57 @@ void cli_svg_write(FILE *f, const struct cli_svg_chart *c)
 	fprintf(f, "</text>\n<text transform=\"translate(18 %.1f) rotate(-90)\" text-anchor=\"middle\">",
 		MT + ph / 2);
 	esc(f, c->ylabel);
+	if (broken) {
+		fmt_num(num, sizeof(num), y0);
+		fprintf(f, " (axis from %s, not 0)", num);
+	}
 	fprintf(f, "</text>\n");
+	if (broken)   /* the break: a zigzag across the bottom of the y axis */
+		fprintf(f, "<polyline fill=\"white\" stroke=\"black\" points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f %.1f,%.1f\"/>\n",
+			ML - 6, MT + ph - 4, ML + 6, MT + ph - 10, ML - 6, MT + ph - 14, ML + 6, MT + ph - 20);
+	/* scatter: the Pareto front (no other point is cheaper and better),
+	 * joined by a dashed line from the cheapest */
+	if (c->scatter) {
+		size_t idx[CLI_SVG_MAX_SERIES * CLI_SVG_MAX_POINTS][2], n = 0;
+		for (size_t i = 0; i < c->n_series; i++)
+			for (size_t k = 0; k < c->s[i].n; k++)
+				if (isfinite(c->s[i].x[k]) && isfinite(c->s[i].y[k])) {
+					idx[n][0] = i;
+					idx[n++][1] = k;
+				}
+		/* sort by x, then y descending (insertion: few points) */
+		for (size_t a = 1; a < n; a++)
+			for (size_t b = a; b > 0; b--) {
+				const struct cli_svg_series *sa = &c->s[idx[b][0]], *sb = &c->s[idx[b - 1][0]];
+				double xa = sa->x[idx[b][1]], xb = sb->x[idx[b - 1][1]];
+				double ya = sa->y[idx[b][1]], yb = sb->y[idx[b - 1][1]];
+				if (xa < xb || (xa == xb && ya > yb)) {
+					size_t t0 = idx[b][0], t1 = idx[b][1];
+					idx[b][0] = idx[b - 1][0];
+					idx[b][1] = idx[b - 1][1];
+					idx[b - 1][0] = t0;
+					idx[b - 1][1] = t1;
+				} else {
+					break;
+				}
+			}
+		double best = -INFINITY;
+		int on_front = 0;
+		fprintf(f, "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"5,4\" points=\"");
+		for (size_t a = 0; a < n; a++) {
+			const struct cli_svg_series *sa = &c->s[idx[a][0]];
+			double x = sa->x[idx[a][1]], y = sa->y[idx[a][1]];
+			if (y > best) {
+				best = y;
+				fprintf(f, "%.1f,%.1f ", PX(x), PY(y));
+				on_front++;
+			}
+		}
+		fprintf(f, "\"/>\n");
+		if (on_front)
+			fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#888\" text-anchor=\"end\">dashed: the Pareto front (nothing cheaper is better)</text>\n",
+				ML + pw - 4, MT + ph - 6);
+	}
 	/* series */
 	double boxes[CLI_SVG_MAX_POINTS][4];   /* label boxes placed: x, y, w, h */
 	size_t n_boxes = 0;

@@ -340,3 +340,59 @@ TEST(png_writer_round_trip)
 	CHECK(cli_png_write("/nonexistent-dir/x.png", px, 1, 1, 3, err, sizeof(err)) < 0);
 	CHECK_CONTAINS(err, "cannot write");
 }
+
+#include "cli_svg.h"
+
+/* Plots that do not exaggerate: a positive metric's axis starts at zero,
+ * a narrow band far from zero is drawn as a broken axis, said in the label;
+ * a scatter marks its Pareto front. */
+TEST(svg_axes_start_at_zero_or_say_they_are_broken)
+{
+	struct cli_svg_chart *c = calloc(1, sizeof(*c));
+	char *text = NULL;
+	size_t len = 0;
+	snprintf(c->ylabel, sizeof(c->ylabel), "dram.bytes_per_pixel");
+	c->n_series = 1;
+	c->s[0].n = 3;
+	const double ys[3] = { 8.38, 8.50, 8.58 }, ys2[3] = { 2, 6, 10 };
+	for (int i = 0; i < 3; i++) {
+		c->s[0].x[i] = i + 1;
+		c->s[0].y[i] = ys[i];
+	}
+	FILE *f = open_memstream(&text, &len);
+	cli_svg_write(f, c);
+	fclose(f);
+	CHECK_CONTAINS(text, "(axis from 8.3");
+	CHECK_CONTAINS(text, "not 0)");
+	free(text);
+	for (int i = 0; i < 3; i++)
+		c->s[0].y[i] = ys2[i];
+	f = open_memstream(&text, &len);
+	cli_svg_write(f, c);
+	fclose(f);
+	CHECK(strstr(text, "axis from") == NULL);
+	CHECK_CONTAINS(text, "text-anchor=\"end\">0</text>");   /* the zero tick */
+	free(text);
+	/* scatter: (1, 10) (2, 30) (3, 20) (4, 40): the front is 10, 30, 40 */
+	c->scatter = true;
+	c->s[0].n = 4;
+	const double sx[4] = { 1, 2, 3, 4 }, sy[4] = { 10, 30, 20, 40 };
+	for (int i = 0; i < 4; i++) {
+		c->s[0].x[i] = sx[i];
+		c->s[0].y[i] = sy[i];
+	}
+	f = open_memstream(&text, &len);
+	cli_svg_write(f, c);
+	fclose(f);
+	CHECK_CONTAINS(text, "the Pareto front");
+	const char *pl = strstr(text, "stroke-dasharray");
+	int pts = 0;
+	if (CHECK(pl != NULL)) {
+		const char *q = strstr(pl, "points=\"") + 8;
+		for (; *q != '"'; q++)
+			pts += *q == ',';
+	}
+	CHECK_EQ(pts, 3);
+	free(text);
+	free(c);
+}
