@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <time.h>
 
 #include <math.h>
@@ -15,6 +16,7 @@
 #include "cli_png.h"
 #include "cli_report.h"
 #include "sim_run.h"
+#include "trace_file.h"
 #include "cli_html.h"
 #include "cli_memory.h"
 #include "cli_svg.h"
@@ -698,6 +700,76 @@ static int close_exports(struct run_exports *x, int ok, FILE *err)
 	return rc;
 }
 
+/*
+ * The progress line of a run on stderr (issue 20): on a terminal one line
+ * rewritten at most 4 times a second, elsewhere a plain line every 10
+ * seconds; requests so far, the share of the expected total (when known:
+ * a binary trace's count, or the scene's frame-0 coverage x frames x
+ * bindings), the rate and the time left. Silent with --quiet and for runs
+ * shorter than a second.
+ */
+struct progress {
+	FILE *err;
+	const char *what;
+	bool tty;
+	uint64_t total;
+	double t0, last;
+	bool shown;
+};
+
+static void progress_cb(void *ctx, uint64_t n)
+{
+	struct progress *p = ctx;
+	double t = now_seconds(), el = t - p->t0;
+	/* TMUSIM_PROGRESS_SECONDS (the tests'): the delay and the plain lines' period */
+	const char *e = getenv("TMUSIM_PROGRESS_SECONDS");
+	double every = e ? atof(e) : 10.0;
+	every = every >= 0 ? every : 10.0;
+	double first = every < 1.0 ? every : 1.0;
+	if (el < first || t - p->last < (p->tty ? fmin(0.25, every) : every))
+		return;
+	p->last = t;
+	double rate = n / el;
+	char tail[96] = "";
+	if (p->total && n < p->total)
+		snprintf(tail, sizeof(tail), " of %.2f M (%.0f%%), %.0f s left", p->total / 1e6,
+			 100.0 * n / p->total, (p->total - n) / rate);
+	fprintf(p->err, "%s%s: %.2f M requests%s, %.2f M/s%s", p->tty ? "\r" : "", p->what, n / 1e6,
+		tail, rate / 1e6, p->tty ? "\033[K" : "\n");
+	fflush(p->err);
+	p->shown = true;
+}
+
+static void progress_end(struct progress *p)
+{
+	if (p->shown && p->tty)
+		fprintf(p->err, "\r\033[K");
+}
+
+/* The requests a run is expected to make: a binary trace's record count,
+ * else the scene's frame-0 coverage x frames x the bindings sampled; 0
+ * when unknown (a text trace). */
+static uint64_t expected_requests(const struct sim_config *cfg, const struct tmu_texture *tex,
+				  const char *trace_path)
+{
+	if (trace_path) {
+		struct trace_header h;
+		char msg[600];
+		struct trace_reader *r = trace_reader_open(trace_path, &h, msg, sizeof(msg));
+		trace_reader_close(r);
+		return r && h.binary ? h.n_records : 0;
+	}
+	uint64_t covered = 0;
+	struct trace_record rec;
+	for (uint32_t y = 0; y < cfg->scene.height; y++)
+		for (uint32_t x = 0; x < cfg->scene.width; x++)
+			covered += trace_scene_eval(&cfg->scene, tex->width, tex->height, x, y, &rec);
+	unsigned nb = cfg->scene.material ? sim_config_n_textures(cfg) : 1;
+	if (cfg->scene.material && cfg->scene.material_bindings && cfg->scene.material_bindings < nb)
+		nb = cfg->scene.material_bindings;
+	return covered * cfg->scene.frames * nb;
+}
+
 /* run, and replay (trace_path: the requests come from that trace). */
 static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FILE *err)
 {
@@ -751,7 +823,15 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (eff && njobs == 1)
 		jobs[1] = jobs[2];   /* keep the jobs contiguous */
 	int nrun = njobs + (eff ? 1 : 0);
+	struct progress prog = { err, trace_path ? "replay" : "run", isatty(fileno(err)) != 0, 0,
+				 now_seconds(), 0, false };
+	if (!quiet) {
+		prog.total = expected_requests(&cfg, tex, trace_path);
+		jobs[0].opts.progress = progress_cb;
+		jobs[0].opts.progress_ctx = &prog;
+	}
 	render_jobs(jobs, (size_t)nrun, threads);
+	progress_end(&prog);
 	for (int j = 0; j < nrun; j++) {
 		if (jobs[j].rc < 0) {
 			fprintf(err, "tmusim: %s\n", jobs[j].msg);

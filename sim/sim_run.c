@@ -580,6 +580,8 @@ struct sim {
 	unsigned flush_tmu;
 	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
 	void *stop_ctx;
+	void (*progress)(void *ctx, uint64_t requests);
+	void *progress_ctx;
 	char *err;
 	size_t errlen;
 };
@@ -587,10 +589,14 @@ struct sim {
 /* The next request of the run: 1, 0 at the end, -1 (err written). */
 static int sim_next(struct sim *s, struct trace_record *rec)
 {
-	if ((++s->polls & 63) == 0 && s->stop && s->stop(s->stop_ctx)) {
-		snprintf(s->err, s->errlen, "interrupted");
-		s->failed = true;
-		return -1;
+	if ((++s->polls & 63) == 0) {
+		if (s->stop && s->stop(s->stop_ctx)) {
+			snprintf(s->err, s->errlen, "interrupted");
+			s->failed = true;
+			return -1;
+		}
+		if ((s->polls & 65535) == 0 && s->progress)
+			s->progress(s->progress_ctx, s->polls);
 	}
 	if (!s->trace)
 		return sim_requests_next(&s->rq, rec) ? 1 : 0;
@@ -1013,7 +1019,9 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	memset(bind, 0, sizeof(bind));
 	struct sim s = { .cfg = cfg, .run_smp = smp, .bind = bind, .res = res, .err = err,
 			 .errlen = errlen, .stop = opts ? opts->stop : NULL,
-			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference };
+			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference,
+			 .progress = opts ? opts->progress : NULL,
+			 .progress_ctx = opts ? opts->progress_ctx : NULL };
 	err[0] = '\0';
 	int rc = -1;
 	sim_config_cost_model(cfg, &s.cost);

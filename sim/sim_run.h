@@ -99,6 +99,10 @@ struct sim_opts {
 					  * caller (borrowed; [0] unused: the tex argument);
 					  * NULL or missing ones are loaded by the run */
 	unsigned n_textures;
+	void (*progress)(void *ctx, uint64_t requests); /* called every 65536 requests with
+					  * the count so far (a front end's progress line);
+					  * NULL: never */
+	void *progress_ctx;
 	bool (*stop)(void *ctx);         /* polled every 64 requests and every row of the
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */

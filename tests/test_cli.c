@@ -406,3 +406,27 @@ TEST(every_command_has_its_help)
 	CHECK_CONTAINS(out, "shared options:");
 	CHECK_CONTAINS(out, "--max-memory");
 }
+
+/* The progress line: silent with --quiet, plain lines on stderr when it is
+ * not a terminal (the tests' case), after a second (here, with the tests'
+ * TMUSIM_PROGRESS_SECONDS=0, at every 65536 requests). */
+TEST(progress_lines_on_long_runs_only)
+{
+	const char *dir = test_tmpdir("progress");
+	char d[1100];
+	snprintf(d, sizeof(d), "%s/o", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "64", "--height", "48",
+			  "--out", d, NULL), 0);
+	CHECK(strstr(err, "M requests") == NULL);   /* under a second: nothing */
+	setenv("TMUSIM_PROGRESS_SECONDS", "0", 1);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--width", "512", "--height", "384",
+			  "--filter", "trilinear", "--set", "quality.reference=false", "--out", d, NULL), 0);
+	CHECK_CONTAINS(err, "run: 0.07 M requests of 0.13 M (");
+	CHECK_CONTAINS(err, "%), ");
+	CHECK(strchr(err, '\r') == NULL);
+	CHECK_CONTAINS(err, "M/s\n");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "512", "--height",
+			  "384", "--filter", "trilinear", "--set", "quality.reference=false", "--out", d, NULL), 0);
+	CHECK(strstr(err, "M requests") == NULL);
+	unsetenv("TMUSIM_PROGRESS_SECONDS");
+}
