@@ -22,6 +22,7 @@
 #include "cli_trace.h"
 #include "trace_export.h"
 #include "cli_din.h"
+#include "cli_cachesim.h"
 
 
 struct shortcut {
@@ -53,6 +54,8 @@ static void usage(FILE *f)
 		"             (docs/trace-format.md); the same outputs as run\n"
 		"  trace      trace gen -o FILE | info FILE | convert IN OUT |\n"
 		"             import --csv FILE -o OUT (tmusim trace help)\n"
+		"  cachesim   tmusim cachesim FILE [options]: a Dinero din trace (run --export-din's)\n"
+		"             through the L1 and L2 models (l1.*, l2.*), no rendering (below)\n"
 		"  sweep      the cartesian product of --set key=v1,v2,... (and --filters):\n"
 		"             sweep.csv, sweep.svg, points/NNNN/report.txt; -j N threads;\n"
 		"             --emit-jobs FILE writes one command per point instead\n"
@@ -89,7 +92,9 @@ static void usage(FILE *f)
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
 		"                         nearest,...,ewa: the list in docs/filters.md)\n"
 		"\n"
-		"keys (section.key = default):\n");
+		"\n");
+	cli_cachesim_usage(f);
+	fprintf(f, "\nkeys (section.key = default):\n");
 	struct sim_config def;
 	sim_config_default(&def);
 	for (size_t i = 0; i < sim_config_key_count(); i++) {
@@ -1210,6 +1215,7 @@ static const struct command {
 	{ { "replay" }, cmd_replay },
 	{ { "trace" }, cli_trace_main },
 	{ { "sweep" }, cli_sweep_main },
+	{ { "cachesim" }, cli_cachesim_main },
 	{ { "merge" }, cli_merge_main },
 	{ { "presets" }, cmd_presets },
 	{ { "keys" }, cmd_keys },
@@ -1227,6 +1233,6 @@ static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 		for (size_t a = 0; a < 3 && commands[c].names[a]; a++)
 			if (!strcmp(argv[1], commands[c].names[a]))
 				return commands[c].fn(argc, argv, out, err);
-	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, sweep, merge, presets, keys, version or help)\n", argv[1]);
+	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, cachesim, sweep, merge, presets, keys, version or help)\n", argv[1]);
 	return EXIT_USAGE;
 }
