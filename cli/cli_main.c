@@ -24,6 +24,7 @@
 #include "cli_trace.h"
 #include "trace_export.h"
 #include "cli_din.h"
+#include "cli_cachesim.h"
 
 
 struct shortcut {
@@ -57,6 +58,8 @@ static void usage(FILE *f)
 		"             (docs/trace-format.md); the same outputs as run\n"
 		"  trace      trace gen -o FILE | info FILE | convert IN OUT |\n"
 		"             import --csv FILE -o OUT (tmusim trace help)\n"
+		"  cachesim   tmusim cachesim FILE [options]: a Dinero din trace (run --export-din's)\n"
+		"             through the L1 and L2 models (l1.*, l2.*), no rendering (below)\n"
 		"  sweep      the cartesian product of --set key=v1,v2,... (and --filters):\n"
 		"             sweep.csv, sweep.svg, points/NNNN/report.txt; -j N threads;\n"
 		"             --emit-jobs FILE writes one command per point instead\n"
@@ -69,6 +72,8 @@ static void usage(FILE *f)
 		"options (run, compare, replay, sweep, trace gen/import; tmusim COMMAND --help\n"
 		"for one command's):\n");
 	shared_options(f);
+	fprintf(f, "\n");
+	cli_cachesim_usage(f);
 	fprintf(f,
 		"\n"
 		"keys (section.key = default):\n");
@@ -1342,6 +1347,16 @@ static const char help_presets[] =
 	"usage: tmusim presets\n"
 	"The named configurations --preset NAME applies (docs/presets.md).\n"
 	"example: tmusim run --preset hakura97\n";
+static const char help_cachesim[] =
+	"usage: tmusim cachesim FILE [--informat D|d] [--set l1.*=V] [--set l2.*=V] [--config F.ini]\n"
+	"                        [--preset NAME] [--json FILE | -o FILE] [--quiet]\n"
+	"       tmusim cachesim FILE --convert OUT.tmd\n"
+	"Replays a din trace (Dinero IV's format, or tmusim's binary form) through tmusim's\n"
+	"L1 (and L2) models without rendering: accesses, misses, the 3C split\n"
+	"(l1.classify=true) and bytes per level, a Dinero-like summary (docs/memory.md).\n"
+	"writes: the summary on stdout; JSON with --json; --convert writes the binary form\n"
+	"example: tmusim run --width 256 --height 192 --export-din out/l1.din --out out/din &&\n"
+	"         tmusim cachesim out/l1.din --set l1.size_kb=8\n";
 static const char help_version[] = "usage: tmusim version\nPrints tmusim's version.\n";
 static const char help_help[] = "usage: tmusim help\nThe commands, the shared options and every key.\n";
 
@@ -1356,6 +1371,7 @@ static const struct command {
 	{ { "replay" }, cmd_replay, help_replay },
 	{ { "trace" }, cli_trace_main, NULL },
 	{ { "sweep" }, cli_sweep_main, help_sweep },
+	{ { "cachesim" }, cli_cachesim_main, help_cachesim },
 	{ { "merge" }, cli_merge_main, help_merge },
 	{ { "presets" }, cmd_presets, help_presets },
 	{ { "keys" }, cmd_keys, help_keys },
@@ -1390,6 +1406,6 @@ static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 					return command_help(&commands[c], out);
 				return commands[c].fn(argc, argv, out, err);
 			}
-	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, sweep, merge, presets, keys, version or help)\n", argv[1]);
+	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, cachesim, sweep, merge, presets, keys, version or help)\n", argv[1]);
 	return EXIT_USAGE;
 }

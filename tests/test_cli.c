@@ -387,7 +387,7 @@ TEST(dram_device_file_key_equals_its_preset)
  * its usage line and an example; the run-like ones list the shared options. */
 TEST(every_command_has_its_help)
 {
-	static const char *const cmds[] = { "run", "compare", "replay", "sweep", "merge", "keys",
+	static const char *const cmds[] = { "run", "compare", "replay", "sweep", "merge", "keys", "cachesim",
 					    "presets", "version", "help", "trace" };
 	for (size_t i = 0; i < sizeof(cmds) / sizeof(cmds[0]); i++) {
 		for (int form = 0; form < 2; form++) {
