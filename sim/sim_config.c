@@ -656,10 +656,18 @@ void sim_config_sampler(const struct sim_config *cfg, unsigned b,
 	out->wrap_r = sb->s.wrap_r;
 	out->mip = sb->s.mip;
 	out->lod_bias = sb->s.lod_bias;
+	out->lod_formula = sb->s.lod_formula;
 	out->min_lod = sb->s.min_lod;
 	out->max_lod = sb->s.max_lod;
 	memcpy(out->border, sb->s.border, sizeof(out->border));
 	out->cube_seamless = sb->s.cube_seamless;
+}
+
+static struct sim_config default_cfg;
+
+static void default_once(void)
+{
+	sim_config_default(&default_cfg);
 }
 
 unsigned sim_config_key_binding(size_t i)
@@ -680,6 +688,18 @@ bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
 	for (unsigned t = 0; t < n; t++)
 		if (sim_config_texture(cfg, t)->source[0] && sim_config_texture(cfg, t)->sampler == b)
 			return true;
+	/* a sampler only trace records name: in use when it was set at all */
+	static pthread_once_t def_once = PTHREAD_ONCE_INIT;
+	pthread_once(&def_once, default_once);
+	for (size_t k = 0; k < NKEYS; k++) {
+		if (key_binding[k] != b || keys[k].name[0] != 's')
+			continue;
+		char a[SIM_PATH_MAX + 8], d[SIM_PATH_MAX + 8];
+		sim_config_key_format(cfg, k, a, sizeof(a));
+		sim_config_key_format(&default_cfg, k, d, sizeof(d));
+		if (strcmp(a, d) != 0)
+			return true;
+	}
 	return false;
 }
 

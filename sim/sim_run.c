@@ -574,7 +574,7 @@ struct sim {
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
 	uint64_t n_rec;                 /* requests filtered (their numbers in messages) */
-	struct pgroup g;
+	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
 	struct qbuf *qb;
 	struct rqueue *q;
 	unsigned flush_tmu;
@@ -652,8 +652,11 @@ static inline struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
 	return __builtin_expect(u != NULL, 1) ? u : unit_make(s, t, k);
 }
 
-/* Filters one request into the image; returns its plan, NULL on failure. */
-static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec)
+/* Filters one request into the image; returns its plan, NULL on failure.
+ * gi: the pixel-group slot (the request's unit in timed mode, whose sources
+ * interleave the units' requests; 0 in functional mode, which takes them in
+ * stream order). */
+static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec, unsigned gi)
 {
 	struct sim_result *res = s->res;
 	char where[SIM_PATH_MAX + 80];
@@ -688,7 +691,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	}
 	s->n_rec++;
 	size_t pi = (size_t)rec->y * res->width + rec->x;
-	struct pgroup *g = &s->g;
+	struct pgroup *g = &s->g[gi];
 	uint8_t *px = res->image + 3 * pi;
 	if (__builtin_expect(!g->open || g->pi != pi || g->frame != rec->frame, 1)) {
 		/* a new pixel: its first request's colour (a group of one is
@@ -733,9 +736,11 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
 						  tex->height, &fp);
 		}
-		res->hi_mask[pi] |= fp.r_major > 16.0 * fp.r_minor;
-		unsigned b = 0;
-		while (b < res->n_bands - 1 && !(fp.r_major < res->band_edges[b] * fp.r_minor))
+		/* one eccentricity for both masks; a footprint of no size is isotropic */
+		double e = fp.r_minor > 0 ? fp.r_major / fp.r_minor : fp.r_major > 0 ? INFINITY : 1.0;
+		res->hi_mask[pi] |= e > 16.0;
+		unsigned b = 0;   /* bands (lo, hi]: e = 16 is in 8-16, above 16 is hi_aniso's */
+		while (b < res->n_bands - 1 && e > res->band_edges[b])
 			b++;
 		if (b > res->band[pi])
 			res->band[pi] = (uint8_t)b;
@@ -839,7 +844,7 @@ static int run_functional(struct sim *s)
 	bool quad = s->cfg->memory.issue == SIM_ISSUE_QUAD;
 	int got;
 	while ((got = sim_next(s, &rec)) > 0) {
-		const struct tmu_plan *plan = sim_pixel(s, &rec);
+		const struct tmu_plan *plan = sim_pixel(s, &rec, 0);
 		if (!plan)
 			return -1;
 		if (!m->hier)
@@ -927,7 +932,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 			}
 		}
 	}
-	const struct tmu_plan *plan = sim_pixel(s, &rec);
+	const struct tmu_plan *plan = sim_pixel(s, &rec, tmu);
 	if (!plan)
 		return -1;
 	if (mem_hier_begin_frame(s->mem.hier, rec.frame) < 0) {
@@ -1041,15 +1046,18 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		bind[b].tex = given;
 		bind[b].srgb = tmu_format_is_srgb(given->format);
 	}
+	unsigned sampled = cfg->scene.material ? s.n_bind : 1;   /* the scene's bindings */
+	if (cfg->scene.material && cfg->scene.material_bindings && cfg->scene.material_bindings < sampled)
+		sampled = cfg->scene.material_bindings;
 	if (cfg->scene.name == TRACE_SCENE_SKY && !(opts && opts->trace_path)) {
-		for (unsigned b = 0; b < (cfg->scene.material ? s.n_bind : 1); b++)
+		for (unsigned b = 0; b < sampled; b++)
 			if (bind[b].tex->type != TMU_TEX_CUBE) {
 				snprintf(err, errlen, "scene.name: sky samples cube maps (texture%.0u.type = cube; texture %u is %s)",
 					 b, b, tmu_tex_type_names[bind[b].tex->type]);
 				goto out;
 			}
 	} else if (!(opts && opts->trace_path)) {
-		for (unsigned b = 0; b < (cfg->scene.material ? s.n_bind : 1); b++)
+		for (unsigned b = 0; b < sampled; b++)
 			if (bind[b].tex->type == TMU_TEX_CUBE) {
 				snprintf(err, errlen, "scene.name: a cube map (texture %u) is sampled by the sky scene only (scene.name = sky)",
 					 b);

@@ -36,7 +36,7 @@ struct sim_texture_result {
 	struct mem_region_stats mem;     /* its traffic at every level (docs/stats.md) */
 };
 
-/* The quality of one eccentricity band [lo, hi). */
+/* The quality of one eccentricity band (lo, hi] (the first [1, hi]). */
 struct sim_quality_band {
 	double lo, hi;               /* eccentricity; the last band's hi is INFINITY */
 	uint64_t pixels;

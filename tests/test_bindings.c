@@ -560,3 +560,89 @@ TEST(sky_cube_array_and_3d_runs_conserve)
 	free(img[0]);
 	free(img[1]);
 }
+
+/* The review's cases: a material of three textures in timed mode on two
+ * units is the same image as on one (a pixel's requests stay one group);
+ * samplerN.lod_formula holds with filter = run; a sampler only records
+ * name is in the header; the > 16 band is the hi_aniso subset at e = 16 and
+ * for a footprint of no size; a texture line's size takes no trailing junk. */
+TEST(review_fixes_groups_samplers_bands_sizes)
+{
+	char msg[600];
+	static const char *const common[] = { "scene.material=true", "texture1.source=noise:2",
+					      "texture2.source=grid:8", "sampler.filter=trilinear",
+					      "timing.mode=timed", NULL };
+	struct sim_result *r[2] = { NULL, NULL };
+	for (int k = 0; k < 2; k++) {
+		struct sim_config cfg;
+		sim_config_default(&cfg);
+		cfg.scene.width = 64;
+		cfg.scene.height = 48;
+		for (int i = 0; common[i]; i++)
+			CHECK(sim_config_set_assignment(&cfg, common[i], "test", msg, sizeof(msg)) == 0);
+		cfg.memory.n_tmus = k ? 2 : 1;
+		struct tmu_texture *tex = sim_texture_load(&cfg.texture, msg, sizeof(msg));
+		r[k] = calloc(1, sizeof(*r[k]));
+		if (!CHECK(tex && r[k] && sim_run(&cfg, NULL, tex, r[k], msg, sizeof(msg)) == 0))
+			fprintf(stderr, "  %s\n", msg);
+		tmu_texture_destroy(tex);
+	}
+	if (r[0] && r[1] && r[0]->image && r[1]->image) {
+		CHECK_EQ(r[0]->covered_pixels, r[1]->covered_pixels);
+		CHECK(memcmp(r[0]->image, r[1]->image, (size_t)64 * 48 * 3) == 0);
+		CHECK(memcmp(r[0]->work, r[1]->work, (size_t)64 * 48 * sizeof(uint32_t)) == 0);
+	}
+	for (int k = 0; k < 2; k++) {
+		if (r[k])
+			sim_result_free(r[k]);
+		free(r[k]);
+	}
+	/* samplerN.lod_formula with filter = run */
+	struct sim_config cfg;
+	sim_config_default(&cfg);
+	CHECK(sim_config_set(&cfg, "sampler1.lod_formula", "maxcomp", "test", msg, sizeof(msg)) == 0);
+	struct tmu_sampler_config sres;
+	sim_config_sampler(&cfg, 1, &cfg.sampler, &sres);
+	CHECK(sres.lod_formula != cfg.sampler.lod_formula);
+	/* a sampler set but named by no texture is echoed */
+	sim_config_default(&cfg);
+	CHECK(sim_config_set(&cfg, "sampler2.filter", "nearest", "test", msg, sizeof(msg)) == 0);
+	char *text = NULL;
+	size_t len = 0;
+	FILE *f = open_memstream(&text, &len);
+	sim_config_write_ini(&cfg, f);
+	fclose(f);
+	CHECK_CONTAINS(text, "[sampler2]\nfilter = nearest\n");
+	CHECK(strstr(text, "[sampler3]") == NULL);
+	free(text);
+	/* bands and hi_aniso agree at e = 16 and for a zero footprint */
+	const char *dir = test_tmpdir("review_bands");
+	char tr[1100], o[1100];
+	snprintf(tr, sizeof(tr), "%s/b.trace", dir);
+	snprintf(o, sizeof(o), "%s/o", dir);
+	static const char t[] = "TMUSIM-TRACE 2\nscreen 4 1\ntexture 0 format=rgba8_srgb size=64x64 source=checker:8\nrecords\n"
+				"0 0 0 0 0 implicit 0.25 0.5 0 0 0 0\n"
+				"1 0 0 0 0 implicit 0.25 0.5 0.25 0 0 0.015625\n"
+				"2 0 0 0 0 implicit 0.25 0.5 0.5 0 0 0.015625\n"
+				"3 0 0 0 0 implicit 0.25 0.5 0.01 0 0 0.01\n";
+	CHECK(test_write_file(tr, t, sizeof(t) - 1));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", o, NULL), 0);
+	char rep[1200];
+	snprintf(rep, sizeof(rep), "%s/report.txt", o);
+	char *rt = test_read_file(rep, &len);
+	if (CHECK(rt != NULL)) {
+		CHECK_CONTAINS(rt, "hi_aniso_pixels = 1\n");   /* e = 32 only */
+		CHECK_CONTAINS(rt, "e16_inf_pixels = 1\n");
+		CHECK_CONTAINS(rt, "e8_16_pixels = 1\n");      /* e = 16 */
+		CHECK_CONTAINS(rt, "e1_8_pixels = 2\n");       /* e = 1 and no footprint */
+	}
+	free(rt);
+	/* a size with trailing junk */
+	static const char bad[] = "TMUSIM-TRACE 2\nscreen 4 1\ntexture 0 format=rgba8_srgb size=64x64junk source=checker:8\nrecords\n";
+	struct trace_header h;
+	char m2[600];
+	struct trace_reader *rd = trace_reader_open_mem(bad, sizeof(bad) - 1, "bad", &h, m2, sizeof(m2));
+	CHECK(rd == NULL);
+	CHECK_CONTAINS(m2, "bad size \"64x64junk\"");
+	trace_reader_close(rd);
+}

@@ -251,11 +251,28 @@ static int texture_line_v2(struct trace_texture *t, char *p, const char *where, 
 			}
 			memcpy(buf, v, vl);
 			buf[vl] = '\0';
-			unsigned a, b, c = 1;
-			char tail;
-			int got = sscanf(buf, "%ux%ux%u%c", &a, &b, &c, &tail);
-			if ((got != 2 && got != 3) || a < 1 || b < 1 || c < 1 || a > 65536 || b > 65536 ||
-			    c > 65536 || buf[0] < '0' || buf[0] > '9') {
+			/* two or three decimal numbers joined by 'x', nothing else */
+			unsigned long dims[3] = { 0, 0, 1 };
+			int got = 0;
+			const char *q = buf;
+			bool ok = true;
+			while (ok && got < 3) {
+				if (*q < '0' || *q > '9') {
+					ok = false;
+					break;
+				}
+				char *e;
+				dims[got++] = strtoul(q, &e, 10);
+				q = e;
+				if (*q == '\0')
+					break;
+				ok = *q == 'x' && got < 3;
+				q++;
+			}
+			unsigned a = (unsigned)(dims[0] > 65536 ? 0 : dims[0]);
+			unsigned b = (unsigned)(dims[1] > 65536 ? 0 : dims[1]);
+			unsigned c = (unsigned)(dims[2] > 65536 ? 0 : dims[2]);
+			if (!ok || *q || got < 2 || a < 1 || b < 1 || c < 1) {
 				snprintf(err, errlen, "%s: texture: bad size \"%s\" (expected WxH or WxHxD, 1..65536 each)",
 					 where, buf);
 				return -1;
