@@ -262,3 +262,21 @@ int cli_html_sweep(const char *path, const char *dir, const struct sim_config *c
 	details(o.f, dir, "sweep.ini", "sweep.ini (swept keys and the base configuration)");
 	return finish(&o, err, errlen);
 }
+
+int cli_html_diff(const char *path, const char *dir_a, const char *dir_b, const char *dir,
+		  bool with_diff, const char *title, char *err, size_t errlen)
+{
+	struct cli_output o;
+	if (cli_output_open(&o, path, err, errlen) < 0)
+		return -1;
+	begin(o.f, title);
+	if (dir_a[0])
+		png(o.f, dir_a, "image.png", "A: image.png");
+	if (dir_b[0])
+		png(o.f, dir_b, "image.png", "B: image.png");
+	if (with_diff)
+		png(o.f, dir, "diff.png", "|B - A|");
+	fprintf(o.f, "<h2>diff.csv</h2>\n");
+	csv_table(o.f, dir, "diff.csv");
+	return finish(&o, err, errlen);
+}

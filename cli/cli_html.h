@@ -5,6 +5,7 @@
 #ifndef CLI_HTML_H
 #define CLI_HTML_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "sim_config.h"
@@ -17,5 +18,10 @@ int cli_html_compare(const char *path, const char *dir, const char *title, char 
 /* From a sweep's folder (sweep.csv, sweep.svg, sweep.ini). */
 int cli_html_sweep(const char *path, const char *dir, const struct sim_config *cfg, char *err,
 		   size_t errlen);
+
+/* tmusim diff's page: both images (their folders; "" for none), the
+ * difference (diff.png in dir when with_diff) and diff.csv. */
+int cli_html_diff(const char *path, const char *dir_a, const char *dir_b, const char *dir,
+		  bool with_diff, const char *title, char *err, size_t errlen);
 
 #endif

@@ -17,6 +17,7 @@
 #include "cli_report.h"
 #include "sim_run.h"
 #include "trace_file.h"
+#include "cli_diff.h"
 #include "cli_html.h"
 #include "cli_memory.h"
 #include "cli_svg.h"
@@ -64,6 +65,8 @@ static void usage(FILE *f)
 		"             sweep.csv, sweep.svg, points/NNNN/report.txt; -j N threads;\n"
 		"             --emit-jobs FILE writes one command per point instead\n"
 		"  merge      tmusim merge DIR -o sweep.csv: the CSV of a sweep's points\n"
+		"  diff       tmusim diff A B [-o DIR]: two runs' results side by side, the largest\n"
+		"             changes first, and their images' difference\n"
 		"  presets    list the presets (--preset NAME)\n"
 		"  keys       list every configuration key (--markdown for docs/config.md)\n"
 		"  version    print the version\n"
@@ -1357,6 +1360,14 @@ static const char help_cachesim[] =
 	"writes: the summary on stdout; JSON with --json; --convert writes the binary form\n"
 	"example: tmusim run --width 256 --height 192 --export-din out/l1.din --out out/din &&\n"
 	"         tmusim cachesim out/l1.din --set l1.size_kb=8\n";
+static const char help_diff[] =
+	"usage: tmusim diff A B [-o DIR] [--html] [--all] [--quiet]\n"
+	"Two runs side by side: A and B are run folders (their report.txt) or report.txt\n"
+	"files; every result value with B / A, the largest changes first (the first 40;\n"
+	"--all: every value, unchanged ones too).\n"
+	"writes (with -o DIR): diff.csv (every key: a, b, ratio), diff.png (|B - A| of the\n"
+	"  two image.png, when both have one of the same size), index.html with --html\n"
+	"example: tmusim diff out/linear out/blocked -o out/diff --html\n";
 static const char help_version[] = "usage: tmusim version\nPrints tmusim's version.\n";
 static const char help_help[] = "usage: tmusim help\nThe commands, the shared options and every key.\n";
 
@@ -1372,6 +1383,7 @@ static const struct command {
 	{ { "trace" }, cli_trace_main, NULL },
 	{ { "sweep" }, cli_sweep_main, help_sweep },
 	{ { "cachesim" }, cli_cachesim_main, help_cachesim },
+	{ { "diff" }, cli_diff_main, help_diff },
 	{ { "merge" }, cli_merge_main, help_merge },
 	{ { "presets" }, cmd_presets, help_presets },
 	{ { "keys" }, cmd_keys, help_keys },
@@ -1406,6 +1418,6 @@ static int dispatch(int argc, char **argv, FILE *out, FILE *err)
 					return command_help(&commands[c], out);
 				return commands[c].fn(argc, argv, out, err);
 			}
-	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, cachesim, sweep, merge, presets, keys, version or help)\n", argv[1]);
+	fprintf(err, "tmusim: unknown command '%s' (expected run, compare, replay, trace, cachesim, sweep, merge, diff, presets, keys, version or help)\n", argv[1]);
 	return EXIT_USAGE;
 }

@@ -388,7 +388,7 @@ TEST(dram_device_file_key_equals_its_preset)
 TEST(every_command_has_its_help)
 {
 	static const char *const cmds[] = { "run", "compare", "replay", "sweep", "merge", "keys", "cachesim",
-					    "presets", "version", "help", "trace" };
+					    "presets", "version", "help", "trace", "diff" };
 	for (size_t i = 0; i < sizeof(cmds) / sizeof(cmds[0]); i++) {
 		for (int form = 0; form < 2; form++) {
 			int rc = test_cli(out, sizeof(out), err, sizeof(err), cmds[i], form ? "-h" : "--help", NULL);
