@@ -118,9 +118,12 @@ void cli_colormap(double t, uint8_t rgb[3])
 		rgb[c] = (uint8_t)floor(stops[i][c] + (stops[i + 1][c] - stops[i][c]) * f + 0.5);
 }
 
+/* One format on a legend: whole numbers from 100 up (1050, 4187 — not
+ * 1.05E+03 beside 4187), three significant digits below, E notation only
+ * from 1e9. */
 static void format_tick(double v, char *buf, size_t n)
 {
-	if (v == floor(v) && fabs(v) < 1e9)
+	if ((v == floor(v) || fabs(v) >= 100) && fabs(v) < 1e9)
 		snprintf(buf, n, "%.0f", v);
 	else
 		snprintf(buf, n, "%.3g", v);
@@ -132,9 +135,11 @@ struct heat_rows {
 	cli_heat_row_fn values;
 	void *ctx;
 	const uint8_t *mask;     /* the whole screen, or NULL */
-	uint32_t width, height;
+	uint32_t width, height;  /* the screen's */
+	uint32_t k;              /* each screen pixel drawn k x k (small screens) */
 	double vmax;
 	double *v;               /* one row of values */
+	uint32_t v_row;          /* the screen row in v (UINT32_MAX: none) */
 	struct cli_canvas legend;
 };
 
@@ -142,17 +147,25 @@ static void heat_row(void *ctx, uint32_t y, uint8_t *row)
 {
 	static const uint8_t off[3] = { 96, 96, 96 };
 	struct heat_rows *h = ctx;
-	if (y >= h->height) {
-		memcpy(row, h->legend.rgb + (size_t)(y - h->height) * h->width * 3, (size_t)h->width * 3);
+	uint32_t w = h->width * h->k;
+	if (y >= h->height * h->k) {
+		memcpy(row, h->legend.rgb + (size_t)(y - h->height * h->k) * w * 3, (size_t)w * 3);
 		return;
 	}
-	h->values(h->ctx, y, h->v);
-	const uint8_t *m = h->mask ? h->mask + (size_t)y * h->width : NULL;
+	uint32_t sy = y / h->k;
+	if (h->v_row != sy) {
+		h->values(h->ctx, sy, h->v);
+		h->v_row = sy;
+	}
+	const uint8_t *m = h->mask ? h->mask + (size_t)sy * h->width : NULL;
 	for (uint32_t x = 0; x < h->width; x++) {
+		uint8_t col[3];
 		if (m && !m[x])
-			memcpy(row + 3 * x, off, 3);
+			memcpy(col, off, 3);
 		else
-			cli_colormap(h->v[x] / h->vmax, row + 3 * x);
+			cli_colormap(h->v[x] / h->vmax, col);
+		for (uint32_t i = 0; i < h->k; i++)
+			memcpy(row + 3 * ((size_t)x * h->k + i), col, 3);
 	}
 }
 
@@ -162,10 +175,16 @@ int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const
 {
 	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 };
 	const uint32_t legend = 44;
-	struct heat_rows h = { values, ctx, mask, width, height, vmax, NULL, { 0, 0, NULL } };
+	/* a screen under 256 pixels wide is drawn enlarged (each pixel k x k)
+	 * so its colour bar and numbers fit: a 2x1 screen's bar is not 2 pixels */
+	uint32_t k = width < 256 ? (256 + width - 1) / width : 1;
+	if (k > 128)
+		k = 128;
+	struct heat_rows h = { values, ctx, mask, width, height, k, vmax, NULL, UINT32_MAX, { 0, 0, NULL } };
 	if (!(h.vmax > 0))
 		h.vmax = 1;
 	h.v = malloc(sizeof(double) * width);
+	width *= k;   /* from here on the drawing's width */
 	if (!h.v || cli_canvas_init(&h.legend, width, legend, bg) < 0) {
 		free(h.v);
 		snprintf(err, errlen, "%s: out of memory", path);
@@ -182,17 +201,17 @@ int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const
 		cli_colormap((double)i / (bw - 1), col);
 		cli_canvas_rect(c, bx + i, by, 1, 12, col);
 	}
-	for (int k = 0; k <= 4; k++) {
+	for (int q = 0; q <= 4; q++) {
 		char t[32];
-		int tx = bx + (bw - 1) * k / 4;
-		format_tick(h.vmax * k / 4, t, sizeof(t));
+		int tx = bx + (bw - 1) * q / 4;
+		format_tick(h.vmax * q / 4, t, sizeof(t));
 		cli_canvas_rect(c, tx, by + 12, 1, 4, ink);
 		int tw = (int)strlen(t) * 6 - 1;
-		int lx = k == 0 ? tx : k == 4 ? tx - tw + 1 : tx - tw / 2;
+		int lx = q == 0 ? tx : q == 4 ? tx - tw + 1 : tx - tw / 2;
 		cli_canvas_text(c, lx, by + 18, 1, t, ink);
 	}
 	cli_canvas_text(c, bx + bw + 12, by + 2, 1, title, ink);
-	int rc = cli_png_write_rows(path, width, height + legend, 3, heat_row, &h, err, errlen);
+	int rc = cli_png_write_rows(path, width, height * k + legend, 3, heat_row, &h, err, errlen);
 	cli_canvas_free(c);
 	free(h.v);
 	return rc;

@@ -46,7 +46,7 @@ TEST(diff_two_runs_largest_changes_first)
 	char msg[300];
 	CHECK(cli_png_read(p, &px, &w, &h, &c, msg, sizeof(msg)) == 0);
 	if (px)
-		CHECK_EQ(w, 64);
+		CHECK(w >= 256 && w % 64 == 0);   /* small screens are drawn enlarged */
 	free(px);
 	snprintf(p, sizeof(p), "%s/index.html", d);
 	CHECK(test_file_exists(p));
