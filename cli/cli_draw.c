@@ -138,6 +138,7 @@ struct heat_rows {
 	uint32_t width, height;  /* the screen's */
 	uint32_t k;              /* each screen pixel drawn k x k (small screens) */
 	double vmax;
+	bool log_scale;          /* the bar at log(1 + v) / log(1 + vmax) */
 	double *v;               /* one row of values */
 	uint32_t v_row;          /* the screen row in v (UINT32_MAX: none) */
 	struct cli_canvas legend;
@@ -163,7 +164,8 @@ static void heat_row(void *ctx, uint32_t y, uint8_t *row)
 		if (m && !m[x])
 			memcpy(col, off, 3);
 		else
-			cli_colormap(h->v[x] / h->vmax, col);
+			cli_colormap(h->log_scale ? log1p(h->v[x] > 0 ? h->v[x] : 0) / log1p(h->vmax)
+						  : h->v[x] / h->vmax, col);
 		for (uint32_t i = 0; i < h->k; i++)
 			memcpy(row + 3 * ((size_t)x * h->k + i), col, 3);
 	}
@@ -173,6 +175,14 @@ int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const
 		      uint32_t width, uint32_t height, double vmax, const char *title,
 		      char *err, size_t errlen)
 {
+	return cli_heatmap_write_scaled(path, values, ctx, mask, width, height, vmax, false, title, err,
+					errlen);
+}
+
+int cli_heatmap_write_scaled(const char *path, cli_heat_row_fn values, void *ctx,
+			     const uint8_t *mask, uint32_t width, uint32_t height, double vmax,
+			     bool log_scale, const char *title, char *err, size_t errlen)
+{
 	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 };
 	const uint32_t legend = 44;
 	/* a screen under 256 pixels wide is drawn enlarged (each pixel k x k)
@@ -180,7 +190,8 @@ int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const
 	uint32_t k = width < 256 ? (256 + width - 1) / width : 1;
 	if (k > 128)
 		k = 128;
-	struct heat_rows h = { values, ctx, mask, width, height, k, vmax, NULL, UINT32_MAX, { 0, 0, NULL } };
+	struct heat_rows h = { values, ctx, mask, width, height, k, vmax, log_scale, NULL, UINT32_MAX,
+			       { 0, 0, NULL } };
 	if (!(h.vmax > 0))
 		h.vmax = 1;
 	h.v = malloc(sizeof(double) * width);
@@ -204,13 +215,15 @@ int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const
 	for (int q = 0; q <= 4; q++) {
 		char t[32];
 		int tx = bx + (bw - 1) * q / 4;
-		format_tick(h.vmax * q / 4, t, sizeof(t));
+		format_tick(log_scale ? expm1(log1p(h.vmax) * q / 4) : h.vmax * q / 4, t, sizeof(t));
 		cli_canvas_rect(c, tx, by + 12, 1, 4, ink);
 		int tw = (int)strlen(t) * 6 - 1;
 		int lx = q == 0 ? tx : q == 4 ? tx - tw + 1 : tx - tw / 2;
 		cli_canvas_text(c, lx, by + 18, 1, t, ink);
 	}
 	cli_canvas_text(c, bx + bw + 12, by + 2, 1, title, ink);
+	if (log_scale)
+		cli_canvas_text(c, bx + bw + 12, by + 14, 1, "(LOG SCALE)", ink);
 	int rc = cli_png_write_rows(path, width, height * k + legend, 3, heat_row, &h, err, errlen);
 	cli_canvas_free(c);
 	free(h.v);

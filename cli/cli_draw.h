@@ -8,6 +8,7 @@
 #define CLI_DRAW_H
 
 #include <stddef.h>
+#include <stdbool.h>
 #include <stdint.h>
 
 struct cli_canvas {
@@ -42,5 +43,11 @@ typedef void (*cli_heat_row_fn)(void *ctx, uint32_t y, double *vals);
 int cli_heatmap_write(const char *path, cli_heat_row_fn values, void *ctx, const uint8_t *mask,
 		      uint32_t width, uint32_t height, double vmax, const char *title,
 		      char *err, size_t errlen);
+/* The same on a logarithmic scale when log: a value v at log(1 + v) /
+ * log(1 + vmax) of the bar (counts from 0 spanning decades: the workload),
+ * the ticks labelled with the values there. */
+int cli_heatmap_write_scaled(const char *path, cli_heat_row_fn values, void *ctx,
+			     const uint8_t *mask, uint32_t width, uint32_t height, double vmax,
+			     bool log_scale, const char *title, char *err, size_t errlen);
 
 #endif

@@ -1,6 +1,7 @@
 /* cli_main.c — commands, argument parsing, help. */
 #include "cli_main.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -540,16 +541,30 @@ static void count_row(void *ctx, uint32_t y, double *v)
 		v[x] = row[x];
 }
 
-/* A per-pixel count as a heat map, colour bar to the maximum. */
-static int write_count_map(const char *path, const struct sim_result *a,
-			   const uint32_t *count, const char *label, char *msg, size_t n)
+static double count_max(const struct sim_result *a, const uint32_t *count)
 {
 	size_t np = (size_t)a->width * a->height;
 	double vmax = 1;
 	for (size_t i = 0; i < np; i++)
 		vmax = count[i] > vmax ? count[i] : vmax;
+	return vmax;
+}
+
+/* A per-pixel count as a heat map, colour bar to vmax (0: the count's own
+ * maximum), on a log scale when log_scale. */
+static int write_count_map_scaled(const char *path, const struct sim_result *a,
+				  const uint32_t *count, const char *label, double vmax, bool log_scale,
+				  char *msg, size_t n)
+{
 	struct count_rows c = { count, a->width };
-	return cli_heatmap_write(path, count_row, &c, a->mask, a->width, a->height, vmax, label, msg, n);
+	return cli_heatmap_write_scaled(path, count_row, &c, a->mask, a->width, a->height,
+					vmax > 0 ? vmax : count_max(a, count), log_scale, label, msg, n);
+}
+
+static int write_count_map(const char *path, const struct sim_result *a,
+			   const uint32_t *count, const char *label, char *msg, size_t n)
+{
+	return write_count_map_scaled(path, a, count, label, 0, false, msg, n);
 }
 
 /* run's request-stream exports (struct run_exports below). */
@@ -872,7 +887,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		case 0: w = cli_png_write(path, res->image, res->width, res->height, 3, msg, sizeof(msg)); break;
 		case 1: w = cli_png_write(path, ref->image, ref->width, ref->height, 3, msg, sizeof(msg)); break;
 		case 2: w = write_error_map(path, res, ref, msg, sizeof(msg)); break;
-		case 3: w = write_count_map(path, res, res->work, "BILINEAR OPS / PIXEL", msg, sizeof(msg)); break;
+		case 3: w = write_count_map_scaled(path, res, res->work, "BILINEAR OPS / PIXEL", 0,
+						   cfg.out.workload_log, msg, sizeof(msg)); break;
 		case 4: w = write_count_map(path, res, res->misses, "L1 MISSES / PIXEL", msg, sizeof(msg)); break;
 		case 5: w = write_count_map(path, res, res->latency, "CYCLES SETUP TO DONE / PIXEL", msg, sizeof(msg)); break;
 		case 6: w = cli_report_write_txt(path, trace_path ? "replay" : "run", &cfg, res, msg, sizeof(msg)); break;
@@ -1155,6 +1171,38 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}
+	/* every filter's workload and miss maps on one scale (the largest of
+	 * them), so two maps compare; as many as the folder's set holds */
+	if (cfg.out.images && 2 * n + 6 <= CLI_OUTSET_MAX) {
+		double wmax = 1, mmax = 1;
+		for (size_t i = 1; i <= n; i++) {
+			wmax = fmax(wmax, count_max(&res[i], res[i].work));
+			if (res[i].misses)
+				mmax = fmax(mmax, count_max(&res[i], res[i].misses));
+		}
+		for (size_t i = 1; i <= n; i++) {
+			char name[64], label[96];
+			for (int kind = 0; kind < 2; kind++) {
+				if (kind && !res[i].misses)
+					continue;
+				size_t k = (size_t)snprintf(name, sizeof(name), "%s-", kind ? "misses" : "workload");
+				for (const char *c = specs[i - 1]; *c && k < 50; c++)
+					name[k++] = (char)(isalnum((unsigned char)*c) || *c == '.' ? *c : '_');
+				snprintf(name + k, sizeof(name) - k, ".png");
+				snprintf(label, sizeof(label), "%.40s: %s", specs[i - 1],
+					 kind ? "L1 MISSES / PIXEL" : "BILINEAR OPS / PIXEL");
+				for (char *c = label; *c; c++)
+					*c = (char)toupper((unsigned char)*c);
+				if (cli_outset_path(&set, name, path, sizeof(path)) < 0 ||
+				    write_count_map_scaled(path, &res[i], kind ? res[i].misses : res[i].work, label,
+							   kind ? mmax : wmax, !kind && cfg.out.workload_log, msg,
+							   sizeof(msg)) < 0) {
+					fprintf(err, "tmusim: %s\n", msg);
+					goto out_free;
+				}
+			}
+		}
+	}
 	/* the resolved configuration and the filter list, so compare.csv can be
 	 * reproduced */
 	if (cli_outset_path(&set, "compare.ini", path, sizeof(path)) < 0 ||
@@ -1317,7 +1365,8 @@ static const char help_compare[] =
 	"options: the shared options below; --filters LIST (default: the list of\n"
 	"         docs/filters.md)\n"
 	"writes (--out DIR): compare.csv (quality per eccentricity band next to cost and\n"
-	"  memory), contact.png, quality_cost.svg, compare.ini (index.html with --html);\n"
+	"  memory), workload-FILTER.png and misses-FILTER.png on one scale, contact.png,\n"
+	"  quality_cost.svg, compare.ini (index.html with --html);\n"
 	"  the table on stdout\n"
 	"example: tmusim compare --filters trilinear,aniso16,me5,ewa --out out/cmp\n";
 static const char help_replay[] =

@@ -148,6 +148,8 @@ static const struct key key_rows[] = {
 	  "run: write the PNG images (false: reports only, as sweep points do)" },
 	{ "out.html", K_BOOL, F(out.html), 0, 0, NULL, 0, 0,
 	  "run, compare, sweep: also write a self-contained index.html (= --html)" },
+	{ "out.workload_log", K_BOOL, F(out.workload_log), 0, 0, NULL, 0, 0,
+	  "workload maps (run's workload.png, compare's workload-FILTER.png) on a log scale: costs span 1 to 160" },
 	{ "out.preset", K_STRING, F(out.preset), 0, 0, NULL, 0, 32,
 	  "the preset applied with --preset (informative: the keys hold its values)" },
 	ENUMK("workload.cost_model", workload.cost_model, cost_model_names, SIM_COST_MODEL_COUNT,
@@ -394,6 +396,7 @@ void sim_config_default(struct sim_config *cfg)
 	strcpy(cfg->out.dir, "out");
 	cfg->out.images = true;
 	cfg->out.html = false;
+	cfg->out.workload_log = true;
 	strcpy(cfg->out.preset, "default");
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;

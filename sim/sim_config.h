@@ -74,6 +74,7 @@ struct sim_out_config {
 	bool images;                /* run: write the PNG images (false: reports only) */
 	bool html;                  /* run, compare, sweep: also write index.html */
 	char preset[32];            /* the preset applied (informative: the keys hold its values) */
+	bool workload_log;          /* workload maps on a log scale */
 };
 
 /* memory.*: the hierarchy as a whole. */

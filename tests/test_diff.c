@@ -68,3 +68,25 @@ TEST(diff_two_runs_largest_changes_first)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "diff", a, b, "--bogus", NULL), 2);
 	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
 }
+
+/* compare's per-filter maps: one file per filter and kind, readable. */
+TEST(compare_writes_every_filters_maps)
+{
+	const char *dir = test_tmpdir("cmpmaps");
+	char d[1100], p[1200];
+	snprintf(d, sizeof(d), "%s/c", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--quiet", "--width", "48", "--height",
+			  "32", "--filters", "trilinear,me5:adaptive", "--out", d, NULL), 0);
+	static const char *const names[] = { "workload-trilinear.png", "workload-me5_adaptive.png",
+					     "misses-trilinear.png", "misses-me5_adaptive.png" };
+	for (int i = 0; i < 4; i++) {
+		snprintf(p, sizeof(p), "%s/%s", d, names[i]);
+		uint8_t *px = NULL;
+		uint32_t w, h;
+		unsigned c;
+		char msg[300];
+		if (!CHECK(cli_png_read(p, &px, &w, &h, &c, msg, sizeof(msg)) == 0))
+			fprintf(stderr, "  %s\n", msg);
+		free(px);
+	}
+}
