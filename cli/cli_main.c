@@ -955,11 +955,43 @@ static int write_contact(const char *path, const struct render_job *jobs, size_t
 	const struct sim_result *ref = jobs[0].res;
 	uint32_t w = ref->width, h = ref->height;
 	int cw = w < 192 ? (int)w : 192, ch = h < 64 ? (int)h : 64, zoom = 2;
+	/* the crop where the footprints are most eccentric (the point of a
+	 * scene: the plane's horizon, the tunnel's centre): the cw x ch window
+	 * with the highest 4 x (pixels of eccentricity > 16) + (textured
+	 * pixels), by a summed-area table of the reference's maps, windows
+	 * every 4 pixels; the centre's first textured row when nothing scores */
 	int x0 = (int)w / 2 - cw / 2, y0 = 0;
 	while ((uint32_t)y0 < h && !ref->mask[(size_t)y0 * w + w / 2])
 		y0++;
 	y0 = y0 + ch > (int)h ? (int)h - ch : y0;
-	int cols = 4, tw = cw * zoom + 8, th = ch * zoom + 18;
+	uint32_t *sat = ref->hi_mask ? malloc(sizeof(uint32_t) * (size_t)(w + 1) * (h + 1)) : NULL;
+	if (sat) {
+		for (uint32_t x = 0; x <= w; x++)
+			sat[x] = 0;
+		for (uint32_t y = 1; y <= h; y++) {
+			uint32_t row = 0;
+			sat[(size_t)y * (w + 1)] = 0;
+			for (uint32_t x = 1; x <= w; x++) {
+				size_t pi = (size_t)(y - 1) * w + (x - 1);
+				row += 4u * ref->hi_mask[pi] + ref->mask[pi];   /* eccentric, and textured */
+				sat[(size_t)y * (w + 1) + x] = sat[(size_t)(y - 1) * (w + 1) + x] + row;
+			}
+		}
+		uint32_t best = 0;
+		for (int y = 0; y + ch <= (int)h; y += 4)
+			for (int x = 0; x + cw <= (int)w; x += 4) {
+				size_t W1 = w + 1;
+				uint32_t v = sat[(size_t)(y + ch) * W1 + (size_t)(x + cw)] - sat[(size_t)y * W1 + (size_t)(x + cw)] -
+					     sat[(size_t)(y + ch) * W1 + (size_t)x] + sat[(size_t)y * W1 + (size_t)x];
+				if (v > best) {
+					best = v;
+					x0 = x;
+					y0 = y;
+				}
+			}
+		free(sat);
+	}
+	int cols = 4, tw = cw * zoom + 8, th = ch * zoom + 28;
 	int rows = (int)(n + cols - 1) / cols;
 	static const uint8_t bg[3] = { 255, 255, 255 }, ink[3] = { 0, 0, 0 };
 	struct cli_canvas c;
@@ -974,6 +1006,17 @@ static int write_contact(const char *path, const struct render_job *jobs, size_t
 		for (int y = 0; y < ch * zoom; y++)
 			for (int x = 0; x < cw * zoom; x++)
 				cli_canvas_blit(&c, tx + x, ty + 10 + y, img, w, x0 + x / zoom, y0 + y / zoom, 1, 1);
+		/* under each filter's tile: its quality where e > 16 and its cost */
+		const struct sim_result *r = jobs[i].res;
+		if (i > 0 && r->quality.valid) {
+			char line[96], q[32];
+			const struct sim_quality_result *qq = &r->quality;
+			double hi = qq->n_bands ? qq->band[qq->n_bands - 1].psnr_db : qq->hi_psnr_db;
+			cli_report_metric(q, sizeof(q), "%.1f DB", hi);
+			snprintf(line, sizeof(line), "E>16 %s  COST %.1f", q,
+				 r->tmu.hist_cost.count ? (double)r->tmu.hist_cost.sum / (double)r->tmu.hist_cost.count : 0.0);
+			cli_canvas_text(&c, tx, ty + 12 + ch * zoom, 1, line, ink);
+		}
 	}
 	int rc = cli_png_write(path, c.rgb, c.width, c.height, 3, msg, msglen);
 	cli_canvas_free(&c);
