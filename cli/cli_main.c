@@ -738,11 +738,32 @@ struct progress {
 	uint64_t total;
 	double t0, last;
 	bool shown;
+	/* several runs at once (compare): each job's callback adds its share */
+	pthread_mutex_t lock;
+	bool shared;
+	uint64_t sum;
+	struct progress_slot { struct progress *p; uint64_t seen; } slot[65];
 };
+
+static void progress_show(struct progress *p, uint64_t n);
 
 static void progress_cb(void *ctx, uint64_t n)
 {
-	struct progress *p = ctx;
+	struct progress_slot *sl = ctx;
+	struct progress *p = sl->p;
+	if (!p->shared) {
+		progress_show(p, n);
+		return;
+	}
+	pthread_mutex_lock(&p->lock);
+	p->sum += n - sl->seen;
+	sl->seen = n;
+	progress_show(p, p->sum);
+	pthread_mutex_unlock(&p->lock);
+}
+
+static void progress_show(struct progress *p, uint64_t n)
+{
 	double t = now_seconds(), el = t - p->t0;
 	/* TMUSIM_PROGRESS_SECONDS (the tests'): the delay and the plain lines' period */
 	const char *e = getenv("TMUSIM_PROGRESS_SECONDS");
@@ -846,12 +867,13 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (eff && njobs == 1)
 		jobs[1] = jobs[2];   /* keep the jobs contiguous */
 	int nrun = njobs + (eff ? 1 : 0);
-	struct progress prog = { err, trace_path ? "replay" : "run", isatty(fileno(err)) != 0, 0,
-				 now_seconds(), 0, false };
+	struct progress prog = { .err = err, .what = trace_path ? "replay" : "run",
+				 .tty = isatty(fileno(err)) != 0, .t0 = now_seconds() };
+	prog.slot[0].p = &prog;
 	if (!quiet) {
 		prog.total = expected_requests(&cfg, tex, trace_path);
 		jobs[0].opts.progress = progress_cb;
-		jobs[0].opts.progress_ctx = &prog;
+		jobs[0].opts.progress_ctx = &prog.slot[0];
 	}
 	render_jobs(jobs, (size_t)nrun, threads);
 	progress_end(&prog);
@@ -1094,7 +1116,25 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		jobs[i + 1] = (struct render_job){ .cfg = &cfg, .smp = smp[i], .tex = tex, .res = &res[i + 1] };
 		labels[i + 1] = specs[i];
 	}
+	/* one progress line for all the runs: their requests together */
+	struct progress *prog = quiet ? NULL : calloc(1, sizeof(*prog));
+	if (prog) {
+		*prog = (struct progress){ .err = err, .what = "compare", .tty = isatty(fileno(err)) != 0,
+					   .t0 = now_seconds(), .shared = true };
+		pthread_mutex_init(&prog->lock, NULL);
+		prog->total = expected_requests(&cfg, tex, NULL) * (n + 1);
+		for (size_t i = 0; i <= n && i < 65; i++) {
+			prog->slot[i].p = prog;
+			jobs[i].opts.progress = progress_cb;
+			jobs[i].opts.progress_ctx = &prog->slot[i];
+		}
+	}
 	render_jobs(jobs, n + 1, threads);
+	if (prog) {
+		progress_end(prog);
+		pthread_mutex_destroy(&prog->lock);
+		free(prog);
+	}
 	for (size_t i = 0; i <= n; i++) {
 		if (jobs[i].rc < 0) {
 			fprintf(err, "tmusim: %s: %s\n", labels[i], jobs[i].msg);
