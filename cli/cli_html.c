@@ -59,7 +59,9 @@ static void begin(FILE *f, const char *title)
 	fprintf(f, "</title>\n<style>\n"
 		"body{font-family:sans-serif;margin:24px;max-width:1200px}\n"
 		"table{border-collapse:collapse;margin:8px 0 20px}\n"
-		"td,th{border:1px solid #ccc;padding:3px 8px;font-size:13px;text-align:right}\n"
+		"td,th{border:1px solid #ccc;padding:2px 5px;font-size:12px;text-align:right}\n"
+		".wide{overflow-x:auto;max-width:100%%}\n"
+		"th{position:sticky;top:0;white-space:normal;word-break:break-all;max-width:9em}\n"
 		"th{background:#f0f0f0}td:first-child{text-align:left}\n"
 		"img{max-width:100%%;border:1px solid #ddd;margin:4px 0}\n"
 		"figure{display:inline-block;margin:8px;vertical-align:top}\n"
@@ -126,7 +128,9 @@ static void csv_table(FILE *f, const char *dir, const char *name)
 	char *d = slurp_in(dir, name, &n);
 	if (!d)
 		return;
-	fprintf(f, "<table>\n");
+	/* a wide CSV (compare.csv has 40 columns) scrolls inside the page and
+	 * its header names wrap, instead of widening the page */
+	fprintf(f, "<div class=\"wide\"><table>\n");
 	bool head = true;
 	for (char *line = d; *line;) {
 		char *nl = strchr(line, '\n');
@@ -154,7 +158,7 @@ static void csv_table(FILE *f, const char *dir, const char *name)
 		head = false;
 		line += len + (nl ? 1 : 0);
 	}
-	fprintf(f, "</table>\n");
+	fprintf(f, "</table></div>\n");
 	free(d);
 }
 
