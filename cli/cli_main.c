@@ -20,6 +20,7 @@
 #include "trace_file.h"
 #include "cli_diff.h"
 #include "cli_html.h"
+#include "cli_progress.h"
 #include "cli_memory.h"
 #include "cli_svg.h"
 #include "cli_sweep.h"
@@ -723,73 +724,6 @@ static int close_exports(struct run_exports *x, int ok, FILE *err)
 	return rc;
 }
 
-/*
- * The progress line of a run on stderr (issue 20): on a terminal one line
- * rewritten at most 4 times a second, elsewhere a plain line every 10
- * seconds; requests so far, the share of the expected total (when known:
- * a binary trace's count, or the scene's frame-0 coverage x frames x
- * bindings), the rate and the time left. Silent with --quiet and for runs
- * shorter than a second.
- */
-struct progress {
-	FILE *err;
-	const char *what;
-	bool tty;
-	uint64_t total;
-	double t0, last;
-	bool shown;
-	/* several runs at once (compare): each job's callback adds its share */
-	pthread_mutex_t lock;
-	bool shared;
-	uint64_t sum;
-	struct progress_slot { struct progress *p; uint64_t seen; } slot[65];
-};
-
-static void progress_show(struct progress *p, uint64_t n);
-
-static void progress_cb(void *ctx, uint64_t n)
-{
-	struct progress_slot *sl = ctx;
-	struct progress *p = sl->p;
-	if (!p->shared) {
-		progress_show(p, n);
-		return;
-	}
-	pthread_mutex_lock(&p->lock);
-	p->sum += n - sl->seen;
-	sl->seen = n;
-	progress_show(p, p->sum);
-	pthread_mutex_unlock(&p->lock);
-}
-
-static void progress_show(struct progress *p, uint64_t n)
-{
-	double t = now_seconds(), el = t - p->t0;
-	/* TMUSIM_PROGRESS_SECONDS (the tests'): the delay and the plain lines' period */
-	const char *e = getenv("TMUSIM_PROGRESS_SECONDS");
-	double every = e ? atof(e) : 10.0;
-	every = every >= 0 ? every : 10.0;
-	double first = every < 1.0 ? every : 1.0;
-	if (el < first || t - p->last < (p->tty ? fmin(0.25, every) : every))
-		return;
-	p->last = t;
-	double rate = n / el;
-	char tail[96] = "";
-	if (p->total && n < p->total)
-		snprintf(tail, sizeof(tail), " of %.2f M (%.0f%%), %.0f s left", p->total / 1e6,
-			 100.0 * n / p->total, (p->total - n) / rate);
-	fprintf(p->err, "%s%s: %.2f M requests%s, %.2f M/s%s", p->tty ? "\r" : "", p->what, n / 1e6,
-		tail, rate / 1e6, p->tty ? "\033[K" : "\n");
-	fflush(p->err);
-	p->shown = true;
-}
-
-static void progress_end(struct progress *p)
-{
-	if (p->shown && p->tty)
-		fprintf(p->err, "\r\033[K");
-}
-
 /* The requests a run is expected to make: a binary trace's record count,
  * else the scene's frame-0 coverage x frames x the bindings sampled; 0
  * when unknown (a text trace). */
@@ -867,16 +801,15 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (eff && njobs == 1)
 		jobs[1] = jobs[2];   /* keep the jobs contiguous */
 	int nrun = njobs + (eff ? 1 : 0);
-	struct progress prog = { .err = err, .what = trace_path ? "replay" : "run",
-				 .tty = isatty(fileno(err)) != 0, .t0 = now_seconds() };
-	prog.slot[0].p = &prog;
+	struct cli_progress prog;
+	cli_progress_init(&prog, err, trace_path ? "replay" : "run", "requests",
+			  quiet ? 0 : expected_requests(&cfg, tex, trace_path), false);
 	if (!quiet) {
-		prog.total = expected_requests(&cfg, tex, trace_path);
-		jobs[0].opts.progress = progress_cb;
+		jobs[0].opts.progress = cli_progress_cb;
 		jobs[0].opts.progress_ctx = &prog.slot[0];
 	}
 	render_jobs(jobs, (size_t)nrun, threads);
-	progress_end(&prog);
+	cli_progress_end(&prog);
 	for (int j = 0; j < nrun; j++) {
 		if (jobs[j].rc < 0) {
 			fprintf(err, "tmusim: %s\n", jobs[j].msg);
@@ -1117,22 +1050,18 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		labels[i + 1] = specs[i];
 	}
 	/* one progress line for all the runs: their requests together */
-	struct progress *prog = quiet ? NULL : calloc(1, sizeof(*prog));
+	struct cli_progress *prog = quiet ? NULL : malloc(sizeof(*prog));
 	if (prog) {
-		*prog = (struct progress){ .err = err, .what = "compare", .tty = isatty(fileno(err)) != 0,
-					   .t0 = now_seconds(), .shared = true };
-		pthread_mutex_init(&prog->lock, NULL);
-		prog->total = expected_requests(&cfg, tex, NULL) * (n + 1);
-		for (size_t i = 0; i <= n && i < 65; i++) {
-			prog->slot[i].p = prog;
-			jobs[i].opts.progress = progress_cb;
+		cli_progress_init(prog, err, "compare", "requests", expected_requests(&cfg, tex, NULL) * (n + 1),
+				  true);
+		for (size_t i = 0; i <= n && i < CLI_PROGRESS_SLOTS; i++) {
+			jobs[i].opts.progress = cli_progress_cb;
 			jobs[i].opts.progress_ctx = &prog->slot[i];
 		}
 	}
 	render_jobs(jobs, n + 1, threads);
 	if (prog) {
-		progress_end(prog);
-		pthread_mutex_destroy(&prog->lock);
+		cli_progress_end(prog);
 		free(prog);
 	}
 	for (size_t i = 0; i <= n; i++) {

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli_output.h"
+#include "cli_progress.h"
 #include "sim_run.h"
 #include "tmu_footprint.h"
 #include "trace_csv.h"
@@ -183,7 +184,7 @@ typedef int (*record_source)(void *ctx, struct trace_record *rec, char *msg, siz
  * records written.  false with the reason in msg (empty when the source
  * reported it itself). */
 static bool pump(struct trace_writer *w, record_source next, void *ctx, uint64_t *n, char *msg,
-		 size_t cap)
+		 size_t cap, struct cli_progress *prog)
 {
 	struct trace_record rec;
 	int g;
@@ -192,11 +193,17 @@ static bool pump(struct trace_writer *w, record_source next, void *ctx, uint64_t
 	while ((g = next(ctx, &rec, msg, cap)) > 0) {
 		if (trace_writer_put(w, &rec, msg, cap) < 0)
 			return false;
-		if ((++*n & 4095) == 0 && cli_interrupted()) {
-			snprintf(msg, cap, "interrupted");
-			return false;
+		if ((++*n & 4095) == 0) {
+			if (cli_interrupted()) {
+				snprintf(msg, cap, "interrupted");
+				return false;
+			}
+			if (prog && (*n & 65535) == 0)
+				cli_progress_cb(&prog->slot[0], *n);
 		}
 	}
+	if (prog)
+		cli_progress_end(prog);
 	return g == 0;
 }
 
@@ -253,6 +260,7 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 		sim_textures_free(tex);
 		return rc ? rc : EXIT_USAGE;
 	}
+	uint64_t gen_total = 0;
 	/* a big export is said before it is written: frame 0's covered pixels
 	 * (the scene evaluated once) x frames x the bindings sampled, 40 B a 2D
 	 * record, 52 B a cube or 3D one in binary, about 2.5 times as text */
@@ -270,6 +278,7 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 		for (uint32_t y = 0; y < cfg.scene.height; y++)
 			for (uint32_t x = 0; x < cfg.scene.width; x++)
 				covered += trace_scene_eval(&cfg.scene, tex[0]->width, tex[0]->height, x, y, &r0);
+		gen_total = covered * cfg.scene.frames * nb;
 		double mb = (double)covered * cfg.scene.frames * per_px / 1e6;
 		if (mb > 100.0)
 			fprintf(err, "tmusim trace gen: %s: about %.0f MB (%llu pixels x %u frames x %u texture%s); fewer frames or a smaller screen make it smaller\n",
@@ -278,7 +287,9 @@ static int cmd_gen(int argc, char **argv, FILE *out, FILE *err)
 	struct sim_requests rq;
 	sim_requests_start(&rq, &cfg, (const struct tmu_texture *const *)tex);
 	uint64_t n;
-	bool ok = pump(w, scene_source, &rq, &n, msg, sizeof(msg));
+	struct cli_progress prog;
+	cli_progress_init(&prog, err, "trace gen", "records", gen_total, false);
+	bool ok = pump(w, scene_source, &rq, &n, msg, sizeof(msg), quiet ? NULL : &prog);
 	if (!ok)
 		fprintf(err, "tmusim trace gen: %s: %s\n", fl.out, msg);
 	sim_textures_free(tex);
@@ -310,7 +321,9 @@ static int cmd_convert(int argc, char **argv, FILE *out, FILE *err)
 		return EXIT_USAGE;
 	}
 	uint64_t n;
-	bool ok = pump(w, reader_source, r, &n, msg, sizeof(msg));
+	struct cli_progress prog;
+	cli_progress_init(&prog, err, "trace convert", "records", h.binary ? h.n_records : 0, false);
+	bool ok = pump(w, reader_source, r, &n, msg, sizeof(msg), &prog);
 	if (!ok)
 		fprintf(err, "tmusim: %s\n", msg);
 	trace_reader_close(r);
@@ -526,7 +539,9 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	bool ok = c != NULL;
 	if (ok) {
 		uint64_t n;
-		ok = pump(w, csv_source_next, c, &n, msg, sizeof(msg));
+		struct cli_progress prog;
+		cli_progress_init(&prog, err, "trace import", "records", rows, false);
+		ok = pump(w, csv_source_next, c, &n, msg, sizeof(msg), quiet ? NULL : &prog);
 	}
 	if (!ok && msg[0]) {
 		/* the reader's reasons name the file; the writer's need its line */

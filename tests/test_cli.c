@@ -428,5 +428,18 @@ TEST(progress_lines_on_long_runs_only)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "512", "--height",
 			  "384", "--filter", "trilinear", "--set", "quality.reference=false", "--out", d, NULL), 0);
 	CHECK(strstr(err, "M requests") == NULL);
+	/* compare sums its runs; trace gen counts records */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--quiet", "--width", "512", "--height",
+			  "384", "--filters", "bilinear,trilinear", "--out", d, NULL), 0);
+	CHECK(strstr(err, "M requests") == NULL);   /* --quiet */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", "--width", "512", "--height", "384",
+			  "--filters", "bilinear,trilinear", "--out", d, NULL), 0);
+	CHECK_CONTAINS(err, "compare: ");
+	CHECK_CONTAINS(err, " of 0.38 M (");   /* 3 runs of 127 k requests */
+	char tr[1200];
+	snprintf(tr, sizeof(tr), "%s/g.tmt", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--width", "512", "--height", "384",
+			  "-o", tr, NULL), 0);
+	CHECK_CONTAINS(err, "trace gen: 0.07 M records of 0.13 M (");
 	unsetenv("TMUSIM_PROGRESS_SECONDS");
 }
