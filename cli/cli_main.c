@@ -905,7 +905,7 @@ static double mean_of(const struct tmu_hist *h)
 /* The contact sheet: the same crop just below the horizon (the first
  * textured row of the centre column, in the reference) for every filter, 2x. */
 static int write_contact(const char *path, const struct render_job *jobs, size_t n,
-			 const char *const *labels, char *msg, size_t msglen)
+			 const char *const *labels, const char *crop, char *msg, size_t msglen)
 {
 	const struct sim_result *ref = jobs[0].res;
 	uint32_t w = ref->width, h = ref->height;
@@ -919,7 +919,13 @@ static int write_contact(const char *path, const struct render_job *jobs, size_t
 	while ((uint32_t)y0 < h && !ref->mask[(size_t)y0 * w + w / 2])
 		y0++;
 	y0 = y0 + ch > (int)h ? (int)h - ch : y0;
-	uint32_t *sat = ref->hi_mask ? malloc(sizeof(uint32_t) * (size_t)(w + 1) * (h + 1)) : NULL;
+	unsigned ux, uy;
+	bool given = sscanf(crop, "%u,%u", &ux, &uy) == 2;
+	if (given) {   /* the user's corner, kept inside the screen */
+		x0 = ux + (unsigned)cw > w ? (int)w - cw : (int)ux;
+		y0 = uy + (unsigned)ch > h ? (int)h - ch : (int)uy;
+	}
+	uint32_t *sat = ref->hi_mask && !given ? malloc(sizeof(uint32_t) * (size_t)(w + 1) * (h + 1)) : NULL;
 	if (sat) {
 		for (uint32_t x = 0; x <= w; x++)
 			sat[x] = 0;
@@ -1179,7 +1185,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		goto out_free;
 	}
 	if (cli_outset_path(&set, "contact.png", path, sizeof(path)) < 0 ||
-	    write_contact(path, jobs, n + 1, labels, msg, sizeof(msg)) < 0) {
+	    write_contact(path, jobs, n + 1, labels, cfg.out.contact_crop, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;
 	}

@@ -150,6 +150,8 @@ static const struct key key_rows[] = {
 	  "run, compare, sweep: also write a self-contained index.html (= --html)" },
 	{ "out.workload_log", K_BOOL, F(out.workload_log), 0, 0, NULL, 0, 0,
 	  "workload maps (run's workload.png, compare's workload-FILTER.png) on a log scale: costs span 1 to 160" },
+	{ "out.contact_crop", K_STRING, F(out.contact_crop), 0, 0, NULL, 0, 32,
+	  "compare's contact.png: auto (where the footprints are most eccentric) or X,Y, the crop's top-left pixel" },
 	{ "out.preset", K_STRING, F(out.preset), 0, 0, NULL, 0, 32,
 	  "the preset applied with --preset (informative: the keys hold its values)" },
 	ENUMK("workload.cost_model", workload.cost_model, cost_model_names, SIM_COST_MODEL_COUNT,
@@ -397,6 +399,7 @@ void sim_config_default(struct sim_config *cfg)
 	cfg->out.images = true;
 	cfg->out.html = false;
 	cfg->out.workload_log = true;
+	strcpy(cfg->out.contact_crop, "auto");
 	strcpy(cfg->out.preset, "default");
 	struct mem_hier_config h = mem_hier_config_default();
 	cfg->quality.reference = true;
@@ -593,6 +596,15 @@ int sim_config_check(const struct sim_config *cfg, char *err, size_t errlen)
 	unsigned n_edges;
 	if (sim_quality_bands(cfg, edges, &n_edges, err, errlen) < 0)
 		return -1;
+	unsigned cx, cy;
+	char tail;
+	if (strcmp(cfg->out.contact_crop, "auto") &&
+	    (sscanf(cfg->out.contact_crop, "%u,%u%c", &cx, &cy, &tail) != 2 ||
+	     cfg->out.contact_crop[0] < '0' || cfg->out.contact_crop[0] > '9')) {
+		snprintf(err, errlen, "out.contact_crop: bad value (got \"%s\", expected auto or X,Y)",
+			 cfg->out.contact_crop);
+		return -1;
+	}
 	if (!cfg->out.dir[0]) {
 		snprintf(err, errlen, "out.dir: empty (expected a folder)");
 		return -1;

@@ -477,6 +477,7 @@ TEST(bindings_and_types_bad_input_is_a_clear_error)
 		{ "texture.type=cube", "texture.size=32", "a cube map (texture 0) is sampled by the sky scene only" },
 		{ "texture1.source=checker", "texture1.type=sphere", "texture1.type: bad value" },
 		{ "scene.material_bindings=9", NULL, "scene.material_bindings: bad value" },
+		{ "out.contact_crop=12", NULL, "out.contact_crop: bad value" },
 	};
 	const char *dir = test_tmpdir("bindings_bad");
 	char o[1100];
