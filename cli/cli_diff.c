@@ -34,7 +34,8 @@ struct item {
 
 struct report {
 	char dir[1024];             /* the folder ("" for a file) */
-	char path[1100];            /* the report.txt read */
+	char path[1100];            /* the report.txt (or a sweep's sweep.csv) read */
+	bool sweep;                 /* a sweep folder: its sweep.csv, point by point */
 };
 
 /* Where a report lies: a folder with report.txt, or the file itself. */
@@ -45,17 +46,25 @@ static int locate(const char *arg, struct report *r, char *err, size_t errlen)
 		snprintf(err, errlen, "%s: cannot open (%s)", arg, strerror(errno));
 		return -1;
 	}
+	r->sweep = false;
 	if (S_ISDIR(sb.st_mode)) {
 		snprintf(r->dir, sizeof(r->dir), "%s", arg);
 		snprintf(r->path, sizeof(r->path), "%s/report.txt", arg);
-		if (stat(r->path, &sb) != 0) {
-			snprintf(err, errlen, "%s: a folder without report.txt (expected a run's folder)", arg);
-			return -1;
+		if (stat(r->path, &sb) == 0)
+			return 0;
+		snprintf(r->path, sizeof(r->path), "%s/sweep.csv", arg);
+		if (stat(r->path, &sb) == 0) {
+			r->sweep = true;
+			return 0;
 		}
-		return 0;
+		snprintf(err, errlen, "%s: a folder without report.txt or sweep.csv (expected a run's or a sweep's folder)",
+			 arg);
+		return -1;
 	}
 	r->dir[0] = '\0';
 	snprintf(r->path, sizeof(r->path), "%s", arg);
+	size_t n = strlen(arg);
+	r->sweep = n >= 4 && !strcmp(arg + n - 4, ".csv");
 	return 0;
 }
 
@@ -65,6 +74,74 @@ static struct item *find(struct item *it, size_t n, const char *key)
 		if (!strcmp(it[i].key, key))
 			return &it[i];
 	return NULL;
+}
+
+static struct item *find(struct item *it, size_t n, const char *key);
+
+/* A sweep.csv's cells as items "pN.column" (N its point column). */
+static int read_sweep(const struct report *r, int side, struct item *it, size_t *n, char *err,
+		      size_t errlen)
+{
+	FILE *f = fopen(r->path, "rb");
+	if (!f) {
+		snprintf(err, errlen, "%s: cannot open (%s)", r->path, strerror(errno));
+		return -1;
+	}
+	static char line[65536];
+	char cols[128][64];
+	int ncol = 0, rc = 0;
+	unsigned ln = 0;
+	while (fgets(line, sizeof(line), f)) {
+		ln++;
+		line[strcspn(line, "\r\n")] = '\0';
+		char *fields[128];
+		int nf = 0;
+		for (char *p = line; p && nf < 128;) {
+			fields[nf++] = p;
+			char *c = strchr(p, ',');
+			if (c)
+				*c++ = '\0';
+			p = c;
+		}
+		if (ln == 1) {
+			if (nf < 2 || strcmp(fields[0], "point")) {
+				snprintf(err, errlen, "%s:1: not a sweep.csv (expected a header starting with point)", r->path);
+				rc = -1;
+				break;
+			}
+			for (int i = 0; i < nf; i++)
+				snprintf(cols[i], sizeof(cols[i]), "%.63s", fields[i]);
+			ncol = nf;
+			continue;
+		}
+		if (nf != ncol) {
+			snprintf(err, errlen, "%s:%u: %d fields (the header has %d)", r->path, ln, nf, ncol);
+			rc = -1;
+			break;
+		}
+		for (int i = 1; i < nf; i++) {
+			char key[96];
+			snprintf(key, sizeof(key), "p%.8s.%.63s", fields[0], cols[i]);
+			struct item *x = find(it, *n, key);
+			if (!x) {
+				if (*n == DIFF_MAX_ITEMS) {
+					snprintf(err, errlen, "%s: more than %d cells", r->path, DIFF_MAX_ITEMS);
+					fclose(f);
+					return -1;
+				}
+				x = &it[(*n)++];
+				memset(x, 0, sizeof(*x));
+				snprintf(x->key, sizeof(x->key), "%s", key);
+			}
+			snprintf(side ? x->b : x->a, sizeof(x->a), "%.63s", fields[i]);
+		}
+	}
+	fclose(f);
+	if (rc == 0 && ln < 2) {
+		snprintf(err, errlen, "%s: no points", r->path);
+		rc = -1;
+	}
+	return rc;
 }
 
 /* Reads the [result.*] values of a report into the items (side 0: a, 1: b). */
@@ -318,9 +395,17 @@ int cli_diff_main(int argc, char **argv, FILE *out, FILE *err)
 		fprintf(err, "tmusim: out of memory\n");
 		return EXIT_RUNTIME;
 	}
-	if (locate(args[0], &ra, msg, sizeof(msg)) < 0 || locate(args[1], &rb, msg, sizeof(msg)) < 0 ||
-	    read_report(&ra, 0, it, &n, msg, sizeof(msg)) < 0 ||
-	    read_report(&rb, 1, it, &n, msg, sizeof(msg)) < 0) {
+	if (locate(args[0], &ra, msg, sizeof(msg)) < 0 || locate(args[1], &rb, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		goto out;
+	}
+	if (ra.sweep != rb.sweep) {
+		fprintf(err, "tmusim diff: %s is a %s but %s a %s (expected two runs or two sweeps)\n", args[0],
+			ra.sweep ? "sweep" : "run", args[1], rb.sweep ? "sweep" : "run");
+		goto out;
+	}
+	if ((ra.sweep ? read_sweep(&ra, 0, it, &n, msg, sizeof(msg)) : read_report(&ra, 0, it, &n, msg, sizeof(msg))) < 0 ||
+	    (rb.sweep ? read_sweep(&rb, 1, it, &n, msg, sizeof(msg)) : read_report(&rb, 1, it, &n, msg, sizeof(msg))) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out;
 	}
@@ -375,10 +460,10 @@ int cli_diff_main(int argc, char **argv, FILE *out, FILE *err)
 		cli_outset_abort(&set);
 		goto out;
 	}
-	uint8_t *ia, *ib;
-	uint32_t w, h;
-	unsigned ch;
-	int pair = load_pair(&ra, &rb, &ia, &ib, &w, &h, &ch, msg, sizeof(msg));
+	uint8_t *ia = NULL, *ib = NULL;
+	uint32_t w = 0, h = 0;
+	unsigned ch = 0;
+	int pair = ra.sweep ? 0 : load_pair(&ra, &rb, &ia, &ib, &w, &h, &ch, msg, sizeof(msg));
 	if (pair > 0 && (cli_outset_path(&set, "diff.png", path, sizeof(path)) < 0 ||
 			 write_diff_png(path, ia, ib, w, h, ch, msg, sizeof(msg)) < 0))
 		pair = -1;

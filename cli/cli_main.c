@@ -1430,7 +1430,8 @@ static const char help_cachesim[] =
 static const char help_diff[] =
 	"usage: tmusim diff A B [-o DIR] [--html] [--all] [--quiet]\n"
 	"Two runs side by side: A and B are run folders (their report.txt) or report.txt\n"
-	"files; every result value with B / A, the largest changes first (the first 40;\n"
+	"files, or two sweep folders (their sweep.csv, point by point); every value with\n"
+	"B / A, the largest changes first (the first 40;\n"
 	"--all: every value, unchanged ones too).\n"
 	"writes (with -o DIR): diff.csv (every key: a, b, ratio), diff.png (|B - A| of the\n"
 	"  two image.png, when both have one of the same size), index.html with --html\n"

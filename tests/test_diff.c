@@ -90,3 +90,26 @@ TEST(compare_writes_every_filters_maps)
 		free(px);
 	}
 }
+
+/* Two sweeps compared point by point; a run against a sweep refused. */
+TEST(diff_two_sweeps_point_by_point)
+{
+	const char *dir = test_tmpdir("diffsweep");
+	char a[1100], b[1100];
+	snprintf(a, sizeof(a), "%s/a", dir);
+	snprintf(b, sizeof(b), "%s/b", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--quiet", "--width", "48", "--height",
+			  "32", "--set", "l1.size_kb=1,4", "--set", "quality.reference=false", "--out", a, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--quiet", "--width", "48", "--height",
+			  "32", "--set", "l1.size_kb=1,4", "--set", "quality.reference=false", "--set",
+			  "layout.kind=linear", "--out", b, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "diff", a, b, NULL), 0);
+	CHECK_CONTAINS(out, "p0.l1.hit_rate");
+	CHECK_CONTAINS(out, "p1.l1.bytes_per_pixel");
+	char run[1100];
+	snprintf(run, sizeof(run), "%s/r", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "16", "--height", "16",
+			  "--out", run, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "diff", a, run, NULL), 2);
+	CHECK_CONTAINS(err, "is a sweep but");
+}
