@@ -73,6 +73,12 @@ int cli_din_close(struct cli_din *x, int ok, FILE *err)
 	char msg[1400];
 	int rc = 0;
 	for (unsigned u = 0; u < x->n; u++) {
+		/* a big export is said (a din stream grows with every L1 access) */
+		long size = ok && x->out[u].f ? (fflush(x->out[u].f), ftell(x->out[u].f)) : -1;
+		if (size > 100L * 1000 * 1000)
+			fprintf(err, "tmusim: --export-din: %s is %.0f MB (it grows with the L1's accesses; "
+				"`tmusim cachesim FILE --convert OUT.tmd` writes its 2-3 B-a-record form)\n",
+				x->out[u].path, size / 1e6);
 		if (!ok) {
 			cli_output_abort(&x->out[u]);
 		} else if (cli_output_commit(&x->out[u], msg, sizeof(msg)) < 0) {
