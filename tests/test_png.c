@@ -229,3 +229,40 @@ TEST(png_reader_refuses_bad_files)
 	CHECK(cli_png_read(path, &px, &w, &h, &c, err, sizeof(err)) < 0);
 	free(f);
 }
+
+#include "sim_config.h"
+#include "sim_run.h"
+
+/* The default run's image.png, compressed, decodes to the run's pixels
+ * (the reference skipped: the image is the filtered one either way). */
+TEST(default_run_image_png_decodes_to_its_pixels)
+{
+	const char *dir = test_tmpdir("png_default");
+	char d[1100], p[1200], err[300];
+	snprintf(d, sizeof(d), "%s/o", dir);
+	static char out_txt[1 << 14], err_txt[1 << 12];
+	CHECK_EQ(test_cli(out_txt, sizeof(out_txt), err_txt, sizeof(err_txt), "run", "--quiet", "--set",
+			  "quality.reference=false", "--out", d, NULL), 0);
+	snprintf(p, sizeof(p), "%s/image.png", d);
+	uint8_t *px = NULL;
+	uint32_t w, h;
+	unsigned c;
+	if (!CHECK(cli_png_read(p, &px, &w, &h, &c, err, sizeof(err)) == 0))
+		return;
+	struct sim_config cfg;
+	sim_config_default(&cfg);
+	struct tmu_texture *tex = sim_texture_load(&cfg.texture, err, sizeof(err));
+	struct sim_result *res = calloc(1, sizeof(*res));
+	if (CHECK(tex && res) && CHECK(sim_run(&cfg, NULL, tex, res, err, sizeof(err)) == 0)) {
+		CHECK(w == res->width && h == res->height && c == 3);
+		CHECK(memcmp(px, res->image, (size_t)w * h * 3) == 0);
+		size_t len;
+		char *f = test_read_file(p, &len);
+		CHECK(f && len < (size_t)w * h * 3 / 8);   /* compressed: under an eighth of the raw */
+		free(f);
+		sim_result_free(res);
+	}
+	free(res);
+	tmu_texture_destroy(tex);
+	free(px);
+}
