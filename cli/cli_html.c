@@ -61,7 +61,7 @@ static void begin(FILE *f, const char *title)
 		"table{border-collapse:collapse;margin:8px 0 20px}\n"
 		"td,th{border:1px solid #ccc;padding:2px 5px;font-size:12px;text-align:right}\n"
 		".wide{overflow-x:auto;max-width:100%%}\n"
-		"th{position:sticky;top:0;white-space:normal;word-break:break-all;max-width:9em}\n"
+		"th{position:sticky;top:0;white-space:normal;word-break:break-all;min-width:4.5em;max-width:9em}\n"
 		"th{background:#f0f0f0}td:first-child{text-align:left}\n"
 		"img{max-width:100%%;border:1px solid #ddd;margin:4px 0}\n"
 		"figure{display:inline-block;margin:8px;vertical-align:top}\n"
@@ -247,7 +247,7 @@ int cli_html_compare(const char *path, const char *dir, const char *title, char 
 	svg(o.f, dir, "quality_cost.svg");
 	fprintf(o.f, "<h2>compare.csv</h2>\n");
 	csv_table(o.f, dir, "compare.csv");
-	png(o.f, dir, "contact.png", "the same crop near the horizon for every filter (2x)");
+	png(o.f, dir, "contact.png", "the same crop for every filter, where the footprints are most eccentric (2x)");
 	details(o.f, dir, "compare.ini", "compare.ini (the resolved configuration)");
 	return finish(&o, err, errlen);
 }
