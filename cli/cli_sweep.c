@@ -373,7 +373,7 @@ struct work {
 	int rc;
 	char msg[1400];
 	FILE *err;
-	bool tty;
+	bool tty, quiet;
 	double t0;
 };
 
@@ -466,7 +466,8 @@ static void *worker(void *arg)
 		if (rc == 0) {
 			/* only a point whose report is in place counts as done */
 			w->done++;
-			progress(w);
+			if (!w->quiet)
+				progress(w);
 		}
 		pthread_mutex_unlock(&w->lock);
 	}
@@ -912,7 +913,8 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		fprintf(err, "sweep: resuming in %s: %ld of %zu points already done\n", s->work,
 			n_resumed, s->n_points);
 	/* the texture: shared when no point changes it */
-	struct work w = { .s = s, .err = err, .tty = isatty(fileno(err)), .t0 = now_s(),
+	struct work w = { .s = s, .err = err, .tty = isatty(fileno(err)), .quiet = quiet != 0,
+			  .t0 = now_s(),
 			  .done = (size_t)n_resumed, .resumed = (size_t)n_resumed };
 	struct tmu_texture *tex = NULL;
 	if (same_tex) {

@@ -442,4 +442,11 @@ TEST(progress_lines_on_long_runs_only)
 			  "-o", tr, NULL), 0);
 	CHECK_CONTAINS(err, "trace gen: 0.07 M records of 0.13 M (");
 	unsetenv("TMUSIM_PROGRESS_SECONDS");
+	/* sweep: its per-point lines, none with --quiet */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--width", "16", "--height", "12",
+			  "--set", "l1.size_kb=1,4", "--out", d, NULL), 0);
+	CHECK_CONTAINS(err, "points done");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--quiet", "--width", "16", "--height",
+			  "12", "--set", "l1.size_kb=1,4", "--out", d, NULL), 0);
+	CHECK(strstr(err, "points done") == NULL);
 }
