@@ -19,6 +19,7 @@
 #include "sim_run.h"
 #include "trace_file.h"
 #include "cli_diff.h"
+#include "cli_colours.h"
 #include "cli_html.h"
 #include "cli_progress.h"
 #include "cli_memory.h"
@@ -759,6 +760,24 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	unsigned threads;
 	uint64_t max_memory;
 	int rc = take_export_flags(argc, argv, args, &nargs, &x, err);
+	/* replay --check-colours: against a capture's recorded colours */
+	bool check = false;
+	for (int i = 2, n = 2; !rc && i <= nargs; i++) {
+		if (i < nargs && strcmp(args[i], "--check-colours") == 0) {
+			if (!trace_path) {
+				fprintf(err, "tmusim run: --check-colours is replay's (the colours come from a capture's trace)\n");
+				return EXIT_USAGE;
+			}
+			check = true;
+			continue;
+		}
+		if (i == nargs)
+			nargs = n;
+		else
+			args[n++] = args[i];
+	}
+	if (check && !rc && (rc = cli_trace_check_colours(trace_path, err)) != 0)
+		return rc;
 	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
 	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
 		return rc;
@@ -771,6 +790,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	char msg[1400], path[SIM_PATH_MAX + 128];
 	double t0 = now_seconds();
 	struct cli_outset set;
+	struct cli_colour_check *cc = NULL;
 	struct tmu_texture *tex = load_and_prepare(&cfg, &set, err);
 	if (!tex)
 		return EXIT_USAGE;
@@ -807,6 +827,15 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (!quiet) {
 		jobs[0].opts.progress = cli_progress_cb;
 		jobs[0].opts.progress_ctx = &prog.slot[0];
+	}
+	cc = check ? calloc(1, sizeof(*cc)) : NULL;
+	if (check && !cc) {
+		fprintf(err, "tmusim: out of memory\n");
+		goto out_free_image;
+	}
+	if (cc) {
+		jobs[0].opts.sample_hook = cli_colours_add;
+		jobs[0].opts.sample_ctx = cc;
 	}
 	render_jobs(jobs, (size_t)nrun, threads);
 	cli_progress_end(&prog);
@@ -854,6 +883,27 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 			goto out_free_image;
 		}
 	}
+	char labels[SIM_MAX_BINDINGS][64];
+	const char *label_of[SIM_MAX_BINDINGS];
+	for (unsigned k = 0; cc && k < SIM_MAX_BINDINGS; k++) {
+		struct tmu_sampler_config sc;
+		sim_config_sampler(&cfg, k, &cfg.sampler, &sc);
+		tmu_sampler_label(&sc, labels[k], sizeof(labels[k]));
+		label_of[k] = labels[k];
+	}
+	if (cc) {
+		FILE *cf = NULL;
+		if (cli_outset_path(&set, "colours.txt", path, sizeof(path)) < 0 ||
+		    !(cf = fopen(path, "w"))) {
+			fprintf(err, "tmusim: %s: cannot write\n", path);
+			goto out_free_image;
+		}
+		cli_colours_report(cf, cc, label_of);
+		if (fclose(cf) != 0) {
+			fprintf(err, "tmusim: %s: write failed\n", path);
+			goto out_free_image;
+		}
+	}
 	if (cfg.out.html) {
 		char title[SIM_PATH_MAX + 64];
 		snprintf(title, sizeof(title), "tmusim %s: %s", trace_path ? "replay" : "run",
@@ -880,9 +930,12 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		if (x.dram_path)
 			fprintf(sum, "; %s", strcmp(x.dram_path, "-") ? x.dram_path : "the DRAM requests to stdout");
 		fprintf(sum, " in %.2f s\n", now_seconds() - t0);
+		if (cc)
+			cli_colours_report(sum, cc, label_of);
 	}
 	rc = 0;
 out_free_image:
+	free(cc);
 	cli_outset_abort(&set);
 	close_exports(&x, 0, err);
 	sim_result_free(res);

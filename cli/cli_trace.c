@@ -4,14 +4,17 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_output.h"
 #include "cli_progress.h"
 #include "sim_run.h"
 #include "tmu_footprint.h"
+#include "trace_capture.h"
 #include "trace_csv.h"
 #include "trace_file.h"
 #include "trace_scene.h"
@@ -28,13 +31,16 @@ static void trace_usage(FILE *f)
 		"                                a CSV dump with a header naming the columns\n"
 		"                                x, y, s, t, dsdx, dtdx, dsdy, dtdy (any order;\n"
 		"                                optional frame, texture; others ignored)\n"
+		"  import --capture DIR -o OUT   a capture of capture/tmusim-capture (Mesa\n"
+		"                                softpipe): its frames, bindings, every request\n"
+		"                                kind and the colours softpipe returned\n"
 		"example: tmusim trace gen --set scene.frames=4 -o plane.tmt\n"
 		"docs/trace-format.md describes the formats.\n");
 }
 
 /* Takes "-o FILE" (and --csv, --screen for import) out of argv. */
 struct trace_flags {
-	const char *out, *csv, *screen;
+	const char *out, *csv, *screen, *capture;
 };
 
 static int take_flags(int argc, char **argv, char **args, int *nargs, struct trace_flags *f,
@@ -49,6 +55,8 @@ static int take_flags(int argc, char **argv, char **args, int *nargs, struct tra
 			slot = &f->csv;
 		else if (i >= 3 && strcmp(argv[i], "--screen") == 0)
 			slot = &f->screen;
+		else if (i >= 3 && strcmp(argv[i], "--capture") == 0)
+			slot = &f->capture;
 		if (!slot) {
 			/* drop the subcommand: options start at index 2 */
 			if (i != 2)
@@ -431,6 +439,420 @@ static int csv_source_next(void *ctx, struct trace_record *rec, char *msg, size_
 	return trace_csv_next(ctx, rec, msg, cap);
 }
 
+/* --- import --capture: capture/'s format into a version 2 trace -------- */
+
+/* What a capture's quads use, mapped to the trace's bindings. */
+struct capture_map {
+	uint32_t *tex_of, *smp_of;       /* capture id -> trace id + 1 (0: unused) */
+	uint32_t n_tex_cap, n_smp_cap;   /* capture ids seen */
+	uint32_t tex_id[SIM_MAX_BINDINGS], smp_id[SIM_MAX_BINDINGS];   /* trace id -> capture id */
+	uint32_t n_tex, n_smp;
+	struct trace_capture_texture tex[SIM_MAX_BINDINGS];
+	struct trace_capture_sampler smp[SIM_MAX_BINDINGS];
+	uint32_t first_frame, last_frame, width, height;
+	uint64_t quads, lanes, by_kind[TRACE_KIND_COUNT], fbo_lanes;
+	bool any;
+};
+
+static int map_grow(uint32_t **p, uint32_t *n, uint32_t id)
+{
+	if (id < *n)
+		return 0;
+	uint32_t nn = id + 1 > 2 * *n ? id + 1 : 2 * *n;
+	uint32_t *q = realloc(*p, sizeof(uint32_t) * nn);
+	if (!q)
+		return -1;
+	memset(q + *n, 0, sizeof(uint32_t) * (nn - *n));
+	*p = q;
+	*n = nn;
+	return 0;
+}
+
+/* Pass 1: every chunk checked; the bindings the quads use, the frames and
+ * the screen. 0, or an exit code (message printed). */
+static int capture_scan(const char *dir, struct capture_map *m, FILE *err)
+{
+	char msg[1400];
+	struct trace_capture *c = trace_capture_open(dir, msg, sizeof(msg));
+	if (!c) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	struct trace_capture_chunk ch;
+	struct trace_capture_draw draw = { 0 };
+	int g;
+	while ((g = trace_capture_next(c, &ch, msg, sizeof(msg))) > 0) {
+		if (ch.tag == TRACE_CAPTURE_DRAW)
+			draw = ch.u.draw;
+		if (ch.tag != TRACE_CAPTURE_QUAD)
+			continue;
+		const struct trace_capture_quad *q = &ch.u.quad;
+		if (map_grow(&m->tex_of, &m->n_tex_cap, q->texture) < 0 ||
+		    map_grow(&m->smp_of, &m->n_smp_cap, q->sampler) < 0) {
+			snprintf(msg, sizeof(msg), "out of memory");
+			g = -1;
+			break;
+		}
+		if (!m->tex_of[q->texture]) {
+			if (m->n_tex == SIM_MAX_BINDINGS) {
+				snprintf(msg, sizeof(msg), "%s: byte %llu: the captured requests sample more than %d texture versions (a replay binds at most %d): capture fewer frames or draws (--frames, --draws)",
+					 trace_capture_name(c), (unsigned long long)ch.offset, SIM_MAX_BINDINGS,
+					 SIM_MAX_BINDINGS);
+				g = -1;
+				break;
+			}
+			m->tex[m->n_tex] = *trace_capture_texture(c, q->texture);
+			m->tex_id[m->n_tex] = q->texture;
+			m->tex_of[q->texture] = ++m->n_tex;
+		}
+		if (!m->smp_of[q->sampler]) {
+			if (m->n_smp == SIM_MAX_BINDINGS) {
+				snprintf(msg, sizeof(msg), "%s: byte %llu: the captured requests use more than %d sampler states (a replay binds at most %d): capture fewer frames or draws (--frames, --draws)",
+					 trace_capture_name(c), (unsigned long long)ch.offset, SIM_MAX_BINDINGS,
+					 SIM_MAX_BINDINGS);
+				g = -1;
+				break;
+			}
+			m->smp[m->n_smp] = *trace_capture_sampler(c, q->sampler);
+			m->smp_id[m->n_smp] = q->sampler;
+			m->smp_of[q->sampler] = ++m->n_smp;
+		}
+		if (!m->any || draw.frame < m->first_frame)
+			m->first_frame = draw.frame;
+		if (!m->any || draw.frame > m->last_frame)
+			m->last_frame = draw.frame;
+		m->any = true;
+		m->width = draw.fb_width > m->width ? draw.fb_width : m->width;
+		m->height = draw.fb_height > m->height ? draw.fb_height : m->height;
+		unsigned lanes = (unsigned)__builtin_popcount(q->mask);
+		m->quads++;
+		m->lanes += lanes;
+		m->by_kind[q->kind] += lanes;
+		if (draw.target)
+			m->fbo_lanes += lanes;
+	}
+	trace_capture_close(c);
+	if (g < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	if (!m->any) {
+		fprintf(err, "tmusim: %s: the capture holds no requests (no QUAD chunks: did the program sample a texture in the captured frames?)\n",
+			dir);
+		return EXIT_USAGE;
+	}
+	if (m->last_frame - m->first_frame >= TRACE_MAX_FRAMES) {
+		fprintf(err, "tmusim: %s: frames %u..%u span more than %u\n", dir, m->first_frame,
+			m->last_frame, TRACE_MAX_FRAMES);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* A path that names `target` from the folder `from` (both made absolute):
+ * relative when they share a root, else absolute. */
+static int relative_path(const char *target, const char *from, char *out, size_t n)
+{
+	char a[PATH_MAX], b[PATH_MAX];
+	if (!realpath(target, a) || !realpath(from, b))
+		return -1;
+	size_t i = 0, last = 0;
+	while (a[i] && a[i] == b[i]) {
+		if (a[i] == '/')
+			last = i;
+		i++;
+	}
+	if (!a[i] && !b[i]) {
+		snprintf(out, n, ".");
+		return 0;
+	}
+	if (!a[i] && b[i] == '/')
+		last = i;
+	else if (!b[i] && a[i] == '/')
+		last = i;
+	size_t used = 0;
+	out[0] = 0;
+	/* up from `from` to the common folder */
+	for (const char *p = b + last; *p; p++)
+		if (*p == '/' && p[1]) {
+			int w = snprintf(out + used, n - used, "../");
+			if (w < 0 || (size_t)w >= n - used)
+				return -1;
+			used += (size_t)w;
+		}
+	int w = snprintf(out + used, n - used, "%s", a[last] == '/' ? a + last + 1 : a + last);
+	if (w < 0 || (size_t)w >= n - used)
+		return -1;
+	if (!out[0])
+		snprintf(out, n, ".");
+	return 0;
+}
+
+static const char *const capture_wraps[5] = { "repeat", "clamp", "border", "mirror", "clamp" };
+
+/* The sampler keys of a captured state, as softpipe filters (docs/capture.md,
+ * "From softpipe's state to tmusim's keys"); notes what cannot be matched. */
+static int capture_sampler_sets(struct trace_header *h, unsigned k, const struct trace_capture_sampler *s,
+				char *notes, size_t nn)
+{
+	char pre[24], line[400];
+	if (k)
+		snprintf(pre, sizeof(pre), "sampler%u.", k);
+	else
+		snprintf(pre, sizeof(pre), "sampler.");
+	const char *filter;
+	bool aniso = s->max_aniso > 1 && s->min_img == 1 && s->min_mip == 2;
+	if (aniso)
+		filter = "ewa:mesa_edge";
+	else if (s->min_mip == 2)
+		filter = s->min_img ? "trilinear" : "trilinear";
+	else
+		filter = s->min_img ? "bilinear" : "nearest";
+	size_t used = strlen(notes);
+	if (s->min_mip == 2 && !s->min_img)
+		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
+					 "; sampler %u: NEAREST_MIPMAP_LINEAR replayed as trilinear", k);
+	if (s->mag_img != s->min_img && !aniso)
+		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
+					 "; sampler %u: magnification filter %s, replayed with the minification's",
+					 k, s->mag_img ? "linear" : "nearest");
+	if (s->wrap[0] == 4 || s->wrap[1] == 4 || s->wrap[2] == 4)
+		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
+					 "; sampler %u: a wrap mode tmusim lacks (GL_CLAMP or mirror-clamp), replayed as clamp to edge", k);
+	if (s->compare)
+		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
+					 "; sampler %u: depth compare, not modelled (its colours will differ)", k);
+	if (!s->normalized)
+		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
+					 "; sampler %u: unnormalised coordinates, not modelled", k);
+	(void)used;
+	float lo = s->min_lod < -1000 ? -1000 : s->min_lod > 1000 ? 1000 : s->min_lod;
+	float hi = s->max_lod < -1000 ? -1000 : s->max_lod > 1000 ? 1000 : s->max_lod;
+	if (hi < lo)
+		hi = lo;
+	char mip[16];
+	snprintf(mip, sizeof(mip), "%s", s->min_mip == 0 ? "none" : "nearest");
+	const char *items[][2] = { { "filter", filter }, { "wrap_s", capture_wraps[s->wrap[0]] },
+				   { "wrap_t", capture_wraps[s->wrap[1]] }, { "wrap_r", capture_wraps[s->wrap[2]] },
+				   { "mip", mip }, { "lod_formula", "mesa" },
+				   { "cube_seamless", s->seamless ? "true" : "false" } };
+	for (size_t i = 0; i < sizeof(items) / sizeof(items[0]); i++) {
+		snprintf(line, sizeof(line), "%s%s=%s", pre, items[i][0], items[i][1]);
+		if (trace_header_add_set(h, line) < 0)
+			return -1;
+	}
+	snprintf(line, sizeof(line), "%slod_bias=%.9g", pre, (double)s->lod_bias);
+	if (trace_header_add_set(h, line) < 0)
+		return -1;
+	snprintf(line, sizeof(line), "%smin_lod=%.9g", pre, (double)lo);
+	if (trace_header_add_set(h, line) < 0)
+		return -1;
+	snprintf(line, sizeof(line), "%smax_lod=%.9g", pre, (double)hi);
+	if (trace_header_add_set(h, line) < 0)
+		return -1;
+	snprintf(line, sizeof(line), "%sborder=%.9g,%.9g,%.9g,%.9g", pre, (double)s->border[0],
+		 (double)s->border[1], (double)s->border[2], (double)s->border[3]);
+	if (trace_header_add_set(h, line) < 0)
+		return -1;
+	return 0;
+}
+
+/* One captured lane as a trace record. */
+static void capture_record(const struct capture_map *m, const struct trace_capture_draw *d,
+			   const struct trace_capture_quad *q, int l, struct trace_record *rec)
+{
+	const uint32_t *w = q->word[l];
+	memset(rec, 0, sizeof(*rec));
+	rec->x = q->x0 + (uint32_t)(l & 1);
+	rec->y = q->y0 + (uint32_t)(l >> 1);
+	rec->frame = d->frame - m->first_frame;
+	rec->texture = m->tex_of[q->texture] - 1;
+	rec->sampler = m->smp_of[q->sampler] - 1;
+	rec->kind = q->kind;
+	const struct trace_capture_texture *t = &m->tex[rec->texture];
+	if (q->kind == 3) {   /* fetch: integers */
+		rec->ix = (int32_t)w[TCL_S];
+		rec->iy = (int32_t)w[TCL_T];
+		rec->level = (int32_t)w[TCL_LOD];
+		rec->layer = t->type == TRACE_TEX_3D ? (int32_t)w[TCL_R] : (int32_t)w[TCL_LAYER];
+		if (t->type == TRACE_TEX_2D)
+			rec->layer = 0;
+	} else {
+		rec->s = trace_capture_f(w[TCL_S]);
+		rec->t = trace_capture_f(w[TCL_T]);
+		rec->r = trace_capture_f(w[TCL_R]);
+		if (t->type == TRACE_TEX_ARRAY) {   /* softpipe: the nearest layer, clamped */
+			float v = floorf(trace_capture_f(w[TCL_LAYER]) + 0.5f);
+			rec->layer = v < 0 ? 0 : v > (float)(t->depth - 1) ? (int32_t)t->depth - 1 : (int32_t)v;
+		}
+		float scale = 1.0f;
+		if (q->kind == 0 && trace_capture_f(w[TCL_LOD]) != 0)   /* texture(s, c, bias) */
+			scale = exp2f(trace_capture_f(w[TCL_LOD]));
+		if (q->kind <= 1) {
+			rec->dsdx = trace_capture_f(w[TCL_DSDX]) * scale;
+			rec->dtdx = trace_capture_f(w[TCL_DTDX]) * scale;
+			rec->drdx = trace_capture_f(w[TCL_DRDX]) * scale;
+			rec->dsdy = trace_capture_f(w[TCL_DSDY]) * scale;
+			rec->dtdy = trace_capture_f(w[TCL_DTDY]) * scale;
+			rec->drdy = trace_capture_f(w[TCL_DRDY]) * scale;
+		}
+		if (q->kind == 2)
+			rec->lod = trace_capture_f(w[TCL_LOD]);
+		if (q->kind == 4)
+			rec->comp = q->comp;
+	}
+	if (t->type != TRACE_TEX_3D && t->type != TRACE_TEX_CUBE)
+		rec->r = rec->drdx = rec->drdy = 0;
+	for (int c = 0; c < 4; c++)
+		rec->rgba[c] = trace_capture_f(w[TCL_RED + c]);
+}
+
+static int import_capture(const char *dir, const char *out_path, int nargs, char **args,
+			  FILE *out, FILE *err)
+{
+	int quiet = 0;
+	for (int i = 2; i < nargs; i++) {
+		if (!strcmp(args[i], "--quiet")) {
+			quiet = 1;
+			continue;
+		}
+		fprintf(err, "tmusim trace import --capture: unknown option '%s' (the capture gives the screen, frames, textures and samplers; a replay takes run options)\n",
+			args[i]);
+		return EXIT_USAGE;
+	}
+	struct capture_map m;
+	memset(&m, 0, sizeof(m));
+	int rc = capture_scan(dir, &m, err);
+	if (rc) {
+		free(m.tex_of);
+		free(m.smp_of);
+		return rc;
+	}
+	/* the DDS files, named from the trace's folder */
+	char from[SIM_PATH_MAX], capdir[SIM_PATH_MAX];
+	const char *slash = strrchr(out_path, '/');
+	if (slash)
+		snprintf(from, sizeof(from), "%.*s", (int)(slash - out_path) + (slash == out_path), out_path);
+	else
+		snprintf(from, sizeof(from), ".");
+	{
+		char msg[1400];
+		struct trace_capture *c = trace_capture_open(dir, msg, sizeof(msg));
+		snprintf(capdir, sizeof(capdir), "%s", c ? trace_capture_dir(c) : dir);
+		trace_capture_close(c);
+	}
+	struct trace_header h;
+	trace_header_init(&h);
+	h.width = m.width;
+	h.height = m.height;
+	h.frames = m.last_frame - m.first_frame + 1;
+	h.n_textures = m.n_tex;
+	h.n_samplers = m.n_smp;
+	h.colours = true;
+	char notes[2000] = "";
+	for (uint32_t b = 0; b < m.n_tex; b++) {
+		const struct trace_capture_texture *ct = &m.tex[b];
+		struct trace_texture *t = &h.tex[b];
+		char file[SIM_PATH_MAX + 80], rel[SIM_PATH_MAX];
+		snprintf(file, sizeof(file), "%s/%s", capdir, ct->file);
+		if (relative_path(file, from, rel, sizeof(rel)) < 0) {
+			fprintf(err, "tmusim: %s: texture %u's file: %s\n", file, ct->id, strerror(errno));
+			rc = EXIT_USAGE;
+			goto out_free;
+		}
+		if (strlen(rel) >= sizeof(t->source) || strpbrk(rel, "\n\r")) {
+			fprintf(err, "tmusim: %s: path cannot go in a trace header\n", file);
+			rc = EXIT_USAGE;
+			goto out_free;
+		}
+		snprintf(t->format, sizeof(t->format), "auto");
+		t->width = ct->width;
+		t->height = ct->height;
+		t->depth = ct->depth;
+		t->type = (int)ct->type;
+		t->levels = 0;
+		snprintf(t->layout, sizeof(t->layout), "default");
+		snprintf(t->source, sizeof(t->source), "%s", rel);
+	}
+	float aniso = 0;
+	for (uint32_t k = 0; k < m.n_smp; k++) {
+		if (capture_sampler_sets(&h, k, &m.smp[k], notes, sizeof(notes)) < 0) {
+			fprintf(err, "tmusim: too many header settings\n");
+			rc = EXIT_RUNTIME;
+			goto out_free;
+		}
+		if (m.smp[k].max_aniso > aniso)
+			aniso = (float)m.smp[k].max_aniso;
+	}
+	if (aniso > 1) {   /* softpipe's EWA clamps the eccentricity at max_anisotropy */
+		char line[64];
+		snprintf(line, sizeof(line), "ewa.max_aniso=%g", (double)aniso);
+		trace_header_add_set(&h, line);
+	}
+	struct cli_output o;
+	struct trace_writer *w = open_out(out_path, &o, &h, err);
+	if (!w) {
+		rc = EXIT_USAGE;
+		goto out_free;
+	}
+	/* pass 2: the records */
+	char msg[1400] = "";
+	struct trace_capture *c = trace_capture_open(dir, msg, sizeof(msg));
+	bool ok = c != NULL;
+	struct trace_capture_chunk ch;
+	struct trace_capture_draw draw = { 0 };
+	struct cli_progress prog;
+	cli_progress_init(&prog, err, "trace import", "records", quiet ? 0 : m.lanes, false);
+	uint64_t n = 0;
+	int g = 0;
+	while (ok && (g = trace_capture_next(c, &ch, msg, sizeof(msg))) > 0) {
+		if (ch.tag == TRACE_CAPTURE_DRAW)
+			draw = ch.u.draw;
+		if (ch.tag != TRACE_CAPTURE_QUAD)
+			continue;
+		for (int l = 0; l < 4 && ok; l++) {
+			if (!(ch.u.quad.mask >> l & 1))
+				continue;
+			struct trace_record rec;
+			capture_record(&m, &draw, &ch.u.quad, l, &rec);
+			if (trace_writer_put(w, &rec, msg, sizeof(msg)) < 0) {
+				ok = false;
+				break;
+			}
+			if ((++n & 65535) == 0) {
+				if (cli_interrupted()) {
+					snprintf(msg, sizeof(msg), "interrupted");
+					ok = false;
+				}
+				if (!quiet)
+					cli_progress_cb(&prog.slot[0], n);
+			}
+		}
+	}
+	if (g < 0)
+		ok = false;
+	cli_progress_end(&prog);
+	trace_capture_close(c);
+	if (!ok && msg[0])
+		fprintf(err, "tmusim: %s\n", msg);
+	rc = close_out(w, &o, ok, err);
+	if (!rc && !quiet) {
+		fprintf(out, "wrote %s: %llu records (%llu quads) of frames %u..%u, screen %ux%u, %u texture%s, %u sampler%s; implicit %llu, grad %llu, lod %llu, fetch %llu, gather %llu; %llu records of other surfaces (FBOs)\n",
+			out_path, (unsigned long long)m.lanes, (unsigned long long)m.quads, m.first_frame,
+			m.last_frame, h.width, h.height, m.n_tex, m.n_tex == 1 ? "" : "s", m.n_smp,
+			m.n_smp == 1 ? "" : "s", (unsigned long long)m.by_kind[0],
+			(unsigned long long)m.by_kind[1], (unsigned long long)m.by_kind[2],
+			(unsigned long long)m.by_kind[3], (unsigned long long)m.by_kind[4],
+			(unsigned long long)m.fbo_lanes);
+		if (notes[0])
+			fprintf(out, "  not matched exactly%s\n", notes);
+	}
+out_free:
+	free(m.tex_of);
+	free(m.smp_of);
+	return rc;
+}
+
 static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 {
 	char *args[256];
@@ -439,8 +861,10 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	int rc = take_flags(argc, argv, args, &nargs, &fl, err);
 	if (rc)
 		return rc;
-	if (!fl.csv || !fl.out) {
-		fprintf(err, "tmusim trace import: needs --csv FILE and -o OUT\n");
+	if (fl.capture && !fl.csv && fl.out)
+		return import_capture(fl.capture, fl.out, nargs, args, out, err);
+	if (!fl.csv || !fl.out || fl.capture) {
+		fprintf(err, "tmusim trace import: needs --csv FILE or --capture DIR, and -o OUT\n");
 		return EXIT_USAGE;
 	}
 	uint32_t sw = 0, sh = 0;
@@ -580,6 +1004,21 @@ int cli_trace_main(int argc, char **argv, FILE *out, FILE *err)
 	return EXIT_USAGE;
 }
 
+int cli_trace_check_colours(const char *path, FILE *err)
+{
+	struct trace_header h;
+	struct trace_reader *r = open_in(path, &h, err);
+	if (!r)
+		return EXIT_USAGE;
+	trace_reader_close(r);
+	if (!h.colours) {
+		fprintf(err, "tmusim replay: %s: --check-colours needs a capture's trace (its header has no \"colours\" line: make it with tmusim trace import --capture)\n",
+			path);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 {
 	char msg[1400];
@@ -603,7 +1042,17 @@ int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err)
 		char key[64], num[40];
 		snprintf(where, sizeof(where), "%s: header texture %u", path, b);
 		snprintf(num, sizeof(num), "%u", t->levels);
-		const char *sets[][2] = { { "source", t->source }, { "format", t->format },
+		/* a relative file source names a file beside the trace when there
+		 * is one there (a capture's DDS files), else from the working folder */
+		char src[SIM_PATH_MAX + TRACE_TEXT_MAX];
+		snprintf(src, sizeof(src), "%s", t->source);
+		const char *slash = strrchr(path, '/');
+		if (slash && t->source[0] != '/') {
+			snprintf(src, sizeof(src), "%.*s/%s", (int)(slash - path), path, t->source);
+			if (access(src, R_OK) != 0 || strlen(src) >= SIM_PATH_MAX)
+				snprintf(src, sizeof(src), "%s", t->source);
+		}
+		const char *sets[][2] = { { "source", src }, { "format", t->format },
 					  { "type", trace_tex_type_names[t->type] },
 					  { "levels", num }, { "layout", t->layout } };
 		for (size_t k = 0; k < sizeof(sets) / sizeof(sets[0]); k++) {

@@ -28,6 +28,10 @@ int cli_trace_main(int argc, char **argv, FILE *out, FILE *err);
  * exit code (message printed). */
 int cli_trace_base_config(const char *path, struct sim_config *cfg, FILE *err);
 
+/* 0 if the trace at path carries a capture's colours (header "colours"),
+ * else EXIT_USAGE with the message printed. */
+int cli_trace_check_colours(const char *path, FILE *err);
+
 /* Parses run-style options (argv[2..]) over base (defaults when NULL).
  * Returns 0 or an exit code (message printed). */
 int cli_parse_options(int argc, char **argv, const struct sim_config *base,

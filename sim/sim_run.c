@@ -582,6 +582,8 @@ struct sim {
 	void *stop_ctx;
 	void (*progress)(void *ctx, uint64_t requests);
 	void *progress_ctx;
+	void (*sample_hook)(void *ctx, const struct trace_record *rec, const float rgba[4]);
+	void *sample_ctx;
 	char *err;
 	size_t errlen;
 };
@@ -690,6 +692,8 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 		return NULL;
 	}
 	s->n_rec++;
+	if (s->sample_hook)
+		s->sample_hook(s->sample_ctx, rec, rgba);
 	size_t pi = (size_t)rec->y * res->width + rec->x;
 	struct pgroup *g = &s->g[gi];
 	uint8_t *px = res->image + 3 * pi;
@@ -1026,7 +1030,9 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 			 .errlen = errlen, .stop = opts ? opts->stop : NULL,
 			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference,
 			 .progress = opts ? opts->progress : NULL,
-			 .progress_ctx = opts ? opts->progress_ctx : NULL };
+			 .progress_ctx = opts ? opts->progress_ctx : NULL,
+			 .sample_hook = opts ? opts->sample_hook : NULL,
+			 .sample_ctx = opts ? opts->sample_ctx : NULL };
 	err[0] = '\0';
 	int rc = -1;
 	sim_config_cost_model(cfg, &s.cost);

@@ -384,6 +384,10 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 		}
 		return 0;
 	}
+	if (h->version >= 2 && strcmp(s, "colours") == 0) {
+		h->colours = true;   /* every record ends in the colour its capture returned */
+		return 0;
+	}
 	if (strncmp(s, "set", 3) == 0 && (s[3] == ' ' || s[3] == '\t')) {
 		char *p = skip_ws(s + 3);
 		if (!strchr(p, '=') || trace_header_add_set(h, p) < 0) {
@@ -394,7 +398,7 @@ static int header_line(struct trace_header *h, char *line, const char *where,
 		return 0;
 	}
 	snprintf(err, errlen, "%s: unknown header line (got \"%.40s\", expected screen, frames, texture, %sset or records)",
-		 where, s, h->version >= 2 ? "samplers, " : "");
+		 where, s, h->version >= 2 ? "samplers, colours, " : "");
 	return -1;
 }
 
@@ -652,17 +656,17 @@ uint64_t trace_reader_count(const struct trace_reader *r)
 /* --- version 2 records: the fields a kind and texture type carry ------ */
 
 enum field { F_S, F_T, F_DSDX, F_DTDX, F_DSDY, F_DTDY, F_R, F_DRDX, F_DRDY, F_LOD,
-	     F_LAYER, F_IX, F_IY, F_LEVEL, F_COMP, F_COUNT };
+	     F_RED, F_GREEN, F_BLUE, F_ALPHA, F_LAYER, F_IX, F_IY, F_LEVEL, F_COMP, F_COUNT };
 #define F_FIRST_INT F_LAYER
 
 static const char *const field_names[F_COUNT] = {
 	"s", "t", "dsdx", "dtdx", "dsdy", "dtdy", "r", "drdx", "drdy", "lod",
-	"layer", "ix", "iy", "level", "comp",
+	"red", "green", "blue", "alpha", "layer", "ix", "iy", "level", "comp",
 };
 
 /* The fields of a record of this kind on a texture of this type, in file
  * order (docs/trace-format.md, "Version 2 records"). Returns the count. */
-static unsigned fields_of(uint32_t kind, int type, enum field *f)
+static unsigned fields_of(uint32_t kind, int type, bool colours, enum field *f)
 {
 	unsigned n = 0;
 	bool third = type == TRACE_TEX_3D || type == TRACE_TEX_CUBE;
@@ -692,6 +696,9 @@ static unsigned fields_of(uint32_t kind, int type, enum field *f)
 	}
 	if (type == TRACE_TEX_ARRAY)
 		f[n++] = F_LAYER;
+	if (colours) {   /* a capture's returned colour, last */
+		f[n++] = F_RED; f[n++] = F_GREEN; f[n++] = F_BLUE; f[n++] = F_ALPHA;
+	}
 	return n;
 }
 
@@ -707,6 +714,10 @@ static float *field_f(struct trace_record *r, enum field f)
 	case F_R: return &r->r;
 	case F_DRDX: return &r->drdx;
 	case F_DRDY: return &r->drdy;
+	case F_RED: return &r->rgba[0];
+	case F_GREEN: return &r->rgba[1];
+	case F_BLUE: return &r->rgba[2];
+	case F_ALPHA: return &r->rgba[3];
 	default: return &r->lod;
 	}
 }
@@ -749,7 +760,7 @@ static int check_record_v2(const struct trace_header *h, const struct trace_reco
 	}
 	struct trace_record tmp = *rec;
 	enum field f[F_COUNT];
-	unsigned n = fields_of(rec->kind, t->type, f);
+	unsigned n = fields_of(rec->kind, t->type, h->colours, f);
 	for (unsigned i = 0; i < n; i++)
 		if (f[i] < F_FIRST_INT && !isfinite(*field_f(&tmp, f[i]))) {
 			snprintf(err, errlen, "%s: %s is not finite (got %g)", where, field_names[f[i]],
@@ -850,7 +861,7 @@ static int text_payload(const struct trace_header *h, struct trace_record *rec, 
 			const char *where, char *err, size_t errlen)
 {
 	enum field f[F_COUNT];
-	unsigned n = fields_of(rec->kind, texture_type(h, rec->texture), f);
+	unsigned n = fields_of(rec->kind, texture_type(h, rec->texture), h->colours, f);
 	for (unsigned i = 0; i < n; i++) {
 		bool ok = f[i] < F_FIRST_INT ? parse_float(&p, field_f(rec, f[i])) == 0
 					     : parse_i32(&p, field_i(rec, f[i])) == 0;
@@ -929,7 +940,7 @@ static int binary_record_v2(struct trace_reader *r, struct trace_record *rec, ui
 		return -1;
 	}
 	enum field f[F_COUNT];
-	unsigned n = fields_of(rec->kind, texture_type(&r->h, rec->texture), f);
+	unsigned n = fields_of(rec->kind, texture_type(&r->h, rec->texture), r->h.colours, f);
 	if (get_bytes(r, b + TRACE_BIN_PREFIX, 4 * n) != 4 * n) {
 		snprintf(err, errlen, "%s: byte %llu: truncated record %llu of %llu", r->name,
 			 (unsigned long long)at, (unsigned long long)r->count,
@@ -1069,6 +1080,8 @@ static void header_text(FILE *f, const struct trace_header *h, bool with_screen)
 	}
 	if (h->version >= 2)
 		fprintf(f, "samplers %u\n", h->n_samplers);
+	if (h->version >= 2 && h->colours)
+		fprintf(f, "colours\n");
 	for (uint32_t i = 0; i < h->n_textures; i++) {
 		const struct trace_texture *t = &h->tex[i];
 		if (h->version >= 2)
@@ -1164,7 +1177,7 @@ int trace_writer_put(struct trace_writer *w, const struct trace_record *rec, cha
 	if (w->h.version >= 2) {
 		enum field f[F_COUNT];
 		struct trace_record r = *rec;
-		unsigned n = fields_of(rec->kind, texture_type(&w->h, rec->texture), f);
+		unsigned n = fields_of(rec->kind, texture_type(&w->h, rec->texture), w->h.colours, f);
 		errno = 0;
 		if (w->binary) {
 			uint8_t b[TRACE_BIN_PREFIX + 4 * F_COUNT];

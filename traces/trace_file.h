@@ -53,6 +53,7 @@ struct trace_header {
 	uint32_t n_textures;        /* 1..TRACE_MAX_TEXTURES */
 	struct trace_texture tex[TRACE_MAX_TEXTURES];
 	uint32_t n_samplers;        /* v2: sampler bindings records may name, 1..TRACE_MAX_SAMPLERS (v1: 1) */
+	bool colours;               /* v2: records end in the colour a capture returned (rgba) */
 	uint32_t n_sets;            /* configuration assignments "section.key=value" */
 	char sets[TRACE_MAX_SETS][TRACE_TEXT_MAX];
 	uint64_t n_records;         /* binary: the count in the header; text: 0 (unknown) */

@@ -27,6 +27,8 @@ struct trace_record {
 	int32_t layer;                  /* array: layer; fetch of a 3D texture: slice */
 	int32_t ix, iy, level;          /* fetch: texel and level; gather: level */
 	uint32_t comp;                  /* gather: component 0..3 */
+	float rgba[4];                  /* a capture's trace (header "colours"): the colour the
+					 * capturing renderer's sampler returned; else 0 */
 };
 
 #endif

@@ -1,0 +1,517 @@
+/*
+ * test_capture.c — the capture format's reader and converter (trace import
+ * --capture) on captures built here byte by byte, every malformed class
+ * among them, and replay --check-colours against colours known exactly.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test.h"
+#include "trace_capture.h"
+#include "trace_file.h"
+
+static char out[16384], err[4096];
+
+/* --- a capture, byte by byte -------------------------------------------- */
+
+struct cap {
+	uint8_t *b;
+	size_t n, cap;
+};
+
+static void put(struct cap *c, const void *p, size_t n)
+{
+	if (c->n + n > c->cap) {
+		c->cap = (c->n + n) * 2;
+		c->b = realloc(c->b, c->cap);
+	}
+	memcpy(c->b + c->n, p, n);
+	c->n += n;
+}
+
+static void u32(struct cap *c, uint32_t v)
+{
+	uint8_t b[4] = { (uint8_t)v, (uint8_t)(v >> 8), (uint8_t)(v >> 16), (uint8_t)(v >> 24) };
+	put(c, b, 4);
+}
+
+static void f32(struct cap *c, float f)
+{
+	uint32_t v;
+	memcpy(&v, &f, 4);
+	u32(c, v);
+}
+
+static void header(struct cap *c)
+{
+	put(c, "TMUSIMC", 8);
+	u32(c, 1);
+	u32(c, 0);
+}
+
+static void draw(struct cap *c, uint32_t frame, uint32_t d, uint32_t w, uint32_t h, uint32_t target)
+{
+	u32(c, 2);
+	u32(c, 20);
+	u32(c, frame);
+	u32(c, d);
+	u32(c, w);
+	u32(c, h);
+	u32(c, target);
+}
+
+static void frame_end(struct cap *c, uint32_t frame)
+{
+	u32(c, 1);
+	u32(c, 4);
+	u32(c, frame);
+}
+
+static void texture(struct cap *c, uint32_t id, uint32_t type, uint32_t w, uint32_t h, uint32_t d,
+		    uint32_t levels, const char *file)
+{
+	u32(c, 3);
+	u32(c, 128);
+	uint32_t v[8] = { id, type, w, h, d, levels, 0, 0 };
+	for (int i = 0; i < 8; i++)
+		u32(c, v[i]);
+	char name[64] = { 0 }, fmt[32] = { 0 };
+	strncpy(name, file, 63);
+	strcpy(fmt, "PIPE_FORMAT_R8G8B8A8_UNORM");
+	put(c, name, 64);
+	put(c, fmt, 32);
+}
+
+struct smp {
+	uint32_t wrap[3], min_img, min_mip, mag_img, aniso;
+	float bias;
+};
+
+static void sampler(struct cap *c, uint32_t id, const struct smp *s)
+{
+	u32(c, 4);
+	u32(c, 76);
+	u32(c, id);
+	for (int i = 0; i < 3; i++)
+		u32(c, s->wrap[i]);
+	u32(c, s->min_img);
+	u32(c, s->min_mip);
+	u32(c, s->mag_img);
+	u32(c, s->aniso);
+	f32(c, s->bias);
+	f32(c, -1000);
+	f32(c, 1000);
+	for (int i = 0; i < 4; i++)
+		f32(c, 0);
+	u32(c, 1);   /* seamless */
+	u32(c, 0);   /* compare */
+	u32(c, 1);   /* normalised */
+	u32(c, 0);   /* reserved */
+}
+
+/* A quad; lane words from w[lane][16] (floats, or ints for a fetch). */
+static void quad(struct cap *c, uint32_t x0, uint32_t y0, uint32_t tex, uint32_t smp, uint8_t kind,
+		 uint8_t mask, uint8_t comp, const float w[4][16], bool ints)
+{
+	u32(c, 5);
+	u32(c, 276);
+	u32(c, x0);
+	u32(c, y0);
+	u32(c, tex);
+	u32(c, smp);
+	uint8_t k[4] = { kind, mask, comp, 0 };
+	put(c, k, 4);
+	for (int l = 0; l < 4; l++)
+		for (int i = 0; i < 16; i++) {
+			if (ints && i <= 4)
+				u32(c, (uint32_t)(int32_t)w[l][i]);
+			else
+				f32(c, w[l][i]);
+		}
+}
+
+/* A 4x4 RGBA8 DDS (DX10 header, 3 levels): level 0's texel (x, y) is
+ * (40 x + 10, 50 y + 5, 200, 255); the smaller levels are grey. */
+static void write_dds(const char *path)
+{
+	struct cap c = { 0 };
+	put(&c, "DDS ", 4);
+	uint32_t h[31] = { 0 };
+	h[0] = 124;
+	h[1] = 0x1 | 0x2 | 0x4 | 0x1000 | 0x20000;
+	h[2] = 4;   /* height */
+	h[3] = 4;   /* width */
+	h[4] = 16;
+	h[6] = 3;   /* mips */
+	h[18] = 32;
+	h[19] = 0x4;
+	memcpy(&h[20], "DX10", 4);
+	h[26] = 0x1000 | 0x400000 | 0x8;
+	for (int i = 0; i < 31; i++)
+		u32(&c, h[i]);
+	u32(&c, 28);   /* R8G8B8A8_UNORM */
+	u32(&c, 3);    /* 2D */
+	u32(&c, 0);
+	u32(&c, 1);
+	u32(&c, 0);
+	for (int y = 0; y < 4; y++)
+		for (int x = 0; x < 4; x++) {
+			uint8_t t[4] = { (uint8_t)(40 * x + 10), (uint8_t)(50 * y + 5), 200, 255 };
+			put(&c, t, 4);
+		}
+	for (int i = 0; i < 4 + 1; i++) {
+		uint8_t t[4] = { 128, 128, 128, 255 };
+		put(&c, t, 4);
+	}
+	CHECK(test_write_file(path, c.b, c.n));
+	free(c.b);
+}
+
+/* Level 0's texel as softpipe returns it. */
+static float texel(int x, int y, int ch)
+{
+	int v = ch == 0 ? 40 * x + 10 : ch == 1 ? 50 * y + 5 : ch == 2 ? 200 : 255;
+	return (float)v / 255.0f;
+}
+
+/* The capture of the tests: frames 5 and 6 of an 8x6 window; nearest
+ * sampling at texel centres (colours exact), a biased implicit quad, grad,
+ * lod, fetch and gather quads; a second, anisotropic sampler. */
+static void good_capture(struct cap *c, bool wrong_colour)
+{
+	header(c);
+	draw(c, 5, 0, 8, 6, 0);
+	texture(c, 0, 0, 4, 4, 1, 3, "tex-0000.dds");
+	struct smp nearest = { { 0, 1, 0 }, 0, 0, 0, 0, 0 };
+	sampler(c, 0, &nearest);
+	float w[4][16];
+	memset(w, 0, sizeof(w));
+	/* implicit, mask 1011 (lane 2 not covered); texel (l, 1) at its centre */
+	for (int l = 0; l < 4; l++) {
+		w[l][0] = (l + 0.5f) / 4;
+		w[l][1] = 1.5f / 4;
+		w[l][5] = 0.25f;   /* dsdx */
+		w[l][9] = 0.25f;   /* dtdy */
+		for (int ch = 0; ch < 4; ch++)
+			w[l][11 + ch] = texel(l, 1, ch);
+	}
+	if (wrong_colour)
+		w[3][11] += 0.25f;
+	quad(c, 2, 2, 0, 0, 0, 0xb, 0, (const float (*)[16])w, false);
+	frame_end(c, 5);
+	draw(c, 6, 0, 8, 6, 0);
+	struct smp aniso = { { 3, 2, 0 }, 1, 2, 1, 8, 0.5f };
+	sampler(c, 1, &aniso);
+	/* implicit with a bias of 1 (derivatives doubled in the trace) */
+	for (int l = 0; l < 4; l++)
+		w[l][4] = 1.0f;
+	quad(c, 0, 0, 0, 1, 0, 0xf, 0, (const float (*)[16])w, false);
+	/* grad, lod */
+	for (int l = 0; l < 4; l++) {
+		w[l][4] = 0;
+		w[l][5] = 0.125f * (float)(l + 1);
+	}
+	quad(c, 4, 4, 0, 1, 1, 0x1, 0, (const float (*)[16])w, false);
+	for (int l = 0; l < 4; l++)
+		w[l][4] = 1.25f;
+	quad(c, 6, 4, 0, 1, 2, 0x2, 0, (const float (*)[16])w, false);
+	/* fetch texel (3, 2) of level 0: exact */
+	float fw[4][16];
+	memset(fw, 0, sizeof(fw));
+	for (int l = 0; l < 4; l++) {
+		fw[l][0] = 3;
+		fw[l][1] = 2;
+		fw[l][4] = 0;
+		for (int ch = 0; ch < 4; ch++)
+			fw[l][11 + ch] = texel(3, 2, ch);
+	}
+	quad(c, 6, 0, 0, 0, 3, 0x4, 0, (const float (*)[16])fw, true);
+	/* gather of component 2 */
+	quad(c, 2, 0, 0, 1, 4, 0x8, 2, (const float (*)[16])w, false);
+	frame_end(c, 6);
+}
+
+static void save_capture(const char *dir, const struct cap *c)
+{
+	char p[1200];
+	snprintf(p, sizeof(p), "%s/capture.tmc", dir);
+	CHECK(test_write_file(p, c->b, c->n));
+	snprintf(p, sizeof(p), "%s/tex-0000.dds", dir);
+	write_dds(p);
+}
+
+static bool has_set(const struct trace_header *h, const char *s)
+{
+	for (uint32_t i = 0; i < h->n_sets; i++)
+		if (strcmp(h->sets[i], s) == 0)
+			return true;
+	return false;
+}
+
+TEST(capture_import_maps_every_request_kind)
+{
+	const char *dir = test_tmpdir("capture_import");
+	char cdir[1100], tr[1100], tt[1100];
+	snprintf(cdir, sizeof(cdir), "%s/cap", dir);
+	char cmd[2400];
+	snprintf(cmd, sizeof(cmd), "mkdir -p %s", cdir);
+	CHECK(system(cmd) == 0);
+	struct cap c = { 0 };
+	good_capture(&c, false);
+	save_capture(cdir, &c);
+	free(c.b);
+	snprintf(tr, sizeof(tr), "%s/t.trace", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cdir, "-o", tr,
+			  NULL), 0);
+	CHECK_CONTAINS(out, "11 records (6 quads) of frames 5..6, screen 8x6, 1 texture, 2 samplers; implicit 7, grad 1, lod 1, fetch 1, gather 1");
+	struct trace_header h;
+	char msg[1400];
+	struct trace_reader *r = trace_reader_open(tr, &h, msg, sizeof(msg));
+	CHECK(r != NULL);
+	if (!r)
+		return;
+	CHECK(h.colours);
+	CHECK_EQ(h.width, 8);
+	CHECK_EQ(h.height, 6);
+	CHECK_EQ(h.frames, 2);
+	CHECK_EQ(h.n_textures, 1);
+	CHECK_EQ(h.n_samplers, 2);
+	CHECK_CONTAINS(h.tex[0].source, "cap/tex-0000.dds");   /* from the trace's folder */
+	CHECK(has_set(&h, "sampler.filter=nearest"));
+	CHECK(has_set(&h, "sampler.mip=none"));
+	CHECK(has_set(&h, "sampler.wrap_t=clamp"));
+	CHECK(has_set(&h, "sampler.lod_formula=mesa"));
+	CHECK(has_set(&h, "sampler1.filter=ewa:mesa_edge"));
+	CHECK(has_set(&h, "sampler1.wrap_s=mirror"));
+	CHECK(has_set(&h, "sampler1.wrap_t=border"));
+	CHECK(has_set(&h, "sampler1.lod_bias=0.5"));
+	CHECK(has_set(&h, "ewa.max_aniso=8"));
+	struct trace_record rec[12];
+	int n = 0;
+	while (n < 12 && trace_reader_next(r, &rec[n], msg, sizeof(msg)) > 0)
+		n++;
+	CHECK_EQ(n, 11);
+	trace_reader_close(r);
+	/* lanes 0, 1, 3 of the quad at (2, 2): pixels (2,2), (3,2), (3,3) */
+	CHECK_EQ(rec[0].x, 2);
+	CHECK_EQ(rec[0].y, 2);
+	CHECK_EQ(rec[1].x, 3);
+	CHECK_EQ(rec[2].x, 3);
+	CHECK_EQ(rec[2].y, 3);
+	CHECK_EQ(rec[0].frame, 0);
+	CHECK_NEAR(rec[2].s, 3.5 / 4, 0);
+	CHECK_NEAR(rec[2].rgba[0], texel(3, 1, 0), 0);
+	CHECK_NEAR(rec[2].rgba[1], texel(3, 1, 1), 0);
+	/* the biased quad: frame 1, sampler 1, derivatives times 2^1 */
+	CHECK_EQ(rec[3].frame, 1);
+	CHECK_EQ(rec[3].sampler, 1);
+	CHECK_EQ(rec[3].kind, 0);
+	CHECK_NEAR(rec[3].dsdx, 0.5, 0);
+	CHECK_NEAR(rec[3].dtdy, 0.5, 0);
+	/* grad: the lane's own derivative */
+	CHECK_EQ(rec[6].x, 1);
+	CHECK_EQ(rec[6].y, 1);
+	CHECK_EQ(rec[7].kind, 1);
+	CHECK_NEAR(rec[7].dsdx, 0.125, 0);
+	/* lod: lane 1 of the quad at (6, 4) */
+	CHECK_EQ(rec[8].kind, 2);
+	CHECK_EQ(rec[8].x, 7);
+	CHECK_NEAR(rec[8].lod, 1.25, 0);
+	/* fetch: lane 2 of (6, 0) = pixel (6, 1), texel (3, 2) of level 0 */
+	CHECK_EQ(rec[9].kind, 3);
+	CHECK_EQ(rec[9].x, 6);
+	CHECK_EQ(rec[9].y, 1);
+	CHECK_EQ(rec[9].ix, 3);
+	CHECK_EQ(rec[9].iy, 2);
+	CHECK_EQ(rec[9].level, 0);
+	CHECK_NEAR(rec[9].rgba[1], texel(3, 2, 1), 0);
+	/* gather: lane 3 of (2, 0), component 2 */
+	CHECK_EQ(rec[10].kind, 4);
+	CHECK_EQ(rec[10].x, 3);
+	CHECK_EQ(rec[10].y, 1);
+	CHECK_EQ(rec[10].comp, 2);
+	/* binary form: the same records */
+	snprintf(tt, sizeof(tt), "%s/t.tmt", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "convert", tr, tt, NULL), 0);
+	snprintf(tr, sizeof(tr), "%s/back.trace", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "convert", tt, tr, NULL), 0);
+	char orig[1100];
+	snprintf(orig, sizeof(orig), "%s/t.trace", dir);
+	CHECK(test_same_file(orig, tr));
+}
+
+TEST(capture_replay_checks_colours_sample_by_sample)
+{
+	const char *dir = test_tmpdir("capture_check");
+	char cdir[1100], tr[1100], o[1100], cmd[2400];
+	snprintf(cdir, sizeof(cdir), "%s/cap", dir);
+	snprintf(cmd, sizeof(cmd), "mkdir -p %s", cdir);
+	CHECK(system(cmd) == 0);
+	/* the first frame only: nearest at texel centres, exact colours */
+	struct cap c = { 0 };
+	good_capture(&c, false);
+	size_t cut = 0;
+	{   /* up to and with the first FRAME chunk */
+		struct trace_capture *rd = trace_capture_open_mem(c.b, c.n, "mem", err, sizeof(err));
+		struct trace_capture_chunk ch;
+		while (rd && trace_capture_next(rd, &ch, err, sizeof(err)) > 0)
+			if (ch.tag == TRACE_CAPTURE_FRAME) {
+				cut = (size_t)ch.offset + 12;
+				break;
+			}
+		trace_capture_close(rd);
+	}
+	CHECK(cut > 0);
+	c.n = cut;
+	save_capture(cdir, &c);
+	snprintf(tr, sizeof(tr), "%s/t.tmt", dir);
+	snprintf(o, sizeof(o), "%s/o", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cdir, "-o", tr,
+			  NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--out", o,
+			  NULL), 0);
+	CHECK_CONTAINS(out, "colour check:");
+	CHECK_CONTAINS(out, " 3 samples  PSNR exact");
+	char p[1200];
+	snprintf(p, sizeof(p), "%s/colours.txt", o);
+	CHECK(test_file_exists(p));
+	/* one colour off by 0.25 in red: named first among the worst */
+	free(c.b);
+	c = (struct cap){ 0 };
+	good_capture(&c, true);
+	c.n = cut;
+	save_capture(cdir, &c);
+	free(c.b);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cdir, "-o", tr,
+			  NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--quiet",
+			  "--out", o, NULL), 0);
+	size_t tl;
+	char *txt = test_read_file(p, &tl);
+	CHECK(txt != NULL);
+	if (txt) {
+		/* mse = 0.25^2 / (4 x 3): 10 log10(192) = 22.83 dB */
+		CHECK_CONTAINS(txt, "PSNR 22.83 dB");
+		CHECK_CONTAINS(txt, "off by > 0.5/255: 1 (33.333%)");
+		CHECK_CONTAINS(txt, "  2: (3, 3) f0 t0 s0 implicit");
+		CHECK_CONTAINS(txt, "(|diff| 0.2500)");
+		free(txt);
+	}
+	/* a trace without colours is refused; run has no such option */
+	char plain[1100];
+	snprintf(plain, sizeof(plain), "%s/plain.tmt", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--width", "8", "--height", "6",
+			  "-o", plain, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", plain, "--check-colours", "--out", o,
+			  NULL), 2);
+	CHECK_CONTAINS(err, "has no \"colours\" line");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--check-colours", NULL), 2);
+	CHECK_CONTAINS(err, "--check-colours is replay's");
+}
+
+/* One malformed capture: the import fails with exit 2, names the file and
+ * the byte (or the reason), and writes nothing. */
+static void refused(const char *dir, const struct cap *c, const char *expect)
+{
+	char cdir[1100], tr[1100], cmd[2400];
+	snprintf(cdir, sizeof(cdir), "%s/bad", dir);
+	snprintf(cmd, sizeof(cmd), "rm -rf %s && mkdir -p %s", cdir, cdir);
+	CHECK(system(cmd) == 0);
+	save_capture(cdir, c);
+	snprintf(tr, sizeof(tr), "%s/bad.tmt", dir);
+	remove(tr);
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cdir, "-o", tr,
+			  NULL);
+	CHECK_EQ(rc, 2);
+	CHECK_CONTAINS(err, expect);
+	CHECK(!test_file_exists(tr));
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);   /* one line */
+}
+
+TEST(capture_malformed_files_are_named_errors)
+{
+	const char *dir = test_tmpdir("capture_bad");
+	struct cap good = { 0 };
+	good_capture(&good, false);
+	struct cap c;
+#define MUTATE(off, val)                                         \
+	do {                                                     \
+		c = (struct cap){ malloc(good.n), good.n, good.n }; \
+		memcpy(c.b, good.b, good.n);                     \
+		uint32_t v_ = (val);                             \
+		memcpy(c.b + (off), &v_, 4);                     \
+	} while (0)
+	/* offsets: header 16; DRAW 16..44; TEXTURE 44..180; SAMPLER 180..264; QUAD 264.. */
+	MUTATE(0, 0x4d554d54);
+	refused(dir, &c, "not a tmusim capture");
+	free(c.b);
+	MUTATE(8, 2);
+	refused(dir, &c, "byte 8: capture version 2");
+	free(c.b);
+	MUTATE(16, 9);
+	refused(dir, &c, "capture.tmc: byte 16: unknown chunk tag 9");
+	free(c.b);
+	MUTATE(20, 24);
+	refused(dir, &c, "byte 16: DRAW chunk of 24 bytes (expected 20)");
+	free(c.b);
+	MUTATE(52, 1);   /* texture id 1 first */
+	refused(dir, &c, "byte 44: TEXTURE id 1 (expected 0");
+	free(c.b);
+	MUTATE(88, 0x2f2e2e2f);   /* file name "/../" */
+	refused(dir, &c, "bad file name");
+	free(c.b);
+	MUTATE(264 + 8, 9);   /* quad x0 = 9 > the 8-pixel framebuffer */
+	refused(dir, &c, "byte 264: QUAD lane 0: pixel (9, 2) outside the draw's 8x6 framebuffer");
+	free(c.b);
+	MUTATE(264 + 16, 3);   /* quad names texture 3 */
+	refused(dir, &c, "QUAD names texture 3, not declared before it");
+	free(c.b);
+	MUTATE(264 + 28 + 4, 0x7fc00000);   /* lane 0's t = NaN */
+	refused(dir, &c, "QUAD lane 0: t is not finite");
+	free(c.b);
+	MUTATE(12, 0);   /* flags stay 0; then the quad's mask (byte 289) 0 */
+	c.b[264 + 25] = 0;
+	refused(dir, &c, "mask 0");
+	free(c.b);
+	/* truncated: in the middle of the first quad */
+	c = (struct cap){ malloc(good.n), 300, good.n };
+	memcpy(c.b, good.b, 300);
+	refused(dir, &c, "byte 264: truncated QUAD chunk (276 bytes)");
+	free(c.b);
+	/* a quad before any draw: the DRAW chunk removed */
+	c = (struct cap){ malloc(good.n), good.n - 28, good.n };
+	memcpy(c.b, good.b, 16);
+	memcpy(c.b + 16, good.b + 44, good.n - 44);
+	refused(dir, &c, "QUAD before any DRAW");
+	free(c.b);
+	/* no requests at all */
+	c = (struct cap){ 0 };
+	header(&c);
+	draw(&c, 0, 0, 8, 6, 0);
+	frame_end(&c, 0);
+	refused(dir, &c, "the capture holds no requests");
+	free(c.b);
+	/* nine texture versions sampled: more than a replay binds */
+	c = (struct cap){ 0 };
+	header(&c);
+	draw(&c, 0, 0, 8, 6, 0);
+	struct smp nearest = { { 0, 0, 0 }, 0, 0, 0, 0, 0 };
+	sampler(&c, 0, &nearest);
+	float w[4][16];
+	memset(w, 0, sizeof(w));
+	for (uint32_t t = 0; t < 9; t++) {
+		texture(&c, t, 0, 4, 4, 1, 3, "tex-0000.dds");
+		quad(&c, 0, 0, t, 0, 0, 1, 0, (const float (*)[16])w, false);
+	}
+	refused(dir, &c, "more than 8 texture versions");
+	free(c.b);
+	/* a missing folder */
+	char tr[1100];
+	snprintf(tr, sizeof(tr), "%s/x.tmt", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", "/nonexistent/cap",
+			  "-o", tr, NULL), 2);
+	CHECK_CONTAINS(err, "/nonexistent/cap/capture.tmc: cannot open");
+	free(good.b);
+#undef MUTATE
+}
