@@ -1444,8 +1444,9 @@ static const char help_replay[] =
 	"usage: tmusim replay FILE [options]\n"
 	"Runs the whole model on the requests of a trace (docs/trace-format.md), its\n"
 	"header's screen, texture table and sampler keys first, then the options.\n"
-	"options: the shared options below\n"
-	"writes: the outputs of run\n"
+	"options: the shared options below; --check-colours (a capture's trace: each\n"
+	"         request's colour against the one the captured renderer returned)\n"
+	"writes: the outputs of run (and colours.txt with --check-colours)\n"
 	"example: tmusim replay plane.tmt --set l2.size_kb=1024 --out out/replay\n";
 static const char help_sweep[] =
 	"usage: tmusim sweep [options] --set KEY=V1,V2,... [--set ...] [--filters LIST]\n"

@@ -406,6 +406,8 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 				h.tex[i].depth > 1 ? h.tex[i].depth : 0, h.tex[i].source);
 		if (h.version >= 2)
 			fprintf(out, "  samplers %u\n", h.n_samplers);
+		if (h.colours)
+			fprintf(out, "  colours: each record carries the colour its capture returned (replay --check-colours)\n");
 		for (uint32_t i = 0; i < h.n_sets; i++)
 			fprintf(out, "  set %s\n", h.sets[i]);
 		fprintf(out, "records %llu; pixels covered %llu of %zu (%.2f%%)\n", (unsigned long long)n,
