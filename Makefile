@@ -168,11 +168,11 @@ asan:
 	$(MAKE) BUILD=build/asan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all" test
 
-# libFuzzer targets (clang): build/fuzz/fuzz_{trace,netpbm,config,dds,csv}.
+# libFuzzer targets (clang): build/fuzz/fuzz_{trace,netpbm,config,dds,csv,capture}.
 # `make fuzz-run FUZZ_SECONDS=600` runs each for that long on a fresh corpus
 # seeded from tests/data and generated traces (docs/reliability.md).
 FUZZ_SECONDS ?= 60
-FUZZERS := trace netpbm config dds csv
+FUZZERS := trace netpbm config dds csv capture
 fuzz:
 	$(MAKE) BUILD=build/fuzzlib CC=clang OPT="-O1 -g" \
 	    SAN="-fsanitize=fuzzer-no-link,address,undefined" all
@@ -186,7 +186,8 @@ fuzz:
 	done
 fuzz-run: fuzz
 	@mkdir -p build/fuzz/corpus_trace build/fuzz/corpus_netpbm build/fuzz/corpus_config \
-	    build/fuzz/corpus_dds build/fuzz/corpus_csv
+	    build/fuzz/corpus_dds build/fuzz/corpus_csv build/fuzz/corpus_capture
+	@cp tests/data/capture/*/capture.tmc build/fuzz/corpus_capture/ 2>/dev/null || true
 	@{ printf 'DDS \174\000\000\000\007\020\000\000\004\000\000\000\004\000\000\000'; \
 	   head -c 56 /dev/zero; printf '\040\000\000\000\004\000\000\000DXT1'; \
 	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \

@@ -603,15 +603,17 @@ static int capture_sampler_sets(struct trace_header *h, unsigned k, const struct
 	else
 		snprintf(pre, sizeof(pre), "sampler.");
 	const char *filter;
-	bool aniso = s->max_aniso > 1 && s->min_img == 1 && s->min_mip == 2;
+	/* softpipe: a linear mip filter with max_anisotropy > 1 is its EWA,
+	 * whatever the min and mag filters say */
+	bool aniso = s->max_aniso > 1 && s->min_mip == 2;
 	if (aniso)
 		filter = "ewa:mesa_edge";
 	else if (s->min_mip == 2)
-		filter = s->min_img ? "trilinear" : "trilinear";
+		filter = "trilinear";
 	else
 		filter = s->min_img ? "bilinear" : "nearest";
 	size_t used = strlen(notes);
-	if (s->min_mip == 2 && !s->min_img)
+	if (s->min_mip == 2 && !s->min_img && !aniso)
 		used += (size_t)snprintf(notes + used, used < nn ? nn - used : 0,
 					 "; sampler %u: NEAREST_MIPMAP_LINEAR replayed as trilinear", k);
 	if (s->mag_img != s->min_img && !aniso)
@@ -687,9 +689,16 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 			float v = floorf(trace_capture_f(w[TCL_LAYER]) + 0.5f);
 			rec->layer = v < 0 ? 0 : v > (float)(t->depth - 1) ? (int32_t)t->depth - 1 : (int32_t)v;
 		}
+		const struct trace_capture_sampler *smp = &m->smp[rec->sampler];
+		bool ewa = smp->max_aniso > 1 && smp->min_mip == 2;
 		float scale = 1.0f;
 		if (q->kind == 0 && trace_capture_f(w[TCL_LOD]) != 0)   /* texture(s, c, bias) */
 			scale = exp2f(trace_capture_f(w[TCL_LOD]));
+		/* softpipe's textureGrad adds no sampler lod_bias (its
+		 * compute_lambda_lod_unclamped); tmusim adds it: taken back out
+		 * (exact for an integer bias under lod_formula = mesa) */
+		if (q->kind == 1 && !ewa && smp->lod_bias != 0)
+			scale = exp2f(-smp->lod_bias);
 		if (q->kind <= 1) {
 			rec->dsdx = trace_capture_f(w[TCL_DSDX]) * scale;
 			rec->dtdx = trace_capture_f(w[TCL_DTDX]) * scale;
@@ -697,6 +706,21 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 			rec->dsdy = trace_capture_f(w[TCL_DSDY]) * scale;
 			rec->dtdy = trace_capture_f(w[TCL_DTDY]) * scale;
 			rec->drdy = trace_capture_f(w[TCL_DRDY]) * scale;
+		}
+		/* softpipe's EWA takes the quad's own differences even for
+		 * textureGrad (its mip_filter_linear_aniso): lanes 2-3 along x,
+		 * 0-2 along y */
+		if (q->kind == 1 && ewa) {
+			float qd[4] = { trace_capture_f(q->word[3][TCL_S]) - trace_capture_f(q->word[2][TCL_S]),
+				       trace_capture_f(q->word[3][TCL_T]) - trace_capture_f(q->word[2][TCL_T]),
+				       trace_capture_f(q->word[2][TCL_S]) - trace_capture_f(q->word[0][TCL_S]),
+				       trace_capture_f(q->word[2][TCL_T]) - trace_capture_f(q->word[0][TCL_T]) };
+			if (isfinite(qd[0]) && isfinite(qd[1]) && isfinite(qd[2]) && isfinite(qd[3])) {
+				rec->dsdx = qd[0];
+				rec->dtdx = qd[1];
+				rec->dsdy = qd[2];
+				rec->dtdy = qd[3];
+			}
 		}
 		if (q->kind == 2)
 			rec->lod = trace_capture_f(w[TCL_LOD]);

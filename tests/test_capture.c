@@ -312,8 +312,11 @@ TEST(capture_import_maps_every_request_kind)
 	/* grad: the lane's own derivative */
 	CHECK_EQ(rec[6].x, 1);
 	CHECK_EQ(rec[6].y, 1);
+	/* grad on the anisotropic sampler: softpipe's EWA takes the quad's
+	 * differences (lanes 3 - 2 along x), not the shader's gradient */
 	CHECK_EQ(rec[7].kind, 1);
-	CHECK_NEAR(rec[7].dsdx, 0.125, 0);
+	CHECK_NEAR(rec[7].dsdx, 0.25, 0);
+	CHECK_NEAR(rec[7].dsdy, 0.5, 0);   /* lane 2 - lane 0 */
 	/* lod: lane 1 of the quad at (6, 4) */
 	CHECK_EQ(rec[8].kind, 2);
 	CHECK_EQ(rec[8].x, 7);
