@@ -65,7 +65,7 @@ static void group_line(FILE *f, const char *name, const struct cli_colour_group 
 		snprintf(ps, sizeof(ps), "exact");
 	else
 		snprintf(ps, sizeof(ps), "%.2f dB", p);
-	fprintf(f, "  %-28s %10llu samples  PSNR %-10s  max |diff| %.6f  off by > 0.5/255: %llu (%.3f%%)\n",
+	fprintf(f, "  %-36s %10llu samples  PSNR %-10s  max |diff| %.3g  off by > 0.5/255: %llu (%.3f%%)\n",
 		name, (unsigned long long)g->n, ps, g->max_abs, (unsigned long long)g->over_step,
 		100.0 * (double)g->over_step / (double)g->n);
 }
@@ -107,7 +107,7 @@ void cli_colours_report(FILE *f, const struct cli_colour_check *c, const char *c
 			fprintf(f, "%.7g %.7g %.7g layer %d; d/dx %.5g %.5g d/dy %.5g %.5g lod %.4g",
 				(double)r->s, (double)r->t, (double)r->r, r->layer, (double)r->dsdx,
 				(double)r->dtdx, (double)r->dsdy, (double)r->dtdy, (double)r->lod);
-		fprintf(f, "; %.4f %.4f %.4f %.4f -> %.4f %.4f %.4f %.4f (|diff| %.4f)\n",
+		fprintf(f, "; %.4f %.4f %.4f %.4f -> %.4f %.4f %.4f %.4f (|diff| %.3g)\n",
 			(double)r->rgba[0], (double)r->rgba[1], (double)r->rgba[2], (double)r->rgba[3],
 			(double)w->got[0], (double)w->got[1], (double)w->got[2], (double)w->got[3], w->diff);
 	}

@@ -453,6 +453,7 @@ struct capture_map {
 	struct trace_capture_sampler smp[SIM_MAX_BINDINGS];
 	uint32_t first_frame, last_frame, width, height;
 	uint64_t quads, lanes, by_kind[TRACE_KIND_COUNT], fbo_lanes;
+	uint64_t offset_lanes;           /* filtered lookups with texel offsets (approximated) */
 	bool any;
 };
 
@@ -490,7 +491,8 @@ static int capture_scan(const char *dir, struct capture_map *m, FILE *err)
 			continue;
 		const struct trace_capture_quad *q = &ch.u.quad;
 		if (map_grow(&m->tex_of, &m->n_tex_cap, q->texture) < 0 ||
-		    map_grow(&m->smp_of, &m->n_smp_cap, q->sampler) < 0) {
+		    (q->sampler != TRACE_CAPTURE_NO_SAMPLER &&
+		     map_grow(&m->smp_of, &m->n_smp_cap, q->sampler) < 0)) {
 			snprintf(msg, sizeof(msg), "out of memory");
 			g = -1;
 			break;
@@ -507,7 +509,8 @@ static int capture_scan(const char *dir, struct capture_map *m, FILE *err)
 			m->tex_id[m->n_tex] = q->texture;
 			m->tex_of[q->texture] = ++m->n_tex;
 		}
-		if (!m->smp_of[q->sampler]) {
+		bool no_smp = q->sampler == TRACE_CAPTURE_NO_SAMPLER;   /* a fetch */
+		if (!no_smp && !m->smp_of[q->sampler]) {
 			if (m->n_smp == SIM_MAX_BINDINGS) {
 				snprintf(msg, sizeof(msg), "%s: byte %llu: the captured requests use more than %d sampler states (a replay binds at most %d): capture fewer frames or draws (--frames, --draws)",
 					 trace_capture_name(c), (unsigned long long)ch.offset, SIM_MAX_BINDINGS,
@@ -527,6 +530,9 @@ static int capture_scan(const char *dir, struct capture_map *m, FILE *err)
 		m->width = draw.fb_width > m->width ? draw.fb_width : m->width;
 		m->height = draw.fb_height > m->height ? draw.fb_height : m->height;
 		unsigned lanes = (unsigned)__builtin_popcount(q->mask);
+		for (int l = 0; l < 4; l++)
+			if (q->mask >> l & 1 && q->word[l][TCL_OFFSETS] && q->kind != 3)
+				m->offset_lanes++;
 		m->quads++;
 		m->lanes += lanes;
 		m->by_kind[q->kind] += lanes;
@@ -537,6 +543,13 @@ static int capture_scan(const char *dir, struct capture_map *m, FILE *err)
 	if (g < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_USAGE;
+	}
+	if (m->any && !m->n_smp) {   /* fetches only: one plain state for them */
+		memset(&m->smp[0], 0, sizeof(m->smp[0]));
+		m->smp[0].normalized = true;
+		m->smp[0].max_lod = 1000;
+		m->smp[0].min_lod = -1000;
+		m->n_smp = 1;
 	}
 	if (!m->any) {
 		fprintf(err, "tmusim: %s: the capture holds no requests (no QUAD chunks: did the program sample a texture in the captured frames?)\n",
@@ -638,7 +651,7 @@ static int capture_sampler_sets(struct trace_header *h, unsigned k, const struct
 	snprintf(mip, sizeof(mip), "%s", s->min_mip == 0 ? "none" : "nearest");
 	const char *items[][2] = { { "filter", filter }, { "wrap_s", capture_wraps[s->wrap[0]] },
 				   { "wrap_t", capture_wraps[s->wrap[1]] }, { "wrap_r", capture_wraps[s->wrap[2]] },
-				   { "mip", mip }, { "lod_formula", "mesa" },
+				   { "mip", mip }, { "lod_formula", "mesa" }, { "coord_math", "fp32" },
 				   { "cube_seamless", s->seamless ? "true" : "false" } };
 	for (size_t i = 0; i < sizeof(items) / sizeof(items[0]); i++) {
 		snprintf(line, sizeof(line), "%s%s=%s", pre, items[i][0], items[i][1]);
@@ -671,20 +684,26 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 	rec->y = q->y0 + (uint32_t)(l >> 1);
 	rec->frame = d->frame - m->first_frame;
 	rec->texture = m->tex_of[q->texture] - 1;
-	rec->sampler = m->smp_of[q->sampler] - 1;
+	rec->sampler = q->sampler == TRACE_CAPTURE_NO_SAMPLER ? 0 : m->smp_of[q->sampler] - 1;
+	/* textureOffset / texelFetchOffset: i8 x, y, z texels */
+	int off[3] = { (int8_t)(w[TCL_OFFSETS] & 0xff), (int8_t)(w[TCL_OFFSETS] >> 8 & 0xff),
+		       (int8_t)(w[TCL_OFFSETS] >> 16 & 0xff) };
 	rec->kind = q->kind;
 	const struct trace_capture_texture *t = &m->tex[rec->texture];
 	if (q->kind == 3) {   /* fetch: integers */
-		rec->ix = (int32_t)w[TCL_S];
-		rec->iy = (int32_t)w[TCL_T];
+		rec->ix = (int32_t)w[TCL_S] + off[0];
+		rec->iy = (int32_t)w[TCL_T] + off[1];
 		rec->level = (int32_t)w[TCL_LOD];
-		rec->layer = t->type == TRACE_TEX_3D ? (int32_t)w[TCL_R] : (int32_t)w[TCL_LAYER];
+		rec->layer = t->type == TRACE_TEX_3D ? (int32_t)w[TCL_R] + off[2] : (int32_t)w[TCL_LAYER];
 		if (t->type == TRACE_TEX_2D)
 			rec->layer = 0;
 	} else {
-		rec->s = trace_capture_f(w[TCL_S]);
-		rec->t = trace_capture_f(w[TCL_T]);
-		rec->r = trace_capture_f(w[TCL_R]);
+		/* offsets are texels of the sampled level; taken as level 0's
+		 * (exact for a lookup at level 0, counted by the import) */
+		rec->s = trace_capture_f(w[TCL_S]) + (float)off[0] / (float)t->width;
+		rec->t = trace_capture_f(w[TCL_T]) + (float)off[1] / (float)t->height;
+		rec->r = trace_capture_f(w[TCL_R]) +
+			 (t->type == TRACE_TEX_3D ? (float)off[2] / (float)t->depth : 0.0f);
 		if (t->type == TRACE_TEX_ARRAY) {   /* softpipe: the nearest layer, clamped */
 			float v = floorf(trace_capture_f(w[TCL_LAYER]) + 0.5f);
 			rec->layer = v < 0 ? 0 : v > (float)(t->depth - 1) ? (int32_t)t->depth - 1 : (int32_t)v;
@@ -731,6 +750,14 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 		rec->r = rec->drdx = rec->drdy = 0;
 	for (int c = 0; c < 4; c++)
 		rec->rgba[c] = trace_capture_f(w[TCL_RED + c]);
+}
+
+static void used_note(char *notes, size_t n, uint64_t lanes)
+{
+	size_t used = strlen(notes);
+	snprintf(notes + used, used < n ? n - used : 0,
+		 "; %llu filtered lookups with texel offsets, offset in level 0's texels",
+		 (unsigned long long)lanes);
 }
 
 static int import_capture(const char *dir, const char *out_path, int nargs, char **args,
@@ -870,6 +897,8 @@ static int import_capture(const char *dir, const char *out_path, int nargs, char
 			(unsigned long long)m.by_kind[1], (unsigned long long)m.by_kind[2],
 			(unsigned long long)m.by_kind[3], (unsigned long long)m.by_kind[4],
 			(unsigned long long)m.fbo_lanes);
+		if (m.offset_lanes)
+			used_note(notes, sizeof(notes), m.offset_lanes);
 		if (notes[0])
 			fprintf(out, "  not matched exactly%s\n", notes);
 	}

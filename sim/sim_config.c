@@ -138,6 +138,8 @@ static const struct key key_rows[] = {
 	  "cube maps: filter across face edges and corners (true, as D3D10+ hardware), or clamp each face to its edge (false, GL's default)" },
 	ENUMK("sampler.lod_formula", sampler.lod_formula, tmu_lod_formula_names, TMU_LOD_FORMULA_COUNT,
 	      "how lambda (and the probe's Pmax/Pmin, EWA's Pmin) is computed: exact (the spec's rho), maxcomp (largest derivative component), mesa (softpipe: component max, fast log2), hw (squared lengths, Mitchell log2, 8 fraction bits); docs/math.md 2a"),
+	ENUMK("sampler.coord_math", sampler.coord_math, tmu_coord_math_names, TMU_COORD_COUNT,
+	      "texel coordinates from s, t: exact (double) or fp32 (s * size and the bilinear fraction in single precision, as Mesa softpipe; a capture's replay)"),
 	{ "sampler.lod_bias", K_DOUBLE, F(sampler.lod_bias), -16, 16, NULL, 0, 0,
 	  "added to the LOD before clamping, levels" },
 	/* every filter's own keys, from its row (tmu_filter_key), in registry order */
@@ -672,6 +674,7 @@ void sim_config_sampler(const struct sim_config *cfg, unsigned b,
 	out->mip = sb->s.mip;
 	out->lod_bias = sb->s.lod_bias;
 	out->lod_formula = sb->s.lod_formula;
+	out->coord_math = sb->s.coord_math;
 	out->min_lod = sb->s.min_lod;
 	out->max_lod = sb->s.max_lod;
 	memcpy(out->border, sb->s.border, sizeof(out->border));

@@ -398,7 +398,7 @@ TEST(capture_replay_checks_colours_sample_by_sample)
 		CHECK_CONTAINS(txt, "PSNR 22.83 dB");
 		CHECK_CONTAINS(txt, "off by > 0.5/255: 1 (33.333%)");
 		CHECK_CONTAINS(txt, "  2: (3, 3) f0 t0 s0 implicit");
-		CHECK_CONTAINS(txt, "(|diff| 0.2500)");
+		CHECK_CONTAINS(txt, "(|diff| 0.25)");
 		free(txt);
 	}
 	/* a trace without colours is refused; run has no such option */
@@ -517,4 +517,76 @@ TEST(capture_malformed_files_are_named_errors)
 	CHECK_CONTAINS(err, "/nonexistent/cap/capture.tmc: cannot open");
 	free(good.b);
 #undef MUTATE
+}
+
+/* --- sampler.coord_math = fp32: softpipe's single-precision texel space - */
+
+#include "tmu_procedural.h"
+#include "tmu_unit.h"
+
+static void lookup(const struct tmu_sampler_config *smp, const struct tmu_texture *tex, float s,
+		   float t, float rgba[4])
+{
+	char e[200];
+	struct tmu_unit *u = tmu_unit_create(smp, tex, e, sizeof(e));
+	struct tmu_request r = { .s = s, .t = t, .dsdx = 1.0f / (float)tex->width,
+				 .dtdy = 1.0f / (float)tex->height };
+	CHECK(u != NULL);
+	if (u)
+		tmu_unit_sample(u, &r, rgba);
+	tmu_unit_destroy(u);
+}
+
+TEST(coord_math_fp32_rounds_as_softpipe)
+{
+	char e[200];
+	/* a 600-texel axis: (float)t * 600 rounds up to the row j where the
+	 * exact product stays just below it */
+	struct tmu_texture *tex = tmu_procedural_create("noise:5", 600, TMU_FORMAT_RGBA8_UNORM, e, sizeof(e));
+	if (!CHECK(tex != NULL))
+		return;
+	struct tmu_sampler_config ex, fp;
+	tmu_sampler_config_default(&ex);
+	ex.filter = TMU_FILTER_NEAREST;
+	ex.mip = TMU_MIP_NONE;
+	ex.wrap_s = ex.wrap_t = TMU_WRAP_CLAMP;
+	fp = ex;
+	fp.coord_math = TMU_COORD_FP32;
+	unsigned found = 0, bad = 0;
+	for (int j = 1; j < 600; j++) {
+		float t = (float)((double)j / 600.0);
+		if (floor((double)t * 600.0) == (double)j || floorf(t * 600.0f) != (float)j)
+			continue;
+		found++;
+		float a[4], b[4], want_fp[4], want_ex[4];
+		lookup(&ex, tex, 0.25f, t, a);
+		lookup(&fp, tex, 0.25f, t, b);
+		tmu_texel_fetch(tex, 0, 150, (uint32_t)j, want_fp);
+		tmu_texel_fetch(tex, 0, 150, (uint32_t)j - 1, want_ex);
+		bad += memcmp(b, want_fp, sizeof(b)) != 0;
+		bad += memcmp(a, want_ex, sizeof(a)) != 0;
+	}
+	CHECK(found > 10);
+	CHECK_EQ(bad, 0);
+	tmu_texture_destroy(tex);
+	/* bilinear far from the origin on 600 texels (repeat): softpipe's
+	 * fraction is frac(float(s * 600 - 0.5)), 0.40625 here, not 0.4155 */
+	tex = tmu_procedural_create("noise:5", 600, TMU_FORMAT_RGBA8_UNORM, e, sizeof(e));
+	if (!CHECK(tex != NULL))
+		return;
+	fp.filter = ex.filter = TMU_FILTER_BILINEAR;
+	fp.wrap_s = fp.wrap_t = ex.wrap_s = ex.wrap_t = TMU_WRAP_REPEAT;
+	float s = 863.001526f, t = 0.5f + 0.5f / 600.0f;   /* t at row 300's centre */
+	float uf = s * 600.0f - 0.5f, wf = uf - floorf(uf);
+	uint32_t x0 = (uint32_t)((int64_t)floorf(uf) % 600);
+	float a[4], b[4], t0[4], t1[4];
+	lookup(&ex, tex, s, t, a);
+	lookup(&fp, tex, s, t, b);
+	tmu_texel_fetch(tex, 0, x0, 300, t0);
+	tmu_texel_fetch(tex, 0, (x0 + 1) % 600, 300, t1);
+	CHECK_NEAR(wf, 0.40625, 0);
+	for (int c = 0; c < 3; c++)
+		CHECK_NEAR(b[c], (1 - wf) * t0[c] + wf * t1[c], 1e-6);
+	CHECK(fabsf(a[0] - b[0]) + fabsf(a[1] - b[1]) + fabsf(a[2] - b[2]) > 1e-4);
+	tmu_texture_destroy(tex);
 }

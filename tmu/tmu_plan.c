@@ -221,7 +221,14 @@ void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
 	if (!reserve(p, 1))
 		return;
 	const struct tmu_level *l = &tex->level[level];
-	double u = clamp_coord(s * l->width), v = clamp_coord(t * l->height);
+	double u, v;
+	if (smp->coord_math == TMU_COORD_FP32) {   /* softpipe: s * size in float */
+		u = clamp_coord((double)((float)s * (float)l->width));
+		v = clamp_coord((double)((float)t * (float)l->height));
+	} else {
+		u = clamp_coord(s * l->width);
+		v = clamp_coord(t * l->height);
+	}
 	if (edge_path(tex, smp))
 		emit_point_edge(p, tex, smp, level, floor_i64(u), floor_i64(v), weight, probe);
 	else
@@ -305,9 +312,29 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_textur
 				     const struct tmu_sampler_config *smp, unsigned level,
 				     double s, double t, float weight, uint16_t probe, bool edge)
 {
-	double u = clamp_coord(s * l->width - 0.5), v = clamp_coord(t * l->height - 0.5);
-	int64_t i0 = floor_i64(u), j0 = floor_i64(v);
-	double a = u - (double)i0, b = v - (double)j0;
+	double u, v, a, b;
+	int64_t i0, j0;
+	if (smp->coord_math == TMU_COORD_FP32) {
+		/* softpipe: u = s * size - 0.5 and frac(u) in float */
+		float uf = (float)s * (float)l->width - 0.5f, vf = (float)t * (float)l->height - 0.5f;
+		u = clamp_coord((double)uf);
+		v = clamp_coord((double)vf);
+		i0 = floor_i64(u);
+		j0 = floor_i64(v);
+		a = (double)(uf - floorf(uf));
+		b = (double)(vf - floorf(vf));
+		if (!(a >= 0 && a < 1))
+			a = u - (double)i0;
+		if (!(b >= 0 && b < 1))
+			b = v - (double)j0;
+	} else {
+		u = clamp_coord(s * l->width - 0.5);
+		v = clamp_coord(t * l->height - 0.5);
+		i0 = floor_i64(u);
+		j0 = floor_i64(v);
+		a = u - (double)i0;
+		b = v - (double)j0;
+	}
 	if (edge) {
 		emit_bilinear_edge(p, tex, l, smp, level, i0, j0, a, b, weight, probe);
 		return;

@@ -67,6 +67,8 @@ const char *const tmu_me_variant_names[TMU_ME_VARIANT_COUNT] = {
 
 const char *const tmu_me_below_names[TMU_ME_BELOW_COUNT] = { "ellipse", "own" };
 
+const char *const tmu_coord_math_names[TMU_COORD_COUNT] = { "exact", "fp32" };
+
 void tmu_sampler_config_default(struct tmu_sampler_config *cfg)
 {
 	memset(cfg, 0, sizeof(*cfg));
@@ -115,6 +117,11 @@ int tmu_sampler_config_check(const struct tmu_sampler_config *cfg, char *err, si
 	if (!(cfg->max_lod >= cfg->min_lod && cfg->max_lod <= 1000.0)) {
 		snprintf(err, errlen, "sampler.max_lod: out of range (got %g, expected min_lod %g..1000)",
 			 cfg->max_lod, cfg->min_lod);
+		return -1;
+	}
+	if ((unsigned)cfg->coord_math >= TMU_COORD_COUNT) {
+		snprintf(err, errlen, "sampler.coord_math: unknown value (got %d, expected 0..%d)",
+			 (int)cfg->coord_math, TMU_COORD_COUNT - 1);
 		return -1;
 	}
 	if ((unsigned)cfg->lod_formula >= TMU_LOD_FORMULA_COUNT) {

@@ -130,6 +130,12 @@ struct tmu_me_config {
 	enum tmu_me_below below;
 };
 
+/* How a lookup's normalised coordinate becomes texel space: exact (double,
+ * the default) or fp32 (s * size and the bilinear fraction in single
+ * precision, as Mesa softpipe computes them: a capture's replay). */
+enum tmu_coord_math { TMU_COORD_EXACT, TMU_COORD_FP32, TMU_COORD_COUNT };
+extern const char *const tmu_coord_math_names[TMU_COORD_COUNT];
+
 struct tmu_sampler_config {
 	enum tmu_filter filter;
 	enum tmu_wrap wrap_s, wrap_t;
@@ -144,6 +150,7 @@ struct tmu_sampler_config {
 	                           -1000 <= min_lod <= max_lod <= 1000 */
 	float border[4];        /* border colour of TMU_WRAP_BORDER: linear RGBA,
 	                           default (0, 0, 0, 0); finite */
+	enum tmu_coord_math coord_math; /* texel-space arithmetic: exact or fp32 */
 	bool cube_seamless;     /* cube maps: filter across faces (GL 4.6 8.13.1,
 	                           D3D10+; default true); false: GL's default,
 	                           clamp-to-edge on each face whatever wrap_s/t say */

@@ -321,12 +321,19 @@ static int quad_chunk(struct trace_capture *c, const uint8_t *p, struct trace_ca
 		snprintf(err, errlen, "%s: QUAD before any DRAW", at);
 		return -1;
 	}
-	if (q->texture >= c->n_tex || q->sampler >= c->n_smp) {
+	bool no_smp = q->sampler == TRACE_CAPTURE_NO_SAMPLER && q->kind == 3;
+	if (q->texture >= c->n_tex || (q->sampler >= c->n_smp && !no_smp)) {
 		snprintf(err, errlen, "%s: QUAD names %s %u, not declared before it (%u textures, %u samplers so far)",
 			 at, q->texture >= c->n_tex ? "texture" : "sampler",
 			 q->texture >= c->n_tex ? q->texture : q->sampler, c->n_tex, c->n_smp);
 		return -1;
 	}
+	for (int l = 0; l < 4; l++)
+		if (q->mask >> l & 1 && q->word[l][TCL_OFFSETS] >> 24) {
+			snprintf(err, errlen, "%s: QUAD lane %d: offsets word 0x%08x (bits 24-31 must be 0)", at, l,
+				 q->word[l][TCL_OFFSETS]);
+			return -1;
+		}
 	if (q->kind > 4 || q->mask == 0 || q->mask > 15 || q->comp > 3 || p[19] ||
 	    (q->comp && q->kind != 4)) {
 		snprintf(err, errlen, "%s: QUAD: kind %u, mask %u, comp %u, reserved %u (expected kind 0..4, mask 1..15, comp 0..3 for a gather, else 0, reserved 0)",
@@ -342,10 +349,10 @@ static int quad_chunk(struct trace_capture *c, const uint8_t *p, struct trace_ca
 				 at, l, x, y, c->draw.fb_width, c->draw.fb_height);
 			return -1;
 		}
-		for (int w = 0; w < TCL_PAD; w++) {
+		for (int w = 0; w < TCL_OFFSETS; w++) {
 			bool ints = q->kind == 3 && w <= TCL_LOD;
 			if (!ints && !isfinite(trace_capture_f(q->word[l][w]))) {
-				static const char *const names[TCL_PAD] = {
+				static const char *const names[TCL_OFFSETS] = {
 					"s", "t", "r", "layer", "lod", "dsdx", "dtdx", "drdx", "dsdy",
 					"dtdy", "drdy", "red", "green", "blue", "alpha" };
 				snprintf(err, errlen, "%s: QUAD lane %d: %s is not finite", at, l, names[w]);

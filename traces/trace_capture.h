@@ -35,7 +35,10 @@ enum { TRACE_CAPTURE_WRAP_REPEAT, TRACE_CAPTURE_WRAP_EDGE, TRACE_CAPTURE_WRAP_BO
 
 /* the words of a lane, in file order */
 enum { TCL_S, TCL_T, TCL_R, TCL_LAYER, TCL_LOD, TCL_DSDX, TCL_DTDX, TCL_DRDX, TCL_DSDY,
-       TCL_DTDY, TCL_DRDY, TCL_RED, TCL_GREEN, TCL_BLUE, TCL_ALPHA, TCL_PAD, TCL_WORDS };
+       TCL_DTDY, TCL_DRDY, TCL_RED, TCL_GREEN, TCL_BLUE, TCL_ALPHA, TCL_OFFSETS, TCL_WORDS };
+
+/* A fetch has no sampler state: its QUAD names this sampler. */
+#define TRACE_CAPTURE_NO_SAMPLER 0xffffffffu
 
 struct trace_capture_draw {
 	uint32_t frame, draw, fb_width, fb_height, target;   /* target 0 window, 1 other */
@@ -59,7 +62,7 @@ struct trace_capture_sampler {
 };
 
 struct trace_capture_quad {
-	uint32_t x0, y0, texture, sampler;
+	uint32_t x0, y0, texture, sampler;   /* sampler: TRACE_CAPTURE_NO_SAMPLER for a fetch */
 	uint32_t kind;                   /* 0 implicit, 1 grad, 2 lod, 3 fetch, 4 gather */
 	uint32_t mask;                   /* bit i: lane i recorded */
 	uint32_t comp;                   /* gather's component */
