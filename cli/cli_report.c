@@ -200,9 +200,14 @@ static void mem_items(const struct sim_result *res, struct items *it)
  * totals: sim_result_check). */
 static void binding_items(const struct sim_result *res, struct items *it)
 {
-	static const char *const secs[SIM_MAX_BINDINGS] = {
-		"binding0", "binding1", "binding2", "binding3", "binding4", "binding5", "binding6", "binding7",
+	static const char *const secs[] = {
+		"binding0", "binding1", "binding2", "binding3", "binding4", "binding5", "binding6",
+		"binding7", "binding8", "binding9", "binding10", "binding11", "binding12", "binding13",
+		"binding14", "binding15", "binding16", "binding17", "binding18", "binding19", "binding20",
+		"binding21", "binding22", "binding23", "binding24", "binding25", "binding26", "binding27",
+		"binding28", "binding29", "binding30", "binding31",
 	};
+	_Static_assert(sizeof(secs) / sizeof(secs[0]) == SIM_MAX_BINDINGS, "a section per binding");
 	if (res->n_textures < 2)
 		return;
 	for (unsigned b = 0; b < res->n_textures && b < SIM_MAX_BINDINGS; b++) {

@@ -1004,7 +1004,7 @@ static int cmd_import(int argc, char **argv, FILE *out, FILE *err)
 	struct trace_header h;
 	rc = make_header(&cfg, tex, &h, err);
 	/* a CSV row may name any sampler binding */
-	h.n_samplers = TRACE_MAX_SAMPLERS;
+	h.n_samplers = 8;   /* the samplers a CSV row may name (trace_csv) */
 	sim_textures_free(tex);
 	struct cli_output o;
 	struct trace_writer *w = rc ? NULL : open_out(fl.out, &o, &h, err);

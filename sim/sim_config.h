@@ -46,7 +46,7 @@ enum sim_texformat {
  * and [sampler], bindings 1 .. SIM_MAX_BINDINGS - 1 are [textureN] and
  * [samplerN] with the same keys. A texture binding is bound when its
  * source is set (binding 0 always is); bound bindings count up from 0. */
-#define SIM_MAX_BINDINGS 8
+#define SIM_MAX_BINDINGS 32
 
 struct sim_texture_config {
 	char source[SIM_PATH_MAX];  /* procedural spec or netpbm file path; "" = unbound (N >= 1) */

@@ -1040,6 +1040,12 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	 * caller's too (opts->textures) or loaded here */
 	s.n_bind = sim_config_n_textures(cfg);
 	res->n_textures = s.n_bind;
+	res->textures = tmusim_calloc(s.n_bind, sizeof(*res->textures));
+	if (!res->textures) {
+		res->n_textures = 0;
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
 	for (unsigned b = 0; b < s.n_bind; b++) {
 		const struct tmu_texture *given = b == 0 ? tex : opts && b < opts->n_textures ?
 						  opts->textures[b] : NULL;
@@ -1220,6 +1226,9 @@ void sim_result_free(struct sim_result *res)
 	res->latency = NULL;
 	tmusim_free(res->mem.frames);
 	res->mem.frames = NULL;
+	tmusim_free(res->textures);
+	res->textures = NULL;
+	res->n_textures = 0;
 	res->mem.n_frames = 0;
 	res->misses = NULL;
 	res->image = NULL;

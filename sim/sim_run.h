@@ -132,7 +132,7 @@ struct sim_result {
 	double core_ghz;             /* timing.core_ghz of the run */
 	struct sim_texture_info texture; /* binding 0's */
 	unsigned n_textures;             /* bound textures */
-	struct sim_texture_result textures[SIM_MAX_BINDINGS];
+	struct sim_texture_result *textures; /* n_textures of them (owned: sim_result_free) */
 	char filter_label[64];
 	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct sim_quality_result quality;

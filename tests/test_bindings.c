@@ -327,7 +327,7 @@ TEST(trace_v2_bad_records_and_headers_name_the_line)
 		{ "texture 0 format=rgba8_srgb size=8 source=c\n", "bad size \"8\"" },
 		{ "texture 0 size=8x8 source=c\n", "needs format=, size= and source=" },
 		{ "texture 0 format=rgba8_srgb size=8x8 colour=red source=c\n", "unknown or bad item \"colour=red\"" },
-		{ "texture 0 format=rgba8_srgb size=8x8 source=c\nsamplers 9\n", "samplers: bad count" },
+		{ "texture 0 format=rgba8_srgb size=8x8 source=c\nsamplers 33\n", "samplers: bad count" },
 	};
 	for (size_t i = 0; i < sizeof(hdrs) / sizeof(hdrs[0]); i++) {
 		char t[1024], msg[600] = "";
@@ -476,7 +476,7 @@ TEST(bindings_and_types_bad_input_is_a_clear_error)
 		{ "sampler.min_lod=5", "sampler.max_lod=1", "sampler.max_lod: out of range" },
 		{ "texture.type=cube", "texture.size=32", "a cube map (texture 0) is sampled by the sky scene only" },
 		{ "texture1.source=checker", "texture1.type=sphere", "texture1.type: bad value" },
-		{ "scene.material_bindings=9", NULL, "scene.material_bindings: bad value" },
+		{ "scene.material_bindings=33", NULL, "scene.material_bindings: bad value" },
 		{ "out.contact_crop=12", NULL, "out.contact_crop: bad value" },
 	};
 	const char *dir = test_tmpdir("bindings_bad");

@@ -495,7 +495,7 @@ TEST(capture_malformed_files_are_named_errors)
 	frame_end(&c, 0);
 	refused(dir, &c, "the capture holds no requests");
 	free(c.b);
-	/* nine texture versions sampled: more than a replay binds */
+	/* 33 texture versions sampled: more than a replay binds */
 	c = (struct cap){ 0 };
 	header(&c);
 	draw(&c, 0, 0, 8, 6, 0);
@@ -503,11 +503,11 @@ TEST(capture_malformed_files_are_named_errors)
 	sampler(&c, 0, &nearest);
 	float w[4][16];
 	memset(w, 0, sizeof(w));
-	for (uint32_t t = 0; t < 9; t++) {
+	for (uint32_t t = 0; t < 33; t++) {
 		texture(&c, t, 0, 4, 4, 1, 3, "tex-0000.dds");
 		quad(&c, 0, 0, t, 0, 0, 1, 0, (const float (*)[16])w, false);
 	}
-	refused(dir, &c, "more than 8 texture versions");
+	refused(dir, &c, "more than 32 texture versions");
 	free(c.b);
 	/* a missing folder */
 	char tr[1100];

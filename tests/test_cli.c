@@ -304,7 +304,7 @@ TEST(cli_help_and_keys_documented)
 	}
 	CHECK_CONTAINS(doc, "`textureN.");
 	CHECK_CONTAINS(doc, "`samplerN.filter`");
-	CHECK_CONTAINS(out, "texture1..7.*");
+	CHECK_CONTAINS(out, "texture1..31.*");
 	free(doc);
 	/* every key's default round-trips through its own parser */
 	struct sim_config a, b;

@@ -20,8 +20,8 @@
 #include "trace_record.h"
 
 #define TRACE_FILE_VERSION 2        /* what writers write unless the header says 1 */
-#define TRACE_MAX_TEXTURES 16
-#define TRACE_MAX_SAMPLERS 8
+#define TRACE_MAX_TEXTURES 32
+#define TRACE_MAX_SAMPLERS 32
 #define TRACE_MAX_SETS 160
 #define TRACE_TEXT_MAX 1024         /* longest header value */
 #define TRACE_BIN_MAGIC "TMUSIMT"   /* 8 bytes with the NUL */
