@@ -2,6 +2,7 @@
 #include "cli_report.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli_output.h"
@@ -42,11 +43,13 @@ struct item {
 	const struct tmu_hist *h;
 };
 
-#define MAX_ITEMS 512
+/* the run's sections, then at most ~30 items a bound texture */
+#define MAX_ITEMS (600 + 40 * SIM_MAX_BINDINGS)
 
 struct items {
 	struct item v[MAX_ITEMS];
 	int n;
+	bool overflow;                  /* an item did not fit: the report is refused */
 	char stall_keys[TMU_STALL_COUNT][48];   /* the keys' text lives with the items:
 						 * reports are built on several threads */
 	char band_keys[SIM_MAX_BANDS][5][48];
@@ -65,24 +68,32 @@ static void iu(struct items *it, const char *sec, const char *key, uint64_t u)
 {
 	if (it->n < MAX_ITEMS)
 		it->v[it->n++] = (struct item){ sec, key, 'u', u, 0, NULL, NULL };
+	else
+		it->overflow = true;
 }
 
 static void idbl(struct items *it, const char *sec, const char *key, double d)
 {
 	if (it->n < MAX_ITEMS)
 		it->v[it->n++] = (struct item){ sec, key, 'd', 0, d, NULL, NULL };
+	else
+		it->overflow = true;
 }
 
 static void istr(struct items *it, const char *sec, const char *key, const char *str)
 {
 	if (it->n < MAX_ITEMS)
 		it->v[it->n++] = (struct item){ sec, key, 's', 0, 0, str, NULL };
+	else
+		it->overflow = true;
 }
 
 static void ihist(struct items *it, const char *sec, const char *key, const struct tmu_hist *h)
 {
 	if (it->n < MAX_ITEMS)
 		it->v[it->n++] = (struct item){ sec, key, 'h', 0, 0, NULL, h };
+	else
+		it->overflow = true;
 }
 
 static void cache_items(struct items *it, const char *sec, const struct mem_cache_stats *c,
@@ -426,8 +437,15 @@ int cli_report_write_json(const char *path, const char *command, const struct si
 		jw_text(&w, sim_config_key_name(i), val);
 	}
 	jw_close(&w, '}');
-	struct items items, *it = &items;
-	result_items(res, it);
+	struct items *it = calloc(1, sizeof(*it));
+	if (it)
+		result_items(res, it);
+	if (!it || it->overflow) {
+		snprintf(err, errlen, "%s: %s", path, it ? "internal error: more report items than it holds" : "out of memory");
+		free(it);
+		cli_output_abort(&out);
+		return -1;
+	}
 	for (int i = 0; i < it->n; i++) {
 		const struct item *v = &it->v[i];
 		if (i == 0 || strcmp(v->section, it->v[i - 1].section) != 0) {
@@ -472,6 +490,7 @@ int cli_report_write_json(const char *path, const char *command, const struct si
 	}
 	jw_close(&w, '}');
 	fputc('\n', out.f);
+	free(it);
 	return cli_output_commit(&out, err, errlen);
 }
 
@@ -493,8 +512,15 @@ int cli_report_write_txt(const char *path, const char *command, const struct sim
 	fprintf(f, "; tmusim %s %s report\n", TMUSIM_VERSION, command);
 	fprintf(f, "; resolved configuration: this file is a valid --config ([result.*] sections are ignored)\n\n");
 	sim_config_write_ini(cfg, f);
-	struct items items, *it = &items;
-	result_items(res, it);
+	struct items *it = calloc(1, sizeof(*it));
+	if (it)
+		result_items(res, it);
+	if (!it || it->overflow) {
+		snprintf(err, errlen, "%s: %s", path, it ? "internal error: more report items than it holds" : "out of memory");
+		free(it);
+		cli_output_abort(&out);
+		return -1;
+	}
 	for (int i = 0; i < it->n; i++) {
 		const struct item *v = &it->v[i];
 		char num[64];
@@ -521,6 +547,7 @@ int cli_report_write_txt(const char *path, const char *command, const struct sim
 			prev = fr;
 		}
 	}
+	free(it);
 	return cli_output_commit(&out, err, errlen);
 }
 
