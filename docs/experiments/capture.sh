@@ -36,16 +36,14 @@ echo "|---|---|"
 echo "| screen, frames | $screen, $frames |"
 echo "| requests | $records ($(awk -v r="$records" -v f="$frames" 'BEGIN { printf "%.0f", r / f }') per frame) |"
 echo "| request kinds | $kinds |"
-texlist=""
-b=0
-while [ "$b" -lt "$ntex" ]; do
+texlist=$(b=0; while [ "$b" -lt "$ntex" ]; do
 	sec=texture; [ "$ntex" -gt 1 ] && sec=binding$b
 	r="$OUT/base/report.txt"
 	d=$(val "$r" "$sec" depth); [ -n "$d" ] || d=1
-	texlist="$texlist${texlist:+, }$(awk -v b="$b:" '$1 == "texture" && $2 == b { print $3 }' "$OUT.info") $(val "$r" "$sec" width)x$(val "$r" "$sec" height)x$d $(val "$r" "$sec" format)"
+	echo "$(awk -v b="$b:" '$1 == "texture" && $2 == b { print $3 }' "$OUT.info") $(val "$r" "$sec" width)x$(val "$r" "$sec" height)$([ "$d" -gt 1 ] && echo "x$d") $(val "$r" "$sec" format)"
 	b=$((b + 1))
-done
-echo "| textures ($ntex): type, size, format | $texlist |"
+done | sort | uniq -c | sort -rn | awk '{ printf "%s%d x %s %s %s", sep, $1, $2, $3, $4; sep = ", " }')
+echo "| textures ($ntex): count x type, size, format | $texlist |"
 echo "| texture footprint (texel bytes, every level) | $(val "$OUT/base/report.txt" layout texture_bytes) B |"
 echo "| sampler states | $nsmp: $(awk -F'=' '/^  set sampler[0-9]*\.filter=/ { printf "%s%s", sep, $2; sep = ", " }' "$OUT.info") |"
 echo "| captured filters: cost per textured pixel | $(f2 "$(val "$OUT/base/report.txt" workload cost_per_pixel.mean)") bilinear ops |"
