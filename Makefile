@@ -53,7 +53,7 @@ TESTS := $(BUILD)/tmusim_tests
 
 BENCH := $(BUILD)/tmusim_bench
 
-.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens install examples
+.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens install examples capture-check
 all: $(BIN) $(LIBS_ALL) $(LIB_TMUSIM)
 
 $(BUILD)/base/%.o: base/%.c
@@ -239,5 +239,13 @@ docs: $(BIN)
 
 clean:
 	rm -rf build out tmusim
+
+# The capture path end to end (not part of test: needs apt and about 8 min
+# from scratch): builds the instrumented softpipe (capture/setup.sh), captures
+# one glmark2 frame into build/capture-check/, prints its record counts, then
+# converts and replays it once tmusim trace import --capture and tmusim
+# replay --check-colours exist.
+capture-check: $(BIN)
+	TMUSIM=$(abspath $(BIN)) capture/check.sh
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -13,9 +13,9 @@ start=$(date +%s)
 "$here/setup.sh" >/dev/null
 mkdir -p "$out"
 rm -rf "$out/capture"
-# frame 1 of glmark2's texture scene (bilinear, mipmapped crate on a cube)
+# frame 1 of glmark2's texture scene (trilinear: the mipmapped crate on a cube)
 if ! "$here/tmusim-capture" --frames 1-1 --keep "$out/capture" -o "$out/capture.tmt" -- \
-	glmark2 -s 400x300 -b texture:texture-filter=linear-mipmap:nframes=2 2>"$out/capture.log"; then
+	glmark2 -s 400x300 -b texture:texture-filter=mipmap:nframes=2 2>"$out/capture.log"; then
 	if grep -q "capture empty\|no instrumented\|program not found" "$out/capture.log"; then
 		cat "$out/capture.log" >&2; exit 1
 	fi
