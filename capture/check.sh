@@ -15,7 +15,7 @@ mkdir -p "$out"
 rm -rf "$out/capture"
 # frame 1 of glmark2's texture scene (trilinear: the mipmapped crate on a cube)
 if ! "$here/tmusim-capture" --frames 1-1 --keep "$out/capture" -o "$out/capture.tmt" -- \
-	glmark2 -s 400x300 -b texture:texture-filter=mipmap:nframes=2 2>"$out/capture.log"; then
+	glmark2 -s 400x300 -b texture:texture-filter=mipmap:nframes=2 >"$out/capture.log" 2>&1; then
 	if grep -q "capture empty\|no instrumented\|program not found" "$out/capture.log"; then
 		cat "$out/capture.log" >&2; exit 1
 	fi
@@ -39,9 +39,8 @@ print('capture-check: %d frames, %d draws, %d textures, %d samplers, %d quads, %
       % (n[1], n[2], n[3], n[4], n[5], lanes))
 PY
 if [ $converted = 0 ]; then
-	echo "capture-check: not converted: $(grep -m1 . "$out/capture.log" | tail -1)" >&2
-	tail -3 "$out/capture.log" >&2
-	echo "capture-check: (tmusim trace import --capture not available yet?) capture kept in $out/capture"
+	echo "capture-check: not converted (tmusim trace import --capture not there yet?): $(tail -1 "$out/capture.log")" >&2
+	echo "capture-check: the capture is kept in $out/capture"
 elif "$TMUSIM" replay --help 2>&1 | grep -q -- --check-colours; then
 	"$TMUSIM" replay --check-colours "$out/capture.tmt"
 else
