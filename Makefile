@@ -187,7 +187,7 @@ fuzz:
 fuzz-run: fuzz
 	@mkdir -p build/fuzz/corpus_trace build/fuzz/corpus_netpbm build/fuzz/corpus_config \
 	    build/fuzz/corpus_dds build/fuzz/corpus_csv build/fuzz/corpus_capture
-	@cp tests/data/capture/*/capture.tmc build/fuzz/corpus_capture/ 2>/dev/null || true
+	@for d in tests/data/capture/*/; do cp "$$d/capture.tmc" "build/fuzz/corpus_capture/$$(basename $$d).tmc"; done
 	@{ printf 'DDS \174\000\000\000\007\020\000\000\004\000\000\000\004\000\000\000'; \
 	   head -c 56 /dev/zero; printf '\040\000\000\000\004\000\000\000DXT1'; \
 	   head -c 20 /dev/zero; printf '\000\020\000\000'; head -c 16 /dev/zero; \

@@ -590,3 +590,42 @@ TEST(coord_math_fp32_rounds_as_softpipe)
 	CHECK(fabsf(a[0] - b[0]) + fabsf(a[1] - b[1]) + fabsf(a[2] - b[2]) > 1e-4);
 	tmu_texture_destroy(tex);
 }
+
+/* --- the real captures of tests/data/capture ---------------------------- */
+
+/* Converts and replays one; checks its record count and colour figures. */
+static void real_capture(const char *name, const char *records, const char *psnr)
+{
+	const char *dir = test_tmpdir("capture_real");
+	char cap[1100], tr[1100], o[1100], p[1200];
+	snprintf(cap, sizeof(cap), "tests/data/capture/%s", name);
+	snprintf(tr, sizeof(tr), "%s/%s.tmt", dir, name);
+	snprintf(o, sizeof(o), "%s/o-%s", dir, name);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cap, "-o", tr,
+			  NULL), 0);
+	CHECK_CONTAINS(out, records);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--quiet",
+			  "--out", o, NULL), 0);
+	snprintf(p, sizeof(p), "%s/colours.txt", o);
+	size_t n;
+	char *txt = test_read_file(p, &n);
+	CHECK(txt != NULL);
+	if (!txt)
+		return;
+	CHECK_CONTAINS(txt, psnr);
+	/* no sample off by half an 8-bit step, in any group */
+	CHECK(strstr(txt, "off by > 0.5/255: 0 (0.000%)") != NULL);
+	for (const char *q = txt; (q = strstr(q, "off by > 0.5/255: ")) != NULL; q++)
+		CHECK(strncmp(q + 18, "0 (", 3) == 0);
+	free(txt);
+}
+
+TEST(capture_real_captures_replay_at_their_figures)
+{
+	/* softpipe's EWA (anisotropy 8) and nearest, Neverball's title screen */
+	real_capture("neverball-aniso8", "3030 records (822 quads) of frames 30..30, screen 400x300, 3 textures, 3 samplers",
+		     "3030 samples  PSNR 148.05 dB");
+	/* a render-to-texture draw of glmark2's desktop scene, bilinear */
+	real_capture("glmark2-desktop", "3726 records (954 quads) of frames 2..2, screen 400x300, 1 texture, 1 sampler",
+		     "3726 samples  PSNR 157.16 dB");
+}
