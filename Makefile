@@ -53,7 +53,7 @@ TESTS := $(BUILD)/tmusim_tests
 
 BENCH := $(BUILD)/tmusim_bench
 
-.PHONY: all test run asan clean docs bench fuzz fuzz-run goldens install examples capture-check
+.PHONY: all test run asan tsan clean docs bench fuzz fuzz-run goldens install examples capture-check
 all: $(BIN) $(LIBS_ALL) $(LIB_TMUSIM)
 
 $(BUILD)/base/%.o: base/%.c
@@ -167,6 +167,19 @@ run: $(BIN)
 asan:
 	$(MAKE) BUILD=build/asan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all" test
+
+# ThreadSanitizer (clang) on the tests that run work on several threads: a
+# run's image beside its reference, compare's filters, sweep points, -j N
+# against -j 1, a replay's colour check beside its reference.
+TSAN_TESTS := cli_run_is_deterministic_and_report_is_a_config \
+	run_and_compare_identical_across_thread_counts sweep_threads_jobs_and_merge_agree \
+	compare_writes_every_filters_maps capture_replay_checks_colours_sample_by_sample \
+	capture_real_captures_replay_at_their_figures thread_count_has_one_limit_everywhere
+tsan:
+	$(MAKE) BUILD=build/tsan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
+	    SAN="-fsanitize=thread" build/tsan/tmusim_tests build/tsan/tmusim
+	TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" TMUSIM_TEST_TMP=build/tsan/testtmp \
+	    TMUSIM_TEST_BIN=./build/tsan/tmusim ./build/tsan/tmusim_tests $(TSAN_TESTS)
 
 # libFuzzer targets (clang): build/fuzz/fuzz_{trace,netpbm,config,dds,csv,capture}.
 # `make fuzz-run FUZZ_SECONDS=600` runs each for that long on a fresh corpus
