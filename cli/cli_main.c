@@ -715,6 +715,14 @@ static int close_exports(struct run_exports *x, int ok, FILE *err)
 		if (!*open[i])
 			continue;
 		*open[i] = 0;
+		/* a big export is said, as --export-din's (the stream grows with
+		 * every DRAM burst; its size is known when it closes) */
+		long size = ok && o[i]->f && !o[i]->stream ?
+			    (fflush(o[i]->f), ftell(o[i]->f)) : -1;
+		if (size > 100L * 1000 * 1000)
+			fprintf(err, "tmusim: --export-dram: %s is %.0f MB (it grows with the DRAM bursts; "
+				"a smaller screen, fewer frames or a larger L2 make it smaller)\n",
+				o[i]->path, (double)size / 1e6);
 		if (!ok) {
 			cli_output_abort(o[i]);
 		} else if (cli_output_commit(o[i], msg, sizeof(msg)) < 0) {
