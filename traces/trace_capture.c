@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "tmusim_alloc.h"
 #include "trace_file.h"
@@ -89,7 +90,9 @@ struct trace_capture *trace_capture_open(const char *path, char *err, size_t err
 		return NULL;
 	}
 	/* a folder, or its capture.tmc */
-	bool file = pl >= 4 && strcmp(path + pl - 4, ".tmc") == 0;
+	struct stat sb;
+	bool file = pl >= 4 && strcmp(path + pl - 4, ".tmc") == 0 &&
+		    !(stat(path, &sb) == 0 && S_ISDIR(sb.st_mode));   /* a folder named *.tmc is one */
 	if (file) {
 		snprintf(c->name, sizeof(c->name), "%s", path);
 		const char *slash = strrchr(path, '/');
@@ -291,6 +294,12 @@ static int sampler_chunk(struct trace_capture *c, const uint8_t *p, struct trace
 	    !isfinite(s->border[0]) || !isfinite(s->border[1]) || !isfinite(s->border[2]) ||
 	    !isfinite(s->border[3])) {
 		snprintf(err, errlen, "%s: SAMPLER %u: lod bias, lod clamps or border not finite", at, s->id);
+		return -1;
+	}
+	/* GL clamps the bias to MAX_TEXTURE_LOD_BIAS, softpipe's 16 */
+	if (s->lod_bias < -16 || s->lod_bias > 16) {
+		snprintf(err, errlen, "%s: SAMPLER %u: lod bias %g (expected -16..16, softpipe's MAX_TEXTURE_LOD_BIAS)",
+			 at, s->id, (double)s->lod_bias);
 		return -1;
 	}
 	s->seamless = seamless;

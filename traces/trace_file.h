@@ -22,7 +22,7 @@
 #define TRACE_FILE_VERSION 2        /* what writers write unless the header says 1 */
 #define TRACE_MAX_TEXTURES 32
 #define TRACE_MAX_SAMPLERS 32
-#define TRACE_MAX_SETS 160
+#define TRACE_MAX_SETS 512         /* a capture writes 12 a sampler state, 32 of them */
 #define TRACE_TEXT_MAX 1024         /* longest header value */
 #define TRACE_BIN_MAGIC "TMUSIMT"   /* 8 bytes with the NUL */
 #define TRACE_TEXT_MAGIC "TMUSIM-TRACE"
