@@ -4,15 +4,18 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli_output.h"
 #include "cli_progress.h"
 #include "sim_run.h"
+#include "tmu_dds.h"
 #include "tmu_footprint.h"
 #include "trace_capture.h"
 #include "trace_csv.h"
@@ -667,11 +670,35 @@ static int capture_sampler_sets(struct trace_header *h, unsigned k, const struct
 	snprintf(line, sizeof(line), "%smax_lod=%.9g", pre, (double)hi);
 	if (trace_header_add_set(h, line) < 0)
 		return -1;
-	snprintf(line, sizeof(line), "%sborder=%.9g,%.9g,%.9g,%.9g", pre, (double)s->border[0],
-		 (double)s->border[1], (double)s->border[2], (double)s->border[3]);
+	/* a border past sampler.border's range (+-65504, half float's) is clamped */
+	double bc[4];
+	bool clamped = false;
+	for (int c = 0; c < 4; c++) {
+		bc[c] = s->border[c] > 65504 ? 65504 : s->border[c] < -65504 ? -65504 : s->border[c];
+		clamped |= bc[c] != s->border[c];
+	}
+	if (clamped) {
+		used = strlen(notes);
+		snprintf(notes + used, used < nn ? nn - used : 0,
+			 "; sampler %u: border colour clamped to +-65504", k);
+	}
+	snprintf(line, sizeof(line), "%sborder=%.9g,%.9g,%.9g,%.9g", pre, bc[0], bc[1], bc[2], bc[3]);
 	if (trace_header_add_set(h, line) < 0)
 		return -1;
 	return 0;
+}
+
+static int32_t sat_i32(int64_t v)
+{
+	return v > INT32_MAX ? INT32_MAX : v < INT32_MIN ? INT32_MIN : (int32_t)v;
+}
+
+/* A derivative times a power of two, kept finite: past FLT_MAX the LOD is
+ * beyond any level anyway (the product overflowed where lambda >= 128). */
+static float scaled(uint32_t word, double scale)
+{
+	double v = (double)trace_capture_f(word) * scale;
+	return v > FLT_MAX ? FLT_MAX : v < -FLT_MAX ? -FLT_MAX : (float)v;
 }
 
 /* One captured lane as a trace record. */
@@ -690,11 +717,12 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 		       (int8_t)(w[TCL_OFFSETS] >> 16 & 0xff) };
 	rec->kind = q->kind;
 	const struct trace_capture_texture *t = &m->tex[rec->texture];
-	if (q->kind == 3) {   /* fetch: integers */
-		rec->ix = (int32_t)w[TCL_S] + off[0];
-		rec->iy = (int32_t)w[TCL_T] + off[1];
+	if (q->kind == 3) {   /* fetch: integers (an offset past INT32's range saturates) */
+		rec->ix = sat_i32((int64_t)(int32_t)w[TCL_S] + off[0]);
+		rec->iy = sat_i32((int64_t)(int32_t)w[TCL_T] + off[1]);
 		rec->level = (int32_t)w[TCL_LOD];
-		rec->layer = t->type == TRACE_TEX_3D ? (int32_t)w[TCL_R] + off[2] : (int32_t)w[TCL_LAYER];
+		rec->layer = t->type == TRACE_TEX_3D ? sat_i32((int64_t)(int32_t)w[TCL_R] + off[2])
+						     : (int32_t)w[TCL_LAYER];
 		if (t->type == TRACE_TEX_2D)
 			rec->layer = 0;
 	} else {
@@ -710,21 +738,24 @@ static void capture_record(const struct capture_map *m, const struct trace_captu
 		}
 		const struct trace_capture_sampler *smp = &m->smp[rec->sampler];
 		bool ewa = smp->max_aniso > 1 && smp->min_mip == 2;
-		float scale = 1.0f;
-		if (q->kind == 0 && trace_capture_f(w[TCL_LOD]) != 0)   /* texture(s, c, bias) */
-			scale = exp2f(trace_capture_f(w[TCL_LOD]));
+		double scale = 1.0;   /* a float's power of two (exact products in double) */
+		if (q->kind == 0 && trace_capture_f(w[TCL_LOD]) != 0) {   /* texture(s, c, bias) */
+			/* a bias past +-126 changes no level (lambda saturates) */
+			float b = trace_capture_f(w[TCL_LOD]);
+			scale = b > 126 ? exp2(128) : b < -126 ? exp2(-128) : (double)exp2f(b);
+		}
 		/* softpipe's textureGrad adds no sampler lod_bias (its
 		 * compute_lambda_lod_unclamped); tmusim adds it: taken back out
 		 * (exact for an integer bias under lod_formula = mesa) */
 		if (q->kind == 1 && !ewa && smp->lod_bias != 0)
-			scale = exp2f(-smp->lod_bias);
+			scale = (double)exp2f(-smp->lod_bias);   /* |bias| <= 16 (the reader) */
 		if (q->kind <= 1) {
-			rec->dsdx = trace_capture_f(w[TCL_DSDX]) * scale;
-			rec->dtdx = trace_capture_f(w[TCL_DTDX]) * scale;
-			rec->drdx = trace_capture_f(w[TCL_DRDX]) * scale;
-			rec->dsdy = trace_capture_f(w[TCL_DSDY]) * scale;
-			rec->dtdy = trace_capture_f(w[TCL_DTDY]) * scale;
-			rec->drdy = trace_capture_f(w[TCL_DRDY]) * scale;
+			rec->dsdx = scaled(w[TCL_DSDX], scale);
+			rec->dtdx = scaled(w[TCL_DTDX], scale);
+			rec->drdx = scaled(w[TCL_DRDX], scale);
+			rec->dsdy = scaled(w[TCL_DSDY], scale);
+			rec->dtdy = scaled(w[TCL_DTDY], scale);
+			rec->drdy = scaled(w[TCL_DRDY], scale);
 		}
 		/* softpipe's EWA takes the quad's own differences even for
 		 * textureGrad (its mip_filter_linear_aniso): lanes 2-3 along x,
@@ -794,6 +825,35 @@ static int import_capture(const char *dir, const char *out_path, int nargs, char
 		snprintf(capdir, sizeof(capdir), "%s", c ? trace_capture_dir(c) : dir);
 		trace_capture_close(c);
 	}
+	/* the output's folder must exist (the texture paths are named from it),
+	 * and the output must not be the capture's own stream or a texture */
+	{
+		char real[PATH_MAX];
+		if (!realpath(from, real)) {
+			fprintf(err, "tmusim trace import: %s: the output's folder %s: %s\n", out_path, from,
+				strerror(errno));
+			free(m.tex_of);
+			free(m.smp_of);
+			return EXIT_USAGE;
+		}
+		struct stat so, si;
+		char stream[SIM_PATH_MAX + 80];
+		snprintf(stream, sizeof(stream), "%s/capture.tmc", capdir);
+		if (stat(out_path, &so) == 0) {
+			bool same = stat(stream, &si) == 0 && si.st_dev == so.st_dev && si.st_ino == so.st_ino;
+			for (uint32_t b = 0; !same && b < m.n_tex; b++) {
+				snprintf(stream, sizeof(stream), "%s/%s", capdir, m.tex[b].file);
+				same = stat(stream, &si) == 0 && si.st_dev == so.st_dev && si.st_ino == so.st_ino;
+			}
+			if (same) {
+				fprintf(err, "tmusim trace import: %s: is the capture's own %s (the output would replace its input)\n",
+					out_path, stream);
+				free(m.tex_of);
+				free(m.smp_of);
+				return EXIT_USAGE;
+			}
+		}
+	}
 	struct trace_header h;
 	trace_header_init(&h);
 	h.width = m.width;
@@ -810,6 +870,28 @@ static int import_capture(const char *dir, const char *out_path, int nargs, char
 		snprintf(file, sizeof(file), "%s/%s", capdir, ct->file);
 		if (relative_path(file, from, rel, sizeof(rel)) < 0) {
 			fprintf(err, "tmusim: %s: texture %u's file: %s\n", file, ct->id, strerror(errno));
+			rc = EXIT_USAGE;
+			goto out_free;
+		}
+		/* the DDS as the TEXTURE chunk describes it (a replay takes the
+		 * file's own size, levels and type: a mismatch would go unseen) */
+		char why[600];
+		struct tmu_texture *dt = tmu_dds_load(file, why, sizeof(why));
+		if (!dt) {
+			fprintf(err, "tmusim: %s: texture %u's file: %s\n", file, ct->id, why);
+			rc = EXIT_USAGE;
+			goto out_free;
+		}
+		bool same = dt->width == ct->width && dt->height == ct->height && dt->depth == ct->depth &&
+			    dt->levels == ct->levels && (unsigned)dt->type == ct->type;
+		char holds[120];
+		snprintf(holds, sizeof(holds), "%ux%ux%u, %u levels, %s", dt->width, dt->height, dt->depth,
+			 dt->levels, trace_tex_type_names[(unsigned)dt->type < TRACE_TEX_TYPE_COUNT ? (unsigned)dt->type : 0]);
+		tmu_texture_destroy(dt);
+		if (!same) {
+			fprintf(err, "tmusim: %s: texture %u's file holds %s, its TEXTURE chunk says %ux%ux%u, %u levels, %s\n",
+				file, ct->id, holds, ct->width, ct->height, ct->depth, ct->levels,
+				trace_tex_type_names[ct->type]);
 			rc = EXIT_USAGE;
 			goto out_free;
 		}
@@ -830,7 +912,8 @@ static int import_capture(const char *dir, const char *out_path, int nargs, char
 	float aniso = 0;
 	for (uint32_t k = 0; k < m.n_smp; k++) {
 		if (capture_sampler_sets(&h, k, &m.smp[k], notes, sizeof(notes)) < 0) {
-			fprintf(err, "tmusim: too many header settings\n");
+			fprintf(err, "tmusim trace import: %s: too many header settings (at most %d)\n",
+				out_path, TRACE_MAX_SETS);
 			rc = EXIT_RUNTIME;
 			goto out_free;
 		}
@@ -840,7 +923,12 @@ static int import_capture(const char *dir, const char *out_path, int nargs, char
 	if (aniso > 1) {   /* softpipe's EWA clamps the eccentricity at max_anisotropy */
 		char line[64];
 		snprintf(line, sizeof(line), "ewa.max_aniso=%g", (double)aniso);
-		trace_header_add_set(&h, line);
+		if (trace_header_add_set(&h, line) < 0) {
+			fprintf(err, "tmusim trace import: %s: too many header settings (at most %d)\n",
+				out_path, TRACE_MAX_SETS);
+			rc = EXIT_RUNTIME;
+			goto out_free;
+		}
 	}
 	struct cli_output o;
 	struct trace_writer *w = open_out(out_path, &o, &h, err);

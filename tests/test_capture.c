@@ -629,3 +629,155 @@ TEST(capture_real_captures_replay_at_their_figures)
 	real_capture("glmark2-desktop", "3726 records (954 quads) of frames 2..2, screen 400x300, 1 texture, 1 sampler",
 		     "3726 samples  PSNR 157.16 dB");
 }
+
+/* --- review 17: the import's inputs and output ------------------------- */
+
+/* A one-quad capture with `n_smp` sampler states (one quad each). */
+static void small_capture(struct cap *c, unsigned n_smp)
+{
+	header(c);
+	draw(c, 0, 0, 64, 8, 0);
+	texture(c, 0, 0, 4, 4, 1, 3, "tex-0000.dds");
+	float w[4][16];
+	memset(w, 0, sizeof(w));
+	for (int l = 0; l < 4; l++) {
+		w[l][0] = w[l][1] = 0.5f;
+		w[l][5] = w[l][9] = 0.25f;
+	}
+	for (unsigned k = 0; k < n_smp; k++) {
+		struct smp s = { { k % 4, 0, 0 }, 1, 0, 1, 0, 0.25f * (float)k - 2 };
+		sampler(c, k, &s);
+		quad(c, 2 * k, 0, 0, k, 0, 0xf, 0, (const float (*)[16])w, false);
+	}
+}
+
+static int import_to(const char *cdir, const char *tr)
+{
+	return test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture", cdir, "-o", tr,
+			NULL);
+}
+
+TEST(capture_import_refuses_its_own_input_as_output)
+{
+	const char *dir = test_tmpdir("capture_own_output");
+	struct cap c = { 0 };
+	small_capture(&c, 1);
+	save_capture(dir, &c);
+	char p[1200], q[1200];
+	snprintf(p, sizeof(p), "%s/capture.tmc", dir);
+	CHECK_EQ(import_to(dir, p), 2);
+	CHECK_CONTAINS(err, "is the capture's own");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	size_t n;
+	char *b = test_read_file(p, &n);
+	CHECK(b && n == c.n && memcmp(b, c.b, n) == 0);   /* untouched */
+	free(b);
+	snprintf(q, sizeof(q), "%s/tex-0000.dds", dir);
+	CHECK_EQ(import_to(dir, q), 2);
+	CHECK_CONTAINS(err, "is the capture's own");
+	/* -o in a missing folder names that folder, not a texture */
+	snprintf(q, sizeof(q), "%s/missing/t.tmt", dir);
+	CHECK_EQ(import_to(dir, q), 2);
+	CHECK_CONTAINS(err, "the output's folder");
+	CHECK(strstr(err, "tex-0000") == NULL);
+	/* a capture folder whose name ends in .tmc is a folder */
+	char cmd[2600];
+	snprintf(cmd, sizeof(cmd), "rm -rf %s/c.tmc && mkdir %s/c.tmc && cp %s/capture.tmc %s/tex-0000.dds %s/c.tmc/",
+		 dir, dir, dir, dir, dir);
+	CHECK(system(cmd) == 0);
+	snprintf(p, sizeof(p), "%s/c.tmc", dir);
+	snprintf(q, sizeof(q), "%s/t.tmt", dir);
+	CHECK_EQ(import_to(p, q), 0);
+	free(c.b);
+}
+
+TEST(capture_import_checks_the_dds_against_its_texture_chunk)
+{
+	const char *dir = test_tmpdir("capture_dds_check");
+	char tr[1100], p[1200];
+	snprintf(tr, sizeof(tr), "%s/t.tmt", dir);
+	/* the chunk says 8x8, the file holds 4x4 (3 levels) */
+	struct cap c = { 0 };
+	header(&c);
+	draw(&c, 0, 0, 8, 8, 0);
+	texture(&c, 0, 0, 8, 8, 1, 3, "tex-0000.dds");
+	struct smp s = { { 0, 0, 0 }, 1, 0, 1, 0, 0 };
+	sampler(&c, 0, &s);
+	float w[4][16];
+	memset(w, 0, sizeof(w));
+	quad(&c, 0, 0, 0, 0, 0, 0xf, 0, (const float (*)[16])w, false);
+	save_capture(dir, &c);
+	CHECK_EQ(import_to(dir, tr), 2);
+	CHECK_CONTAINS(err, "tex-0000.dds: texture 0's file holds 4x4x1, 3 levels, 2d, its TEXTURE chunk says 8x8x1");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	CHECK(!test_file_exists(tr));
+	/* not a DDS file */
+	snprintf(p, sizeof(p), "%s/tex-0000.dds", dir);
+	CHECK(test_write_file(p, "hello", 5));
+	CHECK_EQ(import_to(dir, tr), 2);
+	CHECK_CONTAINS(err, "tex-0000.dds: texture 0's file: ");
+	CHECK(!test_file_exists(tr));
+	free(c.b);
+}
+
+TEST(capture_import_takes_32_sampler_states)
+{
+	/* 12 header settings a state: more than 13 states overflowed 160 */
+	const char *dir = test_tmpdir("capture_32_samplers");
+	struct cap c = { 0 };
+	small_capture(&c, 32);
+	save_capture(dir, &c);
+	char tr[1100];
+	snprintf(tr, sizeof(tr), "%s/t.tmt", dir);
+	CHECK_EQ(import_to(dir, tr), 0);
+	CHECK_CONTAINS(out, "32 samplers");
+	char od[1100];
+	snprintf(od, sizeof(od), "%s/o", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--quiet",
+			  "--out", od, NULL), 0);
+	free(c.b);
+}
+
+TEST(capture_import_extreme_values_stay_finite_and_defined)
+{
+	const char *dir = test_tmpdir("capture_extremes");
+	struct cap c = { 0 };
+	header(&c);
+	draw(&c, 0, 0, 8, 8, 0);
+	texture(&c, 0, 0, 4, 4, 1, 3, "tex-0000.dds");
+	struct smp s = { { 0, 0, 0 }, 1, 0, 1, 0, 0 };
+	sampler(&c, 0, &s);
+	float w[4][16];
+	memset(w, 0, sizeof(w));
+	for (int l = 0; l < 4; l++) {
+		w[l][0] = w[l][1] = 0.5f;
+		w[l][5] = w[l][9] = 0.25f;
+		w[l][4] = l & 1 ? 3e38f : -3e38f;   /* texture(s, c, bias): a huge shader bias */
+	}
+	quad(&c, 0, 0, 0, 0, 0, 0xf, 0, (const float (*)[16])w, false);
+	/* a fetch at INT32_MAX with a +127 offset (signed overflow before) */
+	size_t at = c.n;
+	quad(&c, 2, 0, 0, 0, 3, 0xf, 0, (const float (*)[16])w, true);
+	for (int l = 0; l < 4; l++) {
+		uint32_t big = 0x7fffffffu, offs = 0x7f7f7f;
+		memcpy(c.b + at + 28 + 64 * l, &big, 4);
+		memcpy(c.b + at + 28 + 64 * l + 60, &offs, 4);
+	}
+	save_capture(dir, &c);
+	char tr[1100], od[1100];
+	snprintf(tr, sizeof(tr), "%s/t.tmt", dir);
+	CHECK_EQ(import_to(dir, tr), 0);
+	snprintf(od, sizeof(od), "%s/o", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--quiet", "--out", od, NULL), 0);
+	free(c.b);
+	/* a sampler lod bias past softpipe's 16 is a malformed capture */
+	c = (struct cap){ 0 };
+	header(&c);
+	draw(&c, 0, 0, 8, 8, 0);
+	texture(&c, 0, 0, 4, 4, 1, 3, "tex-0000.dds");
+	struct smp b = { { 0, 0, 0 }, 1, 0, 1, 0, 100 };
+	sampler(&c, 0, &b);
+	quad(&c, 0, 0, 0, 0, 0, 0xf, 0, (const float (*)[16])w, false);
+	refused(dir, &c, "SAMPLER 0: lod bias 100 (expected -16..16");
+	free(c.b);
+}
