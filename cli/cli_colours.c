@@ -14,7 +14,7 @@ static void group_add(struct cli_colour_group *g, double se, double mx)
 		g->over_step++;
 }
 
-void cli_colours_add(void *ctx, const struct trace_record *rec, const float rgba[4])
+void cli_colours_add(void *ctx, uint64_t index, const struct trace_record *rec, const float rgba[4])
 {
 	struct cli_colour_check *c = ctx;
 	double se = 0, mx = 0;
@@ -31,15 +31,16 @@ void cli_colours_add(void *ctx, const struct trace_record *rec, const float rgba
 		group_add(&c->smp[rec->sampler], se, mx);
 	if (rec->kind < TRACE_KIND_COUNT)
 		group_add(&c->kind[rec->kind], se, mx);
-	/* the worst samples, largest first; the first of equals kept */
+	/* the worst samples, largest first; of equals the lower record number */
 	unsigned pos = c->n_worst;
-	while (pos > 0 && c->worst[pos - 1].diff < mx)
+	while (pos > 0 && (c->worst[pos - 1].diff < mx ||
+			   (c->worst[pos - 1].diff == mx && c->worst[pos - 1].index > index)))
 		pos--;
 	if (pos < CLI_COLOURS_WORST && mx > 0) {
 		unsigned last = c->n_worst < CLI_COLOURS_WORST ? c->n_worst : CLI_COLOURS_WORST - 1;
 		memmove(&c->worst[pos + 1], &c->worst[pos], sizeof(c->worst[0]) * (last - pos));
 		struct cli_colour_sample *w = &c->worst[pos];
-		w->index = c->count;
+		w->index = index;
 		w->rec = *rec;
 		memcpy(w->got, rgba, sizeof(w->got));
 		w->diff = mx;

@@ -40,7 +40,9 @@ struct cli_colour_check {
 };
 
 /* sim_opts.sample_hook: one request's colour against its record's. */
-void cli_colours_add(void *ctx, const struct trace_record *rec, const float rgba[4]);
+/* Ties in the worst samples go to the lower record number, so the report is
+ * the same whatever order the run filters in (timed mode interleaves units). */
+void cli_colours_add(void *ctx, uint64_t index, const struct trace_record *rec, const float rgba[4]);
 /* PSNR of a group, dB over [0, 1] colours (INFINITY when exact). */
 double cli_colours_psnr(const struct cli_colour_group *g);
 /* The report: the groups, then the worst samples. labels[k]: sampler k's filter. */

@@ -543,6 +543,7 @@ struct qbuf {
 /* Records waiting for their unit (timed mode). */
 struct rqueue {
 	struct trace_record *r;
+	uint64_t *idx;                   /* the records' numbers in the source */
 	size_t head, n, cap;
 };
 
@@ -573,7 +574,10 @@ struct sim {
 	bool reference;                 /* opts->reference */
 	bool failed;                    /* the source failed (err written) */
 	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
-	uint64_t n_rec;                 /* requests filtered (their numbers in messages) */
+	uint64_t n_rec;                 /* requests filtered */
+	uint64_t n_read;                /* records taken from the source */
+	uint64_t cur;                   /* the number of the record being filtered (timed
+					 * mode interleaves the units' queues) */
 	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
 	struct qbuf *qb;
 	struct rqueue *q;
@@ -582,7 +586,8 @@ struct sim {
 	void *stop_ctx;
 	void (*progress)(void *ctx, uint64_t requests);
 	void *progress_ctx;
-	void (*sample_hook)(void *ctx, const struct trace_record *rec, const float rgba[4]);
+	void (*sample_hook)(void *ctx, uint64_t index, const struct trace_record *rec,
+			    const float rgba[4]);
 	void *sample_ctx;
 	char *err;
 	size_t errlen;
@@ -600,11 +605,16 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 		if ((s->polls & 65535) == 0 && s->progress)
 			s->progress(s->progress_ctx, s->polls);
 	}
-	if (!s->trace)
-		return sim_requests_next(&s->rq, rec) ? 1 : 0;
-	int r = trace_reader_next(s->trace, rec, s->err, s->errlen);
-	if (r < 0)
-		s->failed = true;
+	int r;
+	if (!s->trace) {
+		r = sim_requests_next(&s->rq, rec) ? 1 : 0;
+	} else {
+		r = trace_reader_next(s->trace, rec, s->err, s->errlen);
+		if (r < 0)
+			s->failed = true;
+	}
+	if (r > 0)
+		s->cur = s->n_read++;
 	return r;
 }
 
@@ -613,7 +623,7 @@ static void where_of(const struct sim *s, const struct trace_record *rec, char *
 {
 	if (s->trace_path)
 		snprintf(buf, n, "%s: record %llu (pixel %u, %u)", s->trace_path,
-			 (unsigned long long)s->n_rec, rec->x, rec->y);
+			 (unsigned long long)s->cur, rec->x, rec->y);
 	else
 		snprintf(buf, n, "pixel (%u, %u)", rec->x, rec->y);
 }
@@ -693,7 +703,7 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 	}
 	s->n_rec++;
 	if (s->sample_hook)
-		s->sample_hook(s->sample_ctx, rec, rgba);
+		s->sample_hook(s->sample_ctx, s->cur, rec, rgba);
 	size_t pi = (size_t)rec->y * res->width + rec->x;
 	struct pgroup *g = &s->g[gi];
 	uint8_t *px = res->image + 3 * pi;
@@ -893,21 +903,30 @@ static int run_functional(struct sim *s)
 	return 0;
 }
 
-static int rq_push(struct rqueue *q, const struct trace_record *r)
+static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t index)
 {
 	if (q->n == q->cap) {
 		size_t ncap = q->cap ? 2 * q->cap : 256;
 		struct trace_record *n = tmusim_malloc(ncap * sizeof(*n));
-		if (!n)
+		uint64_t *ni = tmusim_malloc(ncap * sizeof(*ni));
+		if (!n || !ni) {
+			tmusim_free(n);
+			tmusim_free(ni);
 			return -1;
-		for (size_t i = 0; i < q->n; i++)
+		}
+		for (size_t i = 0; i < q->n; i++) {
 			n[i] = q->r[(q->head + i) % q->cap];
+			ni[i] = q->idx[(q->head + i) % q->cap];
+		}
 		tmusim_free(q->r);
+		tmusim_free(q->idx);
 		q->r = n;
+		q->idx = ni;
 		q->cap = ncap;
 		q->head = 0;
 	}
 	q->r[(q->head + q->n) % q->cap] = *r;
+	q->idx[(q->head + q->n) % q->cap] = index;
 	q->n++;
 	return 0;
 }
@@ -920,6 +939,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 	struct rqueue *q = &s->q[tmu];
 	if (q->n) {
 		rec = q->r[q->head];
+		s->cur = q->idx[q->head];
 		q->head = (q->head + 1) % q->cap;
 		q->n--;
 	} else {
@@ -930,7 +950,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 			unsigned t = sim_mem_tmu(&s->mem, rec.x, rec.y, s->res->mem.cfg.n_tmus);
 			if (t == tmu)
 				break;
-			if (rq_push(&s->q[t], &rec) < 0) {
+			if (rq_push(&s->q[t], &rec, s->cur) < 0) {
 				snprintf(s->err, s->errlen, "out of memory queueing requests");
 				return -1;
 			}
@@ -1175,8 +1195,10 @@ out:
 			for (int l = 0; l < 4; l++)
 				tmusim_free(s.qb[t].ops[l]);
 	if (s.q)
-		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
+		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++) {
 			tmusim_free(s.q[t].r);
+			tmusim_free(s.q[t].idx);
+		}
 	tmusim_free(s.qb);
 	tmusim_free(s.q);
 	if (rc < 0)

@@ -103,9 +103,11 @@ struct sim_opts {
 					  * the count so far (a front end's progress line);
 					  * NULL: never */
 	void *progress_ctx;
-	void (*sample_hook)(void *ctx, const struct trace_record *rec, const float rgba[4]);
+	void (*sample_hook)(void *ctx, uint64_t index, const struct trace_record *rec,
+			    const float rgba[4]);
 	void *sample_ctx;                /* called after each request is filtered, with its
-					  * linear colour (a replay's colour check); NULL: never */
+					  * record number in the source and its linear colour
+					  * (a replay's colour check); NULL: never */
 	bool (*stop)(void *ctx);         /* polled every 64 requests and every row of the
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */

@@ -781,3 +781,27 @@ TEST(capture_import_extreme_values_stay_finite_and_defined)
 	refused(dir, &c, "SAMPLER 0: lod bias 100 (expected -16..16");
 	free(c.b);
 }
+
+TEST(capture_colour_check_is_the_same_in_timed_mode)
+{
+	/* timed mode interleaves the units' queues: the worst samples named
+	 * the order the hook saw them in, not their record numbers */
+	const char *dir = test_tmpdir("capture_timed_colours");
+	char tr[1100], a[1100], b[1100], pa[1200], pb[1200];
+	snprintf(tr, sizeof(tr), "%s/nb.tmt", dir);
+	snprintf(a, sizeof(a), "%s/functional", dir);
+	snprintf(b, sizeof(b), "%s/timed", dir);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture",
+			  "tests/data/capture/neverball-aniso8", "-o", tr, "--quiet", NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--quiet",
+			  "--out", a, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tr, "--check-colours", "--quiet",
+			  "--mode", "timed", "--set", "memory.n_tmus=4", "--out", b, NULL), 0);
+	snprintf(pa, sizeof(pa), "%s/colours.txt", a);
+	snprintf(pb, sizeof(pb), "%s/colours.txt", b);
+	CHECK(test_same_file(pa, pb));
+	size_t n;
+	char *txt = test_read_file(pb, &n);
+	CHECK(txt && strstr(txt, "3030 samples"));   /* every record once */
+	free(txt);
+}
