@@ -118,9 +118,8 @@ static void shared_options(FILE *f)
 		"  --quiet                no summary on stdout\n"
 		"  --preset NAME          a named configuration under --config and --set\n"
 		"  --html                 also write a self-contained index.html\n"
-		"  -j N                   run, compare, replay, sweep: threads (1..8; default 2,\n"
-		"                         sweep: the processors up to 8); outputs are the\n"
-		"                         same whatever N\n"
+		"  -j N, --threads N      run, compare, replay, sweep: threads (1..64; default\n"
+		"                         the processors); outputs are the same whatever N\n"
 		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
 		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
 		"                         default half the physical memory)\n"
@@ -444,6 +443,7 @@ static void *render_thread(void *arg)
 {
 	struct render_job *j = arg;
 	j->opts.stop = cli_interrupted_cb;   /* SIGINT/SIGTERM stop every render */
+	j->opts.pool = cli_pool();           /* every run's batches on the one pool */
 	j->rc = sim_run_opts(j->cfg, &j->smp, j->tex, &j->opts, j->res, j->msg, sizeof(j->msg));
 	return NULL;
 }
@@ -589,6 +589,34 @@ static void export_burst(void *ctx, uint64_t addr, uint32_t bytes)
 	trace_export_write(&x->e, addr, bytes);
 }
 
+static struct sim_pool *g_pool;
+
+struct sim_pool *cli_pool_start(unsigned threads)
+{
+	if (!g_pool && threads > 1) {
+		char why[200];
+		g_pool = sim_pool_create(threads - 1, why, sizeof(why));
+	}
+	return g_pool;
+}
+
+struct sim_pool *cli_pool(void)
+{
+	return g_pool;
+}
+
+void cli_pool_stop(void)
+{
+	sim_pool_destroy(g_pool);
+	g_pool = NULL;
+}
+
+unsigned cli_default_threads(void)
+{
+	unsigned n = sim_pool_cores();
+	return n > CLI_MAX_THREADS ? CLI_MAX_THREADS : n;
+}
+
 int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err)
 {
 	char *end = NULL;
@@ -602,16 +630,16 @@ int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *e
 	return 0;
 }
 
-/* Takes "-j N" (render threads, 1..CLI_MAX_THREADS; default 2) out of argv
- * in place. Returns 0 or an exit code. The thread count is not
- * configuration: the outputs are the same whatever it is, so reports do not
- * echo it. */
+/* Takes "-j N" / "--threads N" (threads, 1..CLI_MAX_THREADS; default the
+ * cores) out of argv in place and starts the pool. Returns 0 or an exit
+ * code. The thread count is not configuration: the outputs are the same
+ * whatever it is, so reports do not echo it. */
 static int take_threads(int *argc, char **argv, unsigned *threads, FILE *err)
 {
 	int n = 0;
-	*threads = 2;
+	*threads = cli_default_threads();
 	for (int i = 0; i < *argc; i++) {
-		if (i >= 2 && strcmp(argv[i], "-j") == 0) {
+		if (i >= 2 && (strcmp(argv[i], "-j") == 0 || strcmp(argv[i], "--threads") == 0)) {
 			if (cli_parse_threads(argv[1], i + 1 < *argc ? argv[i + 1] : NULL, threads, err))
 				return EXIT_USAGE;
 			i++;
@@ -620,6 +648,7 @@ static int take_threads(int *argc, char **argv, unsigned *threads, FILE *err)
 		argv[n++] = argv[i];
 	}
 	*argc = n;
+	cli_pool_start(*threads);
 	return 0;
 }
 
@@ -1367,6 +1396,7 @@ int cli_main(int argc, char **argv, FILE *out, FILE *err)
 {
 	cli_signals_install();
 	int rc = dispatch(argc, argv, out, err);
+	cli_pool_stop();
 	/* every command's stdout text: a failed write (a full disk, a closed
 	 * pipe) is a failure of the command, not a silent loss */
 	errno = 0;

@@ -22,6 +22,15 @@
  * rows of 5 window sums (57 doubles), a heat map's row of values (8), its
  * legend (44 rows x 3) and a PNG row (3), rounded up. */
 #define PASS_BYTES_PER_COLUMN 640u
+/* A functional run on threads keeps 2 x threads batches of 256 requests in
+ * flight (sim_run.c): records, results and their ops (64 ops of 72 bytes a
+ * request allowed), and the lane's texture units' plans. */
+#define BATCH_BYTES (256u * (100u + 40u + 8u + 64u * 72u) + 256u * 1024u)
+
+static uint64_t batches_bytes(unsigned threads)
+{
+	return threads > 1 ? 2ull * threads * BATCH_BYTES : 0;
+}
 /* One simulation besides its caches: the unit's plan and tap buffers, the
  * address tables (at most 2 x (16384 + 16384) entries x 8 B per layout),
  * the DRAM model's bank state. */
@@ -253,6 +262,7 @@ void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct sim_config *c
 	uint64_t sim = cli_mem_sim_bytes(cfg, true), plain = cli_mem_sim_bytes(cfg, false);
 	term(e, running_model * sim + (running - running_model) * plain,
 	     "%zu simulation%s at once (caches, tables, queues)", running, running == 1 ? "" : "s");
+	term(e, running * batches_bytes(threads), "request batches in flight (%u threads)", threads);
 	term(e, BASE_BYTES, "base");
 }
 
@@ -283,6 +293,7 @@ void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct sim_config 
 		uint64_t px = (uint64_t)c->scene.width * c->scene.height;
 		uint64_t b = px * cli_mem_result_bpp(mem, timed) * (eff ? 2 : 1) +
 			     (uint64_t)c->scene.width * PASS_BYTES_PER_COLUMN + cli_mem_sim_bytes(c, true) +
+			     batches_bytes(threads) +
 			     (shared_texture ? 0 : cli_mem_texture_bytes(c));
 		if (b > worst) {
 			worst = b;

@@ -408,7 +408,7 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 	int rc = -1;
 	if (!res)
 		goto out;
-	struct sim_opts so = { .stop = cli_interrupted_cb };
+	struct sim_opts so = { .stop = cli_interrupted_cb, .pool = cli_pool() };
 	if (sim_run_opts(cfg, NULL, tex, &so, res, msg, n) < 0)
 		goto out;
 	if (w->point_ref[p] != SIZE_MAX &&
@@ -417,7 +417,7 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 	if (cfg->timing.mode == SIM_MODE_TIMED && cfg->timing.efficiency) {
 		/* as run does: the same point with a perfect memory */
 		struct sim_result *pr = calloc(1, sizeof(*pr));
-		struct sim_opts po = { .perfect_memory = true, .stop = cli_interrupted_cb };
+		struct sim_opts po = { .perfect_memory = true, .stop = cli_interrupted_cb, .pool = cli_pool() };
 		if (!pr || sim_run_opts(cfg, NULL, tex, &po, pr, msg, n) < 0) {
 			free(pr);
 			goto out;
@@ -491,7 +491,8 @@ static void *ref_worker(void *arg)
 	struct sim_config cfg = w->s->cfg[p];
 	struct tmu_sampler_config smp = cfg.sampler;
 	smp.filter = sim_reference_filter(&cfg);
-	struct sim_opts o = { .no_memory = true, .reference = true, .stop = cli_interrupted_cb };
+	struct sim_opts o = { .no_memory = true, .reference = true, .stop = cli_interrupted_cb,
+			      .pool = cli_pool() };
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;
 	if (!tex) {
@@ -735,8 +736,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		return EXIT_USAGE;
 	}
 	const char *filters = NULL, *jobs_file = NULL, *ymetric = "dram.bytes_per_pixel";
-	long threads = sysconf(_SC_NPROCESSORS_ONLN);
-	threads = threads < 1 ? 1 : threads > CLI_MAX_THREADS ? CLI_MAX_THREADS : threads;
+	long threads = cli_default_threads();
 	int rc = EXIT_USAGE;
 	struct cli_outset set = { .open = false };
 	if (!s) {
@@ -748,7 +748,8 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		const char *a = argv[i];
 		const char *v = NULL;
 		if (i >= 2 && (strcmp(a, "--set") == 0 || strcmp(a, "--filters") == 0 ||
-			       strcmp(a, "-j") == 0 || strcmp(a, "--emit-jobs") == 0 ||
+			       strcmp(a, "-j") == 0 || strcmp(a, "--threads") == 0 ||
+			       strcmp(a, "--emit-jobs") == 0 ||
 			       strcmp(a, "--plot-y") == 0)) {
 			if (i + 1 >= argc) {
 				fprintf(err, "tmusim sweep: %s needs a value\n", a);
@@ -791,7 +792,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 			i++;
 			continue;
 		}
-		if (v && strcmp(a, "-j") == 0) {
+		if (v && (strcmp(a, "-j") == 0 || strcmp(a, "--threads") == 0)) {
 			unsigned tn;
 			if (cli_parse_threads("sweep", v, &tn, err))
 				goto out;
@@ -883,6 +884,7 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 		same_tex &= strncmp(s->key[k], "texture.", 8) != 0;
 	if (!jobs_file && (rc = sweep_check_memory(s, (unsigned)threads, same_tex, max_memory, err)) != 0)
 		goto out;
+	cli_pool_start((unsigned)threads);
 	rc = EXIT_USAGE;
 	if (jobs_file) {
 		if (cli_outset_begin(&set, s->dir, NULL, msg, sizeof(msg)) < 0) {

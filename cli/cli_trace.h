@@ -13,12 +13,26 @@
 #define EXIT_RUNTIME 1
 #define EXIT_USAGE 2
 
-/* The one limit of -j (run, compare, replay, sweep): worker threads 1..8. */
-#define CLI_MAX_THREADS 8
+/* The one limit of -j / --threads (run, compare, replay, sweep): 1..64. */
+#define CLI_MAX_THREADS 64
 
-/* Parses a -j value into *threads (1..CLI_MAX_THREADS). Returns 0, or
- * EXIT_USAGE with the message printed ("tmusim CMD: -j: ..."). */
+/* Parses a -j / --threads value into *threads (1..CLI_MAX_THREADS). Returns
+ * 0, or EXIT_USAGE with the message printed ("tmusim CMD: -j: ..."). */
 int cli_parse_threads(const char *cmd, const char *v, unsigned *threads, FILE *err);
+
+/* The default thread count: the machine's online cores, up to
+ * CLI_MAX_THREADS. */
+unsigned cli_default_threads(void);
+
+/* The process's pool of worker threads for `threads` threads in all
+ * (threads - 1 workers: the waiting threads work too), made on the first
+ * call with threads > 1 (later calls keep it); NULL when threads is 1 or it
+ * cannot start (then every run filters on its own thread: the same
+ * outputs). cli_pool() is the pool made, cli_pool_stop ends it (cli_main
+ * does, after the command). */
+struct sim_pool *cli_pool_start(unsigned threads);
+struct sim_pool *cli_pool(void);
+void cli_pool_stop(void);
 
 /* `tmusim trace SUBCOMMAND ...`; returns the exit code. */
 int cli_trace_main(int argc, char **argv, FILE *out, FILE *err);

@@ -10,6 +10,7 @@
 
 #include "mem_alloc.h"
 #include "mem_layout.h"
+#include "sim_pool.h"
 #include "tmu_cube.h"
 #include "tmu_dds.h"
 #include "tmu_image.h"
@@ -531,13 +532,46 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 	return rc;
 }
 
+/* Batches in flight at most (each a lane with its own texture units). */
+#define SIM_MAX_LANES 32
+
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
 	uint32_t n;
 	uint32_t pixel[4], frame[4], misses[4], accesses[4];
-	struct tmu_pipe_op *ops[4];
+	const struct tmu_pipe_op *lop[4]; /* the lane's ops: in a batch (borrowed) or own[] */
+	struct tmu_pipe_op *own[4];     /* a lane's copy when its batch is recycled first */
 	uint32_t n_ops[4], cap[4];
+	bool borrowed[4];               /* lop[] points into the batch being consumed */
 	bool point[4];                  /* the lane's request has point ops */
+};
+
+/* What filtering one request leaves for the serial part of the run (the
+ * image, the maps, the memory model), made by whichever thread filtered
+ * its batch. */
+struct sim_done {
+	float rgba[4];
+	uint32_t n_bilinear, n_point;
+	uint32_t op0, n_ops;            /* its ops in the batch's ops[] */
+	uint8_t ecc;                    /* 1: hi and band below are the request's */
+	uint8_t hi, band;
+};
+
+/* A batch of consecutive requests: filled from the source in stream order,
+ * filtered by one task (on lane `lane`'s texture units), consumed in stream
+ * order. Its results are a function of its records alone. */
+struct sim_batch {
+	struct sim_task task;
+	struct sim *s;
+	unsigned lane;
+	uint32_t n, n_ok;               /* records; filtered before the first failure */
+	struct trace_record *rec;
+	uint64_t *idx;                  /* the records' numbers in the source */
+	struct sim_done *done;
+	struct tmu_pipe_op *ops;
+	uint32_t ops_cap, ops_used;
+	bool oom;                       /* the ops could not grow (at record n_ok) */
+	char err[SIM_PATH_MAX + 400];
 };
 
 /* Records waiting for their unit (timed mode). */
@@ -582,6 +616,9 @@ struct sim {
 	struct qbuf *qb;
 	struct rqueue *q;
 	unsigned flush_tmu;
+	struct sim_pool *pool;          /* opts->pool (NULL: batches run on this thread) */
+	unsigned n_lanes;               /* batches in flight; lane 0's units are bind[].unit */
+	struct tmu_unit **lane_unit[SIM_MAX_LANES];   /* lanes 1..: n_bind x SIM_MAX_BINDINGS */
 	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
 	void *stop_ctx;
 	void (*progress)(void *ctx, uint64_t requests);
@@ -619,20 +656,29 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 }
 
 /* The record's names in messages: the trace and record, or the pixel. */
-static void where_of(const struct sim *s, const struct trace_record *rec, char *buf, size_t n)
+static void where_of(const struct sim *s, const struct trace_record *rec, uint64_t index, char *buf,
+		     size_t n)
 {
 	if (s->trace_path)
 		snprintf(buf, n, "%s: record %llu (pixel %u, %u)", s->trace_path,
-			 (unsigned long long)s->cur, rec->x, rec->y);
+			 (unsigned long long)index, rec->x, rec->y);
 	else
 		snprintf(buf, n, "pixel (%u, %u)", rec->x, rec->y);
 }
 
-/* The unit filtering texture binding t with sampler binding k, made on
- * first use. */
-static struct tmu_unit *unit_make(struct sim *s, uint32_t t, uint32_t k)
+static inline struct tmu_unit **unit_slot(struct sim *s, unsigned lane, uint32_t t, uint32_t k)
+{
+	return lane ? &s->lane_unit[lane][t * SIM_MAX_BINDINGS + k] : &s->bind[t].unit[k];
+}
+
+/* The unit filtering texture binding t with sampler binding k on a lane,
+ * made on first use (each lane has its own: a lane's batch is filtered by
+ * one thread at a time). */
+static struct tmu_unit *unit_make(struct sim *s, unsigned lane, uint32_t t, uint32_t k,
+				  const char *where, char *err, size_t errlen)
 {
 	struct sim_bind *b = &s->bind[t];
+	struct tmu_unit **slot = unit_slot(s, lane, t, k);
 	{
 		struct tmu_sampler_config sc;
 		char why[400];
@@ -643,67 +689,118 @@ static struct tmu_unit *unit_make(struct sim *s, uint32_t t, uint32_t k)
 			sc.filter = s->run_smp->filter;
 		else if (s->reference && !tmu_filter_row(sc.filter)->plan_3d)
 			sc.filter = TMU_FILTER_TRILINEAR;
-		b->unit[k] = tmu_unit_create(&sc, b->tex, why, sizeof(why));
-		if (b->unit[k])
-			tmu_unit_set_cost_model(b->unit[k], &s->cost);
-		if (!b->unit[k]) {
+		*slot = tmu_unit_create(&sc, b->tex, why, sizeof(why));
+		if (*slot)
+			tmu_unit_set_cost_model(*slot, &s->cost);
+		if (!*slot) {
 			char sec[24];
 			if (k)
 				snprintf(sec, sizeof(sec), "sampler%u", k);
 			else
 				snprintf(sec, sizeof(sec), "sampler");
-			snprintf(s->err, s->errlen, "%s on texture %u: %s", sec, t, why);
+			if (where)
+				snprintf(err, errlen, "%s: %s on texture %u: %s", where, sec, t, why);
+			else
+				snprintf(err, errlen, "%s on texture %u: %s", sec, t, why);
 		}
 	}
-	return b->unit[k];
+	return *slot;
 }
 
-static inline struct tmu_unit *unit_of(struct sim *s, uint32_t t, uint32_t k)
+/* where: the request that needs the unit, for the message (NULL: before
+ * any request). */
+static inline struct tmu_unit *unit_of(struct sim *s, unsigned lane, uint32_t t, uint32_t k,
+				       const char *where, char *err, size_t errlen)
 {
-	struct tmu_unit *u = s->bind[t].unit[k];
-	return __builtin_expect(u != NULL, 1) ? u : unit_make(s, t, k);
+	struct tmu_unit *u = *unit_slot(s, lane, t, k);
+	return __builtin_expect(u != NULL, 1) ? u : unit_make(s, lane, t, k, where, err, errlen);
 }
 
-/* Filters one request into the image; returns its plan, NULL on failure.
- * gi: the pixel-group slot (the request's unit in timed mode, whose sources
- * interleave the units' requests; 0 in functional mode, which takes them in
- * stream order). */
-static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec, unsigned gi)
+/* Filters one request (record `index` of the source) on a lane's units into
+ * *d; returns its plan, NULL on failure (the reason in err). Touches nothing
+ * but the lane's units and *d, so batches on different lanes run at once. */
+static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const struct trace_record *rec,
+					 uint64_t index, struct sim_done *d, char *err, size_t errlen)
 {
-	struct sim_result *res = s->res;
+	const struct sim_result *res = s->res;
 	char where[SIM_PATH_MAX + 80];
 	if (rec->texture >= s->n_bind || rec->sampler >= SIM_MAX_BINDINGS) {
-		where_of(s, rec, where, sizeof(where));
+		where_of(s, rec, index, where, sizeof(where));
 		if (rec->texture >= s->n_bind)
-			snprintf(s->err, s->errlen, "%s: texture %u is not bound (the run binds %u: texture, texture1, ...)",
+			snprintf(err, errlen, "%s: texture %u is not bound (the run binds %u: texture, texture1, ...)",
 				 where, rec->texture, s->n_bind);
 		else
-			snprintf(s->err, s->errlen, "%s: sampler %u does not exist (0..%d)", where,
+			snprintf(err, errlen, "%s: sampler %u does not exist (0..%d)", where,
 				 rec->sampler, SIM_MAX_BINDINGS - 1);
 		return NULL;
 	}
-	struct tmu_unit *u = unit_of(s, rec->texture, rec->sampler);
-	if (!u)
-		return NULL;
+	struct tmu_unit *u = *unit_slot(s, lane, rec->texture, rec->sampler);
+	if (__builtin_expect(!u, 0)) {
+		where_of(s, rec, index, where, sizeof(where));
+		u = unit_make(s, lane, rec->texture, rec->sampler, where, err, errlen);
+		if (!u)
+			return NULL;
+	}
 	struct tmu_request req = { .s = rec->s, .t = rec->t, .dsdx = rec->dsdx, .dtdx = rec->dtdx,
 				   .dsdy = rec->dsdy, .dtdy = rec->dtdy, .frame = rec->frame,
 				   .kind = (enum tmu_request_kind)rec->kind, .lod = rec->lod,
 				   .x = rec->ix, .y = rec->iy, .level = rec->level, .comp = rec->comp,
 				   .r = rec->r, .drdx = rec->drdx, .drdy = rec->drdy, .layer = rec->layer };
-	float rgba[4];
-	int rc = tmu_unit_sample(u, &req, rgba);
+	int rc = tmu_unit_sample(u, &req, d->rgba);
 	if (rc < 0) {
-		where_of(s, rec, where, sizeof(where));
+		where_of(s, rec, index, where, sizeof(where));
 		char why[300];
 		if (rc == TMU_SAMPLE_INVALID && sim_request_error(&req, s->bind[rec->texture].tex, why, sizeof(why)))
-			snprintf(s->err, s->errlen, "%s: %s", where, why);
+			snprintf(err, errlen, "%s: %s", where, why);
 		else
-			snprintf(s->err, s->errlen, "out of memory planning %s", where);
+			snprintf(err, errlen, "out of memory planning %s", where);
 		return NULL;
 	}
+	const struct tmu_plan *plan = tmu_unit_last_plan(u);
+	d->n_bilinear = plan->n_bilinear;
+	d->n_point = plan->n_point;
+	d->ecc = 0;
+	const struct tmu_texture *tex = s->bind[rec->texture].tex;
+	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_3D) {
+		/* the footprint's eccentricity: of the face for a cube map */
+		struct tmu_footprint fp;
+		if (tex->type == TMU_TEX_CUBE) {
+			const double dd[3] = { rec->s, rec->t, rec->r };
+			const double dx[3] = { rec->dsdx, rec->dtdx, rec->drdx };
+			const double dy[3] = { rec->dsdy, rec->dtdy, rec->drdy };
+			struct tmu_cube_coord cc;
+			tmu_cube_project(dd, dx, dy, &cc);
+			tmu_footprint_from_derivs(cc.dsdx, cc.dtdx, cc.dsdy, cc.dtdy, tex->width,
+						  tex->height, &fp);
+		} else {
+			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
+						  tex->height, &fp);
+		}
+		/* one eccentricity for both masks; a footprint of no size is isotropic */
+		double e = fp.r_minor > 0 ? fp.r_major / fp.r_minor : fp.r_major > 0 ? INFINITY : 1.0;
+		unsigned b = 0;   /* bands (lo, hi]: e = 16 is in 8-16, above 16 is hi_aniso's */
+		while (b < res->n_bands - 1 && e > res->band_edges[b])
+			b++;
+		d->ecc = 1;
+		d->hi = e > 16.0;
+		d->band = (uint8_t)b;
+	}
+	return plan;
+}
+
+/* The serial part of a filtered request (record `index`): the colour check,
+ * the image (a pixel's requests' running mean), the masks and the work map,
+ * in stream order. gi: the pixel-group slot (the request's unit in timed
+ * mode, whose sources interleave the units' requests; 0 in functional mode,
+ * which takes them in stream order). */
+static void sim_account(struct sim *s, const struct trace_record *rec, uint64_t index,
+			const struct sim_done *d, unsigned gi)
+{
+	struct sim_result *res = s->res;
+	const float *rgba = d->rgba;
 	s->n_rec++;
 	if (s->sample_hook)
-		s->sample_hook(s->sample_ctx, s->cur, rec, rgba);
+		s->sample_hook(s->sample_ctx, index, rec, rgba);
 	size_t pi = (size_t)rec->y * res->width + rec->x;
 	struct pgroup *g = &s->g[gi];
 	uint8_t *px = res->image + 3 * pi;
@@ -733,33 +830,22 @@ static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record
 			px[c] = g->srgb ? tmu_srgb_encode8(v) : tmu_unorm_encode8(v);
 		}
 	}
-	const struct tmu_plan *plan = tmu_unit_last_plan(u);
-	const struct tmu_texture *tex = s->bind[rec->texture].tex;
-	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_3D) {
-		/* the footprint's eccentricity: of the face for a cube map */
-		struct tmu_footprint fp;
-		if (tex->type == TMU_TEX_CUBE) {
-			const double d[3] = { rec->s, rec->t, rec->r };
-			const double dx[3] = { rec->dsdx, rec->dtdx, rec->drdx };
-			const double dy[3] = { rec->dsdy, rec->dtdy, rec->drdy };
-			struct tmu_cube_coord cc;
-			tmu_cube_project(d, dx, dy, &cc);
-			tmu_footprint_from_derivs(cc.dsdx, cc.dtdx, cc.dsdy, cc.dtdy, tex->width,
-						  tex->height, &fp);
-		} else {
-			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
-						  tex->height, &fp);
-		}
-		/* one eccentricity for both masks; a footprint of no size is isotropic */
-		double e = fp.r_minor > 0 ? fp.r_major / fp.r_minor : fp.r_major > 0 ? INFINITY : 1.0;
-		res->hi_mask[pi] |= e > 16.0;
-		unsigned b = 0;   /* bands (lo, hi]: e = 16 is in 8-16, above 16 is hi_aniso's */
-		while (b < res->n_bands - 1 && e > res->band_edges[b])
-			b++;
-		if (b > res->band[pi])
-			res->band[pi] = (uint8_t)b;
+	if (d->ecc) {
+		res->hi_mask[pi] |= d->hi;
+		if (d->band > res->band[pi])
+			res->band[pi] = d->band;
 	}
-	res->work[pi] += (uint32_t)tmu_cost_model_ops(&s->cost, plan->n_bilinear, plan->n_point);
+	res->work[pi] += (uint32_t)tmu_cost_model_ops(&s->cost, d->n_bilinear, d->n_point);
+}
+
+/* Filters one request into the image on lane 0 (timed mode's sources);
+ * returns its plan, NULL on failure (s->err). */
+static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec, unsigned gi)
+{
+	struct sim_done d;
+	const struct tmu_plan *plan = sim_filter(s, 0, rec, s->cur, &d, s->err, s->errlen);
+	if (plan)
+		sim_account(s, rec, s->cur, &d, gi);
 	return plan;
 }
 
@@ -767,7 +853,7 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 {
 	struct sim *s = ctx;
 	struct qbuf *q = &s->qb[s->flush_tmu];
-	const struct tmu_pipe_op *o = &q->ops[lane][op];
+	const struct tmu_pipe_op *o = &q->lop[lane][op];
 	struct mem_op_result r;
 	uint32_t eb = o->elem_bytes ? o->elem_bytes : s->eb0, fb = o->elem_bytes ? o->fill_bytes : s->fb0;
 	mem_hier_op_fill(s->mem.hier, s->flush_tmu, o->addr, fb ? o->fill : NULL, o->count, eb, fb, &r);
@@ -784,7 +870,7 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		return 0;
 	struct tmu_pipe_pixel px[4];
 	for (unsigned l = 0; l < q->n; l++) {
-		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->ops[l], NULL, 0 };
+		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->lop[l], NULL, 0 };
 		q->misses[l] = q->accesses[l] = 0;
 	}
 	s->flush_tmu = tmu;
@@ -808,7 +894,7 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		for (uint32_t c = 0; c < most; c += k)
 			for (unsigned l = 0; l < q->n; l++)
 				for (uint32_t i = c; i < c + k && i < q->n_ops[l]; i++) {
-					const struct tmu_pipe_op *o = &q->ops[l][i];
+					const struct tmu_pipe_op *o = &q->lop[l][i];
 					if (o->elem_bytes ? o->fill_bytes : s->fb0) {
 						quad_op(s, l, i);
 						continue;
@@ -851,56 +937,236 @@ static int64_t plan_ops(const struct sim *s, const struct sim_bind *b, const str
 	return n;
 }
 
-static int run_functional(struct sim *s)
+/* A batch's task: filters its records on its lane, and writes their ops when
+ * there is a memory model. */
+static void batch_run(void *arg)
 {
-	struct trace_record rec;
-	struct sim_mem *m = &s->mem;
-	bool quad = s->cfg->memory.issue == SIM_ISSUE_QUAD;
-	int got;
-	while ((got = sim_next(s, &rec)) > 0) {
-		const struct tmu_plan *plan = sim_pixel(s, &rec, 0);
-		if (!plan)
-			return -1;
-		if (!m->hier)
+	struct sim_batch *b = arg;
+	struct sim *s = b->s;
+	bool ops = s->mem.hier != NULL;
+	b->ops_used = 0;
+	b->oom = false;
+	b->err[0] = '\0';
+	for (uint32_t i = 0; i < b->n; i++) {
+		struct sim_done *d = &b->done[i];
+		const struct trace_record *rec = &b->rec[i];
+		const struct tmu_plan *plan = sim_filter(s, b->lane, rec, b->idx[i], d, b->err, sizeof(b->err));
+		if (!plan) {
+			b->n_ok = i;
+			return;
+		}
+		if (!ops)
 			continue;
-		const struct sim_bind *b = &s->bind[rec.texture];
-		unsigned tmu = sim_mem_tmu(m, rec.x, rec.y, s->res->mem.cfg.n_tmus);
-		size_t pi = (size_t)rec.y * s->res->width + rec.x;
+		/* room for the plan's ops at the end of the batch's */
+		if ((uint64_t)b->ops_used + plan->n_ops > b->ops_cap) {
+			uint64_t need = (uint64_t)b->ops_used + plan->n_ops, ncap = b->ops_cap ? b->ops_cap : 1024;
+			while (ncap < need)
+				ncap *= 2;
+			struct tmu_pipe_op *n = ncap > UINT32_MAX ? NULL : tmusim_realloc(b->ops, ncap * sizeof(*n));
+			if (!n) {
+				snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
+					 rec->x, rec->y);
+				b->n_ok = i;
+				return;
+			}
+			b->ops = n;
+			b->ops_cap = (uint32_t)ncap;
+		}
+		struct tmu_pipe_op *at = b->ops + b->ops_used;
+		uint32_t cap = b->ops_cap - b->ops_used;
+		int64_t n = plan_ops(s, &s->bind[rec->texture], plan, &at, &cap);
+		d->op0 = b->ops_used;
+		d->n_ops = (uint32_t)n;
+		b->ops_used += (uint32_t)n;
+	}
+	b->n_ok = b->n;
+}
+
+/* A unit's buffered lanes whose ops are in the batch about to be recycled
+ * get their own copy. -1: out of memory. */
+static int quad_keep(struct sim *s)
+{
+	for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++) {
+		struct qbuf *q = &s->qb[t];
+		for (unsigned l = 0; l < q->n; l++) {
+			if (!q->borrowed[l])
+				continue;
+			if (q->n_ops[l] > q->cap[l]) {
+				struct tmu_pipe_op *n = tmusim_realloc(q->own[l], q->n_ops[l] * sizeof(*n));
+				if (!n)
+					return -1;
+				q->own[l] = n;
+				q->cap[l] = q->n_ops[l];
+			}
+			if (q->n_ops[l])
+				memcpy(q->own[l], q->lop[l], q->n_ops[l] * sizeof(*q->own[l]));
+			q->lop[l] = q->own[l];
+			q->borrowed[l] = false;
+		}
+	}
+	return 0;
+}
+
+/* The serial part of a filtered batch, in stream order: the image and maps,
+ * then each request's ops through the hierarchy. 0, or -1 (s->err). */
+static int batch_consume(struct sim *s, struct sim_batch *b)
+{
+	struct sim_mem *m = &s->mem;
+	struct mem_hier *h = m->hier;
+	bool quad = s->cfg->memory.issue == SIM_ISSUE_QUAD;
+	for (uint32_t i = 0; i < b->n_ok; i++) {
+		const struct trace_record *rec = &b->rec[i];
+		const struct sim_done *d = &b->done[i];
+		s->cur = b->idx[i];
+		sim_account(s, rec, b->idx[i], d, 0);
+		if (!h)
+			continue;
+		unsigned tmu = sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus);
+		size_t pi = (size_t)rec->y * s->res->width + rec->x;
+		const struct tmu_pipe_op *ops = b->ops + d->op0;
 		if (quad) {
 			struct qbuf *q = &s->qb[tmu];
 			unsigned l = q->n;
-			int64_t n = plan_ops(s, b, plan, &q->ops[l], &q->cap[l]);
-			if (n < 0) {
-				snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)",
-					 rec.x, rec.y);
-				return -1;
-			}
-			q->n_ops[l] = (uint32_t)n;
-			q->point[l] = plan->n_point > 0;
+			q->lop[l] = ops;
+			q->borrowed[l] = true;
+			q->n_ops[l] = d->n_ops;
+			q->point[l] = d->n_point > 0;
 			q->pixel[l] = (uint32_t)pi;
-			q->frame[l] = rec.frame;
+			q->frame[l] = rec->frame;
 			if (++q->n == 4 && quad_flush(s, tmu) < 0)
 				return -1;
 			continue;
 		}
-		struct mem_op_result acc = { 0 };
-		if (mem_hier_begin_frame(m->hier, rec.frame) < 0 ||
-		    tmu_mem_issue_fill(plan, &b->sep, b->layout.elem_bytes, b->decoded ? &b->fill_sep : NULL,
-				       b->fill_layout.elem_bytes, m->hier, tmu, &acc) < 0) {
-			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec.x, rec.y);
+		if (mem_hier_begin_frame(h, rec->frame) < 0) {
+			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
 			return -1;
 		}
-		s->res->misses[pi] += acc.l1_misses;
-		tmu_hist_add(&s->res->mem.hist_l1_misses, acc.l1_misses);
-		tmu_hist_add(&s->res->mem.hist_l1_accesses, acc.l1_accesses);
+		uint32_t misses = 0, accesses = 0;
+		for (uint32_t k = 0; k < d->n_ops; k++) {
+			const struct tmu_pipe_op *o = &ops[k];
+			uint32_t eb = o->elem_bytes ? o->elem_bytes : s->eb0;
+			uint32_t fb = o->elem_bytes ? o->fill_bytes : s->fb0;
+			struct mem_op_result r;
+			if (mem_hier_op_fill(h, tmu, o->addr, fb ? o->fill : NULL, o->count, eb, fb, &r) < 0) {
+				snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
+				return -1;
+			}
+			misses += r.l1_misses;
+			accesses += r.l1_accesses;
+		}
+		s->res->misses[pi] += misses;
+		tmu_hist_add(&s->res->mem.hist_l1_misses, misses);
+		tmu_hist_add(&s->res->mem.hist_l1_accesses, accesses);
 	}
-	if (got < 0)
+	if (h && quad && quad_keep(s) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the ops of a quad");
 		return -1;
-	if (m->hier && quad)
+	}
+	if (b->n_ok < b->n) {
+		snprintf(s->err, s->errlen, "%s", b->err);
+		return -1;
+	}
+	return 0;
+}
+
+/* Fills a batch from the source: its record count (0 at the end), or -1
+ * when the source failed (s->err) — the records before it are kept. */
+static int batch_fill(struct sim *s, struct sim_batch *b, uint32_t size, bool *failed)
+{
+	b->n = 0;
+	while (b->n < size) {
+		int got = sim_next(s, &b->rec[b->n]);
+		if (got < 0) {
+			*failed = true;
+			break;
+		}
+		if (got == 0)
+			break;
+		b->idx[b->n++] = s->cur;
+	}
+	return (int)b->n;
+}
+
+/* The functional run: batches of requests filtered on the pool's threads
+ * (or here), consumed in stream order, so every output is the same for
+ * every number of threads. */
+static int run_functional(struct sim *s)
+{
+	unsigned L = s->n_lanes;
+	/* small batches on one thread keep the ops in the caches between their
+	 * writing and the hierarchy's reading; larger ones amortise the pool */
+	uint32_t size = s->pool ? 256 : 32;
+	struct sim_batch *bs = tmusim_calloc(L, sizeof(*bs));
+	int rc = -1;
+	if (!bs) {
+		snprintf(s->err, s->errlen, "out of memory for the request batches");
+		return -1;
+	}
+	for (unsigned i = 0; i < L; i++) {
+		bs[i].s = s;
+		bs[i].lane = i;
+		bs[i].task.fn = batch_run;
+		bs[i].task.arg = &bs[i];
+		bs[i].rec = tmusim_malloc(size * sizeof(*bs[i].rec));
+		bs[i].idx = tmusim_malloc(size * sizeof(*bs[i].idx));
+		bs[i].done = tmusim_malloc(size * sizeof(*bs[i].done));
+		if (!bs[i].rec || !bs[i].idx || !bs[i].done) {
+			snprintf(s->err, s->errlen, "out of memory for the request batches");
+			goto out;
+		}
+	}
+	/* the source's failure is reported after the requests before it */
+	char src_err[sizeof(bs[0].err)] = "";
+	bool failed = false, end = false;
+	unsigned head = 0, in = 0;
+	for (;;) {
+		while (!end && in < L) {
+			struct sim_batch *b = &bs[(head + in) % L];
+			int n = batch_fill(s, b, size, &failed);
+			if (failed) {
+				snprintf(src_err, sizeof(src_err), "%s", s->err);
+				end = true;
+			}
+			if (n == 0) {
+				end = true;
+				break;
+			}
+			if (n < (int)size)
+				end = true;
+			sim_pool_submit(s->pool, &b->task);
+			in++;
+		}
+		if (!in)
+			break;
+		struct sim_batch *b = &bs[head];
+		sim_pool_wait(s->pool, &b->task);
+		head = (head + 1) % L;
+		in--;
+		if (batch_consume(s, b) < 0) {
+			/* let the batches still running finish before freeing them */
+			for (unsigned k = 0; k < in; k++)
+				sim_pool_wait(s->pool, &bs[(head + k) % L].task);
+			goto out;
+		}
+	}
+	if (failed) {
+		snprintf(s->err, s->errlen, "%s", src_err);
+		goto out;
+	}
+	if (s->mem.hier && s->cfg->memory.issue == SIM_ISSUE_QUAD)
 		for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++)
 			if (quad_flush(s, t) < 0)
-				return -1;
-	return 0;
+				goto out;
+	rc = 0;
+out:
+	for (unsigned i = 0; i < L; i++) {
+		tmusim_free(bs[i].rec);
+		tmusim_free(bs[i].idx);
+		tmusim_free(bs[i].done);
+		tmusim_free(bs[i].ops);
+	}
+	tmusim_free(bs);
+	return rc;
 }
 
 static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t index)
@@ -1097,8 +1363,23 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 			}
 	}
 	/* binding 0's sampler is created first, so a bad one fails before any work */
-	if (!unit_of(&s, 0, cfg->texture.sampler))
+	if (!unit_of(&s, 0, 0, cfg->texture.sampler, NULL, err, errlen))
 		goto out;
+	/* the lanes: a batch in flight each (functional mode), each with its
+	 * own texture units, made as its requests need them */
+	s.pool = opts ? opts->pool : NULL;
+	s.n_lanes = 1;
+	if (s.pool && cfg->timing.mode != SIM_MODE_TIMED) {
+		unsigned want = 2 * (sim_pool_workers(s.pool) + 1);
+		s.n_lanes = want > SIM_MAX_LANES ? SIM_MAX_LANES : want;
+	}
+	for (unsigned l = 1; l < s.n_lanes; l++) {
+		s.lane_unit[l] = tmusim_calloc((size_t)s.n_bind * SIM_MAX_BINDINGS, sizeof(*s.lane_unit[l]));
+		if (!s.lane_unit[l]) {
+			snprintf(err, errlen, "out of memory for the texture units");
+			goto out;
+		}
+	}
 	if (sim_mem_open(&s.mem, bind, s.n_bind, cfg, opts, res, err, errlen) < 0)
 		goto out;
 	s.eb0 = (uint16_t)bind[0].layout.elem_bytes;
@@ -1162,9 +1443,12 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		goto out;
 	for (unsigned b = 0; b < s.n_bind; b++) {
 		struct sim_texture_result *tr = &res->textures[b];
-		for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++)
-			if (bind[b].unit[k])
-				stats_add(&tr->tmu, tmu_unit_stats(bind[b].unit[k]));
+		for (unsigned l = 0; l < s.n_lanes; l++)
+			for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++) {
+				const struct tmu_unit *u = *unit_slot(&s, l, b, k);
+				if (u)
+					stats_add(&tr->tmu, tmu_unit_stats(u));
+			}
 		stats_add(&res->tmu, &tr->tmu);
 		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
 		struct sim_texture_info *ti = &tr->info;
@@ -1188,12 +1472,19 @@ out:
 		mem_hier_destroy(s.mem.hier);
 		s.mem.hier = NULL;
 	}
+	for (unsigned l = 1; l < SIM_MAX_LANES; l++) {
+		if (!s.lane_unit[l])
+			continue;
+		for (size_t i = 0; i < (size_t)s.n_bind * SIM_MAX_BINDINGS; i++)
+			tmu_unit_destroy(s.lane_unit[l][i]);
+		tmusim_free(s.lane_unit[l]);
+	}
 	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++)
 		sim_bind_free(&bind[b]);
 	if (s.qb)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++)
 			for (int l = 0; l < 4; l++)
-				tmusim_free(s.qb[t].ops[l]);
+				tmusim_free(s.qb[t].own[l]);
 	if (s.q)
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++) {
 			tmusim_free(s.q[t].r);

@@ -14,6 +14,7 @@
 #include "tmu_stats.h"
 #include "tmu_texture.h"
 #include "trace_scene.h"
+#include "sim_pool.h"
 
 struct sim_texture_info {
 	char source[SIM_PATH_MAX];
@@ -112,6 +113,10 @@ struct sim_opts {
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */
 	void *stop_ctx;
+	struct sim_pool *pool;           /* functional mode: the requests are filtered in
+					  * batches on this pool's threads (sim_pool.h; may be
+					  * shared by runs on several threads); NULL: on the
+					  * calling thread. The outputs are the same either way */
 };
 
 struct sim_result {

@@ -91,8 +91,8 @@ TEST(thread_count_has_one_limit_everywhere)
 		err[0] = '\0';
 		if (!CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 2))
 			fprintf(stderr, "  command %s\n", cmds[i][0]);
-		CHECK_CONTAINS(err, "-j: bad thread count (got \"100\", expected 1..8)");
-		args[n - 1] = "9";
+		CHECK_CONTAINS(err, "-j: bad thread count (got \"100\", expected 1..64)");
+		args[n - 1] = "65";
 		CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 2);
 		args[n - 1] = "8";
 		if (i != 1 && !CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, args), 0))

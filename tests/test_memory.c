@@ -113,7 +113,9 @@ TEST(max_memory_stops_a_huge_trace_screen_at_once)
 }
 
 /* Peak resident memory (bytes) of a child run of the tmusim binary; 0 if it
- * failed. */
+ * failed. A forked child's peak starts at this process's resident size (the
+ * kernel keeps the copied address space's high-water mark across exec):
+ * call it from a small process (fresh_process below). */
 static uint64_t child_peak_rss(const char *const *args)
 {
 	pid_t pid = fork();
@@ -149,12 +151,33 @@ static uint64_t estimate_of(const char *const *args, int n)
  * peak and within a factor of 3 of it, and the peak grows by less than 40
  * bytes per screen pixel (image 13 + reference 9 = 22 B are inherent; the
  * whole-image SSIM, heat-map and PNG buffers made it 78). */
+/* Whether this is the fresh process: if not, runs test `name` in a new
+ * process of this test binary (whose resident size is its own, not the
+ * earlier tests' heaps and threads' arenas) and checks it passed. */
+static bool fresh_process(const char *name)
+{
+	if (getenv("TMUSIM_TEST_FRESH"))
+		return true;
+	fflush(NULL);
+	pid_t pid = fork();
+	if (pid == 0) {
+		setenv("TMUSIM_TEST_FRESH", "1", 1);
+		execl("/proc/self/exe", "tmusim_tests", name, (char *)NULL);
+		_exit(127);
+	}
+	int status = 0;
+	CHECK(pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	return false;
+}
+
 TEST(memory_estimate_bounds_the_measured_peak)
 {
 	if (UNDER_ASAN) {
 		fprintf(stderr, "  (skipped under AddressSanitizer: its shadow memory is in the peak)\n");
 		return;
 	}
+	if (!fresh_process("memory_estimate_bounds_the_measured_peak"))
+		return;
 	const char *dir = test_tmpdir("maxmem_rss");
 	char od[1100];
 	snprintf(od, sizeof(od), "%s/out", dir);

@@ -1,0 +1,254 @@
+/* test_threads.c — the threaded core: every output the same for every
+ * thread count (run, compare, sweep, replay; functional and timed; the
+ * memory model's issue orders, several units, a material, decode on fill),
+ * errors named the same, and the pool itself. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_pool.h"
+#include "test.h"
+
+static char out[1 << 16], err[1 << 14];
+
+/* Whether dir a and dir b hold the same bytes in `name` once b's folder name
+ * (the same length as a's) is read as a's. */
+static bool same_in(const char *a, const char *b, const char *name)
+{
+	char pa[1300], pb[1300];
+	snprintf(pa, sizeof(pa), "%s/%s", a, name);
+	snprintf(pb, sizeof(pb), "%s/%s", b, name);
+	size_t la, lb;
+	char *x = test_read_file(pa, &la), *y = test_read_file(pb, &lb);
+	bool same = x && y && la == lb;
+	for (char *p = y; same && (p = strstr(p, b)); p += strlen(b))
+		memcpy(p, a, strlen(a));
+	same = same && memcmp(x, y, la) == 0;
+	if (!same)
+		fprintf(stderr, "  %s differs from %s (%s)\n", pb, pa, x && y ? "bytes" : "missing");
+	free(x);
+	free(y);
+	return same;
+}
+
+/* Runs `args` (ending before the output options) with -j 1, 2 and 8 into
+ * tmp/NAME-j1 ... and checks the files are the same. */
+static void same_for_every_thread_count(const char *tmp, const char *name, int nargs,
+					const char **args, const char *const *files, size_t nf)
+{
+	static const char *const js[] = { "1", "2", "8" };
+	char dirs[3][1100];
+	for (int j = 0; j < 3; j++) {
+		const char *a[40];
+		int n = 0;
+		for (int i = 0; i < nargs; i++)
+			a[n++] = args[i];
+		snprintf(dirs[j], sizeof(dirs[j]), "%s/%s-j%s", tmp, name, js[j]);
+		a[n++] = "--quiet";
+		a[n++] = "-j";
+		a[n++] = js[j];
+		a[n++] = "--out";
+		a[n++] = dirs[j];
+		if (!CHECK_EQ(test_cli_args(out, sizeof(out), err, sizeof(err), n, a), 0))
+			fprintf(stderr, "  %s -j %s: %s\n", name, js[j], err);
+	}
+	for (int j = 1; j < 3; j++)
+		for (size_t f = 0; f < nf; f++)
+			if (!CHECK(same_in(dirs[0], dirs[j], files[f])))
+				fprintf(stderr, "  %s: -j %s\n", name, js[j]);
+}
+
+TEST(every_output_is_the_same_for_1_2_and_8_threads)
+{
+	const char *tmp = test_tmpdir("threads_same");
+	static const char *const run_files[] = { "image.png", "reference.png", "error.png",
+						 "workload.png", "misses.png", "report.txt",
+						 "report.json" };
+	/* 160 x 120: 19,200 requests, 75 batches of 256 on the pool */
+	static const char *cfgs[][16] = {
+		{ "run", "--width", "160", "--height", "120", NULL },
+		{ "run", "--width", "160", "--height", "120", "--filter", "ewa", "--set",
+		  "memory.issue=pixel", NULL },
+		{ "run", "--width", "160", "--height", "120", "--filter", "aniso16", "--set",
+		  "memory.n_tmus=4", "--set", "layout.kind=linear", NULL },
+		{ "run", "--width", "128", "--height", "96", "--config", "docs/experiments/bindings.ini",
+		  "--set", "scene.material_bindings=3", "--set", "memory.l1_holds=decoded", NULL },
+		{ "run", "--width", "96", "--height", "64", "--mode", "timed", "--set",
+		  "memory.n_tmus=2", NULL },
+		{ "run", "--width", "160", "--height", "120", "--scene", "sky", "--set", "texture.type=cube",
+		  "--set", "texture.size=64", "--filter", "trilinear", NULL },
+	};
+	for (size_t c = 0; c < sizeof(cfgs) / sizeof(cfgs[0]); c++) {
+		int n = 0;
+		while (cfgs[c][n])
+			n++;
+		char name[32];
+		snprintf(name, sizeof(name), "run%zu", c);
+		same_for_every_thread_count(tmp, name, n, cfgs[c], run_files,
+					    sizeof(run_files) / sizeof(run_files[0]));
+	}
+	static const char *const cmp_files[] = { "compare.csv", "contact.png", "quality_cost.svg",
+						 "workload-me5.png", "misses-trilinear.png" };
+	const char *cmp[] = { "compare", "--width", "128", "--height", "96", "--filters",
+			      "trilinear,me5,ewa" };
+	same_for_every_thread_count(tmp, "cmp", 7, cmp, cmp_files, 5);
+	static const char *const sweep_files[] = { "sweep.csv", "points/0003/report.txt" };
+	const char *sw[] = { "sweep", "--width", "96", "--height", "64", "--set", "l1.size_kb=1,4",
+			     "--set", "layout.kind=linear,blocked" };
+	same_for_every_thread_count(tmp, "sweep", 9, sw, sweep_files, 2);
+}
+
+TEST(replays_are_the_same_for_every_thread_count)
+{
+	const char *tmp = test_tmpdir("threads_replay");
+	char trace[1100];
+	snprintf(trace, sizeof(trace), "%s/t.tmt", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--width", "128",
+			  "--height", "96", "--set", "scene.frames=2", "--filter", "aniso8", "-o", trace,
+			  NULL), 0);
+	static const char *const files[] = { "image.png", "workload.png", "misses.png", "report.txt",
+					     "report.json" };
+	const char *rp[] = { "replay", trace };
+	same_for_every_thread_count(tmp, "replay", 2, rp, files, 5);
+	/* a real capture's colour check: colours.txt too */
+	char cap[1100];
+	snprintf(cap, sizeof(cap), "%s/nb.tmt", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--capture",
+			  "tests/data/capture/neverball-aniso8", "-o", cap, NULL), 0);
+	static const char *const cfiles[] = { "colours.txt", "report.txt", "image.png" };
+	const char *cc[] = { "replay", cap, "--check-colours" };
+	same_for_every_thread_count(tmp, "colours", 3, cc, cfiles, 3);
+}
+
+/* Writes `src` (a text trace) to dst with the header's samplers made 2,
+ * the records from `from` on using sampler 1, and record `bad` (if not 0)
+ * replaced by a malformed line. */
+static bool rewrite_trace(const char *src, const char *dst, unsigned from, unsigned bad)
+{
+	size_t len;
+	char *t = test_read_file(src, &len);
+	char *o = t ? malloc(len + 64) : NULL;
+	if (!o) {
+		free(t);
+		return false;
+	}
+	size_t n_o = 0;
+	long rec = -1;
+	for (char *p = t; p < t + len;) {
+		char *e = memchr(p, '\n', (size_t)(t + len - p));
+		size_t n = e ? (size_t)(e - p) + 1 : (size_t)(t + len - p);
+		if (rec < 0) {
+			if (n >= 10 && strncmp(p, "samplers 1", 10) == 0) {
+				memcpy(o + n_o, "samplers 2\n", 11);
+				n_o += 11;
+			} else {
+				memcpy(o + n_o, p, n);
+				n_o += n;
+			}
+			if (strncmp(p, "records", 7) == 0)
+				rec = 0;
+		} else if (bad && rec == (long)bad) {
+			memcpy(o + n_o, "1 2 zz\n", 7);
+			n_o += 7;
+			rec++;
+		} else {
+			/* x y frame texture sampler ...: the fifth field */
+			memcpy(o + n_o, p, n);
+			if (rec >= (long)from) {
+				char *q = o + n_o;
+				for (int f = 0; f < 4; f++)
+					q = strchr(q, ' ') + 1;
+				*q = '1';
+			}
+			n_o += n;
+			rec++;
+		}
+		p += n;
+	}
+	bool ok = test_write_file(dst, o, n_o);
+	free(o);
+	free(t);
+	return ok;
+}
+
+/* Requests of a 3D texture whose second sampler (ewa, which samples no 3D
+ * texture) is first used at record 1500, and a malformed line at record
+ * 2500: the source runs ahead of the filtering on threads, yet the first
+ * failure in stream order is the one named, whatever the threads; no
+ * output is written. */
+TEST(threaded_errors_name_the_first_bad_record)
+{
+	const char *tmp = test_tmpdir("threads_errors");
+	char text[1100], both[1100], late[1100];
+	snprintf(text, sizeof(text), "%s/t.trace", tmp);
+	snprintf(both, sizeof(both), "%s/both.trace", tmp);
+	snprintf(late, sizeof(late), "%s/late.trace", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--width", "96",
+			  "--height", "72", "--set", "texture.type=3d", "--set", "texture.layers=4",
+			  "--filter", "trilinear", "-o", text, NULL), 0);
+	CHECK(rewrite_trace(text, both, 1500, 2500));
+	CHECK(rewrite_trace(text, late, 1u << 30, 2500));
+	char first[2][1200] = { "", "" };
+	const char *js[] = { "1", "2", "8" };
+	for (int f = 0; f < 2; f++)
+		for (int j = 0; j < 3; j++) {
+			char d[1100], rep[1200];
+			snprintf(d, sizeof(d), "%s/o%d%d", tmp, f, j);
+			snprintf(rep, sizeof(rep), "%s/report.txt", d);
+			err[0] = '\0';
+			int rc = test_cli(out, sizeof(out), err, sizeof(err), "replay", f ? late : both, "--quiet",
+					  "--set", "sampler1.filter=ewa", "-j", js[j], "--out", d, NULL);
+			CHECK(rc != 0);
+			CHECK(!test_file_exists(rep));
+			if (j == 0) {
+				snprintf(first[f], sizeof(first[f]), "%s", err);
+				if (f == 0) {
+					CHECK_CONTAINS(err, "both.trace: record 1500 (pixel ");
+					CHECK_CONTAINS(err, "sampler1 on texture 0: sampler.filter: ewa does not sample 3D textures");
+				} else {
+					CHECK_CONTAINS(err, "late.trace:");
+					CHECK_CONTAINS(err, "bad record");
+				}
+			} else if (!CHECK(strcmp(err, first[f]) == 0)) {
+				fprintf(stderr, "  -j %s said %s  -j 1 said %s", js[j], err, first[f]);
+			}
+		}
+}
+
+static int g_ran[64];
+
+static void mark(void *arg)
+{
+	int *p = arg;
+	for (volatile int i = 0; i < 10000; i++)
+		;
+	(*p)++;
+}
+
+/* The pool runs every task once, on workers or on the waiting thread; a
+ * pool of 0 workers and no pool at all run them too. */
+TEST(pool_runs_every_task_once)
+{
+	char why[200];
+	for (unsigned w = 0; w < 4; w++) {
+		struct sim_pool *p = w == 3 ? NULL : sim_pool_create(w * 3, why, sizeof(why));
+		CHECK(w == 3 || p != NULL);
+		CHECK_EQ(sim_pool_workers(p), w == 3 ? 0 : w * 3);
+		struct sim_task t[64];
+		memset(g_ran, 0, sizeof(g_ran));
+		for (int round = 0; round < 3; round++) {
+			for (int i = 0; i < 64; i++) {
+				t[i] = (struct sim_task){ .fn = mark, .arg = &g_ran[i] };
+				sim_pool_submit(p, &t[i]);
+			}
+			/* waited out of order: every one still runs once */
+			for (int i = 63; i >= 0; i--)
+				sim_pool_wait(p, &t[i]);
+		}
+		for (int i = 0; i < 64; i++)
+			CHECK_EQ(g_ran[i], 3);
+		sim_pool_destroy(p);
+	}
+	CHECK(sim_pool_create(SIM_POOL_MAX_WORKERS + 1, why, sizeof(why)) == NULL);
+	CHECK_CONTAINS(why, "workers");
+	CHECK(sim_pool_cores() >= 1);
+}
