@@ -134,7 +134,7 @@ void sim_pool_wait(struct sim_pool *p, struct sim_task *t)
 	if (!p)
 		return;
 	pthread_mutex_lock(&p->mu);
-	while (t->state != 3) {
+	while (t->state != 3 && t->state != 0) {
 		if (t->state == 1) {            /* still queued: run it here */
 			unlink_task(p, t);
 			run_task(p, t);

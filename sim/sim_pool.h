@@ -40,7 +40,8 @@ unsigned sim_pool_workers(const struct sim_pool *p);
 
 /* Queues t (fn and arg set; not queued already). p NULL: runs it now. */
 void sim_pool_submit(struct sim_pool *p, struct sim_task *t);
-/* Returns when t has run; runs queued tasks meanwhile. */
+/* Returns when t has run (at once if it was never queued, or already
+ * waited for); runs queued tasks meanwhile. */
 void sim_pool_wait(struct sim_pool *p, struct sim_task *t);
 
 /* The number of threads `--threads 0` means: the machine's online cores,

@@ -578,7 +578,10 @@ struct sim_batch {
 struct rqueue {
 	struct trace_record *r;
 	uint64_t *idx;                   /* the records' numbers in the source */
+	struct sim_done *d;              /* their filtering (op0: in ops[] below) */
 	size_t head, n, cap;
+	struct tmu_pipe_op *ops;         /* the records' ops, first in first out */
+	size_t ops_head, ops_tail, ops_cap;
 };
 
 /* The pixel whose requests are being filtered: consecutive requests of the
@@ -617,6 +620,7 @@ struct sim {
 	struct rqueue *q;
 	unsigned flush_tmu;
 	struct sim_pool *pool;          /* opts->pool (NULL: batches run on this thread) */
+	struct bstream *st;             /* timed mode: the requests filtered ahead */
 	unsigned n_lanes;               /* batches in flight; lane 0's units are bind[].unit */
 	struct tmu_unit **lane_unit[SIM_MAX_LANES];   /* lanes 1..: n_bind x SIM_MAX_BINDINGS */
 	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
@@ -838,17 +842,6 @@ static void sim_account(struct sim *s, const struct trace_record *rec, uint64_t 
 	res->work[pi] += (uint32_t)tmu_cost_model_ops(&s->cost, d->n_bilinear, d->n_point);
 }
 
-/* Filters one request into the image on lane 0 (timed mode's sources);
- * returns its plan, NULL on failure (s->err). */
-static const struct tmu_plan *sim_pixel(struct sim *s, const struct trace_record *rec, unsigned gi)
-{
-	struct sim_done d;
-	const struct tmu_plan *plan = sim_filter(s, 0, rec, s->cur, &d, s->err, s->errlen);
-	if (plan)
-		sim_account(s, rec, s->cur, &d, gi);
-	return plan;
-}
-
 static void quad_op(void *ctx, unsigned lane, uint32_t op)
 {
 	struct sim *s = ctx;
@@ -1007,71 +1000,9 @@ static int quad_keep(struct sim *s)
 	return 0;
 }
 
-/* The serial part of a filtered batch, in stream order: the image and maps,
- * then each request's ops through the hierarchy. 0, or -1 (s->err). */
-static int batch_consume(struct sim *s, struct sim_batch *b)
-{
-	struct sim_mem *m = &s->mem;
-	struct mem_hier *h = m->hier;
-	bool quad = s->cfg->memory.issue == SIM_ISSUE_QUAD;
-	for (uint32_t i = 0; i < b->n_ok; i++) {
-		const struct trace_record *rec = &b->rec[i];
-		const struct sim_done *d = &b->done[i];
-		s->cur = b->idx[i];
-		sim_account(s, rec, b->idx[i], d, 0);
-		if (!h)
-			continue;
-		unsigned tmu = sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus);
-		size_t pi = (size_t)rec->y * s->res->width + rec->x;
-		const struct tmu_pipe_op *ops = b->ops + d->op0;
-		if (quad) {
-			struct qbuf *q = &s->qb[tmu];
-			unsigned l = q->n;
-			q->lop[l] = ops;
-			q->borrowed[l] = true;
-			q->n_ops[l] = d->n_ops;
-			q->point[l] = d->n_point > 0;
-			q->pixel[l] = (uint32_t)pi;
-			q->frame[l] = rec->frame;
-			if (++q->n == 4 && quad_flush(s, tmu) < 0)
-				return -1;
-			continue;
-		}
-		if (mem_hier_begin_frame(h, rec->frame) < 0) {
-			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
-			return -1;
-		}
-		uint32_t misses = 0, accesses = 0;
-		for (uint32_t k = 0; k < d->n_ops; k++) {
-			const struct tmu_pipe_op *o = &ops[k];
-			uint32_t eb = o->elem_bytes ? o->elem_bytes : s->eb0;
-			uint32_t fb = o->elem_bytes ? o->fill_bytes : s->fb0;
-			struct mem_op_result r;
-			if (mem_hier_op_fill(h, tmu, o->addr, fb ? o->fill : NULL, o->count, eb, fb, &r) < 0) {
-				snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
-				return -1;
-			}
-			misses += r.l1_misses;
-			accesses += r.l1_accesses;
-		}
-		s->res->misses[pi] += misses;
-		tmu_hist_add(&s->res->mem.hist_l1_misses, misses);
-		tmu_hist_add(&s->res->mem.hist_l1_accesses, accesses);
-	}
-	if (h && quad && quad_keep(s) < 0) {
-		snprintf(s->err, s->errlen, "out of memory for the ops of a quad");
-		return -1;
-	}
-	if (b->n_ok < b->n) {
-		snprintf(s->err, s->errlen, "%s", b->err);
-		return -1;
-	}
-	return 0;
-}
-
-/* Fills a batch from the source: its record count (0 at the end), or -1
+/* Fills a batch from the source: its record count (0 at the end); *failed
  * when the source failed (s->err) — the records before it are kept. */
-static int batch_fill(struct sim *s, struct sim_batch *b, uint32_t size, bool *failed)
+static uint32_t batch_fill(struct sim *s, struct sim_batch *b, uint32_t size, bool *failed)
 {
 	b->n = 0;
 	while (b->n < size) {
@@ -1084,158 +1015,323 @@ static int batch_fill(struct sim *s, struct sim_batch *b, uint32_t size, bool *f
 			break;
 		b->idx[b->n++] = s->cur;
 	}
-	return (int)b->n;
+	return b->n;
 }
 
-/* The functional run: batches of requests filtered on the pool's threads
- * (or here), consumed in stream order, so every output is the same for
- * every number of threads. */
-static int run_functional(struct sim *s)
+/* The requests in stream order, filtered ahead in batches on the pool's
+ * threads (or on this one): L batches in flight, the oldest consumed. */
+struct bstream {
+	struct sim_batch *bs;
+	unsigned L, head, in;
+	uint32_t size, pos;
+	bool cur;                       /* bs[head] is being consumed */
+	bool end, failed;
+	int (*release)(struct sim *s);  /* before a consumed batch is refilled; -1 fails */
+	char src_err[SIM_PATH_MAX + 400];   /* the source's failure, told in its turn */
+};
+
+static int bstream_open(struct sim *s, struct bstream *st, int (*release)(struct sim *s))
 {
-	unsigned L = s->n_lanes;
+	memset(st, 0, sizeof(*st));
+	st->L = s->n_lanes;
+	st->release = release;
 	/* small batches on one thread keep the ops in the caches between their
-	 * writing and the hierarchy's reading; larger ones amortise the pool */
-	uint32_t size = s->pool ? 256 : 32;
-	struct sim_batch *bs = tmusim_calloc(L, sizeof(*bs));
-	int rc = -1;
-	if (!bs) {
+	 * writing and their reading; larger ones amortise the pool */
+	st->size = s->pool ? 256 : 32;
+	st->bs = tmusim_calloc(st->L, sizeof(*st->bs));
+	if (!st->bs) {
 		snprintf(s->err, s->errlen, "out of memory for the request batches");
 		return -1;
 	}
-	for (unsigned i = 0; i < L; i++) {
-		bs[i].s = s;
-		bs[i].lane = i;
-		bs[i].task.fn = batch_run;
-		bs[i].task.arg = &bs[i];
-		bs[i].rec = tmusim_malloc(size * sizeof(*bs[i].rec));
-		bs[i].idx = tmusim_malloc(size * sizeof(*bs[i].idx));
-		bs[i].done = tmusim_malloc(size * sizeof(*bs[i].done));
-		if (!bs[i].rec || !bs[i].idx || !bs[i].done) {
+	for (unsigned i = 0; i < st->L; i++) {
+		struct sim_batch *b = &st->bs[i];
+		b->s = s;
+		b->lane = i;
+		b->task.fn = batch_run;
+		b->task.arg = b;
+		b->rec = tmusim_malloc(st->size * sizeof(*b->rec));
+		b->idx = tmusim_malloc(st->size * sizeof(*b->idx));
+		b->done = tmusim_malloc(st->size * sizeof(*b->done));
+		if (!b->rec || !b->idx || !b->done) {
 			snprintf(s->err, s->errlen, "out of memory for the request batches");
-			goto out;
+			return -1;
 		}
 	}
-	/* the source's failure is reported after the requests before it */
-	char src_err[sizeof(bs[0].err)] = "";
-	bool failed = false, end = false;
-	unsigned head = 0, in = 0;
+	return 0;
+}
+
+static void bstream_close(struct sim *s, struct bstream *st)
+{
+	if (!st->bs)
+		return;
+	/* the batches still running finish before they are freed */
+	for (unsigned k = st->cur ? 1 : 0; k < st->in; k++)
+		sim_pool_wait(s->pool, &st->bs[(st->head + k) % st->L].task);
+	for (unsigned i = 0; i < st->L; i++) {
+		tmusim_free(st->bs[i].rec);
+		tmusim_free(st->bs[i].idx);
+		tmusim_free(st->bs[i].done);
+		tmusim_free(st->bs[i].ops);
+	}
+	tmusim_free(st->bs);
+	st->bs = NULL;
+}
+
+/* The next request: 1 with its record, number, filtering and ops (valid
+ * until the next call), 0 at the end, -1 on a failure (s->err: the first in
+ * stream order, the filtering's or the source's). */
+static int bstream_next(struct sim *s, struct bstream *st, const struct trace_record **rec,
+			uint64_t *idx, const struct sim_done **d, const struct tmu_pipe_op **ops)
+{
 	for (;;) {
-		while (!end && in < L) {
-			struct sim_batch *b = &bs[(head + in) % L];
-			int n = batch_fill(s, b, size, &failed);
-			if (failed) {
-				snprintf(src_err, sizeof(src_err), "%s", s->err);
-				end = true;
-			}
-			if (n == 0) {
-				end = true;
+		while (!st->end && st->in < st->L) {
+			struct sim_batch *b = &st->bs[(st->head + st->in) % st->L];
+			uint32_t n = batch_fill(s, b, st->size, &st->failed);
+			if (st->failed)
+				snprintf(st->src_err, sizeof(st->src_err), "%s", s->err);
+			if (st->failed || n < st->size)
+				st->end = true;
+			if (n == 0)
 				break;
-			}
-			if (n < (int)size)
-				end = true;
 			sim_pool_submit(s->pool, &b->task);
-			in++;
+			st->in++;
 		}
-		if (!in)
-			break;
-		struct sim_batch *b = &bs[head];
-		sim_pool_wait(s->pool, &b->task);
-		head = (head + 1) % L;
-		in--;
-		if (batch_consume(s, b) < 0) {
-			/* let the batches still running finish before freeing them */
-			for (unsigned k = 0; k < in; k++)
-				sim_pool_wait(s->pool, &bs[(head + k) % L].task);
-			goto out;
+		if (st->cur) {
+			struct sim_batch *b = &st->bs[st->head];
+			if (st->pos < b->n_ok) {
+				uint32_t i = st->pos++;
+				*rec = &b->rec[i];
+				*idx = b->idx[i];
+				*d = &b->done[i];
+				*ops = b->ops + b->done[i].op0;
+				s->cur = b->idx[i];
+				return 1;
+			}
+			if (b->n_ok < b->n) {
+				snprintf(s->err, s->errlen, "%s", b->err);
+				return -1;
+			}
+			if (st->release && st->release(s) < 0)
+				return -1;
+			st->cur = false;
+			st->head = (st->head + 1) % st->L;
+			st->in--;
+			continue;       /* refill the slot */
 		}
+		if (!st->in) {
+			if (st->failed) {
+				snprintf(s->err, s->errlen, "%s", st->src_err);
+				return -1;
+			}
+			return 0;
+		}
+		sim_pool_wait(s->pool, &st->bs[st->head].task);
+		st->cur = true;
+		st->pos = 0;
 	}
-	if (failed) {
-		snprintf(s->err, s->errlen, "%s", src_err);
+}
+
+static int quad_keep_cb(struct sim *s)
+{
+	if (!s->mem.hier || s->cfg->memory.issue != SIM_ISSUE_QUAD)
+		return 0;
+	if (quad_keep(s) < 0) {
+		snprintf(s->err, s->errlen, "out of memory for the ops of a quad");
+		return -1;
+	}
+	return 0;
+}
+
+/* The serial part of a filtered request in functional mode: the image and
+ * maps, then its ops through the hierarchy. 0, or -1 (s->err). */
+static int functional_one(struct sim *s, const struct trace_record *rec, uint64_t index,
+			  const struct sim_done *d, const struct tmu_pipe_op *ops)
+{
+	struct sim_mem *m = &s->mem;
+	struct mem_hier *h = m->hier;
+	sim_account(s, rec, index, d, 0);
+	if (!h)
+		return 0;
+	unsigned tmu = sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus);
+	size_t pi = (size_t)rec->y * s->res->width + rec->x;
+	if (s->cfg->memory.issue == SIM_ISSUE_QUAD) {
+		struct qbuf *q = &s->qb[tmu];
+		unsigned l = q->n;
+		q->lop[l] = ops;
+		q->borrowed[l] = true;
+		q->n_ops[l] = d->n_ops;
+		q->point[l] = d->n_point > 0;
+		q->pixel[l] = (uint32_t)pi;
+		q->frame[l] = rec->frame;
+		if (++q->n == 4 && quad_flush(s, tmu) < 0)
+			return -1;
+		return 0;
+	}
+	if (mem_hier_begin_frame(h, rec->frame) < 0) {
+		snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
+		return -1;
+	}
+	uint32_t misses = 0, accesses = 0;
+	for (uint32_t k = 0; k < d->n_ops; k++) {
+		const struct tmu_pipe_op *o = &ops[k];
+		uint32_t eb = o->elem_bytes ? o->elem_bytes : s->eb0;
+		uint32_t fb = o->elem_bytes ? o->fill_bytes : s->fb0;
+		struct mem_op_result r;
+		if (mem_hier_op_fill(h, tmu, o->addr, fb ? o->fill : NULL, o->count, eb, fb, &r) < 0) {
+			snprintf(s->err, s->errlen, "memory model failed at pixel (%u, %u)", rec->x, rec->y);
+			return -1;
+		}
+		misses += r.l1_misses;
+		accesses += r.l1_accesses;
+	}
+	s->res->misses[pi] += misses;
+	tmu_hist_add(&s->res->mem.hist_l1_misses, misses);
+	tmu_hist_add(&s->res->mem.hist_l1_accesses, accesses);
+	return 0;
+}
+
+/* The functional run: every output the same for every number of threads
+ * (the batches' results depend on their records alone, and everything
+ * else is done here in stream order). */
+static int run_functional(struct sim *s)
+{
+	struct bstream st;
+	int rc = -1, got;
+	if (bstream_open(s, &st, quad_keep_cb) < 0)
 		goto out;
-	}
+	const struct trace_record *rec;
+	uint64_t idx;
+	const struct sim_done *d;
+	const struct tmu_pipe_op *ops;
+	while ((got = bstream_next(s, &st, &rec, &idx, &d, &ops)) > 0)
+		if (functional_one(s, rec, idx, d, ops) < 0)
+			goto out;
+	if (got < 0)
+		goto out;
 	if (s->mem.hier && s->cfg->memory.issue == SIM_ISSUE_QUAD)
 		for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++)
 			if (quad_flush(s, t) < 0)
 				goto out;
 	rc = 0;
 out:
-	for (unsigned i = 0; i < L; i++) {
-		tmusim_free(bs[i].rec);
-		tmusim_free(bs[i].idx);
-		tmusim_free(bs[i].done);
-		tmusim_free(bs[i].ops);
-	}
-	tmusim_free(bs);
+	bstream_close(s, &st);
 	return rc;
 }
 
-static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t index)
+/* Queues a record for its unit with its filtering and a copy of its ops.
+ * -1: out of memory. */
+static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t index,
+		   const struct sim_done *d, const struct tmu_pipe_op *ops)
 {
 	if (q->n == q->cap) {
 		size_t ncap = q->cap ? 2 * q->cap : 256;
 		struct trace_record *n = tmusim_malloc(ncap * sizeof(*n));
 		uint64_t *ni = tmusim_malloc(ncap * sizeof(*ni));
-		if (!n || !ni) {
+		struct sim_done *nd = tmusim_malloc(ncap * sizeof(*nd));
+		if (!n || !ni || !nd) {
 			tmusim_free(n);
 			tmusim_free(ni);
+			tmusim_free(nd);
 			return -1;
 		}
 		for (size_t i = 0; i < q->n; i++) {
 			n[i] = q->r[(q->head + i) % q->cap];
 			ni[i] = q->idx[(q->head + i) % q->cap];
+			nd[i] = q->d[(q->head + i) % q->cap];
 		}
 		tmusim_free(q->r);
 		tmusim_free(q->idx);
+		tmusim_free(q->d);
 		q->r = n;
 		q->idx = ni;
+		q->d = nd;
 		q->cap = ncap;
 		q->head = 0;
 	}
-	q->r[(q->head + q->n) % q->cap] = *r;
-	q->idx[(q->head + q->n) % q->cap] = index;
+	/* the ops: appended; the live ones moved to the front, or the buffer
+	 * grown, when the end is reached */
+	if (q->ops_tail + d->n_ops > q->ops_cap) {
+		size_t live = q->ops_tail - q->ops_head;
+		memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
+		q->ops_head = 0;
+		q->ops_tail = live;
+		if (live + d->n_ops > q->ops_cap) {
+			size_t ncap = q->ops_cap ? 2 * q->ops_cap : 4096;
+			while (ncap < live + d->n_ops)
+				ncap *= 2;
+			struct tmu_pipe_op *no = tmusim_realloc(q->ops, ncap * sizeof(*no));
+			if (!no)
+				return -1;
+			q->ops = no;
+			q->ops_cap = ncap;
+		}
+	}
+	size_t at = (q->head + q->n) % q->cap;
+	q->r[at] = *r;
+	q->idx[at] = index;
+	q->d[at] = *d;
+	q->d[at].op0 = (uint32_t)0;   /* taken in order: the ops are at ops_head */
+	if (d->n_ops)
+		memcpy(q->ops + q->ops_tail, ops, d->n_ops * sizeof(*ops));
+	q->ops_tail += d->n_ops;
 	q->n++;
 	return 0;
 }
 
-/* The pipeline's source: the next request of unit tmu, filtered. */
+/* Screen tiles go round-robin to the texture units: a unit takes the next
+ * request of its own from the stream, queueing the others' for them. */
 static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 {
 	struct sim *s = ctx;
-	struct trace_record rec;
 	struct rqueue *q = &s->q[tmu];
+	const struct trace_record *rec;
+	uint64_t idx;
+	const struct sim_done *d;
+	const struct tmu_pipe_op *ops;
 	if (q->n) {
-		rec = q->r[q->head];
-		s->cur = q->idx[q->head];
+		rec = &q->r[q->head];
+		idx = q->idx[q->head];
+		d = &q->d[q->head];
+		ops = q->ops + q->ops_head;
+		q->ops_head += d->n_ops;
+		if (q->ops_head == q->ops_tail)
+			q->ops_head = q->ops_tail = 0;
 		q->head = (q->head + 1) % q->cap;
 		q->n--;
 	} else {
 		for (;;) {
-			int got = sim_next(s, &rec);
+			int got = bstream_next(s, s->st, &rec, &idx, &d, &ops);
 			if (got <= 0)
 				return got;
-			unsigned t = sim_mem_tmu(&s->mem, rec.x, rec.y, s->res->mem.cfg.n_tmus);
+			unsigned t = sim_mem_tmu(&s->mem, rec->x, rec->y, s->res->mem.cfg.n_tmus);
 			if (t == tmu)
 				break;
-			if (rq_push(&s->q[t], &rec, s->cur) < 0) {
+			if (rq_push(&s->q[t], rec, idx, d, ops) < 0) {
 				snprintf(s->err, s->errlen, "out of memory queueing requests");
 				return -1;
 			}
 		}
 	}
-	const struct tmu_plan *plan = sim_pixel(s, &rec, tmu);
-	if (!plan)
-		return -1;
-	if (mem_hier_begin_frame(s->mem.hier, rec.frame) < 0) {
+	/* rec, d and ops stay valid until the next pop or push: used now */
+	s->cur = idx;
+	sim_account(s, rec, idx, d, tmu);
+	if (mem_hier_begin_frame(s->mem.hier, rec->frame) < 0) {
 		snprintf(s->err, s->errlen, "out of memory for the frame records");
 		return -1;
 	}
-	int64_t n = plan_ops(s, &s->bind[rec.texture], plan, &px->buf, &px->buf_cap);
-	if (n < 0) {
-		snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec.x, rec.y);
-		return -1;
+	if (d->n_ops > px->buf_cap) {
+		struct tmu_pipe_op *n = tmusim_realloc(px->buf, d->n_ops * sizeof(*n));
+		if (!n) {
+			snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec->x, rec->y);
+			return -1;
+		}
+		px->buf = n;
+		px->buf_cap = d->n_ops;
 	}
-	px->id = (uint32_t)((size_t)rec.y * s->res->width + rec.x);
-	px->n_ops = (uint32_t)n;
+	if (d->n_ops)
+		memcpy(px->buf, ops, d->n_ops * sizeof(*ops));
+	px->id = (uint32_t)((size_t)rec->y * s->res->width + rec->x);
+	px->n_ops = d->n_ops;
 	px->ops = px->buf;
 	return 1;
 }
@@ -1263,8 +1359,17 @@ static int run_timed(struct sim *s, bool perfect)
 	s->res->timing.enabled = true;
 	s->res->timing.perfect_memory = perfect;
 	char why[600];
-	if (tmu_timed_run(&pc, s->mem.hier, s->bind[0].layout.elem_bytes, timed_source, timed_retire, s,
-			  &s->res->timing.r, why, sizeof(why)) < 0) {
+	struct bstream st;
+	if (bstream_open(s, &st, NULL) < 0) {
+		bstream_close(s, &st);
+		return -1;
+	}
+	s->st = &st;
+	int rc = tmu_timed_run(&pc, s->mem.hier, s->bind[0].layout.elem_bytes, timed_source, timed_retire, s,
+			       &s->res->timing.r, why, sizeof(why));
+	bstream_close(s, &st);
+	s->st = NULL;
+	if (rc < 0) {
 		/* a source failure has already written s->err */
 		if (strstr(why, "the cycle limit"))
 			snprintf(s->err, s->errlen, "timing.max_mcycles: stopped after %u million cycles "
@@ -1369,7 +1474,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	 * own texture units, made as its requests need them */
 	s.pool = opts ? opts->pool : NULL;
 	s.n_lanes = 1;
-	if (s.pool && cfg->timing.mode != SIM_MODE_TIMED) {
+	if (s.pool) {
 		unsigned want = 2 * (sim_pool_workers(s.pool) + 1);
 		s.n_lanes = want > SIM_MAX_LANES ? SIM_MAX_LANES : want;
 	}
@@ -1489,6 +1594,8 @@ out:
 		for (unsigned t = 0; t < res->mem.cfg.n_tmus; t++) {
 			tmusim_free(s.q[t].r);
 			tmusim_free(s.q[t].idx);
+			tmusim_free(s.q[t].d);
+			tmusim_free(s.q[t].ops);
 		}
 	tmusim_free(s.qb);
 	tmusim_free(s.q);

@@ -189,17 +189,22 @@ TEST(threaded_errors_name_the_first_bad_record)
 	CHECK(rewrite_trace(text, late, 1u << 30, 2500));
 	char first[2][1200] = { "", "" };
 	const char *js[] = { "1", "2", "8" };
+	/* functional, then timed on two units (whose queues take records
+	 * ahead of their turn): the same message */
+	for (int mode = 0; mode < 2; mode++)
 	for (int f = 0; f < 2; f++)
 		for (int j = 0; j < 3; j++) {
 			char d[1100], rep[1200];
-			snprintf(d, sizeof(d), "%s/o%d%d", tmp, f, j);
+			snprintf(d, sizeof(d), "%s/o%d%d%d", tmp, mode, f, j);
 			snprintf(rep, sizeof(rep), "%s/report.txt", d);
 			err[0] = '\0';
 			int rc = test_cli(out, sizeof(out), err, sizeof(err), "replay", f ? late : both, "--quiet",
-					  "--set", "sampler1.filter=ewa", "-j", js[j], "--out", d, NULL);
+					  "--set", "sampler1.filter=ewa", "-j", js[j], "--mode",
+					  mode ? "timed" : "functional", "--set", mode ? "memory.n_tmus=2" : "memory.n_tmus=1",
+					  "--out", d, NULL);
 			CHECK(rc != 0);
 			CHECK(!test_file_exists(rep));
-			if (j == 0) {
+			if (j == 0 && mode == 0) {
 				snprintf(first[f], sizeof(first[f]), "%s", err);
 				if (f == 0) {
 					CHECK_CONTAINS(err, "both.trace: record 1500 (pixel ");
