@@ -1,6 +1,8 @@
 /*
  * bench.c — `make bench`: speed of the simulator on the default scene
- * (1024x768 plane, checker:16 512x512), single thread. Prints, per filter,
+ * (1024x768 plane, checker:16 512x512), on one thread and (part "threads")
+ * on the machine's cores, with a check that both give the same image and
+ * counters. Prints, per filter,
  * functional pixels and texel reads per second with and without the memory
  * hierarchy; the cache-only replay rate of TMU 0's L1 line stream (what
  * --export-din writes); the timed mode's simulated cycles per second; and
@@ -14,6 +16,7 @@
 #include <time.h>
 
 #include "sim_config.h"
+#include "sim_pool.h"
 #include "sim_run.h"
 #include "mem_cache.h"
 
@@ -116,7 +119,65 @@ static int timed(const struct sim_config *cfg, const struct tmu_texture *tex)
 	return 0;
 }
 
-static const char *const parts[] = { "trilinear", "aniso16", "me5", "ewa", "replay", "timed" };
+/* The functional runs with the hierarchy and timed me5 on one thread and on
+ * `threads` (a pool of threads - 1 workers), best of `reps`; the outputs
+ * compared. */
+static int threads_part(const struct sim_config *cfg, const struct tmu_texture *tex, unsigned threads,
+			int reps)
+{
+	char msg[200];
+	struct sim_pool *pool = sim_pool_create(threads - 1, msg, sizeof(msg));
+	if (!pool) {
+		fprintf(stderr, "bench: %s\n", msg);
+		return -1;
+	}
+	static const char *const which[] = { "trilinear", "me5", "ewa", "me5" };
+	int rc = 0;
+	for (int f = 0; f < 4 && !rc; f++) {
+		struct sim_config c = *cfg;
+		bool timed = f == 3;
+		if (timed)
+			c.timing.mode = SIM_MODE_TIMED;
+		double best[2] = { 1e30, 1e30 };
+		struct sim_result r[2];
+		for (int t = 0; t < 2 && !rc; t++)
+			for (int k = 0; k < reps && !rc; k++) {
+				struct sim_opts o = { .pool = t ? pool : NULL };
+				double secs;
+				if (one(&c, tex, which[f], true, &o, &r[t], &secs) < 0) {
+					rc = -1;
+					break;
+				}
+				best[t] = secs < best[t] ? secs : best[t];
+				if (k + 1 < reps)
+					sim_result_free(&r[t]);
+			}
+		if (rc)
+			break;
+		size_t px = (size_t)r[0].width * r[0].height * 3;
+		bool same = memcmp(r[0].image, r[1].image, px) == 0 &&
+			    memcmp(&r[0].tmu, &r[1].tmu, sizeof(r[0].tmu)) == 0 &&
+			    r[0].mem.l1.misses == r[1].mem.l1.misses &&
+			    r[0].mem.hier.dram_bytes_requested == r[1].mem.hier.dram_bytes_requested &&
+			    r[0].timing.r.cycles == r[1].timing.r.cycles;
+		if (timed)
+			printf("timed %-9s 1 thread %.3f s (%.2f M cycles/s), %u threads %.3f s (%.2f M cycles/s), %.2fx, outputs %s\n",
+			       which[f], best[0], r[0].timing.r.cycles / best[0] / 1e6, threads, best[1],
+			       r[1].timing.r.cycles / best[1] / 1e6, best[0] / best[1], same ? "identical" : "DIFFER");
+		else
+			printf("%-15s 1 thread %.3f s (%.2f M px/s), %u threads %.3f s (%.2f M px/s), %.2fx, outputs %s\n",
+			       which[f], best[0], r[0].covered_pixels / best[0] / 1e6, threads, best[1],
+			       r[1].covered_pixels / best[1] / 1e6, best[0] / best[1], same ? "identical" : "DIFFER");
+		if (!same)
+			rc = -1;
+		sim_result_free(&r[0]);
+		sim_result_free(&r[1]);
+	}
+	sim_pool_destroy(pool);
+	return rc;
+}
+
+static const char *const parts[] = { "trilinear", "aniso16", "me5", "ewa", "replay", "timed", "threads" };
 
 /* With no arguments every part runs, otherwise only the parts named. */
 static bool wanted(int argc, char **argv, const char *part)
@@ -137,7 +198,7 @@ int main(int argc, char **argv)
 		for (size_t k = 0; k < sizeof(parts) / sizeof(parts[0]); k++)
 			known |= !strcmp(argv[i], parts[k]);
 		if (!known) {
-			fprintf(stderr, "bench: unknown part '%s' (expected trilinear, aniso16, me5, ewa, replay or timed)\n",
+			fprintf(stderr, "bench: unknown part '%s' (expected trilinear, aniso16, me5, ewa, replay, timed or threads)\n",
 				argv[i]);
 			return 2;
 		}
@@ -149,7 +210,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "bench: %s\n", msg);
 		return 1;
 	}
-	printf("tmusim bench: default scene %ux%u, texture %s, one thread\n", cfg.scene.width,
+	printf("tmusim bench: default scene %ux%u, texture %s, one thread (part threads: the cores)\n", cfg.scene.width,
 	       cfg.scene.height, cfg.texture.source);
 	printf("%-10s %-9s %9s %14s %14s\n", "filter", "memory", "seconds", "pixels/s", "texel reads/s");
 	struct sim_result res;
@@ -172,6 +233,14 @@ int main(int argc, char **argv)
 		rc = 1;
 	if (!rc && wanted(argc, argv, "timed") && timed(&cfg, tex) < 0)
 		rc = 1;
+	if (!rc && wanted(argc, argv, "threads")) {
+		unsigned n = sim_pool_cores();
+		printf("threads: the hierarchy's runs on 1 and %u threads (best of 3 each):\n", n);
+		if (n < 2)
+			printf("threads: one core here, nothing to compare\n");
+		else if (threads_part(&cfg, tex, n, 3) < 0)
+			rc = 1;
+	}
 	struct rusage ru;
 	getrusage(RUSAGE_SELF, &ru);
 	printf("peak resident memory: %.1f MB\n", ru.ru_maxrss / 1024.0);

@@ -22,14 +22,26 @@
  * rows of 5 window sums (57 doubles), a heat map's row of values (8), its
  * legend (44 rows x 3) and a PNG row (3), rounded up. */
 #define PASS_BYTES_PER_COLUMN 640u
-/* A functional run on threads keeps 2 x threads batches of 256 requests in
- * flight (sim_run.c): records, results and their ops (64 ops of 72 bytes a
- * request allowed), and the lane's texture units' plans. */
-#define BATCH_BYTES (256u * (100u + 40u + 8u + 64u * 72u) + 256u * 1024u)
+/* A run on threads keeps 2 x threads batches of 256 requests in flight
+ * (sim_run.c): records and results, the lane's texture units' plans and,
+ * with the memory model, the requests' ops (72 bytes each; at most 32768 a
+ * batch, SIM_BATCH_OPS, or what the filter can plan). */
+#define BATCH_BYTES (256u * (100u + 40u + 8u) + 256u * 1024u)
 
-static uint64_t batches_bytes(unsigned threads)
+static uint64_t batches_bytes(const struct sim_config *cfg, unsigned threads, bool memory)
 {
-	return threads > 1 ? 2ull * threads * BATCH_BYTES : 0;
+	if (threads < 2)
+		return 0;
+	uint64_t ops = 32768;
+	if (sim_config_n_textures(cfg) == 1) {
+		unsigned f = cfg->sampler.filter;
+		uint64_t per = f == TMU_FILTER_NEAREST || f == TMU_FILTER_BILINEAR ? 1
+			       : f == TMU_FILTER_TRILINEAR ? 2
+			       : f == TMU_FILTER_ANISO ? 2ull * (cfg->sampler.max_aniso ? cfg->sampler.max_aniso : 16)
+			       : 128;
+		ops = 256 * per < ops ? 256 * per : ops;
+	}
+	return 2ull * threads * (BATCH_BYTES + (memory ? ops * 72u : 0));
 }
 /* One simulation besides its caches: the unit's plan and tap buffers, the
  * address tables (at most 2 x (16384 + 16384) entries x 8 B per layout),
@@ -262,7 +274,9 @@ void cli_mem_estimate_run(struct cli_mem_estimate *e, const struct sim_config *c
 	uint64_t sim = cli_mem_sim_bytes(cfg, true), plain = cli_mem_sim_bytes(cfg, false);
 	term(e, running_model * sim + (running - running_model) * plain,
 	     "%zu simulation%s at once (caches, tables, queues)", running, running == 1 ? "" : "s");
-	term(e, running * batches_bytes(threads), "request batches in flight (%u threads)", threads);
+	term(e, running_model * batches_bytes(cfg, threads, true) +
+		(running - running_model) * batches_bytes(cfg, threads, false),
+	     "request batches in flight (%u threads)", threads);
 	term(e, BASE_BYTES, "base");
 }
 
@@ -293,7 +307,7 @@ void cli_mem_estimate_sweep(struct cli_mem_estimate *e, const struct sim_config 
 		uint64_t px = (uint64_t)c->scene.width * c->scene.height;
 		uint64_t b = px * cli_mem_result_bpp(mem, timed) * (eff ? 2 : 1) +
 			     (uint64_t)c->scene.width * PASS_BYTES_PER_COLUMN + cli_mem_sim_bytes(c, true) +
-			     batches_bytes(threads) +
+			     batches_bytes(c, threads, mem) +
 			     (shared_texture ? 0 : cli_mem_texture_bytes(c));
 		if (b > worst) {
 			worst = b;

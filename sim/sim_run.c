@@ -534,6 +534,9 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 
 /* Batches in flight at most (each a lane with its own texture units). */
 #define SIM_MAX_LANES 32
+/* A batch stops filtering when its ops reach this many (72 bytes each):
+ * the rest of it is filtered when the consumer gets there. */
+#define SIM_BATCH_OPS 32768u
 
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
@@ -570,7 +573,8 @@ struct sim_batch {
 	struct sim_done *done;
 	struct tmu_pipe_op *ops;
 	uint32_t ops_cap, ops_used;
-	bool oom;                       /* the ops could not grow (at record n_ok) */
+	bool more;                      /* stopped at n_ok with its ops budget spent: the
+					 * rest is filtered when n_ok is reached */
 	char err[SIM_PATH_MAX + 400];
 };
 
@@ -938,9 +942,16 @@ static void batch_run(void *arg)
 	struct sim *s = b->s;
 	bool ops = s->mem.hier != NULL;
 	b->ops_used = 0;
-	b->oom = false;
+	b->more = false;
 	b->err[0] = '\0';
 	for (uint32_t i = 0; i < b->n; i++) {
+		/* a bounded batch: EWA without a texel cap plans thousands of
+		 * ops a request; at least one request a batch */
+		if (b->ops_used >= SIM_BATCH_OPS) {
+			b->n_ok = i;
+			b->more = true;
+			return;
+		}
 		struct sim_done *d = &b->done[i];
 		const struct trace_record *rec = &b->rec[i];
 		const struct tmu_plan *plan = sim_filter(s, b->lane, rec, b->idx[i], d, b->err, sizeof(b->err));
@@ -1024,6 +1035,8 @@ struct bstream {
 	struct sim_batch *bs;
 	unsigned L, head, in;
 	uint32_t size, pos;
+	uint32_t fill;                  /* requests a batch is filled with: size, less where
+					 * the batches spend their ops budget */
 	bool cur;                       /* bs[head] is being consumed */
 	bool end, failed;
 	int (*release)(struct sim *s);  /* before a consumed batch is refilled; -1 fails */
@@ -1038,6 +1051,7 @@ static int bstream_open(struct sim *s, struct bstream *st, int (*release)(struct
 	/* small batches on one thread keep the ops in the caches between their
 	 * writing and their reading; larger ones amortise the pool */
 	st->size = s->pool ? 256 : 32;
+	st->fill = st->size;
 	st->bs = tmusim_calloc(st->L, sizeof(*st->bs));
 	if (!st->bs) {
 		snprintf(s->err, s->errlen, "out of memory for the request batches");
@@ -1086,10 +1100,10 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 	for (;;) {
 		while (!st->end && st->in < st->L) {
 			struct sim_batch *b = &st->bs[(st->head + st->in) % st->L];
-			uint32_t n = batch_fill(s, b, st->size, &st->failed);
+			uint32_t n = batch_fill(s, b, st->fill, &st->failed);
 			if (st->failed)
 				snprintf(st->src_err, sizeof(st->src_err), "%s", s->err);
-			if (st->failed || n < st->size)
+			if (st->failed || n < st->fill)
 				st->end = true;
 			if (n == 0)
 				break;
@@ -1107,12 +1121,31 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 				s->cur = b->idx[i];
 				return 1;
 			}
+			if (b->n_ok < b->n && b->more) {
+				/* its budget spent: the rest of it, filtered now (the
+				 * ops of the records taken are no longer needed, but
+				 * a quad's lanes may still point at them) */
+				if (st->release && st->release(s) < 0)
+					return -1;
+				/* the next batches filled smaller (what fitted) */
+				st->fill = b->n_ok > 8 ? b->n_ok : 8;
+				uint32_t rest = b->n - b->n_ok;
+				memmove(b->rec, b->rec + b->n_ok, rest * sizeof(*b->rec));
+				memmove(b->idx, b->idx + b->n_ok, rest * sizeof(*b->idx));
+				b->n = rest;
+				batch_run(b);
+				st->pos = 0;
+				continue;
+			}
 			if (b->n_ok < b->n) {
 				snprintf(s->err, s->errlen, "%s", b->err);
 				return -1;
 			}
 			if (st->release && st->release(s) < 0)
 				return -1;
+			/* and larger again where the ops are few */
+			if (b->ops_used < SIM_BATCH_OPS / 4 && st->fill < st->size)
+				st->fill = 2 * st->fill < st->size ? 2 * st->fill : st->size;
 			st->cur = false;
 			st->head = (st->head + 1) % st->L;
 			st->in--;
