@@ -558,6 +558,7 @@ struct sim_done {
 	uint32_t op0, n_ops;            /* its ops in the batch's ops[] */
 	uint8_t ecc;                    /* 1: hi and band below are the request's */
 	uint8_t hi, band;
+	uint8_t px[3];                  /* rgba's RGB encoded for the image */
 };
 
 /* A batch of consecutive requests: filled from the source in stream order,
@@ -765,6 +766,10 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 		return NULL;
 	}
 	const struct tmu_plan *plan = tmu_unit_last_plan(u);
+	/* the image's bytes for a pixel of one request (the common case) */
+	bool srgb = s->bind[rec->texture].srgb;
+	for (int c = 0; c < 3; c++)
+		d->px[c] = srgb ? tmu_srgb_encode8(d->rgba[c]) : tmu_unorm_encode8(d->rgba[c]);
 	d->n_bilinear = plan->n_bilinear;
 	d->n_point = plan->n_point;
 	d->ecc = 0;
@@ -827,8 +832,7 @@ static void sim_account(struct sim *s, const struct trace_record *rec, uint64_t 
 		if (res->latency)
 			res->latency[pi] = 0;
 		res->covered_pixels++;
-		for (int c = 0; c < 3; c++)
-			px[c] = g->srgb ? tmu_srgb_encode8(rgba[c]) : tmu_unorm_encode8(rgba[c]);
+		memcpy(px, d->px, 3);
 	} else {
 		/* another request of the pixel: the image holds the running mean */
 		g->n++;
