@@ -448,25 +448,42 @@ static void *render_thread(void *arg)
 	return NULL;
 }
 
-/* Runs jobs on up to `threads` threads; every job's result is the same as a
- * serial run (each job owns its unit and result). */
+/* The jobs a runner takes one by one, the next when it is done. */
+struct job_queue {
+	pthread_mutex_t mu;
+	struct render_job *jobs;
+	size_t n, next;
+};
+
+static void *runner(void *arg)
+{
+	struct job_queue *q = arg;
+	for (;;) {
+		pthread_mutex_lock(&q->mu);
+		size_t i = q->next < q->n ? q->next++ : q->n;
+		pthread_mutex_unlock(&q->mu);
+		if (i == q->n)
+			return NULL;
+		render_thread(&q->jobs[i]);
+	}
+}
+
+/* Runs jobs on up to `threads` runners, each taking the next job when its
+ * last is done (a slow job holds up no other); every job's result is the
+ * same as a serial run's (each job owns its units and result; their
+ * batches share the pool). */
 static void render_jobs(struct render_job *jobs, size_t n, unsigned threads)
 {
-	size_t next = 0;
-	while (next < n) {
-		pthread_t tid[CLI_MAX_THREADS];
-		int started[CLI_MAX_THREADS] = { 0 };
-		size_t batch = n - next < threads ? n - next : threads;
-		for (size_t i = 0; i < batch; i++)
-			started[i] = pthread_create(&tid[i], NULL, render_thread, &jobs[next + i]) == 0;
-		for (size_t i = 0; i < batch; i++) {
-			if (started[i])
-				pthread_join(tid[i], NULL);
-			else
-				render_thread(&jobs[next + i]);
-		}
-		next += batch;
-	}
+	struct job_queue q = { .jobs = jobs, .n = n };
+	pthread_mutex_init(&q.mu, NULL);
+	pthread_t tid[CLI_MAX_THREADS];
+	size_t want = n < threads ? n : threads, started = 0;
+	while (started + 1 < want && pthread_create(&tid[started], NULL, runner, &q) == 0)
+		started++;
+	runner(&q);      /* this thread is a runner too */
+	for (size_t i = 0; i < started; i++)
+		pthread_join(tid[i], NULL);
+	pthread_mutex_destroy(&q.mu);
 }
 
 /* The reference render: the ideal EWA filter, no memory model (its traffic
