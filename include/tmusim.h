@@ -10,6 +10,8 @@
  *                             and the driver that runs a scene or a trace
  *                             through texture units, caches, DRAM and (timed)
  *                             the pipeline, into an image and counters
+ *   sim_pool.h                worker threads a run filters its requests on
+ *                             (the outputs are the same without them)
  *   tmu_*.h                   textures, formats, footprints, filters as tap
  *                             planners, the texture unit, the timed pipeline
  *   mem_*.h                   layouts, caches, the hierarchy, DRAM
@@ -28,10 +30,11 @@
 extern "C" {
 #endif
 
-#define TMUSIM_API_VERSION 4   /* raised when a public signature or struct changes */
+#define TMUSIM_API_VERSION 5   /* raised when a public signature or struct changes */
 
 #include "sim_config.h"
 #include "sim_run.h"
+#include "sim_pool.h"
 
 #include "tmu_footprint.h"
 #include "tmu_format.h"
