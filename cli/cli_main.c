@@ -29,6 +29,7 @@
 #include "trace_export.h"
 #include "cli_din.h"
 #include "cli_cachesim.h"
+#include "cli_refcache.h"
 
 
 struct shortcut {
@@ -120,6 +121,9 @@ static void shared_options(FILE *f)
 		"  --html                 also write a self-contained index.html\n"
 		"  -j N, --threads N      run, compare, replay, sweep: threads (1..64; default\n"
 		"                         the processors); outputs are the same whatever N\n"
+		"  --ref-cache DIR        run, replay, compare, sweep: keep the ideal reference\n"
+		"                         in DIR and reuse it when its inputs are the same\n"
+		"                         ($TMUSIM_REF_CACHE; off: none); outputs unchanged\n"
 		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
 		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
 		"                         default half the physical memory)\n"
@@ -435,6 +439,8 @@ struct render_job {
 	const struct tmu_texture *tex;
 	struct sim_result *res;
 	struct sim_opts opts;
+	bool cached;                    /* the reference: through the cache (--ref-cache) */
+	enum cli_refcache_state cache;  /* what the cache did */
 	int rc;
 	char msg[600];
 };
@@ -444,7 +450,11 @@ static void *render_thread(void *arg)
 	struct render_job *j = arg;
 	j->opts.stop = cli_interrupted_cb;   /* SIGINT/SIGTERM stop every render */
 	j->opts.pool = cli_pool();           /* every run's batches on the one pool */
-	j->rc = sim_run_opts(j->cfg, &j->smp, j->tex, &j->opts, j->res, j->msg, sizeof(j->msg));
+	if (j->cached)
+		j->rc = cli_refcache_run(j->cfg, &j->smp, j->tex, &j->opts, j->res, &j->cache, j->msg,
+					 sizeof(j->msg));
+	else
+		j->rc = sim_run_opts(j->cfg, &j->smp, j->tex, &j->opts, j->res, j->msg, sizeof(j->msg));
 	return NULL;
 }
 
@@ -494,6 +504,15 @@ static void ideal_job(struct render_job *j)
 	j->smp.filter = sim_reference_filter(j->cfg);
 	j->opts.no_memory = true;
 	j->opts.reference = true;
+	j->cached = true;
+}
+
+/* The summary's line about the reference cache ("" when off). */
+static void refcache_note(FILE *f, const struct render_job *j)
+{
+	static const char *const says[] = { NULL, "loaded from", "stored in", "rendered; could not be stored in" };
+	if (j->cached && j->cache != CLI_REFCACHE_OFF)
+		fprintf(f, "  reference %s the cache %s\n", says[j->cache], cli_refcache_dir());
 }
 
 /* Row sources of the heat maps: values computed a row at a time from the
@@ -833,7 +852,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (check && !rc && (rc = cli_trace_check_colours(trace_path, err)) != 0)
 		return rc;
 	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
-	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
+	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0 ||
+	    (rc = cli_refcache_take_flag(&nargs, args, err)) != 0)
 		return rc;
 	struct sim_config base;
 	if (trace_path && (rc = cli_trace_base_config(trace_path, &base, err)) != 0)
@@ -984,6 +1004,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		if (x.dram_path)
 			fprintf(sum, "; %s", strcmp(x.dram_path, "-") ? x.dram_path : "the DRAM requests to stdout");
 		fprintf(sum, " in %.2f s\n", now_seconds() - t0);
+		if (njobs == 2)
+			refcache_note(sum, &jobs[1]);
 		if (cc)
 			cli_colours_report(sum, cc, label_of);
 	}
@@ -1112,7 +1134,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 	unsigned threads;
 	uint64_t max_memory;
 	int rc = take_threads(&nargs, args, &threads, err);
-	if (rc || (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0)
+	if (rc || (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0 ||
+	    (rc = cli_refcache_take_flag(&nargs, args, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, NULL, &cfg, &quiet, err);
 	if (rc)
@@ -1287,6 +1310,8 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		if (!quiet)
 			fprintf(out, "\n");
 	}
+	if (!quiet)
+		refcache_note(out, &jobs[0]);
 	if (cli_output_commit(&csv, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		goto out_free;

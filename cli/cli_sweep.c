@@ -22,6 +22,7 @@
 #include "sim_run.h"
 #include "cli_svg.h"
 #include "cli_trace.h"
+#include "cli_refcache.h"
 
 #define MAX_KEYS 8
 #define MAX_VALUES 64
@@ -503,7 +504,7 @@ static void *ref_worker(void *arg)
 		}
 		tex = own;
 	}
-	j->rc = sim_run_opts(&cfg, &smp, tex, &o, &w->refs[j->i], j->msg, sizeof(j->msg));
+	j->rc = cli_refcache_run(&cfg, &smp, tex, &o, &w->refs[j->i], NULL, j->msg, sizeof(j->msg));
 	tmu_texture_destroy(own);
 	return NULL;
 }
@@ -664,6 +665,12 @@ static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *
 		sh_arg(o.f, exe);
 		fputs(" run --quiet --config ", o.f);
 		sh_arg(o.f, base);
+		if (cli_refcache_dir()) {
+			/* the jobs share the sweep's reference cache (give a folder
+			 * every machine sees, as for the points' folders) */
+			fputs(" --ref-cache ", o.f);
+			sh_arg(o.f, cli_refcache_dir());
+		}
 		for (size_t k = 0; k < s->n_keys; k++) {
 			char a[512];
 			snprintf(a, sizeof(a), "%s=%s", s->key[k], s->val[k][value_at(s, p, k)]);
@@ -731,7 +738,8 @@ int cli_sweep_main(int argc_in, char **argv_in, FILE *out, FILE *err)
 	uint64_t max_memory;
 	for (int i = 0; i < argc_in && argc < 256; i++)
 		argv[argc++] = argv_in[i];
-	if (cli_mem_take_flag(&argc, argv, &max_memory, err) != 0) {
+	if (cli_mem_take_flag(&argc, argv, &max_memory, err) != 0 ||
+	    cli_refcache_take_flag(&argc, argv, err) != 0) {
 		free(s);
 		return EXIT_USAGE;
 	}
