@@ -963,6 +963,7 @@ static void batch_run(void *arg)
 			b->n_ok = i;
 			return;
 		}
+		d->op0 = d->n_ops = 0;
 		if (!ops)
 			continue;
 		/* room for the plan's ops at the end of the batch's */
@@ -1121,7 +1122,7 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 				*rec = &b->rec[i];
 				*idx = b->idx[i];
 				*d = &b->done[i];
-				*ops = b->ops + b->done[i].op0;
+				*ops = b->ops ? b->ops + b->done[i].op0 : NULL;   /* NULL: no memory model */
 				s->cur = b->idx[i];
 				return 1;
 			}
