@@ -964,7 +964,7 @@ static void batch_run(void *arg)
 			return;
 		}
 		d->op0 = d->n_ops = 0;
-		if (!ops)
+		if (!ops || plan->n_ops == 0)
 			continue;
 		/* room for the plan's ops at the end of the batch's */
 		if ((uint64_t)b->ops_used + plan->n_ops > b->ops_cap) {
@@ -1290,7 +1290,8 @@ static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t inde
 	 * grown, when the end is reached */
 	if (q->ops_tail + d->n_ops > q->ops_cap) {
 		size_t live = q->ops_tail - q->ops_head;
-		memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
+		if (live)
+			memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
 		q->ops_head = 0;
 		q->ops_tail = live;
 		if (live + d->n_ops > q->ops_cap) {
@@ -1330,7 +1331,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		rec = &q->r[q->head];
 		idx = q->idx[q->head];
 		d = &q->d[q->head];
-		ops = q->ops + q->ops_head;
+		ops = q->ops ? q->ops + q->ops_head : NULL;
 		q->ops_head += d->n_ops;
 		if (q->ops_head == q->ops_tail)
 			q->ops_head = q->ops_tail = 0;
