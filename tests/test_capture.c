@@ -124,8 +124,13 @@ static void quad(struct cap *c, uint32_t x0, uint32_t y0, uint32_t tex, uint32_t
 	put(c, k, 4);
 	for (int l = 0; l < 4; l++)
 		for (int i = 0; i < 16; i++) {
-			if (ints && i <= 4)
-				u32(c, (uint32_t)(int32_t)w[l][i]);
+			if (ints && i <= 4) {
+				/* an integer field given as a float: clamped into int32
+				 * (a float outside it converts with undefined behaviour) */
+				float v = w[l][i];
+				int32_t iv = v >= 2147483647.0f ? INT32_MAX : v <= -2147483648.0f ? INT32_MIN : (int32_t)v;
+				u32(c, (uint32_t)iv);
+			}
 			else
 				f32(c, w[l][i]);
 		}
