@@ -1570,17 +1570,24 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		texs[b] = bind[b].tex;
 	sim_requests_start(&s.rq, cfg, texs);
 	if (opts && opts->trace_path) {
-		struct trace_header th;
-		s.trace = trace_reader_open(opts->trace_path, &th, err, errlen);
-		if (!s.trace)
-			goto out;
-		s.trace_path = opts->trace_path;
-		if (th.width != w || th.height != h) {
-			snprintf(err, errlen, "%s: screen %ux%u but the run is %ux%u", opts->trace_path,
-				 th.width, th.height, w, h);
+		/* the header is 560 KB: on the heap, not on a thread's stack */
+		struct trace_header *th = tmusim_malloc(sizeof(*th));
+		if (!th) {
+			snprintf(err, errlen, "out of memory for the trace header");
 			goto out;
 		}
-		if (sim_check_trace_bindings(&th, bind, s.n_bind, opts->trace_path, err, errlen) < 0)
+		s.trace = trace_reader_open(opts->trace_path, th, err, errlen);
+		int bad = !s.trace;
+		s.trace_path = opts->trace_path;
+		if (!bad && (th->width != w || th->height != h)) {
+			snprintf(err, errlen, "%s: screen %ux%u but the run is %ux%u", opts->trace_path,
+				 th->width, th->height, w, h);
+			bad = 1;
+		}
+		if (!bad && sim_check_trace_bindings(th, bind, s.n_bind, opts->trace_path, err, errlen) < 0)
+			bad = 1;
+		tmusim_free(th);
+		if (bad)
 			goto out;
 	}
 	if ((timed ? run_timed(&s, opts && opts->perfect_memory) : run_functional(&s)) < 0)
