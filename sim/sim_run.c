@@ -963,10 +963,16 @@ static void batch_run(void *arg)
 			b->n_ok = i;
 			return;
 		}
-		if (!ops)
+		if (!ops) {
+			/* no memory model: no ops (b->ops stays NULL, so no
+			 * pointer is made into it: bstream_next gives NULL) */
+			d->op0 = d->n_ops = 0;
 			continue;
-		/* room for the plan's ops at the end of the batch's */
-		if ((uint64_t)b->ops_used + plan->n_ops > b->ops_cap) {
+		}
+		/* room for the plan's ops at the end of the batch's; the array
+		 * made even for a first plan of none (an empty fetch), as the
+		 * ops pointers made below and in bstream_next point into it */
+		if (!b->ops || (uint64_t)b->ops_used + plan->n_ops > b->ops_cap) {
 			uint64_t need = (uint64_t)b->ops_used + plan->n_ops, ncap = b->ops_cap ? b->ops_cap : 1024;
 			while (ncap < need)
 				ncap *= 2;
@@ -1121,7 +1127,7 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 				*rec = &b->rec[i];
 				*idx = b->idx[i];
 				*d = &b->done[i];
-				*ops = b->ops + b->done[i].op0;
+				*ops = b->ops ? b->ops + b->done[i].op0 : NULL;
 				s->cur = b->idx[i];
 				return 1;
 			}
@@ -1289,7 +1295,8 @@ static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t inde
 	 * grown, when the end is reached */
 	if (q->ops_tail + d->n_ops > q->ops_cap) {
 		size_t live = q->ops_tail - q->ops_head;
-		memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
+		if (live)       /* none: q->ops may be NULL (no arithmetic on it) */
+			memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
 		q->ops_head = 0;
 		q->ops_tail = live;
 		if (live + d->n_ops > q->ops_cap) {
@@ -1329,7 +1336,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		rec = &q->r[q->head];
 		idx = q->idx[q->head];
 		d = &q->d[q->head];
-		ops = q->ops + q->ops_head;
+		ops = q->ops ? q->ops + q->ops_head : NULL;   /* NULL: every queued op count 0 */
 		q->ops_head += d->n_ops;
 		if (q->ops_head == q->ops_tail)
 			q->ops_head = q->ops_tail = 0;

@@ -219,6 +219,71 @@ TEST(threaded_errors_name_the_first_bad_record)
 		}
 }
 
+/* A trace whose first 300 records are texel fetches outside the level:
+ * empty plans (colour 0, no ops), so a batch's or a queue's first ops have
+ * no array yet; and every run's reference has no memory model (no ops at
+ * all). The outputs are the same for every thread count, and under `make
+ * asan` (UBSan) no pointer is made from a NULL array. */
+TEST(empty_plans_and_runs_without_memory_on_threads)
+{
+	const char *tmp = test_tmpdir("threads_empty");
+	char text[1100], fetch[1100];
+	snprintf(text, sizeof(text), "%s/t.trace", tmp);
+	snprintf(fetch, sizeof(fetch), "%s/fetch.trace", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--width", "32",
+			  "--height", "16", "--filter", "trilinear", "-o", text, NULL), 0);
+	size_t len;
+	char *t = test_read_file(text, &len);
+	char *o = t ? malloc(len + 16384) : NULL;
+	CHECK(o != NULL);
+	if (!o) {
+		free(t);
+		return;
+	}
+	size_t n_o = 0;
+	long rec = -1;
+	for (char *p = t; p < t + len;) {
+		char *e = memchr(p, '\n', (size_t)(t + len - p));
+		size_t n = e ? (size_t)(e - p) + 1 : (size_t)(t + len - p);
+		if (rec >= 0 && rec < 300) {
+			/* x y frame texture sampler kept, then a fetch past the level */
+			char *q = p;
+			for (int f = 0; f < 5; f++)
+				q = strchr(q, ' ') + 1;
+			memcpy(o + n_o, p, (size_t)(q - p));
+			n_o += (size_t)(q - p);
+			n_o += (size_t)sprintf(o + n_o, "fetch 99999 5 0\n");
+			rec++;
+		} else {
+			memcpy(o + n_o, p, n);
+			n_o += n;
+			if (rec >= 0 || strncmp(p, "records", 7) == 0)
+				rec++;
+		}
+		p += n;
+	}
+	CHECK(rec > 300);
+	CHECK(test_write_file(fetch, o, n_o));
+	free(o);
+	free(t);
+	static const char *const files[] = { "image.png", "reference.png", "misses.png", "report.txt",
+					     "report.json" };
+	const char *quad[] = { "replay", fetch, "--set", "memory.n_tmus=2" };
+	same_for_every_thread_count(tmp, "quad", 4, quad, files, 5);
+	const char *pixel[] = { "replay", fetch, "--set", "memory.issue=pixel" };
+	same_for_every_thread_count(tmp, "pixel", 4, pixel, files, 5);
+	const char *timed[] = { "replay", fetch, "--mode", "timed", "--set", "memory.n_tmus=2" };
+	same_for_every_thread_count(tmp, "timed", 6, timed, files, 5);
+	/* the fetches counted as out of range: the records were read as meant */
+	char rep[1200];
+	snprintf(rep, sizeof(rep), "%s/quad-j8/report.txt", tmp);
+	char *r = test_read_file(rep, &len);
+	CHECK(r != NULL);
+	if (r)
+		CHECK_CONTAINS(r, "fetch_out_of_range = 300");
+	free(r);
+}
+
 static int g_ran[64];
 
 static void mark(void *arg)
