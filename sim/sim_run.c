@@ -537,6 +537,16 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
 /* A batch stops filtering when its ops reach this many (72 bytes each):
  * the rest of it is filtered when the consumer gets there. */
 #define SIM_BATCH_OPS 32768u
+/* Room for ops the units' queues allocate at most in all (timed mode;
+ * 37.7 MB): a request that does not fit keeps its filtering but not its
+ * ops, which are planned again when its unit takes it. Unbounded, a unit
+ * running ahead of a slower one queued every request of the slower one
+ * with its ops: a 512x512 replay whose unit 0 filtered with ewa_ideal
+ * (unit 1 nearest) peaked at 1.47 GB, 53 MB before the queues held ops. */
+#define SIM_QUEUE_OPS (16u * SIM_BATCH_OPS)
+/* The lane of the units that plan a queued request again (the run's own
+ * thread's; not counted: the request is counted by its batch's lane). */
+#define SIM_REPLAN_LANE SIM_MAX_LANES
 
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
@@ -559,6 +569,7 @@ struct sim_done {
 	uint8_t ecc;                    /* 1: hi and band below are the request's */
 	uint8_t hi, band;
 	uint8_t px[3];                  /* rgba's RGB encoded for the image */
+	uint8_t replan;                 /* in a unit's queue without its ops (SIM_QUEUE_OPS) */
 };
 
 /* A batch of consecutive requests: filled from the source in stream order,
@@ -583,10 +594,11 @@ struct sim_batch {
 struct rqueue {
 	struct trace_record *r;
 	uint64_t *idx;                   /* the records' numbers in the source */
-	struct sim_done *d;              /* their filtering (op0: in ops[] below) */
+	struct sim_done *d;              /* their filtering (their ops: in ops[] below,
+					  * unless replan) */
 	size_t head, n, cap;
-	struct tmu_pipe_op *ops;         /* the records' ops, first in first out */
-	size_t ops_head, ops_tail, ops_cap;
+	struct tmu_pipe_op *ops;         /* the records' ops, first in first out: a ring */
+	size_t ops_head, ops_n, ops_cap;
 };
 
 /* The pixel whose requests are being filtered: consecutive requests of the
@@ -627,7 +639,9 @@ struct sim {
 	struct sim_pool *pool;          /* opts->pool (NULL: batches run on this thread) */
 	struct bstream *st;             /* timed mode: the requests filtered ahead */
 	unsigned n_lanes;               /* batches in flight; lane 0's units are bind[].unit */
-	struct tmu_unit **lane_unit[SIM_MAX_LANES];   /* lanes 1..: n_bind x SIM_MAX_BINDINGS */
+	struct tmu_unit **lane_unit[SIM_MAX_LANES + 1];   /* lanes 1..: n_bind x SIM_MAX_BINDINGS;
+						   * the last: SIM_REPLAN_LANE's */
+	size_t queued_cap;              /* timed: the units' queues' ops_cap, summed */
 	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
 	void *stop_ctx;
 	void (*progress)(void *ctx, uint64_t requests);
@@ -773,6 +787,7 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 	d->n_bilinear = plan->n_bilinear;
 	d->n_point = plan->n_point;
 	d->ecc = 0;
+	d->replan = 0;
 	const struct tmu_texture *tex = s->bind[rec->texture].tex;
 	if (rec->kind <= TMU_REQ_GRAD && tex->type != TMU_TEX_3D) {
 		/* the footprint's eccentricity: of the face for a cube map */
@@ -1261,9 +1276,10 @@ out:
 	return rc;
 }
 
-/* Queues a record for its unit with its filtering and a copy of its ops.
+/* Queues a record for its unit with its filtering and a copy of its ops
+ * (while the queues' rings fit in SIM_QUEUE_OPS; else without them).
  * -1: out of memory. */
-static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t index,
+static int rq_push(struct sim *s, struct rqueue *q, const struct trace_record *r, uint64_t index,
 		   const struct sim_done *d, const struct tmu_pipe_op *ops)
 {
 	if (q->n == q->cap) {
@@ -1291,23 +1307,31 @@ static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t inde
 		q->cap = ncap;
 		q->head = 0;
 	}
-	/* the ops: appended; the live ones moved to the front, or the buffer
-	 * grown, when the end is reached */
-	if (q->ops_tail + d->n_ops > q->ops_cap) {
-		size_t live = q->ops_tail - q->ops_head;
-		if (live)       /* none: q->ops may be NULL (no arithmetic on it) */
-			memmove(q->ops, q->ops + q->ops_head, live * sizeof(*q->ops));
-		q->ops_head = 0;
-		q->ops_tail = live;
-		if (live + d->n_ops > q->ops_cap) {
-			size_t ncap = q->ops_cap ? 2 * q->ops_cap : 4096;
-			while (ncap < live + d->n_ops)
-				ncap *= 2;
-			struct tmu_pipe_op *no = tmusim_realloc(q->ops, ncap * sizeof(*no));
+	/* the ops: a copy in the ring (two pieces where it wraps), grown while
+	 * the queues' room stays within SIM_QUEUE_OPS; else planned again */
+	bool keep = true;
+	if (q->ops_n + d->n_ops > q->ops_cap) {
+		size_t need = q->ops_n + d->n_ops, ncap = q->ops_cap ? 2 * q->ops_cap : 4096;
+		while (ncap < need)
+			ncap *= 2;
+		size_t room = SIM_QUEUE_OPS - (s->queued_cap - q->ops_cap);   /* this queue's at most */
+		if (ncap > room)
+			ncap = room;
+		keep = ncap >= need;
+		if (keep) {
+			struct tmu_pipe_op *no = tmusim_malloc(ncap * sizeof(*no));
 			if (!no)
 				return -1;
+			size_t first = q->ops_cap - q->ops_head < q->ops_n ? q->ops_cap - q->ops_head : q->ops_n;
+			if (q->ops_n) {
+				memcpy(no, q->ops + q->ops_head, first * sizeof(*no));
+				memcpy(no + first, q->ops, (q->ops_n - first) * sizeof(*no));
+			}
+			tmusim_free(q->ops);
+			s->queued_cap += ncap - q->ops_cap;
 			q->ops = no;
 			q->ops_cap = ncap;
+			q->ops_head = 0;
 		}
 	}
 	size_t at = (q->head + q->n) % q->cap;
@@ -1315,9 +1339,14 @@ static int rq_push(struct rqueue *q, const struct trace_record *r, uint64_t inde
 	q->idx[at] = index;
 	q->d[at] = *d;
 	q->d[at].op0 = (uint32_t)0;   /* taken in order: the ops are at ops_head */
-	if (d->n_ops)
-		memcpy(q->ops + q->ops_tail, ops, d->n_ops * sizeof(*ops));
-	q->ops_tail += d->n_ops;
+	q->d[at].replan = !keep;
+	if (keep && d->n_ops) {
+		size_t tail = (q->ops_head + q->ops_n) % q->ops_cap;
+		size_t first = q->ops_cap - tail < d->n_ops ? q->ops_cap - tail : d->n_ops;
+		memcpy(q->ops + tail, ops, first * sizeof(*ops));
+		memcpy(q->ops, ops + first, (d->n_ops - first) * sizeof(*ops));
+		q->ops_n += d->n_ops;
+	}
 	q->n++;
 	return 0;
 }
@@ -1332,14 +1361,12 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 	uint64_t idx;
 	const struct sim_done *d;
 	const struct tmu_pipe_op *ops;
-	if (q->n) {
+	bool from_queue = q->n > 0;
+	if (from_queue) {
 		rec = &q->r[q->head];
 		idx = q->idx[q->head];
 		d = &q->d[q->head];
-		ops = q->ops ? q->ops + q->ops_head : NULL;   /* NULL: every queued op count 0 */
-		q->ops_head += d->n_ops;
-		if (q->ops_head == q->ops_tail)
-			q->ops_head = q->ops_tail = 0;
+		ops = NULL;      /* its ops: at q->ops_head in the ring, copied below */
 		q->head = (q->head + 1) % q->cap;
 		q->n--;
 	} else {
@@ -1350,7 +1377,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 			unsigned t = sim_mem_tmu(&s->mem, rec->x, rec->y, s->res->mem.cfg.n_tmus);
 			if (t == tmu)
 				break;
-			if (rq_push(&s->q[t], rec, idx, d, ops) < 0) {
+			if (rq_push(s, &s->q[t], rec, idx, d, ops) < 0) {
 				snprintf(s->err, s->errlen, "out of memory queueing requests");
 				return -1;
 			}
@@ -1363,17 +1390,39 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		snprintf(s->err, s->errlen, "out of memory for the frame records");
 		return -1;
 	}
-	if (d->n_ops > px->buf_cap) {
-		struct tmu_pipe_op *n = tmusim_realloc(px->buf, d->n_ops * sizeof(*n));
-		if (!n) {
+	if (d->replan) {
+		/* queued without its ops: planned again, the plan its batch made
+		 * (a function of the record; the counters are the batch's) */
+		struct sim_done again;
+		const struct tmu_plan *plan = sim_filter(s, SIM_REPLAN_LANE, rec, idx, &again, s->err, s->errlen);
+		if (!plan)
+			return -1;
+		if (plan_ops(s, &s->bind[rec->texture], plan, &px->buf, &px->buf_cap) < 0) {
 			snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec->x, rec->y);
 			return -1;
 		}
-		px->buf = n;
-		px->buf_cap = d->n_ops;
+	} else {
+		if (d->n_ops > px->buf_cap) {
+			struct tmu_pipe_op *n = tmusim_realloc(px->buf, d->n_ops * sizeof(*n));
+			if (!n) {
+				snprintf(s->err, s->errlen, "out of memory for the ops of pixel (%u, %u)", rec->x,
+					 rec->y);
+				return -1;
+			}
+			px->buf = n;
+			px->buf_cap = d->n_ops;
+		}
+		if (from_queue && d->n_ops) {
+			/* out of the ring, which no push has touched since the pop */
+			size_t first = q->ops_cap - q->ops_head < d->n_ops ? q->ops_cap - q->ops_head : d->n_ops;
+			memcpy(px->buf, q->ops + q->ops_head, first * sizeof(*px->buf));
+			memcpy(px->buf + first, q->ops, (d->n_ops - first) * sizeof(*px->buf));
+			q->ops_head = (q->ops_head + d->n_ops) % q->ops_cap;
+			q->ops_n -= d->n_ops;
+		} else if (d->n_ops) {
+			memcpy(px->buf, ops, d->n_ops * sizeof(*ops));
+		}
 	}
-	if (d->n_ops)
-		memcpy(px->buf, ops, d->n_ops * sizeof(*ops));
 	px->id = (uint32_t)((size_t)rec->y * s->res->width + rec->x);
 	px->n_ops = d->n_ops;
 	px->ops = px->buf;
@@ -1522,7 +1571,10 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		unsigned want = 2 * (sim_pool_workers(s.pool) + 1);
 		s.n_lanes = want > SIM_MAX_LANES ? SIM_MAX_LANES : want;
 	}
-	for (unsigned l = 1; l < s.n_lanes; l++) {
+	/* (and SIM_REPLAN_LANE's units, for timed mode's queues) */
+	for (unsigned l = 1; l <= SIM_MAX_LANES; l++) {
+		if (l >= s.n_lanes && l != SIM_REPLAN_LANE)
+			continue;
 		s.lane_unit[l] = tmusim_calloc((size_t)s.n_bind * SIM_MAX_BINDINGS, sizeof(*s.lane_unit[l]));
 		if (!s.lane_unit[l]) {
 			snprintf(err, errlen, "out of memory for the texture units");
@@ -1621,7 +1673,7 @@ out:
 		mem_hier_destroy(s.mem.hier);
 		s.mem.hier = NULL;
 	}
-	for (unsigned l = 1; l < SIM_MAX_LANES; l++) {
+	for (unsigned l = 1; l <= SIM_MAX_LANES; l++) {
 		if (!s.lane_unit[l])
 			continue;
 		for (size_t i = 0; i < (size_t)s.n_bind * SIM_MAX_BINDINGS; i++)

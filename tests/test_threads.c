@@ -2,10 +2,13 @@
  * thread count (run, compare, sweep, replay; functional and timed; the
  * memory model's issue orders, several units, a material, decode on fill),
  * errors named the same, and the pool itself. */
+#include <pthread.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sim_pool.h"
+#include "tmusim_alloc.h"
 #include "test.h"
 
 static char out[1 << 16], err[1 << 14];
@@ -282,6 +285,115 @@ TEST(empty_plans_and_runs_without_memory_on_threads)
 	if (r)
 		CHECK_CONTAINS(r, "fetch_out_of_range = 300");
 	free(r);
+}
+
+/* The library's blocks through a counting allocator (thread-safe: the
+ * pool's workers allocate too): the peak of the bytes live at once. */
+union peak_blk {
+	max_align_t align;
+	size_t size;
+};
+
+struct peak {
+	pthread_mutex_t mu;
+	size_t live, peak;
+};
+
+static void *peak_fn(void *ud, void *ptr, size_t size)
+{
+	struct peak *pk = ud;
+	union peak_blk *b = ptr ? (union peak_blk *)ptr - 1 : NULL;
+	size_t old = b ? b->size : 0;
+	if (size == 0) {
+		free(b);
+		b = NULL;
+	} else {
+		union peak_blk *n = realloc(b, sizeof(*n) + size);
+		if (!n)
+			return NULL;
+		n->size = size;
+		b = n;
+	}
+	pthread_mutex_lock(&pk->mu);
+	pk->live = pk->live - old + size;
+	if (pk->live > pk->peak)
+		pk->peak = pk->live;
+	pthread_mutex_unlock(&pk->mu);
+	return b ? b + 1 : NULL;
+}
+
+/* Timed, two units: unit 0's tiles filtered with ewa_ideal at lod_bias -2
+ * (hundreds of ops a request), unit 1's with nearest, so unit 1 runs ahead
+ * and unit 0's queue takes nearly all of unit 0's requests. Their ops were
+ * copied into the queue without bound (a 512x512 replay peaked at 1.47 GB,
+ * 53 MB before the queues held ops); now past SIM_QUEUE_OPS (37.7 MB) a
+ * queued request is planned again when its unit takes it. The outputs are
+ * the same for every thread count (re-planned requests included), and the
+ * library's peak in one such run on 2 threads stays under 128 MiB (85 MB
+ * here; 255 MB with the queues unbounded). */
+TEST(timed_queues_hold_bounded_ops)
+{
+	const char *tmp = test_tmpdir("threads_queues");
+	char text[1100], skew[1100];
+	snprintf(text, sizeof(text), "%s/t.trace", tmp);
+	snprintf(skew, sizeof(skew), "%s/skew.trace", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--quiet", "--scene", "plane45",
+			  "--width", "128", "--height", "128", "--filter", "ewa_ideal", "--set",
+			  "sampler.lod_bias=-2", "--set", "texture.size=1024", "-o", text, NULL), 0);
+	size_t len;
+	char *t = test_read_file(text, &len);
+	char *o = t ? malloc(len + 64) : NULL;
+	CHECK(o != NULL);
+	if (!o) {
+		free(t);
+		return;
+	}
+	/* samplers 2, and sampler 1 on the odd columns of 8-pixel tiles
+	 * (memory.tmu_tile = 8: unit 1's) */
+	size_t n_o = 0;
+	bool records = false;
+	for (char *p = t; p < t + len;) {
+		char *e = memchr(p, '\n', (size_t)(t + len - p));
+		size_t n = e ? (size_t)(e - p) + 1 : (size_t)(t + len - p);
+		if (!records && n >= 10 && strncmp(p, "samplers 1", 10) == 0) {
+			memcpy(o + n_o, "samplers 2\n", 11);
+			n_o += 11;
+		} else {
+			memcpy(o + n_o, p, n);
+			if (records && (strtol(p, NULL, 10) / 8) % 2 == 1) {
+				char *q = o + n_o;
+				for (int f = 0; f < 4; f++)
+					q = strchr(q, ' ') + 1;
+				*q = '1';
+			}
+			n_o += n;
+			records |= strncmp(p, "records", 7) == 0;
+		}
+		p += n;
+	}
+	CHECK(test_write_file(skew, o, n_o));
+	free(o);
+	free(t);
+	static const char *const files[] = { "image.png", "misses.png", "latency.png", "report.txt",
+					     "report.json" };
+	const char *args[] = { "replay", skew, "--mode", "timed", "--set", "memory.n_tmus=2", "--set",
+			       "sampler1.filter=nearest", "--set", "quality.reference=false" };
+	same_for_every_thread_count(tmp, "skew", 10, args, files, 5);
+	struct peak pk = { .mu = PTHREAD_MUTEX_INITIALIZER };
+	struct tmusim_allocator a = { peak_fn, &pk };
+	char od[1100];
+	snprintf(od, sizeof(od), "%s/peak", tmp);
+	tmusim_set_allocator(&a);
+	int rc = test_cli(out, sizeof(out), err, sizeof(err), "replay", skew, "--mode", "timed", "--set",
+			  "memory.n_tmus=2", "--set", "sampler1.filter=nearest", "--set",
+			  "quality.reference=false", "--set", "out.images=false", "--set",
+			  "timing.efficiency=false", "--quiet", "-j", "2",
+			  "--out", od, NULL);
+	tmusim_set_allocator(NULL);
+	CHECK_EQ(rc, 0);
+	CHECK_EQ(pk.live, 0);
+	if (!CHECK(pk.peak < 128u << 20))
+		fprintf(stderr, "  peak %.1f MB\n", pk.peak / 1e6);
 }
 
 static int g_ran[64];
