@@ -755,7 +755,10 @@ TEST(capture_import_extreme_values_stay_finite_and_defined)
 		w[l][4] = l & 1 ? 3e38f : -3e38f;   /* texture(s, c, bias): a huge shader bias */
 	}
 	quad(&c, 0, 0, 0, 0, 0, 0xf, 0, (const float (*)[16])w, false);
-	/* a fetch at INT32_MAX with a +127 offset (signed overflow before) */
+	/* a fetch at INT32_MAX with a +127 offset (signed overflow before);
+	 * its level 0 (the bias above as an int is UB: make asan stopped) */
+	for (int l = 0; l < 4; l++)
+		w[l][4] = 0;
 	size_t at = c.n;
 	quad(&c, 2, 0, 0, 0, 3, 0xf, 0, (const float (*)[16])w, true);
 	for (int l = 0; l < 4; l++) {
