@@ -214,9 +214,12 @@ uint64_t cli_mem_sim_bytes(const struct sim_config *cfg, bool memory_model)
 	if (cfg->timing.mode == SIM_MODE_TIMED) {
 		b += TIMED_BYTES;
 		/* requests of other units wait in per-unit queues: at most every
-		 * request of the run, 40 bytes each, twice while a queue grows */
+		 * request of the run, 160 bytes each (the record, its number and
+		 * its filtering), twice while a queue grows, and the queued ops
+		 * (at most SIM_QUEUE_OPS, 524,288 of 72 bytes, in sim_run.c) */
 		if (cfg->memory.n_tmus > 1)
-			b += (uint64_t)cfg->scene.width * cfg->scene.height * cfg->scene.frames * 80;
+			b += (uint64_t)cfg->scene.width * cfg->scene.height * cfg->scene.frames * 320 +
+			     524288ull * 72;
 	}
 	return b;
 }

@@ -44,8 +44,8 @@ void sim_pool_submit(struct sim_pool *p, struct sim_task *t);
  * waited for); runs queued tasks meanwhile. */
 void sim_pool_wait(struct sim_pool *p, struct sim_task *t);
 
-/* The number of threads `--threads 0` means: the machine's online cores,
- * 1..64. */
+/* The machine's online cores, 1..64 (the front end's default thread
+ * count). */
 unsigned sim_pool_cores(void);
 
 #endif

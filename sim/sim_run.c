@@ -1216,6 +1216,12 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 			}
 			return 0;
 		}
+		/* interrupted while reading ahead: told now, not after the
+		 * batches in flight are consumed (their results are dropped) */
+		if (st->failed && s->stop && s->stop(s->stop_ctx)) {
+			snprintf(s->err, s->errlen, "interrupted");
+			return -1;
+		}
 		sim_pool_wait(s->pool, &st->bs[st->head].task);
 		st->cur = true;
 		st->pos = 0;

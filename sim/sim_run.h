@@ -113,10 +113,10 @@ struct sim_opts {
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */
 	void *stop_ctx;
-	struct sim_pool *pool;           /* functional mode: the requests are filtered in
-					  * batches on this pool's threads (sim_pool.h; may be
-					  * shared by runs on several threads); NULL: on the
-					  * calling thread. The outputs are the same either way */
+	struct sim_pool *pool;           /* the requests are filtered in batches on this
+					  * pool's threads (functional and timed; sim_pool.h;
+					  * may be shared by runs on several threads); NULL: on
+					  * the calling thread. The outputs are the same either way */
 };
 
 struct sim_result {
