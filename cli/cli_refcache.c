@@ -12,6 +12,7 @@
 #include "cli_refcache.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -236,9 +237,18 @@ static bool load(const char *hex, const struct sim_config *cfg, struct sim_resul
 {
 	char path[sizeof(g_dir_buf) + 64];
 	entry_path(path, sizeof(path), hex);
-	FILE *f = fopen(path, "rb");
-	if (!f)
+	/* only a regular file is an entry: opened without blocking and checked
+	 * before reading, so a FIFO (or a device) of the entry's name in a
+	 * shared folder is a miss, not a run hung in open() or read() */
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
 		return false;
+	struct stat st;
+	FILE *f = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) ? fdopen(fd, "rb") : NULL;
+	if (!f) {
+		close(fd);
+		return false;
+	}
 	struct head h;
 	size_t px = (size_t)cfg->scene.width * cfg->scene.height;
 	bool ok = fread(&h, sizeof(h), 1, f) == 1 && memcmp(h.magic, MAGIC, 16) == 0 &&

@@ -2,6 +2,9 @@
  * with and without it, reuse exactly when the reference's inputs are the
  * same, bad entries and bad folders. */
 #include <dirent.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -190,4 +193,37 @@ TEST(reference_cache_bad_folders_are_errors)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", SMALL, "--ref-cache", NULL), 2);
 	CHECK_CONTAINS(err, "--ref-cache needs a folder");
 	CHECK(!test_file_exists(o));
+}
+
+/* An entry's name that is not a regular file (a FIFO, a folder) is a miss:
+ * the run renders, is not hung in open() on the FIFO (it was, ignoring
+ * SIGTERM), and gives the same outputs. */
+TEST(reference_cache_entry_not_a_file_is_a_miss)
+{
+	const char *tmp = test_tmpdir("refcache_fifo");
+	char cache[1100], o[2][1100], p[1400] = "";
+	snprintf(cache, sizeof(cache), "%s/cache", tmp);
+	snprintf(o[0], sizeof(o[0]), "%s/o0", tmp);
+	snprintf(o[1], sizeof(o[1]), "%s/o1", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", SMALL, "--ref-cache", cache, "--out", o[0],
+			  NULL), 0);
+	DIR *d = opendir(cache);
+	for (struct dirent *x; d && (x = readdir(d));)
+		if (strncmp(x->d_name, "ref-", 4) == 0)
+			snprintf(p, sizeof(p), "%s/%s", cache, x->d_name);
+	if (d)
+		closedir(d);
+	if (!CHECK(p[0]))
+		return;
+	for (int kind = 0; kind < 2; kind++) {
+		remove(p);
+		CHECK_EQ(kind ? mkdir(p, 0777) : mkfifo(p, 0666), 0);
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", SMALL, "--ref-cache", cache, "--out",
+				  o[1], NULL), 0);
+		/* the FIFO is replaced by the new entry (rename); a folder stays */
+		CHECK_CONTAINS(out, kind ? "reference rendered; could not be stored in the cache"
+					 : "reference stored in the cache");
+		CHECK(same_runs(o[0], o[1]));
+	}
+	rmdir(p);
 }
