@@ -62,9 +62,24 @@ int cli_refcache_take_flag(int *argc, char **argv, FILE *err)
 		return EXIT_USAGE;
 	}
 	struct stat st;
-	if (stat(dir, &st) != 0 && mkdir(dir, 0777) != 0 && errno != EEXIST) {
-		fprintf(err, "tmusim: %s %s: cannot make the folder (%s)\n", from, dir, strerror(errno));
-		return EXIT_USAGE;
+	if (stat(dir, &st) != 0) {
+		/* the folder and its missing parents, as --out makes them */
+		char path[sizeof(g_dir_buf)];
+		snprintf(path, sizeof(path), "%s", dir);
+		for (char *p = path + 1;; p++) {
+			bool end = *p == '\0';
+			if (*p != '/' && !end)
+				continue;
+			*p = '\0';
+			if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+				fprintf(err, "tmusim: %s %s: cannot make the folder %s (%s)\n", from, dir, path,
+					strerror(errno));
+				return EXIT_USAGE;
+			}
+			if (end)
+				break;
+			*p = '/';
+		}
 	}
 	if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0) {
 		fprintf(err, "tmusim: %s %s: not a writable folder\n", from, dir);

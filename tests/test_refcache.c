@@ -184,7 +184,7 @@ TEST(reference_cache_bad_folders_are_errors)
 	char file[1100], o[1100], deep[1200];
 	snprintf(file, sizeof(file), "%s/afile", tmp);
 	snprintf(o, sizeof(o), "%s/o", tmp);
-	snprintf(deep, sizeof(deep), "%s/no/such/folder", tmp);
+	snprintf(deep, sizeof(deep), "%s/afile/sub", tmp);   /* a parent that is a file */
 	CHECK(test_write_file(file, "x", 1));
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", SMALL, "--ref-cache", file, "--out", o, NULL), 2);
 	CHECK_CONTAINS(err, "not a writable folder");
@@ -193,6 +193,11 @@ TEST(reference_cache_bad_folders_are_errors)
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "compare", SMALL, "--ref-cache", NULL), 2);
 	CHECK_CONTAINS(err, "--ref-cache needs a folder");
 	CHECK(!test_file_exists(o));
+	/* missing parents are made, as --out makes them */
+	char parents[1200];
+	snprintf(parents, sizeof(parents), "%s/new/parents/cache", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", SMALL, "--ref-cache", parents, "--out", o, NULL), 0);
+	CHECK_CONTAINS(out, "reference stored in the cache");
 }
 
 /* An entry's name that is not a regular file (a FIFO, a folder) is a miss:
