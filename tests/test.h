@@ -33,6 +33,10 @@ bool test_write_file(const char *path, const void *data, size_t len);
 bool test_file_exists(const char *path);
 /* Whether two files exist and hold the same bytes. */
 bool test_same_file(const char *a, const char *b);
+/* Whether a/NAME and b/NAME hold the same bytes once b's folder name (of
+ * a's length) is read as a's, as reports name their folder; says which
+ * differs on stderr. */
+bool test_same_output(const char *a, const char *b, const char *name);
 /* The tmusim binary under test ($TMUSIM_TEST_BIN, else ./tmusim). */
 const char *test_binary(void);
 /* Runs the CLI in-process; stdout and stderr text are returned in the

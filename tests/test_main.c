@@ -135,6 +135,25 @@ bool test_same_file(const char *a, const char *b)
 	return same;
 }
 
+bool test_same_output(const char *a, const char *b, const char *name)
+{
+	char pa[1400], pb[1400];
+	snprintf(pa, sizeof(pa), "%s/%s", a, name);
+	snprintf(pb, sizeof(pb), "%s/%s", b, name);
+	size_t la, lb;
+	char *x = test_read_file(pa, &la), *y = test_read_file(pb, &lb);
+	bool same = x && y && la == lb && strlen(a) == strlen(b);
+	/* a report names its folder: b's name read as a's */
+	for (char *p = y; same && (p = strstr(p, b)); p += strlen(b))
+		memcpy(p, a, strlen(a));
+	same = same && memcmp(x, y, la) == 0;
+	if (!same)
+		fprintf(stderr, "  %s differs from %s (%s)\n", pb, pa, x && y ? "bytes" : "missing");
+	free(x);
+	free(y);
+	return same;
+}
+
 const char *test_binary(void)
 {
 	const char *b = getenv("TMUSIM_TEST_BIN");

@@ -23,29 +23,14 @@ static int entries(const char *dir)
 	return n;
 }
 
-/* Whether every image and the report (its folder name blanked) of two runs
- * are the same. */
+/* Whether every image and the report of two runs are the same. */
 static bool same_runs(const char *a, const char *b)
 {
 	static const char *const files[] = { "image.png", "reference.png", "error.png", "workload.png",
 					     "misses.png", "report.txt" };
 	bool same = true;
-	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
-		char pa[1300], pb[1300];
-		snprintf(pa, sizeof(pa), "%s/%s", a, files[i]);
-		snprintf(pb, sizeof(pb), "%s/%s", b, files[i]);
-		size_t la, lb;
-		char *x = test_read_file(pa, &la), *y = test_read_file(pb, &lb);
-		bool s = x && y && la == lb;
-		for (char *p = y; s && (p = strstr(p, b)); p += strlen(b))
-			memcpy(p, a, strlen(a));
-		s = s && memcmp(x, y, la) == 0;
-		if (!s)
-			fprintf(stderr, "  %s differs from %s\n", pb, pa);
-		same &= s;
-		free(x);
-		free(y);
-	}
+	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++)
+		same &= test_same_output(a, b, files[i]);
 	return same;
 }
 

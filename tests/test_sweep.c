@@ -202,17 +202,8 @@ TEST(run_and_compare_identical_across_thread_counts)
 		size_t nf = cmd ? 3 : 8;
 		for (size_t i = 0; i < nf; i++) {
 			const char *f = cmd ? cmp_files[i] : run_files[i];
-			size_t la, lb;
-			char *x = read_in(a, f, &la), *y = read_in(b, f, &lb);
-			/* reports name their folder (the same length): blank it */
-			bool same = x && y && la == lb;
-			for (char *p = y; same && (p = strstr(p, b)); p += strlen(b))
-				memcpy(p, a, strlen(a));
-			same = same && memcmp(x, y, la) == 0;
-			if (!CHECK(same))
+			if (!CHECK(test_same_output(a, b, f)))
 				fprintf(stderr, "  %s %s differs across -j\n", c, f);
-			free(x);
-			free(y);
 		}
 	}
 	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "-j", "0", "--out", a, NULL), 2);

@@ -13,26 +13,6 @@
 
 static char out[1 << 16], err[1 << 14];
 
-/* Whether dir a and dir b hold the same bytes in `name` once b's folder name
- * (the same length as a's) is read as a's. */
-static bool same_in(const char *a, const char *b, const char *name)
-{
-	char pa[1300], pb[1300];
-	snprintf(pa, sizeof(pa), "%s/%s", a, name);
-	snprintf(pb, sizeof(pb), "%s/%s", b, name);
-	size_t la, lb;
-	char *x = test_read_file(pa, &la), *y = test_read_file(pb, &lb);
-	bool same = x && y && la == lb;
-	for (char *p = y; same && (p = strstr(p, b)); p += strlen(b))
-		memcpy(p, a, strlen(a));
-	same = same && memcmp(x, y, la) == 0;
-	if (!same)
-		fprintf(stderr, "  %s differs from %s (%s)\n", pb, pa, x && y ? "bytes" : "missing");
-	free(x);
-	free(y);
-	return same;
-}
-
 /* Runs `args` (ending before the output options) with -j 1, 2 and 8 into
  * tmp/NAME-j1 ... and checks the files are the same. */
 static void same_for_every_thread_count(const char *tmp, const char *name, int nargs,
@@ -56,7 +36,7 @@ static void same_for_every_thread_count(const char *tmp, const char *name, int n
 	}
 	for (int j = 1; j < 3; j++)
 		for (size_t f = 0; f < nf; f++)
-			if (!CHECK(same_in(dirs[0], dirs[j], files[f])))
+			if (!CHECK(test_same_output(dirs[0], dirs[j], files[f])))
 				fprintf(stderr, "  %s: -j %s\n", name, js[j]);
 }
 
