@@ -30,6 +30,7 @@
 #include "cli_din.h"
 #include "cli_cachesim.h"
 #include "cli_refcache.h"
+#include "cli_split.h"
 
 
 struct shortcut {
@@ -851,7 +852,9 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	}
 	if (check && !rc && (rc = cli_trace_check_colours(trace_path, err)) != 0)
 		return rc;
-	if (rc || (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
+	struct cli_split sp;
+	if (rc || (rc = cli_split_take_flags(&nargs, args, &sp, err)) != 0 ||
+	    (rc = take_threads(&nargs, args, &threads, err)) != 0 ||
 	    (rc = cli_mem_take_flag(&nargs, args, &max_memory, err)) != 0 ||
 	    (rc = cli_refcache_take_flag(&nargs, args, err)) != 0)
 		return rc;
@@ -859,6 +862,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	if (trace_path && (rc = cli_trace_base_config(trace_path, &base, err)) != 0)
 		return rc;
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
+	if (!rc && sp.parts)
+		return cli_split_emit(&sp, &cfg, trace_path, argv[0], out, err);
 	if (rc || (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
 		return rc;
 	char msg[1400], path[SIM_PATH_MAX + 128];
@@ -883,8 +888,10 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 				      { .cfg = &cfg, .smp = cfg.sampler, .tex = tex, .res = perfect } };
 	ideal_job(&jobs[1]);
 	jobs[2].opts.perfect_memory = true;
-	for (int j = 0; j < 3; j++)
+	for (int j = 0; j < 3; j++) {
 		jobs[j].opts.trace_path = trace_path;
+		cli_split_opts(&sp, &jobs[j].opts);
+	}
 	if (open_exports(&x, &cfg, &jobs[0].opts, err) < 0) {
 		rc = EXIT_USAGE;
 		goto out_free_image;
@@ -931,9 +938,9 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	}
 	static const char *const files[] = { "image.png", "reference.png", "error.png",
 					     "workload.png", "misses.png", "latency.png",
-					     "report.txt", "report.json" };
-	for (int f = 0; f < 8; f++) {
-		if ((f == 4 && !res->misses) || (f == 5 && !res->latency) ||
+					     "report.txt", "report.json", "part.bin" };
+	for (int f = 0; f < 9; f++) {
+		if ((f == 8 && !res->range.on) || (f == 4 && !res->misses) || (f == 5 && !res->latency) ||
 		    ((f == 1 || f == 2) && njobs < 2) || (f < 6 && !cfg.out.images))
 			continue;
 		if (cli_outset_path(&set, files[f], path, sizeof(path)) < 0) {
@@ -950,6 +957,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 		case 4: w = write_count_map(path, res, res->misses, "L1 MISSES / PIXEL", msg, sizeof(msg)); break;
 		case 5: w = write_count_map(path, res, res->latency, "CYCLES SETUP TO DONE / PIXEL", msg, sizeof(msg)); break;
 		case 6: w = cli_report_write_txt(path, trace_path ? "replay" : "run", &cfg, res, msg, sizeof(msg)); break;
+		case 8: w = cli_split_write_part(path, &cfg, res, msg, sizeof(msg)); break;
 		default: w = cli_report_write_json(path, trace_path ? "replay" : "run", &cfg, res, msg, sizeof(msg)); break;
 		}
 		if (w < 0) {

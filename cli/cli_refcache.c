@@ -139,6 +139,14 @@ static void exe_hash(void)
 	g_exe_ok = key_file(&g_exe, "/proc/self/exe");
 }
 
+bool cli_refcache_binary_key(uint64_t out[2])
+{
+	pthread_once(&g_exe_once, exe_hash);
+	out[0] = g_exe.a;
+	out[1] = g_exe.b;
+	return g_exe_ok;
+}
+
 /* The configuration's INI text without what cannot change the reference:
  * the run's own filter and the sections of the memory model, timing and
  * outputs (the reference runs without a memory model). */

@@ -18,6 +18,7 @@
 #define CLI_REFCACHE_H
 
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "sim_run.h"
@@ -26,6 +27,9 @@
  * $TMUSIM_REF_CACHE if set and not empty. Makes the folder if missing.
  * Returns 0 or an exit code (one line on err). */
 int cli_refcache_take_flag(int *argc, char **argv, FILE *err);
+/* The binary's own bytes hashed (128 bits; false if it cannot be read):
+ * what ties a saved result to the binary that made it. */
+bool cli_refcache_binary_key(uint64_t out[2]);
 /* The folder in use (NULL: no cache). */
 const char *cli_refcache_dir(void);
 

@@ -295,6 +295,16 @@ static void result_items(const struct sim_result *res, struct items *it)
 	iu(it, "tmu", "gather_ops", t->gather_ops);
 	iu(it, "tmu", "fetch_out_of_range", t->fetch_out_of_range);
 	istr(it, "tmu", "filter", res->filter_label);
+	if (res->range.on) {
+		/* a frame range (--frame-range, --warmup; a split's merge) */
+		iu(it, "frame_range", "first", res->range.first);
+		if (res->range.end)
+			iu(it, "frame_range", "end", res->range.end);
+		iu(it, "frame_range", "warmup_first", res->range.warmup_first);
+		iu(it, "frame_range", "warmup_requests", res->range.warmup_requests);
+		iu(it, "frame_range", "skipped_records", res->range.skipped);
+		iu(it, "frame_range", "parts", res->range.parts ? res->range.parts : 1);
+	}
 	if (res->quality.valid) {
 		const struct sim_quality_result *q = &res->quality;
 		istr(it, "quality", "reference", res->quality.reference_name);

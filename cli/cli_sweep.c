@@ -23,6 +23,7 @@
 #include "cli_svg.h"
 #include "cli_trace.h"
 #include "cli_refcache.h"
+#include "cli_split.h"
 
 #define MAX_KEYS 8
 #define MAX_VALUES 64
@@ -315,6 +316,8 @@ int cli_merge_main(int argc, char **argv, FILE *out, FILE *err)
 			return EXIT_USAGE;
 		}
 	}
+	if (dir && cli_split_is_split(dir))
+		return cli_split_merge(dir, csv, out, err);
 	if (!dir || !csv) {
 		fprintf(err, "tmusim merge: needs DIR and -o FILE\n");
 		return EXIT_USAGE;
@@ -509,8 +512,7 @@ static void *ref_worker(void *arg)
 	return NULL;
 }
 
-/* Quotes an argument for sh (single quotes). */
-static void sh_arg(FILE *f, const char *s)
+void cli_sh_arg(FILE *f, const char *s)
 {
 	fputc('\'', f);
 	for (; *s; s++) {
@@ -662,23 +664,23 @@ static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *
 	for (size_t p = 0; p < s->n_points; p++) {
 		char pd[PATH_MAX + 32];
 		point_dir(pd, sizeof(pd), dir, p);
-		sh_arg(o.f, exe);
+		cli_sh_arg(o.f, exe);
 		fputs(" run --quiet --config ", o.f);
-		sh_arg(o.f, base);
+		cli_sh_arg(o.f, base);
 		if (cli_refcache_dir()) {
 			/* the jobs share the sweep's reference cache (give a folder
 			 * every machine sees, as for the points' folders) */
 			fputs(" --ref-cache ", o.f);
-			sh_arg(o.f, cli_refcache_dir());
+			cli_sh_arg(o.f, cli_refcache_dir());
 		}
 		for (size_t k = 0; k < s->n_keys; k++) {
 			char a[512];
 			snprintf(a, sizeof(a), "%s=%s", s->key[k], s->val[k][value_at(s, p, k)]);
 			fputs(" --set ", o.f);
-			sh_arg(o.f, a);
+			cli_sh_arg(o.f, a);
 		}
 		fputs(" --set out.images=false --set out.html=false --out ", o.f);
-		sh_arg(o.f, pd);
+		cli_sh_arg(o.f, pd);
 		fputc('\n', o.f);
 	}
 	if (cli_output_commit(&o, msg, sizeof(msg)) < 0) {

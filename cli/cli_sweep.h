@@ -8,5 +8,7 @@
 
 int cli_sweep_main(int argc, char **argv, FILE *out, FILE *err);
 int cli_merge_main(int argc, char **argv, FILE *out, FILE *err);
+/* Writes s quoted for sh (single quotes). */
+void cli_sh_arg(FILE *f, const char *s);
 
 #endif

@@ -160,6 +160,13 @@ void mem_cache_reset(struct mem_cache *c)
 	memset(&c->st, 0, sizeof(c->st));
 }
 
+void mem_cache_clear_stats(struct mem_cache *c)
+{
+	memset(&c->st, 0, sizeof(c->st));
+	if (c->shadow)
+		mem_cache_clear_stats(c->shadow);
+}
+
 struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const char *prefix,
 				   char *err, size_t errlen)
 {

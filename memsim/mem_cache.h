@@ -116,6 +116,9 @@ struct mem_cache *mem_cache_create(const struct mem_cache_config *cfg, const cha
 void mem_cache_destroy(struct mem_cache *c);
 /* Empties the cache and zeroes its counters; the random stream restarts. */
 void mem_cache_reset(struct mem_cache *c);
+/* Zeroes the counters only: the lines, the replacement state and the lines
+ * seen (classify's cold misses) stay (a warm-up's end). */
+void mem_cache_clear_stats(struct mem_cache *c);
 
 /*
  * Accesses the line holding byte address `addr`, touching the sectors in

@@ -410,6 +410,11 @@ void mem_dram_reset(struct mem_dram *d)
 	memset(&d->st, 0, sizeof(d->st));
 }
 
+void mem_dram_clear_stats(struct mem_dram *d)
+{
+	memset(&d->st, 0, sizeof(d->st));
+}
+
 struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, size_t errlen)
 {
 	if (mem_dram_config_check(cfg, err, errlen) < 0)

@@ -174,6 +174,8 @@ struct mem_dram *mem_dram_create(const struct mem_dram_config *cfg, char *err, s
 void mem_dram_destroy(struct mem_dram *d);
 /* Closes every bank and zeroes the counters. */
 void mem_dram_reset(struct mem_dram *d);
+/* Zeroes the counters only; the banks' open rows stay. */
+void mem_dram_clear_stats(struct mem_dram *d);
 
 /*
  * Resolves cfg's address_map against its geometry into *map (fields low to

@@ -786,6 +786,20 @@ int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame)
 	return 0;
 }
 
+void mem_hier_clear_stats(struct mem_hier *h)
+{
+	for (unsigned i = 0; i < h->cfg.n_tmus; i++)
+		mem_cache_clear_stats(h->l1[i]);
+	if (h->l2)
+		mem_cache_clear_stats(h->l2);
+	mem_dram_clear_stats(h->dram);
+	memset(&h->st, 0, sizeof(h->st));
+	if (h->rs)
+		memset(h->rs, 0, (h->n_regions + 1) * sizeof(*h->rs));
+	h->timed_bursts = 0;
+	h->n_frames = 0;
+}
+
 const struct mem_hier_frame *mem_hier_frames(struct mem_hier *h, size_t *n)
 {
 	if (h->n_frames)

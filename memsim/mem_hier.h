@@ -191,6 +191,13 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 
 /* Marks the start of a frame: closes the record of the previous one. */
 int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame);
+/* Zeroes every counter (the caches', DRAM's, the hierarchy's, the
+ * regions' and the frame records), keeping the state: the caches' lines
+ * and replacement state, the lines seen, the sectors filled (so
+ * unique_l1_bytes counts the sectors filled for the first time since the
+ * hierarchy was made), DRAM's open rows. A warm-up's end
+ * (sim_opts.warmup_frames). */
+void mem_hier_clear_stats(struct mem_hier *h);
 /* Frame records so far, the current frame's included (cumulative counts). */
 const struct mem_hier_frame *mem_hier_frames(struct mem_hier *h, size_t *n);
 

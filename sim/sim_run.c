@@ -428,12 +428,6 @@ static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bin
 	m->hier = mem_hier_create(&res->mem.cfg, err, errlen);
 	if (!m->hier || mem_hier_set_regions(m->hier, n_bind, bases, ends, err, errlen) < 0)
 		return -1;
-	if (opts && opts->line_hook)
-		mem_hier_set_line_hook(m->hier, opts->line_hook, opts->line_ctx);
-	if (opts && opts->burst_hook)
-		mem_hier_set_burst_hook(m->hier, opts->burst_hook, opts->burst_ctx);
-	if (opts && opts->timed_burst_hook)
-		mem_hier_set_timed_burst_hook(m->hier, opts->timed_burst_hook, opts->burst_ctx);
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
 	res->mem.enabled = true;
@@ -446,6 +440,19 @@ static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bin
 				  : res->mem.texture_bytes ? (double)res->mem.layout_bytes /
 							     (double)res->mem.texture_bytes - 1.0 : 0.0;
 	return 0;
+}
+
+/* The export hooks (set after a warm-up: the exports hold what is counted). */
+static void sim_mem_hooks(struct sim_mem *m, const struct sim_opts *opts)
+{
+	if (!m->hier || !opts)
+		return;
+	if (opts->line_hook)
+		mem_hier_set_line_hook(m->hier, opts->line_hook, opts->line_ctx);
+	if (opts->burst_hook)
+		mem_hier_set_burst_hook(m->hier, opts->burst_hook, opts->burst_ctx);
+	if (opts->timed_burst_hook)
+		mem_hier_set_timed_burst_hook(m->hier, opts->timed_burst_hook, opts->burst_ctx);
 }
 
 static void sim_bind_free(struct sim_bind *b)
@@ -651,10 +658,68 @@ struct sim {
 	void *sample_ctx;
 	char *err;
 	size_t errlen;
+	/* a frame range (sim_opts.frame_first ...) */
+	bool ranged, warming, range_end, seen_frame, pending;
+	uint32_t r_lo, r_first, r_end;  /* warm-up from r_lo, counted [r_first, r_end) (0: on) */
+	uint32_t last_frame;
+	struct trace_record pend;       /* the first counted record, read by the warm-up */
+	uint64_t pend_idx;
 };
 
-/* The next request of the run: 1, 0 at the end, -1 (err written). */
+static int sim_next_raw(struct sim *s, struct trace_record *rec);
+static void where_of(const struct sim *s, const struct trace_record *rec, uint64_t index, char *buf,
+		     size_t n);
+
+/* The next request of the run: 1, 0 at the end, -1 (err written). With a
+ * frame range: the warm-up's records until the first counted one (kept for
+ * the counted part), then the counted ones. */
 static int sim_next(struct sim *s, struct trace_record *rec)
+{
+	if (__builtin_expect(!s->ranged, 1))
+		return sim_next_raw(s, rec);
+	if (s->range_end)
+		return 0;
+	if (s->pending && !s->warming) {
+		s->pending = false;
+		*rec = s->pend;
+		s->cur = s->pend_idx;
+		return 1;
+	}
+	for (;;) {
+		int r = sim_next_raw(s, rec);
+		if (r <= 0)
+			return r;
+		if (s->seen_frame && rec->frame < s->last_frame) {
+			char where[SIM_PATH_MAX + 80];
+			where_of(s, rec, s->cur, where, sizeof(where));
+			snprintf(s->err, s->errlen, "%s: frame %u after frame %u: a frame range needs the "
+				 "records in frame order", where, rec->frame, s->last_frame);
+			s->failed = true;
+			return -1;
+		}
+		s->seen_frame = true;
+		s->last_frame = rec->frame;
+		if (rec->frame < s->r_lo) {
+			s->res->range.skipped++;
+			continue;
+		}
+		if (s->warming) {
+			if (rec->frame < s->r_first)
+				return 1;
+			s->pend = *rec;
+			s->pend_idx = s->cur;
+			s->pending = true;
+			return 0;
+		}
+		if (s->r_end && rec->frame >= s->r_end) {
+			s->range_end = true;
+			return 0;
+		}
+		return 1;
+	}
+}
+
+static int sim_next_raw(struct sim *s, struct trace_record *rec)
 {
 	if ((++s->polls & 63) == 0) {
 		if (s->stop && s->stop(s->stop_ctx)) {
@@ -1246,13 +1311,19 @@ static int functional_one(struct sim *s, const struct trace_record *rec, uint64_
 {
 	struct sim_mem *m = &s->mem;
 	struct mem_hier *h = m->hier;
-	sim_account(s, rec, index, d, 0);
+	if (__builtin_expect(s->warming, 0))
+		s->res->range.warmup_requests++;
+	else
+		sim_account(s, rec, index, d, 0);
 	if (!h)
 		return 0;
 	unsigned tmu = sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus);
 	size_t pi = (size_t)rec->y * s->res->width + rec->x;
 	if (s->cfg->memory.issue == SIM_ISSUE_QUAD) {
 		struct qbuf *q = &s->qb[tmu];
+		/* a quad's pixels are of one frame */
+		if (q->n && q->frame[0] != rec->frame && quad_flush(s, tmu) < 0)
+			return -1;
 		unsigned l = q->n;
 		q->lop[l] = ops;
 		q->borrowed[l] = true;
@@ -1514,26 +1585,53 @@ static int run_timed(struct sim *s, bool perfect)
 	return 0;
 }
 
-/* a += b, every counter and histogram */
-static void stats_add(struct tmu_stats *a, const struct tmu_stats *b)
+static void units_free(struct sim *s)
 {
-	a->requests += b->requests;
-	a->bad_requests += b->bad_requests;
-	a->probes += b->probes;
-	a->samples += b->samples;
-	a->ops += b->ops;
-	a->bilinear_ops += b->bilinear_ops;
-	a->point_ops += b->point_ops;
-	a->taps += b->taps;
-	a->distinct_texels += b->distinct_texels;
-	a->ewa_cap_hits += b->ewa_cap_hits;
-	for (unsigned k = 0; k < TMU_STATS_KINDS; k++)
-		a->requests_by_kind[k] += b->requests_by_kind[k];
-	a->gather_ops += b->gather_ops;
-	a->fetch_out_of_range += b->fetch_out_of_range;
-	tmu_hist_merge(&a->hist_bilinear, &b->hist_bilinear);
-	tmu_hist_merge(&a->hist_taps, &b->hist_taps);
-	tmu_hist_merge(&a->hist_cost, &b->hist_cost);
+	for (unsigned l = 0; l <= SIM_MAX_LANES; l++) {
+		if (l && !s->lane_unit[l])
+			continue;
+		for (unsigned t = 0; t < s->n_bind; t++)
+			for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++) {
+				struct tmu_unit **u = unit_slot(s, l, t, k);
+				tmu_unit_destroy(*u);
+				*u = NULL;
+			}
+	}
+}
+
+/* The warm-up of a frame range: its records through the memory model
+ * (functional, in the functional order, timed runs too), then everything
+ * they left but the memory model's state forgotten: the texture units
+ * (remade as the counted records need them), the image and maps, the
+ * memory counters. 0, or -1 (s->err). */
+static int warm_up(struct sim *s, const struct sim_opts *opts)
+{
+	struct sim_result *res = s->res;
+	s->warming = true;
+	int rc = run_functional(s);
+	s->warming = false;
+	if (rc < 0)
+		return -1;
+	units_free(s);
+	size_t n = (size_t)res->width * res->height;
+	for (size_t i = 0; i < n; i++)
+		memcpy(res->image + 3 * i, trace_scene_sky_rgb, 3);
+	memset(res->mask, 0, n);
+	memset(res->hi_mask, 0, n);
+	memset(res->band, 0, n);
+	memset(res->work, 0, n * sizeof(*res->work));
+	if (res->misses)
+		memset(res->misses, 0, n * sizeof(*res->misses));
+	if (res->latency)
+		memset(res->latency, 0, n * sizeof(*res->latency));
+	res->covered_pixels = 0;
+	memset(&res->mem.hist_l1_misses, 0, sizeof(res->mem.hist_l1_misses));
+	memset(&res->mem.hist_l1_accesses, 0, sizeof(res->mem.hist_l1_accesses));
+	memset(s->g, 0, sizeof(s->g));
+	if (s->mem.hier)
+		mem_hier_clear_stats(s->mem.hier);
+	sim_mem_hooks(&s->mem, opts);
+	return 0;
 }
 
 int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
@@ -1686,6 +1784,26 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		if (bad)
 			goto out;
 	}
+	if (opts && (opts->frame_first || opts->frame_count || opts->warmup_frames)) {
+		s.ranged = true;
+		res->range.on = true;
+		res->range.parts = 1;
+		res->range.first = s.r_first = opts->frame_first;
+		res->range.end = s.r_end = opts->frame_count ? opts->frame_first + opts->frame_count : 0;
+		res->range.warmup_first = s.r_lo =
+			opts->warmup_frames < opts->frame_first ? opts->frame_first - opts->warmup_frames : 0;
+		if (opts->frame_count > UINT32_MAX - opts->frame_first) {
+			snprintf(err, errlen, "the frame range %u + %u is past the last frame number",
+				 opts->frame_first, opts->frame_count);
+			goto out;
+		}
+	}
+	if (s.ranged && s.r_lo < s.r_first) {
+		if (warm_up(&s, opts) < 0)
+			goto out;
+	} else {
+		sim_mem_hooks(&s.mem, opts);
+	}
 	if ((timed ? run_timed(&s, opts && opts->perfect_memory) : run_functional(&s)) < 0)
 		goto out;
 	for (unsigned b = 0; b < s.n_bind; b++) {
@@ -1694,9 +1812,9 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 			for (unsigned k = 0; k < SIM_MAX_BINDINGS; k++) {
 				const struct tmu_unit *u = *unit_slot(&s, l, b, k);
 				if (u)
-					stats_add(&tr->tmu, tmu_unit_stats(u));
+					tmu_stats_add(&tr->tmu, tmu_unit_stats(u));
 			}
-		stats_add(&res->tmu, &tr->tmu);
+		tmu_stats_add(&res->tmu, &tr->tmu);
 		const struct sim_texture_config *tc = sim_config_texture(cfg, b);
 		struct sim_texture_info *ti = &tr->info;
 		snprintf(ti->source, sizeof(ti->source), "%s", tc->source);
@@ -1752,7 +1870,7 @@ int sim_result_check(const struct sim_result *res, char *err, size_t errlen)
 	memset(&sum, 0, sizeof(sum));
 	uint64_t acc = 0, miss = 0, dram = 0;
 	for (unsigned b = 0; b < res->n_textures; b++) {
-		stats_add(&sum, &res->textures[b].tmu);
+		tmu_stats_add(&sum, &res->textures[b].tmu);
 		acc += res->textures[b].mem.l1_accesses;
 		miss += res->textures[b].mem.l1_misses;
 		dram += res->textures[b].mem.dram_bytes_requested;

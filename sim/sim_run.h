@@ -113,10 +113,31 @@ struct sim_opts {
 					  * screen passes; true stops the run with "interrupted"
 					  * (a front end's SIGINT flag); NULL: never */
 	void *stop_ctx;
+	/* A frame range (docs/performance.md "Replays split by frames"): with
+	 * all three 0 the run takes every record. Else it counts the records
+	 * of frames [frame_first, frame_first + frame_count) (frame_count 0:
+	 * to the end); before them the records of the warmup_frames frames
+	 * below frame_first go through the memory model uncounted (the
+	 * caches, their replacement state and DRAM's open rows start as they
+	 * were left), and every other record is skipped. The records must
+	 * come in frame order (a record of an earlier frame than the one
+	 * before it is an error naming it); the first record past the range
+	 * ends the run. */
+	uint32_t frame_first, frame_count, warmup_frames;
 	struct sim_pool *pool;           /* the requests are filtered in batches on this
 					  * pool's threads (functional and timed; sim_pool.h;
 					  * may be shared by runs on several threads); NULL: on
 					  * the calling thread. The outputs are the same either way */
+};
+
+/* What a run with a frame range took (sim_opts.frame_first ...). */
+struct sim_frame_range {
+	bool on;
+	uint32_t first, end;             /* counted: [first, end); end 0: to the source's end */
+	uint32_t warmup_first;           /* warm-up: [warmup_first, first) */
+	uint64_t warmup_requests;        /* records of the warm-up (uncounted) */
+	uint64_t skipped;                /* records before the warm-up (read and passed over) */
+	uint32_t parts;                  /* runs merged into this result (sim_result_merge) */
 };
 
 struct sim_result {
@@ -143,6 +164,7 @@ struct sim_result {
 	char filter_label[64];
 	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct sim_quality_result quality;
+	struct sim_frame_range range;
 };
 
 /* Loads or generates the texture named by the configuration (with its mip
@@ -192,6 +214,13 @@ int sim_run(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
 int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *smp,
 		     const struct tmu_texture *tex, const struct sim_opts *opts,
 		     struct sim_result *res, char *err, size_t errlen);
+/* Adds b, the run of the frames that follow a's (the same source and
+ * configuration, b->range.first == a->range.end), into a: every counter
+ * summed, the histograms and the frame records merged, the timed cycles
+ * added (the parts ran one after the other), a's quality dropped (the
+ * images are not merged). 0, or -1 with the reason (a is then unchanged
+ * but for its frame records' storage). */
+int sim_result_merge(struct sim_result *a, const struct sim_result *b, char *err, size_t errlen);
 /* Fills res->quality against a reference result of the same scene. Returns
  * 0, or -1 with a reason ("interrupted" if stop, polled once a row and
  * possibly NULL, stopped it; out of memory) and the figures then

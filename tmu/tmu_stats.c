@@ -72,3 +72,24 @@ void tmu_hist_merge(struct tmu_hist *a, const struct tmu_hist *b)
 	for (unsigned i = 0; i < TMU_HIST_BINS; i++)
 		a->bins[i] += b->bins[i];
 }
+
+void tmu_stats_add(struct tmu_stats *a, const struct tmu_stats *b)
+{
+	a->requests += b->requests;
+	a->bad_requests += b->bad_requests;
+	a->probes += b->probes;
+	a->samples += b->samples;
+	a->ops += b->ops;
+	a->bilinear_ops += b->bilinear_ops;
+	a->point_ops += b->point_ops;
+	a->taps += b->taps;
+	a->distinct_texels += b->distinct_texels;
+	a->ewa_cap_hits += b->ewa_cap_hits;
+	for (unsigned k = 0; k < TMU_STATS_KINDS; k++)
+		a->requests_by_kind[k] += b->requests_by_kind[k];
+	a->gather_ops += b->gather_ops;
+	a->fetch_out_of_range += b->fetch_out_of_range;
+	tmu_hist_merge(&a->hist_bilinear, &b->hist_bilinear);
+	tmu_hist_merge(&a->hist_taps, &b->hist_taps);
+	tmu_hist_merge(&a->hist_cost, &b->hist_cost);
+}

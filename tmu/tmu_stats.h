@@ -66,6 +66,9 @@ struct tmu_stats {
 	struct tmu_hist hist_cost;      /* cost per request, tmu_cost_ops */
 };
 
+/* a += b: every counter, the histograms merged. */
+void tmu_stats_add(struct tmu_stats *a, const struct tmu_stats *b);
+
 /* The cost of a request in bilinear ops: a filter unit does one bilinear op
  * or up to four point reads a step (EWA, nearest). */
 static inline uint64_t tmu_cost_ops(uint64_t n_bilinear, uint64_t n_point)

@@ -1,0 +1,658 @@
+/*
+ * cli_split.c — frame ranges, their parts and the merge (cli_split.h).
+ */
+#include "cli_split.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli_output.h"
+#include "cli_refcache.h"
+#include "cli_report.h"
+#include "cli_sweep.h"
+#include "cli_trace.h"
+#include "tmusim_alloc.h"
+#include "trace_file.h"
+#include "trace_record.h"
+
+#define PART_MAGIC "TMUSIMPT"
+#define PART_VERSION 1u
+#define MAX_PARTS 4096u
+
+static bool flag_is(const char *arg, const char *flag)
+{
+	size_t n = strlen(flag);
+	return strncmp(arg, flag, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
+}
+
+/* A frame number or count, 0..TRACE_MAX_FRAMES, all digits. */
+static bool frame_number(const char *s, const char *end, uint32_t *v)
+{
+	if (s == end || end - s > 6)
+		return false;
+	uint32_t x = 0;
+	for (const char *p = s; p < end; p++) {
+		if (*p < '0' || *p > '9')
+			return false;
+		x = 10 * x + (uint32_t)(*p - '0');
+	}
+	if (x > TRACE_MAX_FRAMES)
+		return false;
+	*v = x;
+	return true;
+}
+
+int cli_split_take_flags(int *argc, char **argv, struct cli_split *sp, FILE *err)
+{
+	memset(sp, 0, sizeof(*sp));
+	int n = 0;
+	for (int i = 0; i < *argc; i++) {
+		const char *a = argv[i];
+		const char *flag = NULL;
+		if (i >= 2 && (flag_is(a, "--frame-range") || flag_is(a, "--warmup") ||
+			       flag_is(a, "--split") || flag_is(a, "--emit-jobs")))
+			flag = flag_is(a, "--frame-range") ? "--frame-range" : flag_is(a, "--warmup") ?
+			       "--warmup" : flag_is(a, "--split") ? "--split" : "--emit-jobs";
+		if (!flag) {
+			argv[n++] = argv[i];
+			continue;
+		}
+		const char *v;
+		size_t fl = strlen(flag);
+		if (a[fl] == '=') {
+			v = a + fl + 1;
+		} else if (i + 1 < *argc) {
+			v = argv[++i];
+		} else {
+			fprintf(err, "tmusim: %s needs a value\n", flag);
+			return EXIT_USAGE;
+		}
+		if (!strcmp(flag, "--frame-range")) {
+			const char *colon = strchr(v, ':');
+			uint32_t lo, hi = 0;
+			bool open_end = colon && colon[1] == '\0';
+			if (!colon || !frame_number(v, colon, &lo) ||
+			    (!open_end && (!frame_number(colon + 1, colon + strlen(colon), &hi) || hi <= lo)) ||
+			    lo >= TRACE_MAX_FRAMES) {
+				fprintf(err, "tmusim: --frame-range %s: expected FIRST:END, frames FIRST..END-1 "
+					"(0 <= FIRST < END <= %u; FIRST: for every frame from FIRST)\n", v,
+					TRACE_MAX_FRAMES);
+				return EXIT_USAGE;
+			}
+			sp->ranged = true;
+			sp->first = lo;
+			sp->count = open_end ? 0 : hi - lo;
+		} else if (!strcmp(flag, "--warmup")) {
+			if (!frame_number(v, v + strlen(v), &sp->warmup)) {
+				fprintf(err, "tmusim: --warmup %s: expected a number of frames, 0..%u\n", v,
+					TRACE_MAX_FRAMES);
+				return EXIT_USAGE;
+			}
+			sp->ranged = true;
+			sp->warmup_given = true;
+		} else if (!strcmp(flag, "--split")) {
+			char *end;
+			errno = 0;
+			unsigned long k = strtoul(v, &end, 10);
+			if (*v < '0' || *v > '9' || *end || errno || k < 1 || k > MAX_PARTS) {
+				fprintf(err, "tmusim: --split %s: expected a number of jobs, 1..%u\n", v, MAX_PARTS);
+				return EXIT_USAGE;
+			}
+			sp->parts = (unsigned)k;
+		} else {
+			sp->jobs = v;
+		}
+	}
+	*argc = n;
+	if (sp->parts && !sp->jobs) {
+		fprintf(err, "tmusim: --split needs --emit-jobs FILE (the jobs' commands; then tmusim merge DIR)\n");
+		return EXIT_USAGE;
+	}
+	if (sp->jobs && !sp->parts) {
+		fprintf(err, "tmusim: --emit-jobs needs --split K (the number of jobs)\n");
+		return EXIT_USAGE;
+	}
+	if (sp->parts && sp->ranged && !(sp->warmup_given && !sp->first && !sp->count)) {
+		fprintf(err, "tmusim: --split takes --warmup but not --frame-range (its jobs' ranges are its own)\n");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+void cli_split_opts(const struct cli_split *sp, struct sim_opts *o)
+{
+	if (!sp->ranged)
+		return;
+	o->frame_first = sp->first;
+	o->frame_count = sp->count;
+	o->warmup_frames = sp->warmup;
+}
+
+/* --- the part file -------------------------------------------------------- */
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+	const unsigned char *c = p;
+	for (size_t i = 0; i < n; i++)
+		h = (h ^ c[i]) * 0x100000001b3ull;
+	return h;
+}
+
+/* The configuration's INI text without [out] (the parts' folders differ). */
+static bool config_hash(const struct sim_config *cfg, uint64_t *h)
+{
+	char *text = NULL;
+	size_t len = 0;
+	FILE *m = open_memstream(&text, &len);
+	if (!m)
+		return false;
+	sim_config_write_ini(cfg, m);
+	if (fclose(m) != 0 || !text) {
+		free(text);
+		return false;
+	}
+	*h = 0xcbf29ce484222325ull;
+	bool skipping = false;
+	for (char *line = text; *line;) {
+		char *nl = strchr(line, '\n');
+		size_t n = nl ? (size_t)(nl - line) : strlen(line);
+		if (line[0] == '[')
+			skipping = n == 5 && !strncmp(line, "[out]", 5);
+		if (!skipping)
+			*h = fnv(*h, line, n + (nl != NULL));
+		line += n + (nl != NULL);
+	}
+	free(text);
+	return true;
+}
+
+struct part_header {
+	char magic[8];
+	uint32_t version, size_result, size_texture, size_frame;
+	uint64_t binary[2];
+	uint64_t config;
+	uint32_t first, end, warmup_first, n_textures;
+	uint64_t n_frames;
+};
+
+int cli_split_write_part(const char *path, const struct sim_config *cfg,
+			 const struct sim_result *res, char *msg, size_t n)
+{
+	struct part_header h = { .version = PART_VERSION, .size_result = sizeof(struct sim_result),
+				 .size_texture = sizeof(struct sim_texture_result),
+				 .size_frame = sizeof(struct mem_hier_frame), .first = res->range.first,
+				 .end = res->range.end, .warmup_first = res->range.warmup_first,
+				 .n_textures = res->n_textures, .n_frames = res->mem.n_frames };
+	memcpy(h.magic, PART_MAGIC, 8);
+	if (!cli_refcache_binary_key(h.binary) || !config_hash(cfg, &h.config)) {
+		snprintf(msg, n, "%s: cannot hash the binary or the configuration", path);
+		return -1;
+	}
+	struct sim_result *r = malloc(sizeof(*r));
+	if (!r) {
+		snprintf(msg, n, "%s: out of memory", path);
+		return -1;
+	}
+	*r = *res;
+	r->image = r->mask = r->hi_mask = r->band = NULL;
+	r->work = r->misses = r->latency = NULL;
+	r->textures = NULL;
+	r->mem.frames = NULL;
+	r->trace_path = NULL;
+	struct cli_output o;
+	if (cli_output_open(&o, path, msg, n) < 0) {
+		free(r);
+		return -1;
+	}
+	uint64_t sum = 0xcbf29ce484222325ull;
+	sum = fnv(sum, &h, sizeof(h));
+	sum = fnv(sum, r, sizeof(*r));
+	sum = fnv(sum, res->textures, res->n_textures * sizeof(*res->textures));
+	if (res->mem.n_frames)
+		sum = fnv(sum, res->mem.frames, res->mem.n_frames * sizeof(*res->mem.frames));
+	fwrite(&h, sizeof(h), 1, o.f);
+	fwrite(r, sizeof(*r), 1, o.f);
+	fwrite(res->textures, sizeof(*res->textures), res->n_textures, o.f);
+	if (res->mem.n_frames)
+		fwrite(res->mem.frames, sizeof(*res->mem.frames), res->mem.n_frames, o.f);
+	fwrite(&sum, sizeof(sum), 1, o.f);
+	free(r);
+	return cli_output_commit(&o, msg, n);
+}
+
+/* Reads a part into res (its arrays: textures and frames only). 0, or -1
+ * with the reason naming the file. */
+static int read_part(const char *path, const uint64_t binary[2], uint64_t config,
+		     struct part_header *h, struct sim_result *res, char *msg, size_t n)
+{
+	memset(res, 0, sizeof(*res));
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		snprintf(msg, n, "%s: cannot read (%s): has its job run?", path, strerror(errno));
+		return -1;
+	}
+	unsigned char *buf = NULL;
+	size_t len = 0, cap = 0;
+	int rc = -1;
+	const size_t limit = 256u << 20;
+	for (;;) {
+		if (len == cap) {
+			cap = cap ? 2 * cap : 1u << 20;
+			unsigned char *nb = cap <= limit ? realloc(buf, cap) : NULL;
+			if (!nb) {
+				snprintf(msg, n, "%s: too large for a part", path);
+				goto out;
+			}
+			buf = nb;
+		}
+		size_t got = fread(buf + len, 1, cap - len, f);
+		len += got;
+		if (got == 0)
+			break;
+	}
+	if (ferror(f)) {
+		snprintf(msg, n, "%s: read failed", path);
+		goto out;
+	}
+	if (len < sizeof(*h) || memcmp(buf, PART_MAGIC, 8) != 0) {
+		snprintf(msg, n, "%s: not a tmusim part file", path);
+		goto out;
+	}
+	memcpy(h, buf, sizeof(*h));
+	if (h->version != PART_VERSION || h->size_result != sizeof(struct sim_result) ||
+	    h->size_texture != sizeof(struct sim_texture_result) ||
+	    h->size_frame != sizeof(struct mem_hier_frame) || h->binary[0] != binary[0] ||
+	    h->binary[1] != binary[1]) {
+		snprintf(msg, n, "%s: written by another tmusim binary than the split's (run the jobs "
+			 "and the merge with one binary)", path);
+		goto out;
+	}
+	if (h->config != config) {
+		snprintf(msg, n, "%s: its configuration is not the split's (split.ini)", path);
+		goto out;
+	}
+	if (h->n_textures < 1 || h->n_textures > SIM_MAX_BINDINGS || h->n_frames > TRACE_MAX_FRAMES ||
+	    len != sizeof(*h) + sizeof(*res) + h->n_textures * sizeof(struct sim_texture_result) +
+		   h->n_frames * sizeof(struct mem_hier_frame) + sizeof(uint64_t)) {
+		snprintf(msg, n, "%s: truncated or damaged (%zu bytes)", path, len);
+		goto out;
+	}
+	uint64_t sum, want = fnv(0xcbf29ce484222325ull, buf, len - sizeof(sum));
+	memcpy(&sum, buf + len - sizeof(sum), sizeof(sum));
+	if (sum != want) {
+		snprintf(msg, n, "%s: damaged (bad checksum)", path);
+		goto out;
+	}
+	const unsigned char *p = buf + sizeof(*h);
+	memcpy(res, p, sizeof(*res));
+	p += sizeof(*res);
+	res->textures = NULL;
+	res->mem.frames = NULL;
+	res->mem.n_frames = 0;
+	if (res->n_textures != h->n_textures) {
+		snprintf(msg, n, "%s: damaged (texture count)", path);
+		goto out;
+	}
+	res->textures = tmusim_malloc(h->n_textures * sizeof(*res->textures));
+	res->mem.frames = h->n_frames ? tmusim_malloc(h->n_frames * sizeof(*res->mem.frames)) : NULL;
+	if (!res->textures || (h->n_frames && !res->mem.frames)) {
+		snprintf(msg, n, "%s: out of memory", path);
+		goto out;
+	}
+	memcpy(res->textures, p, h->n_textures * sizeof(*res->textures));
+	p += h->n_textures * sizeof(*res->textures);
+	if (h->n_frames)
+		memcpy(res->mem.frames, p, h->n_frames * sizeof(*res->mem.frames));
+	res->mem.n_frames = h->n_frames;
+	rc = 0;
+out:
+	if (rc < 0)
+		sim_result_free(res);
+	free(buf);
+	fclose(f);
+	return rc;
+}
+
+/* --- emitting the jobs ------------------------------------------------------ */
+
+static void part_range(uint32_t frames, unsigned parts, unsigned k, uint32_t *lo, uint32_t *hi)
+{
+	*lo = (uint32_t)((uint64_t)frames * k / parts);
+	*hi = (uint32_t)((uint64_t)frames * (k + 1) / parts);
+}
+
+static int source_frames(const struct sim_config *cfg, const char *trace_path, uint32_t *frames,
+			 FILE *err)
+{
+	if (!trace_path) {
+		*frames = cfg->scene.frames;
+		return 0;
+	}
+	char msg[SIM_PATH_MAX + 400];
+	struct trace_header *th = malloc(sizeof(*th));
+	if (!th) {
+		fprintf(err, "tmusim: out of memory\n");
+		return EXIT_RUNTIME;
+	}
+	struct trace_reader *r = trace_reader_open(trace_path, th, msg, sizeof(msg));
+	if (!r) {
+		free(th);
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	*frames = th->frames;
+	trace_reader_close(r);
+	free(th);
+	return 0;
+}
+
+int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
+		   const char *trace_path, const char *argv0, FILE *out, FILE *err)
+{
+	uint32_t frames;
+	int rc = source_frames(cfg, trace_path, &frames, err);
+	if (rc)
+		return rc;
+	if (sp->parts > frames) {
+		fprintf(err, "tmusim: --split %u: the %s has %u frame%s (a job takes one frame or more)\n",
+			sp->parts, trace_path ? "trace" : "scene", frames, frames == 1 ? "" : "s");
+		return EXIT_USAGE;
+	}
+	uint32_t warmup = sp->warmup_given ? sp->warmup : 1;
+	/* the jobs' configuration: no images or reference (they are not merged) */
+	struct sim_config c = *cfg;
+	c.out.images = false;
+	c.out.html = false;
+	c.quality.reference = false;
+	uint64_t binary[2], ch;
+	if (!cli_refcache_binary_key(binary) || !config_hash(&c, &ch)) {
+		fprintf(err, "tmusim: cannot hash the binary or the configuration\n");
+		return EXIT_RUNTIME;
+	}
+	char msg[1400], path[SIM_PATH_MAX + 240], dir[PATH_MAX], exe[PATH_MAX], src[PATH_MAX];
+	if (trace_path && !realpath(trace_path, src)) {
+		fprintf(err, "tmusim: %s: %s\n", trace_path, strerror(errno));
+		return EXIT_USAGE;
+	}
+	struct cli_outset set;
+	if (cli_outset_begin(&set, cfg->out.dir, NULL, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: out.dir: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	struct cli_output o;
+	rc = EXIT_RUNTIME;
+	if (!realpath(cfg->out.dir, dir) ||
+	    cli_outset_path(&set, "parts", path, sizeof(path)) < 0 || mkdir(path, 0777) != 0 ||
+	    cli_outset_path(&set, "merged", path, sizeof(path)) < 0 || mkdir(path, 0777) != 0 ||
+	    cli_outset_path(&set, "split.ini", path, sizeof(path)) < 0) {
+		fprintf(err, "tmusim: out.dir: %s: cannot prepare the split's folder\n", cfg->out.dir);
+		goto fail;
+	}
+	if (cli_output_open(&o, path, msg, sizeof(msg)) < 0)
+		goto fail_msg;
+	fprintf(o.f, "; tmusim %s: the configuration of a split's jobs (split.txt)\n", TMUSIM_VERSION);
+	sim_config_write_ini(&c, o.f);
+	if (cli_output_commit(&o, msg, sizeof(msg)) < 0)
+		goto fail_msg;
+	if (cli_outset_path(&set, "split.txt", path, sizeof(path)) < 0 ||
+	    cli_output_open(&o, path, msg, sizeof(msg)) < 0)
+		goto fail_msg;
+	fprintf(o.f, "; tmusim %s split: run the jobs, then tmusim merge %s\n", TMUSIM_VERSION, dir);
+	fprintf(o.f, "source %s\n", trace_path ? src : "scene");
+	fprintf(o.f, "frames %u\nwarmup %u\nparts %u\n", frames, warmup, sp->parts);
+	fprintf(o.f, "binary %016llx%016llx\nconfig %016llx\n", (unsigned long long)binary[0],
+		(unsigned long long)binary[1], (unsigned long long)ch);
+	for (unsigned k = 0; k < sp->parts; k++) {
+		uint32_t lo, hi;
+		part_range(frames, sp->parts, k, &lo, &hi);
+		fprintf(o.f, "part %u %u %u\n", k, lo, hi);
+	}
+	if (cli_output_commit(&o, msg, sizeof(msg)) < 0)
+		goto fail_msg;
+	if (cli_outset_commit(&set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		return EXIT_RUNTIME;
+	}
+	if (!strchr(argv0, '/') || !realpath(argv0, exe))
+		snprintf(exe, sizeof(exe), "%s", argv0);   /* found on PATH */
+	if (cli_output_open(&o, sp->jobs, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: --emit-jobs: %s\n", msg);
+		return EXIT_USAGE;
+	}
+	for (unsigned k = 0; k < sp->parts; k++) {
+		uint32_t lo, hi;
+		part_range(frames, sp->parts, k, &lo, &hi);
+		char a[PATH_MAX + 64];
+		cli_sh_arg(o.f, exe);
+		if (trace_path) {
+			fputs(" replay ", o.f);
+			cli_sh_arg(o.f, src);
+		} else {
+			fputs(" run", o.f);
+		}
+		snprintf(a, sizeof(a), "%s/split.ini", dir);
+		fputs(" --quiet --config ", o.f);
+		cli_sh_arg(o.f, a);
+		fprintf(o.f, " --frame-range %u:%u --warmup %u --out ", lo, hi, warmup);
+		snprintf(a, sizeof(a), "%s/parts/%04u", dir, k);
+		cli_sh_arg(o.f, a);
+		fputc('\n', o.f);
+	}
+	if (cli_output_commit(&o, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: --emit-jobs: %s\n", msg);
+		return EXIT_RUNTIME;
+	}
+	fprintf(out, "wrote %u jobs to %s (frames 0..%u, %u warm-up frame%s a job; then: tmusim merge %s)\n",
+		sp->parts, sp->jobs, frames - 1, warmup, warmup == 1 ? "" : "s", dir);
+	return 0;
+fail_msg:
+	fprintf(err, "tmusim: %s\n", msg);
+fail:
+	cli_outset_abort(&set);
+	return rc;
+}
+
+/* --- the merge -------------------------------------------------------------- */
+
+bool cli_split_is_split(const char *dir)
+{
+	char path[PATH_MAX];
+	struct stat st;
+	return cli_output_join(path, sizeof(path), dir, "split.txt") == 0 && stat(path, &st) == 0 &&
+	       S_ISREG(st.st_mode);
+}
+
+struct split_def {
+	char source[PATH_MAX];
+	uint32_t frames, warmup;
+	unsigned parts;
+	uint64_t binary[2], config;
+	uint32_t (*range)[2];
+};
+
+static int read_split(const char *dir, struct split_def *d, FILE *err)
+{
+	char path[PATH_MAX], line[PATH_MAX + 64];
+	if (cli_output_join(path, sizeof(path), dir, "split.txt") < 0) {
+		fprintf(err, "tmusim merge: %s: path too long\n", dir);
+		return EXIT_USAGE;
+	}
+	FILE *f = fopen(path, "r");
+	if (!f) {
+		fprintf(err, "tmusim merge: %s: cannot read (%s)\n", path, strerror(errno));
+		return EXIT_USAGE;
+	}
+	memset(d, 0, sizeof(*d));
+	unsigned lineno = 0, seen = 0, got_parts = 0;
+	int rc = 0;
+	while (!rc && fgets(line, sizeof(line), f)) {
+		lineno++;
+		size_t n = strlen(line);
+		if (n && line[n - 1] == '\n')
+			line[--n] = '\0';
+		if (!n || line[0] == ';')
+			continue;
+		unsigned k, lo, hi;
+		unsigned long long b0, b1;
+		char tail;
+		if (!strncmp(line, "source ", 7)) {
+			if (strlen(line + 7) >= sizeof(d->source)) {
+				fprintf(err, "tmusim merge: %s:%u: source path too long\n", path, lineno);
+				rc = EXIT_USAGE;
+				break;
+			}
+			memcpy(d->source, line + 7, strlen(line + 7) + 1);
+			seen |= 1;
+		} else if (sscanf(line, "frames %u %c", &d->frames, &tail) == 1 && d->frames >= 1 &&
+			   d->frames <= TRACE_MAX_FRAMES) {
+			seen |= 2;
+		} else if (sscanf(line, "warmup %u %c", &d->warmup, &tail) == 1 &&
+			   d->warmup <= TRACE_MAX_FRAMES) {
+			seen |= 4;
+		} else if (sscanf(line, "parts %u %c", &d->parts, &tail) == 1 && d->parts >= 1 &&
+			   d->parts <= MAX_PARTS && !d->range) {
+			d->range = calloc(d->parts, sizeof(*d->range));
+			if (!d->range) {
+				fprintf(err, "tmusim merge: out of memory\n");
+				rc = EXIT_RUNTIME;
+			}
+			seen |= 8;
+		} else if (sscanf(line, "binary %16llx%16llx %c", &b0, &b1, &tail) == 2) {
+			d->binary[0] = b0;
+			d->binary[1] = b1;
+			seen |= 16;
+		} else if (sscanf(line, "config %llx %c", &b0, &tail) == 1) {
+			d->config = b0;
+			seen |= 32;
+		} else if (d->range && sscanf(line, "part %u %u %u %c", &k, &lo, &hi, &tail) == 3 &&
+			   k == got_parts && k < d->parts && lo < hi && hi <= d->frames &&
+			   lo == (k ? d->range[k - 1][1] : 0)) {
+			d->range[k][0] = lo;
+			d->range[k][1] = hi;
+			got_parts++;
+		} else {
+			fprintf(err, "tmusim merge: %s:%u: not a line of a split: '%s'\n", path, lineno, line);
+			rc = EXIT_USAGE;
+		}
+	}
+	fclose(f);
+	if (!rc && (seen != 63 || got_parts != d->parts || d->range[d->parts - 1][1] != d->frames)) {
+		fprintf(err, "tmusim merge: %s: incomplete (expected source, frames, warmup, parts, binary, "
+			"config and one part line a job covering every frame)\n", path);
+		rc = EXIT_USAGE;
+	}
+	if (rc) {
+		free(d->range);
+		d->range = NULL;
+	}
+	return rc;
+}
+
+int cli_split_merge(const char *dir, const char *outdir, FILE *out, FILE *err)
+{
+	struct split_def d;
+	int rc = read_split(dir, &d, err);
+	if (rc)
+		return rc;
+	char msg[PATH_MAX + 1400], path[PATH_MAX + 64], odir[PATH_MAX];
+	struct sim_config *cfg = malloc(sizeof(*cfg));
+	struct sim_result *acc = calloc(2, sizeof(*acc)), *part = acc + 1;
+	bool have = false;
+	rc = EXIT_RUNTIME;
+	if (!cfg || !acc) {
+		fprintf(err, "tmusim merge: out of memory\n");
+		goto out;
+	}
+	sim_config_default(cfg);
+	if (cli_output_join(path, sizeof(path), dir, "split.ini") < 0 ||
+	    sim_config_load_ini(cfg, path, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim merge: %s\n", msg);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	uint64_t ch;
+	if (!config_hash(cfg, &ch) || ch != d.config) {
+		fprintf(err, "tmusim merge: %s: not the configuration split.txt names (edited?)\n", path);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	for (unsigned k = 0; k < d.parts; k++) {
+		struct part_header h;
+		snprintf(path, sizeof(path), "%s/parts/%04u/part.bin", dir, k);
+		if (read_part(path, d.binary, d.config, &h, part, msg, sizeof(msg)) < 0) {
+			fprintf(err, "tmusim merge: %s\n", msg);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		uint32_t wlo = d.range[k][0] > d.warmup ? d.range[k][0] - d.warmup : 0;
+		if (h.first != d.range[k][0] || h.end != d.range[k][1] || h.warmup_first != wlo ||
+		    !part->range.on || part->range.first != h.first || part->range.end != h.end) {
+			fprintf(err, "tmusim merge: %s: frames %u..%u (warm-up from %u), but job %u of the "
+				"split is frames %u..%u (warm-up from %u)\n", path, h.first, h.end - 1,
+				h.warmup_first, k, d.range[k][0], d.range[k][1] - 1, wlo);
+			sim_result_free(part);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		if (!have) {
+			*acc = *part;
+			memset(part, 0, sizeof(*part));
+			have = true;
+			continue;
+		}
+		int m = sim_result_merge(acc, part, msg, sizeof(msg));
+		sim_result_free(part);
+		if (m < 0) {
+			fprintf(err, "tmusim merge: %s: %s\n", path, msg);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	}
+	if (sim_result_check(acc, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim merge: the merged counters fail a check: %s\n", msg);
+		goto out;
+	}
+	bool replay = strcmp(d.source, "scene") != 0;
+	acc->trace_path = replay ? d.source : NULL;
+	if (outdir)
+		snprintf(odir, sizeof(odir), "%s", outdir);
+	else if (cli_output_join(odir, sizeof(odir), dir, "merged") < 0) {
+		fprintf(err, "tmusim merge: %s: path too long\n", dir);
+		goto out;
+	}
+	struct cli_outset set;
+	if (cli_outset_begin(&set, odir, NULL, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim merge: %s\n", msg);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	if (strlen(odir) >= sizeof(cfg->out.dir)) {
+		fprintf(err, "tmusim merge: %s: folder name too long\n", odir);
+		cli_outset_abort(&set);
+		goto out;
+	}
+	memcpy(cfg->out.dir, odir, strlen(odir) + 1);
+	const char *cmd = replay ? "replay" : "run";
+	if (cli_outset_path(&set, "report.txt", path, sizeof(path)) < 0 ||
+	    cli_report_write_txt(path, cmd, cfg, acc, msg, sizeof(msg)) < 0 ||
+	    cli_outset_path(&set, "report.json", path, sizeof(path)) < 0 ||
+	    cli_report_write_json(path, cmd, cfg, acc, msg, sizeof(msg)) < 0 ||
+	    cli_outset_commit(&set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim merge: %s\n", msg);
+		cli_outset_abort(&set);
+		goto out;
+	}
+	fprintf(out, "merged %u jobs (frames 0..%u, %u warm-up frame%s each) into %s: report.txt and report.json\n",
+		d.parts, d.frames - 1, d.warmup, d.warmup == 1 ? "" : "s", odir);
+	rc = 0;
+out:
+	if (acc && have)
+		sim_result_free(acc);
+	free(acc);
+	free(cfg);
+	free(d.range);
+	return rc;
+}
