@@ -69,7 +69,8 @@ static void usage(FILE *f)
 		"  sweep      the cartesian product of --set key=v1,v2,... (and --filters):\n"
 		"             sweep.csv, sweep.svg, points/NNNN/report.txt; -j N threads;\n"
 		"             --emit-jobs FILE writes one command per point instead\n"
-		"  merge      tmusim merge DIR -o sweep.csv: the CSV of a sweep's points\n"
+		"  merge      tmusim merge DIR -o sweep.csv: the CSV of a sweep's points;\n"
+		"             tmusim merge DIR [-o OUT]: one report of a split's jobs (--split)\n"
 		"  diff       tmusim diff A B [-o DIR]: two runs' results side by side, the largest\n"
 		"             changes first, and their images' difference\n"
 		"  presets    list the presets (--preset NAME)\n"
@@ -128,6 +129,13 @@ static void shared_options(FILE *f)
 		"  --max-memory SIZE      run, replay, compare, sweep: stop before any work if\n"
 		"                         the estimated peak memory exceeds SIZE (512M, 4G;\n"
 		"                         default half the physical memory)\n"
+		"  --frame-range A:B      run, replay: count frames A..B-1 only (A: to the end);\n"
+		"                         also writes part.bin (what merge reads)\n"
+		"  --warmup W             run, replay: the W frames before A go through the\n"
+		"                         memory model first, uncounted (warm caches)\n"
+		"  --split K --emit-jobs FILE  run, replay: K commands over consecutive frame\n"
+		"                         ranges (warm-up 1 frame unless --warmup) into FILE\n"
+		"                         instead of running; then tmusim merge DIR\n"
 		"  --filters LIST         compare: comma-separated filter specs (default\n"
 		"                         nearest,...,ewa: the list in docs/filters.md)\n");
 }
@@ -1262,8 +1270,10 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 		const struct sim_quality_result *q = &res[i].quality;
 		/* n/a where a figure cannot be computed; an infinite PSNR
 		 * (identical images) as 999 */
-		char qv[11][32];
-		fprintf(csv.f, "%s,%s,%s,%s,%.6f,%llu,%llu,%.6f,%llu,%.6f,%.6f,%llu,%s,%s", specs[i - 1],
+		char qv[12][32];
+		double distinct = res[i].no_distinct ? NAN : t->requests ?
+				  (double)t->distinct_texels / t->requests : 0.0;
+		fprintf(csv.f, "%s,%s,%s,%s,%.6f,%llu,%llu,%.6f,%llu,%.6f,%s,%llu,%s,%s", specs[i - 1],
 			cli_report_metric(qv[0], 32, "%.6f", q->mse),
 			cli_report_metric(qv[1], 32, "%.6f", isinf(q->psnr_db) ? 999.0 : q->psnr_db),
 			cli_report_metric(qv[2], 32, "%.6f", q->ssim),
@@ -1271,7 +1281,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 			(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 			(unsigned long long)tmu_hist_quantile(&t->hist_taps, 0.99),
 			t->requests ? (double)t->probes / t->requests : 0.0,
-			t->requests ? (double)t->distinct_texels / t->requests : 0.0,
+			cli_report_metric(qv[11], 32, "%.6f", distinct),
 			(unsigned long long)q->hi_pixels,
 			cli_report_metric(qv[3], 32, "%.6f", isinf(q->hi_psnr_db) ? 999.0 : q->hi_psnr_db),
 			cli_report_metric(qv[4], 32, "%.6f", q->hi_ssim));
@@ -1311,8 +1321,7 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 				(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
 				(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 				t->requests ? (double)t->probes / t->requests : 0.0,
-				t->requests ? (double)t->distinct_texels / t->requests : 0.0,
-				l1_hit, m->l1.bytes_in / px, m->dram.bytes / px);
+				distinct, l1_hit, m->l1.bytes_in / px, m->dram.bytes / px);
 		if (!quiet && res[i].timing.enabled)
 			fprintf(out, " | %6.2f", tr->cycles / px);
 		if (!quiet)
@@ -1533,7 +1542,8 @@ static const char help_replay[] =
 	"Runs the whole model on the requests of a trace (docs/trace-format.md), its\n"
 	"header's screen, texture table and sampler keys first, then the options.\n"
 	"options: the shared options below; --check-colours (a capture's trace: each\n"
-	"         request's colour against the one the captured renderer returned)\n"
+	"         request's colour against the one the captured renderer returned);\n"
+	"         --frame-range A:B, --warmup W; --split K --emit-jobs FILE\n"
 	"writes: the outputs of run (and colours.txt with --check-colours)\n"
 	"example: tmusim replay plane.tmt --set l2.size_kb=1024 --out out/replay\n";
 static const char help_sweep[] =
@@ -1546,9 +1556,13 @@ static const char help_sweep[] =
 	"  (index.html with --html); progress on stderr\n"
 	"example: tmusim sweep --set l1.size_kb=1,4,16,64 --set layout.kind=linear,blocked\n";
 static const char help_merge[] =
-	"usage: tmusim merge DIR -o FILE.csv\n"
-	"The CSV of a sweep's points (after --emit-jobs jobs ran, or to re-read them).\n"
-	"writes: FILE.csv, as sweep.csv\n"
+	"usage: tmusim merge DIR -o FILE.csv      (a sweep's folder)\n"
+	"       tmusim merge DIR [-o OUT]          (a split's folder: replay/run --split)\n"
+	"The CSV of a sweep's points (after --emit-jobs jobs ran, or to re-read them);\n"
+	"or one report of a split's jobs: their part.bin counters added, checked to be\n"
+	"of one binary, one configuration and the split's frame ranges.\n"
+	"writes: FILE.csv, as sweep.csv; a split's: OUT (default DIR/merged)/report.txt\n"
+	"  and report.json\n"
 	"example: tmusim merge out/sweep -o out/sweep/merged.csv\n";
 static const char help_keys[] =
 	"usage: tmusim keys [--markdown]\n"

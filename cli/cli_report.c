@@ -134,8 +134,14 @@ static void mem_items(const struct sim_result *res, struct items *it)
 	iu(it, "memory", "coalesced_texels", h->coalesced_texels);
 	idbl(it, "memory", "texel_hit_rate", h->texel_reads ?
 	     1.0 - ratio(m->l1.misses, h->texel_reads) : 0.0);
-	iu(it, "memory", "bank_conflict_ops", h->bank_conflict_ops);
-	iu(it, "memory", "bank_conflict_cycles", h->bank_conflict_cycles);
+	if (res->no_bank_stats) {
+		/* workload.texel_stats = false: not counted */
+		idbl(it, "memory", "bank_conflict_ops", NAN);
+		idbl(it, "memory", "bank_conflict_cycles", NAN);
+	} else {
+		iu(it, "memory", "bank_conflict_ops", h->bank_conflict_ops);
+		iu(it, "memory", "bank_conflict_cycles", h->bank_conflict_cycles);
+	}
 	iu(it, "memory", "unique_l1_bytes", h->unique_l1_bytes);
 	idbl(it, "memory", "redundant_fetch_ratio", ratio(m->l1.bytes_in, h->unique_l1_bytes));
 	idbl(it, "memory", "l1_misses_per_pixel_mean", ratio(m->hist_l1_misses.sum, m->hist_l1_misses.count));
@@ -285,7 +291,10 @@ static void result_items(const struct sim_result *res, struct items *it)
 	iu(it, "tmu", "point_ops", t->point_ops);
 	iu(it, "tmu", "taps", t->taps);
 	iu(it, "tmu", "texel_reads", t->taps);
-	iu(it, "tmu", "distinct_texels", t->distinct_texels);
+	if (res->no_distinct)
+		idbl(it, "tmu", "distinct_texels", NAN);   /* workload.texel_stats = false */
+	else
+		iu(it, "tmu", "distinct_texels", t->distinct_texels);
 	iu(it, "tmu", "ewa_cap_hits", t->ewa_cap_hits);
 	static const char *const kind_keys[TMU_STATS_KINDS] = {
 		"requests_implicit", "requests_grad", "requests_lod", "requests_fetch", "requests_gather",
@@ -333,7 +342,8 @@ static void result_items(const struct sim_result *res, struct items *it)
 	ihist(it, "workload", "cost_per_pixel", &t->hist_cost);
 	idbl(it, "workload", "probes_per_pixel", ratio(t->probes, t->requests));
 	idbl(it, "workload", "samples_per_pixel", ratio(t->samples, t->requests));
-	idbl(it, "workload", "distinct_texels_per_pixel", ratio(t->distinct_texels, t->requests));
+	idbl(it, "workload", "distinct_texels_per_pixel",
+	     res->no_distinct ? NAN : ratio(t->distinct_texels, t->requests));
 	mem_items(res, it);
 	binding_items(res, it);
 }

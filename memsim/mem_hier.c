@@ -21,6 +21,7 @@ struct mem_hier {
 	uint32_t bank_shift, bank_log2, bank_bytes;
 	uint64_t bank_mask;
 	bool bank_xor;
+	bool no_banks;                /* mem_hier_set_bank_stats(h, false) */
 	struct mem_set filled;        /* L1 sector numbers ever filled */
 	mem_hier_line_fn line_hook;
 	void *line_ctx;
@@ -379,7 +380,7 @@ static MEM_HOT_INLINE unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1,
 	h->st.texel_reads += 4;
 	h->st.texel_bytes += 4ull * elem_bytes;
 	h->st.coalesced_texels += 4 - nl;
-	unsigned cycles = quad_cycles(h, a);
+	unsigned cycles = h->no_banks ? 1 : quad_cycles(h, a);
 	if (cycles > 1) {
 		h->st.bank_conflict_ops++;
 		h->st.bank_conflict_cycles += cycles - 1;
@@ -459,7 +460,7 @@ int mem_hier_l1_lookup(struct mem_hier *h, unsigned tmu, const uint64_t *addrs, 
 	out->n_lines = nl;
 	h->st.coalesced_texels += n - nl;
 
-	unsigned cycles = elem_bytes <= h->bank_bytes && n <= 4 ?
+	unsigned cycles = h->no_banks ? 1 : elem_bytes <= h->bank_bytes && n <= 4 ?
 			  small_op_cycles(h, addrs, n) : op_cycles(h, addrs, n, elem_bytes);
 	out->array_cycles = cycles;
 	if (cycles > 1) {
@@ -784,6 +785,11 @@ int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame)
 	memset(f, 0, sizeof(*f));
 	f->frame = frame;
 	return 0;
+}
+
+void mem_hier_set_bank_stats(struct mem_hier *h, bool on)
+{
+	h->no_banks = !on;
 }
 
 void mem_hier_clear_stats(struct mem_hier *h)

@@ -191,6 +191,11 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 
 /* Marks the start of a frame: closes the record of the previous one. */
 int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame);
+/* Whether the L1 data array's bank conflicts are counted (default true).
+ * false: every op takes one array cycle (array_cycles 1, the bank
+ * conflict counters 0), which saves a tenth of an op's lookup; not for
+ * the timed pipeline, whose data stage the cycles time. */
+void mem_hier_set_bank_stats(struct mem_hier *h, bool on);
 /* Zeroes every counter (the caches', DRAM's, the hierarchy's, the
  * regions' and the frame records), keeping the state: the caches' lines
  * and replacement state, the lines seen, the sectors filled (so

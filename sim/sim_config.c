@@ -160,6 +160,8 @@ static const struct key key_rows[] = {
 	      "how point reads are costed: hardware (the filter unit reads four a step: bilinear ops + point ops / 4) or shader (a shader's texelFetch per texel: one issue each plus workload.alu_per_texel); the workload figures, the work map and the timed data stage"),
 	{ "workload.alu_per_texel", K_DOUBLE, F(workload.alu_per_texel), 0, 1000, NULL, 0, 0,
 	  "shader cost model: ALU issue slots per point texel beyond its fetch (distance, weight, accumulate)" },
+	{ "workload.texel_stats", K_BOOL, F(workload.texel_stats), 0, 0, NULL, 0, 0,
+	  "count each request's distinct texels and the L1's bank conflicts; false skips both in functional mode (n/a in the reports, every other output the same; 17% fewer instructions on a me5 run); timed mode counts bank conflicts anyway (they time the data stage)" },
 	{ "quality.bands", K_STRING, F(quality.bands), 0, 0, NULL, 0, 64,
 	  "eccentricity (R_major / R_minor) band edges quality is also reported in, increasing, comma-separated: 8,16 = e < 8, 8-16, > 16" },
 	ENUMK("quality.reference_filter", quality.reference_filter, reference_names, SIM_REFERENCE_COUNT,
@@ -408,6 +410,7 @@ void sim_config_default(struct sim_config *cfg)
 	strcpy(cfg->quality.bands, "8,16");
 	cfg->workload.cost_model = SIM_COST_HARDWARE;
 	cfg->workload.alu_per_texel = 1.0;
+	cfg->workload.texel_stats = true;
 	cfg->timing = (struct sim_timing_config){
 		.mode = SIM_MODE_FUNCTIONAL, .efficiency = true, .pipe = tmu_pipe_config_default(),
 	};

@@ -115,6 +115,7 @@ enum sim_cost_model { SIM_COST_HARDWARE, SIM_COST_SHADER, SIM_COST_MODEL_COUNT }
 struct sim_workload_config {
 	int cost_model;             /* enum sim_cost_model */
 	double alu_per_texel;       /* shader: ALU slots per point texel */
+	bool texel_stats;           /* count distinct texels and bank conflicts (functional) */
 };
 
 /* quality.*: the reference render and the eccentricity bands it is

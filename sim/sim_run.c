@@ -428,6 +428,9 @@ static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bin
 	m->hier = mem_hier_create(&res->mem.cfg, err, errlen);
 	if (!m->hier || mem_hier_set_regions(m->hier, n_bind, bases, ends, err, errlen) < 0)
 		return -1;
+	/* the timed data stage takes the bank cycles: counted there always */
+	mem_hier_set_bank_stats(m->hier, cfg->workload.texel_stats ||
+				cfg->timing.mode == SIM_MODE_TIMED);
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
 	res->mem.enabled = true;
@@ -778,8 +781,10 @@ static struct tmu_unit *unit_make(struct sim *s, unsigned lane, uint32_t t, uint
 		else if (s->reference && !tmu_filter_row(sc.filter)->plan_3d)
 			sc.filter = TMU_FILTER_TRILINEAR;
 		*slot = tmu_unit_create(&sc, b->tex, why, sizeof(why));
-		if (*slot)
+		if (*slot) {
 			tmu_unit_set_cost_model(*slot, &s->cost);
+			tmu_unit_set_texel_stats(*slot, s->cfg->workload.texel_stats);
+		}
 		if (!*slot) {
 			char sec[24];
 			if (k)
@@ -1724,6 +1729,8 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	s.fb0 = bind[0].decoded ? (uint16_t)bind[0].fill_layout.elem_bytes : 0;
 	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
+	res->no_distinct = !cfg->workload.texel_stats;
+	res->no_bank_stats = !cfg->workload.texel_stats && !timed;
 	res->width = w;
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;

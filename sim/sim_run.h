@@ -165,6 +165,8 @@ struct sim_result {
 	const char *trace_path;      /* replay: the trace the requests came from (else NULL) */
 	struct sim_quality_result quality;
 	struct sim_frame_range range;
+	bool no_distinct;            /* workload.texel_stats = false: distinct texels not counted */
+	bool no_bank_stats;          /* ... and (functional mode) the L1 bank conflicts */
 };
 
 /* Loads or generates the texture named by the configuration (with its mip

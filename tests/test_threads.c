@@ -414,3 +414,67 @@ TEST(pool_runs_every_task_once)
 	CHECK_CONTAINS(why, "workers");
 	CHECK(sim_pool_cores() >= 1);
 }
+
+/* workload.texel_stats = false skips the distinct-texel count and the L1
+ * bank conflicts (functional mode): those figures are n/a (null in JSON)
+ * and every other byte of every output is the same; timed mode keeps the
+ * bank cycles, which time its data stage. */
+TEST(texel_stats_off_changes_only_its_figures)
+{
+	const char *tmp = test_tmpdir("texel_stats");
+	static const char *const modes[2] = { "functional", "timed" };
+	for (int m = 0; m < 2; m++) {
+		char on[1100], off[1100], path[1200];
+		snprintf(on, sizeof(on), "%s/sta-%d", tmp, m);
+		snprintf(off, sizeof(off), "%s/stb-%d", tmp, m);
+		/* 4-byte banks of 2: bilinear quads conflict */
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "96",
+				  "--height", "64", "--mode", modes[m], "--set", "l1.banks=2", "--out", on, NULL), 0);
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--width", "96",
+				  "--height", "64", "--mode", modes[m], "--set", "l1.banks=2", "--set",
+				  "workload.texel_stats=false", "--out", off, NULL), 0);
+		static const char *const imgs[] = { "image.png", "reference.png", "error.png", "workload.png",
+						    "misses.png" };
+		for (size_t i = 0; i < sizeof(imgs) / sizeof(imgs[0]); i++)
+			CHECK(test_same_output(on, off, imgs[i]));
+		snprintf(path, sizeof(path), "%s/report.txt", on);
+		char *a = test_read_file(path, &(size_t){ 0 });
+		snprintf(path, sizeof(path), "%s/report.txt", off);
+		char *b = test_read_file(path, &(size_t){ 0 });
+		CHECK(a && b);
+		CHECK(b && strstr(b, "\ndistinct_texels = n/a\n"));
+		CHECK(a && !strstr(a, "distinct_texels = n/a"));
+		/* line by line: only these differ (and the folder's name) */
+		static const char *const may[] = { "dir = ", "texel_stats = ", "distinct_texels = ",
+						   "distinct_texels_per_pixel = ", "bank_conflict_ops = ",
+						   "bank_conflict_cycles = " };
+		int differ = 0, banks_na = 0;
+		for (char *x = a, *y = b; a && b && *x && *y;) {
+			char *xe = strchr(x, '\n'), *ye = strchr(y, '\n');
+			if (!xe || !ye)
+				break;
+			*xe = *ye = '\0';
+			if (strcmp(x, y) != 0) {
+				bool ok = false;
+				for (size_t k = 0; k < sizeof(may) / sizeof(may[0]); k++)
+					ok |= strncmp(x, may[k], strlen(may[k])) == 0;
+				CHECK(ok);
+				if (!ok)
+					fprintf(stderr, "differs: '%s' / '%s'\n", x, y);
+				differ++;
+				banks_na += strncmp(y, "bank_conflict", 13) == 0 && strstr(y, "n/a") != NULL;
+			}
+			x = xe + 1;
+			y = ye + 1;
+		}
+		/* functional: the bank figures n/a; timed: counted as before */
+		CHECK_EQ(banks_na, m == 0 ? 2 : 0);
+		CHECK(differ >= 4);
+		free(a);
+		free(b);
+		snprintf(path, sizeof(path), "%s/report.json", off);
+		char *j = test_read_file(path, &(size_t){ 0 });
+		CHECK(j && strstr(j, "\"distinct_texels\": null"));
+		free(j);
+	}
+}

@@ -32,8 +32,14 @@ struct tmu_unit {
 	uint64_t *set;
 	uint32_t set_cap, set_bits, stamp;
 	uint32_t last_distinct;
+	bool no_distinct;               /* tmu_unit_set_texel_stats(u, false) */
 	struct tmu_cost_model cost;     /* hist_cost's model (hardware by default) */
 };
+
+void tmu_unit_set_texel_stats(struct tmu_unit *u, bool on)
+{
+	u->no_distinct = !on;
+}
 
 void tmu_unit_set_cost_model(struct tmu_unit *u, const struct tmu_cost_model *m)
 {
@@ -156,7 +162,7 @@ static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 static inline int count_request(struct tmu_unit *u, bool bad, unsigned kind)
 {
 	const struct tmu_plan *p = &u->plan;
-	int64_t distinct = count_distinct(u, p);
+	int64_t distinct = u->no_distinct ? 0 : count_distinct(u, p);
 	if (distinct < 0)
 		return -1;
 	u->last_distinct = (uint32_t)distinct;

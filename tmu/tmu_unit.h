@@ -102,6 +102,10 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 
 /* The plan of the last request (valid until the next call). */
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u);
+/* Whether each request's distinct texels are counted (default true;
+ * false: tmu_stats.distinct_texels and tmu_unit_last_distinct stay 0, and
+ * a request costs about a tenth less). */
+void tmu_unit_set_texel_stats(struct tmu_unit *u, bool on);
 /* Distinct texels (level, x, y) the last request read. */
 uint32_t tmu_unit_last_distinct(const struct tmu_unit *u);
 const struct tmu_stats *tmu_unit_stats(const struct tmu_unit *u);
