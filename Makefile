@@ -177,7 +177,8 @@ TSAN_TESTS := cli_run_is_deterministic_and_report_is_a_config \
 	capture_real_captures_replay_at_their_figures thread_count_has_one_limit_everywhere \
 	every_output_is_the_same_for_1_2_and_8_threads replays_are_the_same_for_every_thread_count \
 	threaded_errors_name_the_first_bad_record pool_runs_every_task_once \
-	empty_plans_and_runs_without_memory_on_threads timed_queues_hold_bounded_ops
+	empty_plans_and_runs_without_memory_on_threads timed_queues_hold_bounded_ops \
+	frame_range_parts_are_the_same_for_every_thread_count
 tsan:
 	$(MAKE) BUILD=build/tsan CC=clang OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=thread" build/tsan/tmusim_tests build/tsan/tmusim

@@ -171,62 +171,200 @@ static bool config_hash(const struct sim_config *cfg, uint64_t *h)
 
 struct part_header {
 	char magic[8];
-	uint32_t version, size_result, size_texture, size_frame;
+	uint32_t version, n_textures;
 	uint64_t binary[2];
 	uint64_t config;
-	uint32_t first, end, warmup_first, n_textures;
-	uint64_t n_frames;
+	uint32_t first, end, warmup_first, pad;
+	uint64_t n_frames, bytes;       /* frame records; the body's bytes */
 };
+
+/*
+ * The body: the result's fields one by one (no struct's padding, so the
+ * file is a function of the counters alone), in this order; the counter
+ * structs of uint64_t only (and the DRAM timing of uint32_t only) as they
+ * are. The memory model's configuration is not stored: the merge derives
+ * it from split.ini.
+ */
+_Static_assert(sizeof(struct tmu_stats) % 8 == 0 && sizeof(struct tmu_hist) % 8 == 0 &&
+	       sizeof(struct tmu_pipe_stats) % 8 == 0 && sizeof(struct mem_dsched_stats) % 8 == 0 &&
+	       sizeof(struct mem_timed_stats) % 8 == 0 && sizeof(struct mem_hier_stats) % 8 == 0 &&
+	       sizeof(struct mem_cache_stats) % 8 == 0 && sizeof(struct mem_dram_stats) % 8 == 0 &&
+	       sizeof(struct mem_region_stats) % 8 == 0 &&
+	       sizeof(struct mem_dram_core_timing) % 4 == 0, "counter structs without padding");
+
+struct pbuf {
+	unsigned char *p;
+	size_t n, cap, at;
+	bool bad;
+	bool reading;
+};
+
+/* Writes n bytes of v, or (reading) reads them into v. */
+static void pb(struct pbuf *b, void *v, size_t n)
+{
+	if (b->bad)
+		return;
+	if (b->reading) {
+		if (n > b->n - b->at) {
+			b->bad = true;
+			return;
+		}
+		memcpy(v, b->p + b->at, n);
+		b->at += n;
+		return;
+	}
+	if (b->n + n > b->cap) {
+		size_t cap = b->cap ? 2 * b->cap : 1u << 16;
+		while (cap < b->n + n)
+			cap *= 2;
+		unsigned char *q = realloc(b->p, cap);
+		if (!q) {
+			b->bad = true;
+			return;
+		}
+		b->p = q;
+		b->cap = cap;
+	}
+	memcpy(b->p + b->n, v, n);
+	b->n += n;
+}
+
+#define PB(b, x) pb((b), &(x), sizeof(x))
+
+static void pb_bool(struct pbuf *b, bool *v)
+{
+	uint8_t x = *v;
+	PB(b, x);
+	if (b->reading)
+		*v = x != 0;
+}
+
+static void pb_info(struct pbuf *b, struct sim_texture_info *t)
+{
+	pb(b, t->source, sizeof(t->source));
+	uint32_t f = (uint32_t)t->format, c = (uint32_t)t->compression, ty = (uint32_t)t->type;
+	PB(b, f);
+	PB(b, c);
+	PB(b, ty);
+	if (b->reading) {
+		t->source[sizeof(t->source) - 1] = '\0';
+		t->format = (enum tmu_format)f;
+		t->compression = (enum tmu_compression)c;
+		t->type = (enum tmu_tex_type)ty;
+	}
+	PB(b, t->width);
+	PB(b, t->height);
+	PB(b, t->depth);
+	PB(b, t->levels);
+}
+
+/* The result's body both ways (res's arrays textures and frames: sized
+ * before reading). */
+static void pb_result(struct pbuf *b, struct sim_result *r)
+{
+	PB(b, r->width);
+	PB(b, r->height);
+	PB(b, r->screen_pixels);
+	PB(b, r->covered_pixels);
+	PB(b, r->core_ghz);
+	pb(b, r->filter_label, sizeof(r->filter_label));
+	if (b->reading)
+		r->filter_label[sizeof(r->filter_label) - 1] = '\0';
+	pb_bool(b, &r->no_distinct);
+	pb_bool(b, &r->no_bank_stats);
+	PB(b, r->tmu);
+	struct sim_mem_result *m = &r->mem;
+	pb_bool(b, &m->enabled);
+	pb_bool(b, &m->dram_banked);
+	PB(b, m->layout_bytes);
+	PB(b, m->texture_bytes);
+	PB(b, m->layout_padding);
+	PB(b, m->hier);
+	PB(b, m->l1);
+	PB(b, m->l2);
+	PB(b, m->dram);
+	PB(b, m->hist_l1_misses);
+	PB(b, m->hist_l1_accesses);
+	struct sim_timing_result *t = &r->timing;
+	pb_bool(b, &t->enabled);
+	pb_bool(b, &t->perfect_memory);
+	PB(b, t->r.cycles);
+	PB(b, t->r.skipped_cycles);
+	PB(b, t->r.pipe);
+	PB(b, t->r.dram);
+	PB(b, t->r.l2);
+	PB(b, t->r.dram_timing);
+	PB(b, t->perfect_cycles);
+	PB(b, t->efficiency);
+	PB(b, t->hist_pixel_latency);
+	struct sim_frame_range *g = &r->range;
+	pb_bool(b, &g->on);
+	PB(b, g->first);
+	PB(b, g->end);
+	PB(b, g->warmup_first);
+	PB(b, g->parts);
+	PB(b, g->warmup_requests);
+	PB(b, g->skipped);
+	for (unsigned i = 0; i < r->n_textures; i++) {
+		struct sim_texture_result *x = &r->textures[i];
+		pb_info(b, &x->info);
+		PB(b, x->tmu);
+		PB(b, x->base);
+		PB(b, x->layout_bytes);
+		PB(b, x->texture_bytes);
+		PB(b, x->mem);
+	}
+	for (size_t i = 0; i < r->mem.n_frames; i++) {
+		struct mem_hier_frame *f = &r->mem.frames[i];
+		PB(b, f->frame);
+		PB(b, f->ops);
+		PB(b, f->l1_bytes_in);
+		PB(b, f->l2_bytes_in);
+		PB(b, f->dram_bytes);
+		PB(b, f->l1_misses);
+		PB(b, f->l2_misses);
+	}
+}
 
 int cli_split_write_part(const char *path, const struct sim_config *cfg,
 			 const struct sim_result *res, char *msg, size_t n)
 {
-	struct part_header h = { .version = PART_VERSION, .size_result = sizeof(struct sim_result),
-				 .size_texture = sizeof(struct sim_texture_result),
-				 .size_frame = sizeof(struct mem_hier_frame), .first = res->range.first,
-				 .end = res->range.end, .warmup_first = res->range.warmup_first,
-				 .n_textures = res->n_textures, .n_frames = res->mem.n_frames };
+	struct part_header h = { .version = PART_VERSION, .n_textures = res->n_textures,
+				 .first = res->range.first, .end = res->range.end,
+				 .warmup_first = res->range.warmup_first, .n_frames = res->mem.n_frames };
 	memcpy(h.magic, PART_MAGIC, 8);
 	if (!cli_refcache_binary_key(h.binary) || !config_hash(cfg, &h.config)) {
 		snprintf(msg, n, "%s: cannot hash the binary or the configuration", path);
 		return -1;
 	}
-	struct sim_result *r = malloc(sizeof(*r));
-	if (!r) {
+	struct pbuf b = { 0 };
+	/* pb_result takes a non-const pointer for both ways; writing, it
+	 * only reads */
+	pb_result(&b, (struct sim_result *)res);
+	if (b.bad) {
+		free(b.p);
 		snprintf(msg, n, "%s: out of memory", path);
 		return -1;
 	}
-	*r = *res;
-	r->image = r->mask = r->hi_mask = r->band = NULL;
-	r->work = r->misses = r->latency = NULL;
-	r->textures = NULL;
-	r->mem.frames = NULL;
-	r->trace_path = NULL;
+	h.bytes = b.n;
 	struct cli_output o;
 	if (cli_output_open(&o, path, msg, n) < 0) {
-		free(r);
+		free(b.p);
 		return -1;
 	}
-	uint64_t sum = 0xcbf29ce484222325ull;
-	sum = fnv(sum, &h, sizeof(h));
-	sum = fnv(sum, r, sizeof(*r));
-	sum = fnv(sum, res->textures, res->n_textures * sizeof(*res->textures));
-	if (res->mem.n_frames)
-		sum = fnv(sum, res->mem.frames, res->mem.n_frames * sizeof(*res->mem.frames));
+	uint64_t sum = fnv(fnv(0xcbf29ce484222325ull, &h, sizeof(h)), b.p, b.n);
 	fwrite(&h, sizeof(h), 1, o.f);
-	fwrite(r, sizeof(*r), 1, o.f);
-	fwrite(res->textures, sizeof(*res->textures), res->n_textures, o.f);
-	if (res->mem.n_frames)
-		fwrite(res->mem.frames, sizeof(*res->mem.frames), res->mem.n_frames, o.f);
+	fwrite(b.p, 1, b.n, o.f);
 	fwrite(&sum, sizeof(sum), 1, o.f);
-	free(r);
+	free(b.p);
 	return cli_output_commit(&o, msg, n);
 }
 
-/* Reads a part into res (its arrays: textures and frames only). 0, or -1
- * with the reason naming the file. */
-static int read_part(const char *path, const uint64_t binary[2], uint64_t config,
-		     struct part_header *h, struct sim_result *res, char *msg, size_t n)
+/* Reads a part into res (its arrays: textures and frames only; the memory
+ * configuration from cfg). 0, or -1 with the reason naming the file. */
+static int read_part(const char *path, const struct sim_config *cfg, const uint64_t binary[2],
+		     uint64_t config, struct part_header *h, struct sim_result *res, char *msg,
+		     size_t n)
 {
 	memset(res, 0, sizeof(*res));
 	FILE *f = fopen(path, "rb");
@@ -262,10 +400,7 @@ static int read_part(const char *path, const uint64_t binary[2], uint64_t config
 		goto out;
 	}
 	memcpy(h, buf, sizeof(*h));
-	if (h->version != PART_VERSION || h->size_result != sizeof(struct sim_result) ||
-	    h->size_texture != sizeof(struct sim_texture_result) ||
-	    h->size_frame != sizeof(struct mem_hier_frame) || h->binary[0] != binary[0] ||
-	    h->binary[1] != binary[1]) {
+	if (h->version != PART_VERSION || h->binary[0] != binary[0] || h->binary[1] != binary[1]) {
 		snprintf(msg, n, "%s: written by another tmusim binary than the split's (run the jobs "
 			 "and the merge with one binary)", path);
 		goto out;
@@ -275,8 +410,7 @@ static int read_part(const char *path, const uint64_t binary[2], uint64_t config
 		goto out;
 	}
 	if (h->n_textures < 1 || h->n_textures > SIM_MAX_BINDINGS || h->n_frames > TRACE_MAX_FRAMES ||
-	    len != sizeof(*h) + sizeof(*res) + h->n_textures * sizeof(struct sim_texture_result) +
-		   h->n_frames * sizeof(struct mem_hier_frame) + sizeof(uint64_t)) {
+	    h->bytes != len - sizeof(*h) - sizeof(uint64_t) || len < sizeof(*h) + sizeof(uint64_t)) {
 		snprintf(msg, n, "%s: truncated or damaged (%zu bytes)", path, len);
 		goto out;
 	}
@@ -286,27 +420,23 @@ static int read_part(const char *path, const uint64_t binary[2], uint64_t config
 		snprintf(msg, n, "%s: damaged (bad checksum)", path);
 		goto out;
 	}
-	const unsigned char *p = buf + sizeof(*h);
-	memcpy(res, p, sizeof(*res));
-	p += sizeof(*res);
-	res->textures = NULL;
-	res->mem.frames = NULL;
-	res->mem.n_frames = 0;
-	if (res->n_textures != h->n_textures) {
-		snprintf(msg, n, "%s: damaged (texture count)", path);
-		goto out;
-	}
-	res->textures = tmusim_malloc(h->n_textures * sizeof(*res->textures));
-	res->mem.frames = h->n_frames ? tmusim_malloc(h->n_frames * sizeof(*res->mem.frames)) : NULL;
+	res->n_textures = h->n_textures;
+	res->mem.n_frames = h->n_frames;
+	res->textures = tmusim_calloc(h->n_textures, sizeof(*res->textures));
+	res->mem.frames = h->n_frames ? tmusim_calloc(h->n_frames, sizeof(*res->mem.frames)) : NULL;
 	if (!res->textures || (h->n_frames && !res->mem.frames)) {
 		snprintf(msg, n, "%s: out of memory", path);
 		goto out;
 	}
-	memcpy(res->textures, p, h->n_textures * sizeof(*res->textures));
-	p += h->n_textures * sizeof(*res->textures);
-	if (h->n_frames)
-		memcpy(res->mem.frames, p, h->n_frames * sizeof(*res->mem.frames));
-	res->mem.n_frames = h->n_frames;
+	struct pbuf b = { .p = buf + sizeof(*h), .n = h->bytes, .reading = true };
+	pb_result(&b, res);
+	if (b.bad || b.at != b.n) {
+		snprintf(msg, n, "%s: damaged (its body is not a result's)", path);
+		goto out;
+	}
+	res->texture = res->textures[0].info;
+	if (res->mem.enabled && sim_config_memory(cfg, &res->mem.cfg, msg, n) < 0)
+		goto out;
 	rc = 0;
 out:
 	if (rc < 0)
@@ -582,7 +712,7 @@ int cli_split_merge(const char *dir, const char *outdir, FILE *out, FILE *err)
 	for (unsigned k = 0; k < d.parts; k++) {
 		struct part_header h;
 		snprintf(path, sizeof(path), "%s/parts/%04u/part.bin", dir, k);
-		if (read_part(path, d.binary, d.config, &h, part, msg, sizeof(msg)) < 0) {
+		if (read_part(path, cfg, d.binary, d.config, &h, part, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim merge: %s\n", msg);
 			rc = EXIT_USAGE;
 			goto out;

@@ -698,6 +698,64 @@ static MEM_HOT_INLINE void op_quad(struct mem_hier *h, unsigned tmu, const uint6
 			l2_fetch(h, lines[j], h->l1_sector, res);
 }
 
+bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes)
+{
+	return h->quad_lo == 0 && h->quad_hi == h->cfg.n_tmus && h->quad_hi > 0 &&
+	       elem_bytes <= h->bank_bytes;
+}
+
+void mem_hier_quad_l1(struct mem_hier *h, unsigned tmu, const uint64_t *a,
+		      struct mem_quad_l1 *q)
+{
+	struct mem_cache *l1 = h->l1[tmu];
+	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
+	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
+	unsigned nl = 1, miss = 0, fetch = 0;
+	q->line[0] = q0;
+	q->line[nl] = q1;
+	nl += q1 != q0;
+	q->line[nl] = q2;
+	nl += (q2 != q0) & (q2 != q1);
+	q->line[nl] = q3;
+	nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+	q->cycles = (uint8_t)(h->no_banks ? 1 : quad_cycles(h, a));
+	for (unsigned j = 0; j < nl; j++) {
+		uint64_t f;
+		if (mem_cache_hit_mru(l1, q->line[j], 1) || mem_cache_access(l1, q->line[j], 1, &f))
+			continue;
+		miss++;
+		fetch |= 1u << j;
+	}
+	q->nl = (uint8_t)nl;
+	q->miss = (uint8_t)miss;
+	q->fetch = (uint8_t)fetch;
+}
+
+void mem_hier_quad_l2(struct mem_hier *h, uint32_t elem_bytes, const struct mem_quad_l1 *q,
+		      struct mem_op_result *res)
+{
+	unsigned nl = q->nl;
+	h->st.ops++;
+	h->st.texel_reads += 4;
+	h->st.texel_bytes += 4ull * elem_bytes;
+	h->st.coalesced_texels += 4 - nl;
+	if (q->cycles > 1) {
+		h->st.bank_conflict_ops++;
+		h->st.bank_conflict_cycles += q->cycles - 1u;
+	}
+	res->l1_accesses = nl;
+	res->l1_misses = q->miss;
+	res->l2_misses = 0;
+	res->array_cycles = q->cycles;
+	for (unsigned j = 0; q->fetch >> j; j++) {
+		if (!(q->fetch >> j & 1))
+			continue;
+		if (mem_set_insert(&h->filled, q->line[j] / h->l1_sector) > 0)
+			h->st.unique_l1_bytes += h->l1_sector;
+		l2_fetch(h, q->line[j], h->l1_sector, res);
+	}
+}
+
 /* mem_hier_op_fill's general road: any op, sectors, decode on fill. */
 static MEM_NOINLINE int op_general(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 				   const uint64_t *fills, unsigned n, uint32_t elem_bytes,

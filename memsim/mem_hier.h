@@ -189,6 +189,30 @@ int mem_hier_op_fill(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 		     const uint64_t *fills, unsigned n, uint32_t elem_bytes, uint32_t fill_bytes,
 		     struct mem_op_result *res);
 
+/*
+ * mem_hier_op_fill of a bilinear quad (four texels, elem_bytes each) in two
+ * halves, when mem_hier_quad_split_ok: the L1 half looks the quad's lines
+ * up in unit tmu's L1 and touches nothing else (the halves of different
+ * units may run on different threads at once; one unit's in its order);
+ * the L2 half, called in the run's op order, does the rest (the
+ * hierarchy's counters, the L2 and DRAM fetches of the missed lines). The
+ * two, in that order for every op, are exactly mem_hier_op_fill; frame
+ * records (mem_hier_begin_frame) need every earlier op's two halves done.
+ * split_ok: every unit's quads take the short road (an unsectored L1, no
+ * per-texture counting, no line hook) and a texel fits a bank word.
+ */
+struct mem_quad_l1 {
+	uint64_t line[4];            /* the distinct lines, in order of first appearance */
+	uint8_t nl, miss;            /* lines; of which missed */
+	uint8_t fetch;               /* bit j: line[j] missed */
+	uint8_t cycles;              /* data-array cycles */
+};
+bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes);
+void mem_hier_quad_l1(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
+		      struct mem_quad_l1 *q);
+void mem_hier_quad_l2(struct mem_hier *h, uint32_t elem_bytes, const struct mem_quad_l1 *q,
+		      struct mem_op_result *res);
+
 /* Marks the start of a frame: closes the record of the previous one. */
 int mem_hier_begin_frame(struct mem_hier *h, uint32_t frame);
 /* Whether the L1 data array's bank conflicts are counted (default true).

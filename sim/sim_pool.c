@@ -109,7 +109,7 @@ unsigned sim_pool_workers(const struct sim_pool *p)
 	return p ? p->n : 0;
 }
 
-void sim_pool_submit(struct sim_pool *p, struct sim_task *t)
+static void submit(struct sim_pool *p, struct sim_task *t, bool first)
 {
 	if (!p) {
 		t->state = 2;
@@ -120,13 +120,28 @@ void sim_pool_submit(struct sim_pool *p, struct sim_task *t)
 	pthread_mutex_lock(&p->mu);
 	t->next = NULL;
 	t->state = 1;
-	if (p->tail)
-		p->tail->next = t;
-	else
+	if (first && p->head) {
+		t->next = p->head;
 		p->head = t;
-	p->tail = t;
+	} else {
+		if (p->tail)
+			p->tail->next = t;
+		else
+			p->head = t;
+		p->tail = t;
+	}
 	pthread_cond_signal(&p->work);
 	pthread_mutex_unlock(&p->mu);
+}
+
+void sim_pool_submit(struct sim_pool *p, struct sim_task *t)
+{
+	submit(p, t, false);
+}
+
+void sim_pool_submit_first(struct sim_pool *p, struct sim_task *t)
+{
+	submit(p, t, true);
 }
 
 void sim_pool_wait(struct sim_pool *p, struct sim_task *t)

@@ -40,6 +40,9 @@ unsigned sim_pool_workers(const struct sim_pool *p);
 
 /* Queues t (fn and arg set; not queued already). p NULL: runs it now. */
 void sim_pool_submit(struct sim_pool *p, struct sim_task *t);
+/* The same at the head of the queue: run before the tasks queued (the
+ * tasks a run's thread waits on first, as its L1 stage). */
+void sim_pool_submit_first(struct sim_pool *p, struct sim_task *t);
 /* Returns when t has run (at once if it was never queued, or already
  * waited for); runs queued tasks meanwhile. */
 void sim_pool_wait(struct sim_pool *p, struct sim_task *t);

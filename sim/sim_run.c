@@ -623,6 +623,46 @@ struct pgroup {
 	bool srgb;
 };
 
+/* The L1 stage on the pool's threads (functional mode, quad issue, every
+ * op a bilinear quad of binding 0 on the L1's short road:
+ * mem_hier_quad_split_ok). The quads' ops are logged in the canonical
+ * order into a chunk; a full chunk's L1 lookups run as one task a unit
+ * (each unit's ops in their order, the units side by side, ahead of the
+ * queued batches), and while they run the run's thread takes the previous
+ * chunk's ops through the L2 and DRAM in the canonical order. A frame
+ * record, an op of another kind and the run's end first finish every
+ * logged op, so every counter is what the single-threaded run gives. */
+#define L1P_OPS 8192u
+struct l1chunk;
+struct l1job {
+	struct sim_task task;
+	struct l1chunk *c;
+	struct mem_hier *h;
+	unsigned tmu;
+};
+struct l1quad {
+	uint32_t first, n_ops;          /* its ops in the chunk */
+	uint32_t pixel[4];
+	uint8_t n;                      /* lanes */
+};
+struct l1chunk {
+	uint32_t n_ops, n_quads;
+	uint64_t (*addr)[4];
+	uint8_t *lane;                  /* per op: its lane in its quad */
+	struct mem_quad_l1 *r;          /* per op: the L1 half's result */
+	struct l1quad *quad;
+	uint32_t **uidx, *un;           /* per unit: its ops (indices), their count */
+	struct l1job *job;              /* per unit */
+	bool busy;                      /* its L1 tasks submitted, not yet taken back */
+};
+struct l1pipe {
+	struct l1chunk ch[2];
+	unsigned fill;                  /* the chunk being filled */
+	unsigned n_tmus;
+	bool have_frame;
+	uint32_t frame;                 /* of the last quad logged */
+};
+
 struct sim {
 	const struct sim_config *cfg;
 	const struct tmu_sampler_config *run_smp;
@@ -644,6 +684,7 @@ struct sim {
 					 * mode interleaves the units' queues) */
 	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
 	struct qbuf *qb;
+	struct l1pipe *l1p;             /* the L1 stage on the pool (NULL: in line) */
 	struct rqueue *q;
 	unsigned flush_tmu;
 	struct sim_pool *pool;          /* opts->pool (NULL: batches run on this thread) */
@@ -949,11 +990,196 @@ static void quad_op(void *ctx, unsigned lane, uint32_t op)
 
 /* Issues a unit's buffered quad in the sequencer's lane order. Returns 0,
  * or -1 with a reason. */
+static void l1_task(void *arg)
+{
+	struct l1job *j = arg;
+	struct l1chunk *c = j->c;
+	const uint32_t *idx = c->uidx[j->tmu];
+	for (uint32_t i = 0, n = c->un[j->tmu]; i < n; i++)
+		mem_hier_quad_l1(j->h, j->tmu, c->addr[idx[i]], &c->r[idx[i]]);
+}
+
+static void l1p_submit(struct sim *s, struct l1chunk *c)
+{
+	for (unsigned t = 0; t < s->l1p->n_tmus; t++)
+		if (c->un[t])
+			sim_pool_submit_first(s->pool, &c->job[t].task);
+	c->busy = true;
+}
+
+static void l1p_wait(struct sim *s, struct l1chunk *c)
+{
+	for (unsigned t = 0; t < s->l1p->n_tmus; t++)
+		if (c->un[t])
+			sim_pool_wait(s->pool, &c->job[t].task);
+}
+
+/* The L2 half of a looked-up chunk's ops in their order, and the quads'
+ * per-pixel counts (quad_flush's); empties the chunk. */
+static void l1p_l2(struct sim *s, struct l1chunk *c)
+{
+	struct mem_hier *h = s->mem.hier;
+	struct sim_result *res = s->res;
+	for (uint32_t k = 0; k < c->n_quads; k++) {
+		const struct l1quad *qd = &c->quad[k];
+		uint32_t m[4] = { 0 }, a[4] = { 0 };
+		for (uint32_t i = qd->first; i < qd->first + qd->n_ops; i++) {
+			struct mem_op_result r;
+			mem_hier_quad_l2(h, s->eb0, &c->r[i], &r);
+			m[c->lane[i]] += r.l1_misses;
+			a[c->lane[i]] += r.l1_accesses;
+		}
+		for (unsigned l = 0; l < qd->n; l++) {
+			res->misses[qd->pixel[l]] += m[l];
+			tmu_hist_add(&res->mem.hist_l1_misses, m[l]);
+			tmu_hist_add(&res->mem.hist_l1_accesses, a[l]);
+		}
+	}
+	c->n_ops = c->n_quads = 0;
+	memset(c->un, 0, s->l1p->n_tmus * sizeof(*c->un));
+	c->busy = false;
+}
+
+/* Every logged op through both halves. */
+static void l1p_drain(struct sim *s)
+{
+	struct l1pipe *p = s->l1p;
+	struct l1chunk *f = &p->ch[p->fill], *o = &p->ch[p->fill ^ 1];
+	if (o->busy) {
+		l1p_wait(s, o);
+		l1p_l2(s, o);
+	}
+	if (f->n_quads) {
+		l1p_submit(s, f);
+		l1p_wait(s, f);
+		l1p_l2(s, f);
+	}
+}
+
+/* The chunk being filled is full: its lookups start once the previous
+ * chunk's are done (a unit's lookups stay in order), and the previous
+ * chunk's L2 half runs meanwhile. */
+static void l1p_rotate(struct sim *s)
+{
+	struct l1pipe *p = s->l1p;
+	struct l1chunk *f = &p->ch[p->fill], *o = &p->ch[p->fill ^ 1];
+	if (o->busy)
+		l1p_wait(s, o);
+	l1p_submit(s, f);
+	if (o->busy)
+		l1p_l2(s, o);
+	p->fill ^= 1;
+}
+
+static void l1p_free(struct sim *s)
+{
+	struct l1pipe *p = s->l1p;
+	if (!p)
+		return;
+	for (int i = 0; i < 2; i++) {
+		struct l1chunk *c = &p->ch[i];
+		if (c->busy)
+			l1p_wait(s, c);
+		tmusim_free(c->addr);
+		tmusim_free(c->lane);
+		tmusim_free(c->r);
+		tmusim_free(c->quad);
+		if (c->uidx)
+			for (unsigned t = 0; t < p->n_tmus; t++)
+				tmusim_free(c->uidx[t]);
+		tmusim_free(c->uidx);
+		tmusim_free(c->un);
+		tmusim_free(c->job);
+	}
+	tmusim_free(p);
+	s->l1p = NULL;
+}
+
+/* The L1 stage on the pool, where it applies (l1pipe above); 0, or -1
+ * (out of memory). */
+static int l1p_open(struct sim *s, const struct sim_opts *opts)
+{
+	const struct sim_config *cfg = s->cfg;
+	/* with one worker the run's thread and it are busy already (filtering
+	 * and the memory model): the stage's copies would only add (measured:
+	 * 1.01 s -> 1.84 s for the default run on 2 threads) */
+	if (!s->mem.hier || !s->pool || sim_pool_workers(s->pool) < 2 ||
+	    cfg->memory.issue != SIM_ISSUE_QUAD || s->n_bind != 1 || s->fb0 ||
+	    cfg->timing.pipe.bilinear_ops_per_clock != 4 || (opts && opts->line_hook) ||
+	    !mem_hier_quad_split_ok(s->mem.hier, s->eb0))
+		return 0;
+	struct l1pipe *p = tmusim_calloc(1, sizeof(*p));
+	if (!p)
+		return -1;
+	s->l1p = p;
+	p->n_tmus = s->res->mem.cfg.n_tmus;
+	for (int i = 0; i < 2; i++) {
+		struct l1chunk *c = &p->ch[i];
+		c->addr = tmusim_malloc(L1P_OPS * sizeof(*c->addr));
+		c->lane = tmusim_malloc(L1P_OPS * sizeof(*c->lane));
+		c->r = tmusim_malloc(L1P_OPS * sizeof(*c->r));
+		c->quad = tmusim_malloc(L1P_OPS * sizeof(*c->quad));
+		c->uidx = tmusim_calloc(p->n_tmus, sizeof(*c->uidx));
+		c->un = tmusim_calloc(p->n_tmus, sizeof(*c->un));
+		c->job = tmusim_calloc(p->n_tmus, sizeof(*c->job));
+		if (!c->addr || !c->lane || !c->r || !c->quad || !c->uidx || !c->un || !c->job)
+			return -1;
+		for (unsigned t = 0; t < p->n_tmus; t++) {
+			if (!(c->uidx[t] = tmusim_malloc(L1P_OPS * sizeof(*c->uidx[t]))))
+				return -1;
+			c->job[t] = (struct l1job){ .task = { .fn = l1_task, .arg = &c->job[t] }, .c = c,
+						    .h = s->mem.hier, .tmu = t };
+		}
+	}
+	return 0;
+}
+
+/* Logs a quad of bilinear ops (quad_flush's common case) for the L1
+ * stage; false if it does not fit an empty chunk (taken in line). */
+static bool l1p_log(struct sim *s, unsigned tmu, struct qbuf *q, uint32_t most)
+{
+	struct l1pipe *p = s->l1p;
+	uint32_t need = 0;
+	for (unsigned l = 0; l < q->n; l++)
+		need += q->n_ops[l];
+	if (need > L1P_OPS)
+		return false;
+	struct l1chunk *c = &p->ch[p->fill];
+	if (c->n_ops + need > L1P_OPS || c->n_quads == L1P_OPS) {
+		l1p_rotate(s);
+		c = &p->ch[p->fill];
+	}
+	struct l1quad *qd = &c->quad[c->n_quads++];
+	qd->first = c->n_ops;
+	qd->n = (uint8_t)q->n;
+	for (unsigned l = 0; l < q->n; l++)
+		qd->pixel[l] = q->pixel[l];
+	uint32_t *ui = c->uidx[tmu], un = c->un[tmu], k = c->n_ops;
+	for (uint32_t i = 0; i < most; i++)
+		for (unsigned l = 0; l < q->n; l++) {
+			if (i >= q->n_ops[l])
+				continue;
+			memcpy(c->addr[k], q->lop[l][i].addr, sizeof(c->addr[k]));
+			c->lane[k] = (uint8_t)l;
+			ui[un++] = k++;
+		}
+	c->un[tmu] = un;
+	c->n_ops = k;
+	qd->n_ops = k - qd->first;
+	return true;
+}
+
 static int quad_flush(struct sim *s, unsigned tmu)
 {
 	struct qbuf *q = &s->qb[tmu];
 	if (!q->n)
 		return 0;
+	/* a frame record needs every earlier op done */
+	if (s->l1p && (!s->l1p->have_frame || s->l1p->frame != q->frame[0])) {
+		l1p_drain(s);
+		s->l1p->have_frame = true;
+		s->l1p->frame = q->frame[0];
+	}
 	struct tmu_pipe_pixel px[4];
 	for (unsigned l = 0; l < q->n; l++) {
 		px[l] = (struct tmu_pipe_pixel){ q->pixel[l], q->n_ops[l], q->lop[l], NULL, 0 };
@@ -972,6 +1198,13 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		point |= q->point[l];
 		most = q->n_ops[l] > most ? q->n_ops[l] : most;
 	}
+	if (s->l1p && !point && l1p_log(s, tmu, q, most)) {
+		/* the L1 stage on the pool (the common case below) */
+		q->n = 0;
+		return 0;
+	}
+	if (s->l1p)
+		l1p_drain(s);   /* taken in line: every earlier op first */
 	if (!point && bops == 4 && s->n_bind == 1 && !s->fb0) {
 		/* the common case: one op a lane a cycle, one texture (every op of
 		 * binding 0's sizes), no decode on fill: the loop below without its
@@ -1385,6 +1618,8 @@ static int run_functional(struct sim *s)
 		for (unsigned t = 0; t < s->res->mem.cfg.n_tmus; t++)
 			if (quad_flush(s, t) < 0)
 				goto out;
+	if (s->l1p)
+		l1p_drain(s);
 	rc = 0;
 out:
 	bstream_close(s, &st);
@@ -1727,6 +1962,10 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		goto out;
 	s.eb0 = (uint16_t)bind[0].layout.elem_bytes;
 	s.fb0 = bind[0].decoded ? (uint16_t)bind[0].fill_layout.elem_bytes : 0;
+	if (l1p_open(&s, opts) < 0) {
+		snprintf(err, errlen, "out of memory for the L1 stage's buffers");
+		goto out;
+	}
 	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->no_distinct = !cfg->workload.texel_stats;
@@ -1839,6 +2078,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	if (rc == 0)
 		rc = sim_result_check(res, err, errlen);
 out:
+	l1p_free(&s);
 	trace_reader_close(s.trace);
 	if (s.mem.hier) {
 		mem_hier_destroy(s.mem.hier);
