@@ -41,7 +41,13 @@ static uint64_t batches_bytes(const struct sim_config *cfg, unsigned threads, bo
 			       : 128;
 		ops = 256 * per < ops ? 256 * per : ops;
 	}
-	return 2ull * threads * (BATCH_BYTES + (memory ? ops * 72u : 0));
+	uint64_t bytes = 2ull * threads * (BATCH_BYTES + (memory ? ops * 72u : 0));
+	/* the L1 stage (3 threads or more; sim_run.c l1pipe): two chunks of
+	 * 8192 ops (addresses 32 B, lane 1, result 40, quad 28) and each
+	 * unit's index list (4 B an op) */
+	if (memory && threads >= 3)
+		bytes += 2ull * 8192u * (32u + 1u + 40u + 28u + 4ull * cfg->memory.n_tmus);
+	return bytes;
 }
 /* One simulation besides its caches: the unit's plan and tap buffers, the
  * address tables (at most 2 x (16384 + 16384) entries x 8 B per layout),
