@@ -725,6 +725,12 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 		return 0;
 	if (s->pending && !s->warming) {
 		s->pending = false;
+		/* the record that ended the warm-up may be past the range too (a
+		 * source whose frames skip the range's) */
+		if (s->r_end && s->pend.frame >= s->r_end) {
+			s->range_end = true;
+			return 0;
+		}
 		*rec = s->pend;
 		s->cur = s->pend_idx;
 		return 1;

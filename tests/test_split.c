@@ -282,3 +282,50 @@ TEST(split_and_merge_bad_inputs_are_one_line_errors)
 	CHECK_CONTAINS(err, "record 1");
 	CHECK_CONTAINS(err, "frame 0 after frame 1: a frame range needs the records in frame order");
 }
+
+/* The "frame" column's records of a CSV trace (one pixel each, frames
+ * given) imported as a 4x4 trace of frames..; returns the trace's path. */
+static void gapped_trace(const char *tmp, char *tt, size_t n)
+{
+	char csv[1100];
+	snprintf(csv, sizeof(csv), "%s/gap.csv", tmp);
+	snprintf(tt, n, "%s/gap.tmt", tmp);
+	/* frames 0, 1 and 5: none in 2..4 */
+	static const char rows[] = "x,y,s,t,dsdx,dtdx,dsdy,dtdy,texture,frame\n"
+				   "0,0,0.5,0.5,0.01,0,0,0.01,0,0\n1,0,0.5,0.5,0.01,0,0,0.01,0,1\n"
+				   "2,0,0.5,0.5,0.01,0,0,0.01,0,5\n3,0,0.5,0.5,0.01,0,0,0.01,0,5\n";
+	CHECK(test_write_file(csv, rows, sizeof(rows) - 1));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv", csv, "--screen", "4x4",
+			  "-o", tt, NULL), 0);
+}
+
+TEST(frame_range_ends_at_its_end_after_a_warmup_in_a_gapped_trace)
+{
+	/* the record that ends the warm-up (frame 5) is past the range 2..3:
+	 * it was counted (and counted again by the next job of a split) */
+	const char *tmp = test_tmpdir("split_gap");
+	char tt[1100], o[1100], path[1300], jobs[1100], dir[1100], whole[1100];
+	gapped_trace(tmp, tt, sizeof(tt));
+	snprintf(o, sizeof(o), "%s/r", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--quiet", "--frame-range", "2:4",
+			  "--warmup", "2", "--set", "quality.reference=false", "--out", o, NULL), 0);
+	snprintf(path, sizeof(path), "%s/report.txt", o);
+	char *t = test_read_file(path, &(size_t){ 0 });
+	CHECK(t && strstr(t, "\ncovered_pixels = 0\n") && strstr(t, "\nwarmup_requests = 2\n"));
+	free(t);
+	/* split into 0..1, 2..3, 4..5 with a full warm-up: the whole replay's */
+	snprintf(whole, sizeof(whole), "%s/whole", tmp);
+	snprintf(dir, sizeof(dir), "%s/split", tmp);
+	snprintf(jobs, sizeof(jobs), "%s/jobs.sh", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--quiet", "--set",
+			  "quality.reference=false", "--set", "out.images=false", "--out", whole, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--split", "3", "--warmup", "6",
+			  "--emit-jobs", jobs, "--out", dir, NULL), 0);
+	CHECK_EQ(run_jobs(jobs, NULL), 3);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", dir, NULL), 0);
+	snprintf(path, sizeof(path), "%s/merged", dir);
+	char *a = results_of(whole), *b = results_of(path);
+	CHECK(a && b && strcmp(a, b) == 0);
+	free(a);
+	free(b);
+}
