@@ -200,6 +200,10 @@ static bool make_key(const struct sim_config *cfg, const struct tmu_sampler_conf
 		return false;
 	key_str(k, tmu_filter_names[smp->filter]);
 	key_add(k, &opts->reference, sizeof(opts->reference));
+	/* a frame range renders its frames only (the warm-up, through the
+	 * memory model alone, leaves no trace in the image) */
+	uint32_t range[2] = { opts->frame_first, opts->frame_count };
+	key_add(k, range, sizeof(range));
 	/* the texture files' contents (a procedural source is its name, above);
 	 * a replay's relative source may resolve beside the trace */
 	const char *trace = opts->trace_path;

@@ -329,3 +329,29 @@ TEST(frame_range_ends_at_its_end_after_a_warmup_in_a_gapped_trace)
 	free(a);
 	free(b);
 }
+
+TEST(frame_range_reference_cache_keys_the_range)
+{
+	/* a ranged run's reference is of its frames: a cached one of other
+	 * frames is not it */
+	const char *tmp = test_tmpdir("split_refcache");
+	char cache[1100], o[3][1100], pa[1300], pb[1300];
+	snprintf(cache, sizeof(cache), "%s/cache", tmp);
+	static const char *const range[3] = { "1:2", "3:4", "3:4" };
+	for (int i = 0; i < 3; i++) {
+		snprintf(o[i], sizeof(o[i]), "%s/o%d", tmp, i);
+		if (i < 2)
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "5",
+					  "--width", "64", "--height", "48", "--set", "scene.move=0.37",
+					  "--frame-range", range[i], "--ref-cache", cache, "--out", o[i], NULL), 0);
+		else
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "5",
+					  "--width", "64", "--height", "48", "--set", "scene.move=0.37",
+					  "--frame-range", range[i], "--out", o[i], NULL), 0);
+	}
+	snprintf(pa, sizeof(pa), "%s/reference.png", o[0]);
+	snprintf(pb, sizeof(pb), "%s/reference.png", o[1]);
+	CHECK(!test_same_file(pa, pb));
+	CHECK(test_same_output(o[1], o[2], "reference.png"));
+	CHECK(test_same_output(o[1], o[2], "report.txt"));
+}
