@@ -872,7 +872,8 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 	rc = cli_parse_options(nargs, args, trace_path ? &base : NULL, &cfg, &quiet, err);
 	if (!rc && sp.parts)
 		return cli_split_emit(&sp, &cfg, trace_path, argv[0], out, err);
-	if (rc || (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
+	if (rc || (rc = cli_split_check_range(&sp, &cfg, trace_path, err)) != 0 ||
+	    (rc = check_memory(&cfg, threads, 0, max_memory, err)) != 0)
 		return rc;
 	char msg[1400], path[SIM_PATH_MAX + 128];
 	double t0 = now_seconds();

@@ -4,10 +4,12 @@
 #include "cli_split.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli_output.h"
 #include "cli_refcache.h"
@@ -19,7 +21,7 @@
 #include "trace_record.h"
 
 #define PART_MAGIC "TMUSIMPT"
-#define PART_VERSION 1u
+#define PART_VERSION 2u
 #define MAX_PARTS 4096u
 
 static bool flag_is(const char *arg, const char *flag)
@@ -103,6 +105,10 @@ int cli_split_take_flags(int *argc, char **argv, struct cli_split *sp, FILE *err
 			}
 			sp->parts = (unsigned)k;
 		} else {
+			if (!*v) {
+				fprintf(err, "tmusim: --emit-jobs: expected a file name (or - for stdout)\n");
+				return EXIT_USAGE;
+			}
 			sp->jobs = v;
 		}
 	}
@@ -169,6 +175,44 @@ static bool config_hash(const struct sim_config *cfg, uint64_t *h)
 	return true;
 }
 
+/*
+ * The replayed trace's identity: its size and the first and last 64 KiB of
+ * its contents (a part of another trace of the same configuration is not
+ * one of the split's; cheap for a long trace); 0 for a scene (the
+ * configuration is its source). false if the file cannot be read.
+ */
+static bool source_id(const char *trace_path, uint64_t *id)
+{
+	*id = 0;
+	if (!trace_path)
+		return true;
+	FILE *f = fopen(trace_path, "rb");
+	if (!f)
+		return false;
+	struct stat st;
+	bool ok = fstat(fileno(f), &st) == 0;
+	uint64_t size = ok ? (uint64_t)st.st_size : 0, h = 0xcbf29ce484222325ull;
+	h = fnv(h, &size, sizeof(size));
+	unsigned char *buf = malloc(1u << 16);
+	ok = ok && buf;
+	for (int k = 0; ok && k < 2; k++) {
+		uint64_t at = k == 0 ? 0 : size > (2u << 16) ? size - (1u << 16) : 1u << 16;
+		if (k == 1 && size <= (1u << 16))
+			break;
+		if (fseeko(f, (off_t)at, SEEK_SET) != 0) {
+			ok = false;
+			break;
+		}
+		size_t got = fread(buf, 1, 1u << 16, f);
+		ok = !ferror(f);
+		h = fnv(h, buf, got);
+	}
+	free(buf);
+	fclose(f);
+	*id = h | 1;   /* never 0, a scene's */
+	return ok;
+}
+
 struct part_header {
 	char magic[8];
 	uint32_t version, n_textures;
@@ -176,6 +220,7 @@ struct part_header {
 	uint64_t config;
 	uint32_t first, end, warmup_first, pad;
 	uint64_t n_frames, bytes;       /* frame records; the body's bytes */
+	uint64_t source;                /* source_id() of the replayed trace (0: a scene) */
 };
 
 /*
@@ -337,6 +382,11 @@ int cli_split_write_part(const char *path, const struct sim_config *cfg,
 		snprintf(msg, n, "%s: cannot hash the binary or the configuration", path);
 		return -1;
 	}
+	if (!source_id(res->trace_path, &h.source)) {
+		snprintf(msg, n, "%s: cannot read the trace %s to name it in the part", path,
+			 res->trace_path);
+		return -1;
+	}
 	struct pbuf b = { 0 };
 	/* pb_result takes a non-const pointer for both ways; writing, it
 	 * only reads */
@@ -363,13 +413,22 @@ int cli_split_write_part(const char *path, const struct sim_config *cfg,
 /* Reads a part into res (its arrays: textures and frames only; the memory
  * configuration from cfg). 0, or -1 with the reason naming the file. */
 static int read_part(const char *path, const struct sim_config *cfg, const uint64_t binary[2],
-		     uint64_t config, struct part_header *h, struct sim_result *res, char *msg,
-		     size_t n)
+		     uint64_t config, uint64_t source, struct part_header *h, struct sim_result *res,
+		     char *msg, size_t n)
 {
 	memset(res, 0, sizeof(*res));
-	FILE *f = fopen(path, "rb");
-	if (!f) {
+	/* a regular file only: opened without blocking and checked first, so
+	 * a FIFO of the name is an error, not a merge hung in open() */
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0) {
 		snprintf(msg, n, "%s: cannot read (%s): has its job run?", path, strerror(errno));
+		return -1;
+	}
+	struct stat st;
+	FILE *f = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) ? fdopen(fd, "rb") : NULL;
+	if (!f) {
+		close(fd);
+		snprintf(msg, n, "%s: not a regular file", path);
 		return -1;
 	}
 	unsigned char *buf = NULL;
@@ -407,6 +466,11 @@ static int read_part(const char *path, const struct sim_config *cfg, const uint6
 	}
 	if (h->config != config) {
 		snprintf(msg, n, "%s: its configuration is not the split's (split.ini)", path);
+		goto out;
+	}
+	if (h->source != source) {
+		snprintf(msg, n, "%s: run on another source than the split's (split.txt's source, "
+			 "as it was when the split was made)", path);
 		goto out;
 	}
 	if (h->n_textures < 1 || h->n_textures > SIM_MAX_BINDINGS || h->n_frames > TRACE_MAX_FRAMES ||
@@ -479,6 +543,27 @@ static int source_frames(const struct sim_config *cfg, const char *trace_path, u
 	return 0;
 }
 
+int cli_split_check_range(const struct cli_split *sp, const struct sim_config *cfg,
+			  const char *trace_path, FILE *err)
+{
+	if (!sp->ranged || sp->parts)
+		return 0;
+	uint32_t frames;
+	int rc = source_frames(cfg, trace_path, &frames, err);
+	if (rc)
+		return rc;
+	if (sp->first >= frames) {
+		char end[16] = "";
+		if (sp->count)
+			snprintf(end, sizeof(end), "%u", sp->first + sp->count);
+		fprintf(err, "tmusim: --frame-range %u:%s counts no frame: the %s has %u frame%s (0..%u)\n",
+			sp->first, end, trace_path ? "trace" : "scene", frames, frames == 1 ? "" : "s",
+			frames - 1);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 		   const char *trace_path, const char *argv0, FILE *out, FILE *err)
 {
@@ -497,16 +582,18 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 	c.out.images = false;
 	c.out.html = false;
 	c.quality.reference = false;
-	uint64_t binary[2], ch;
+	uint64_t binary[2], ch, sid;
 	if (!cli_refcache_binary_key(binary) || !config_hash(&c, &ch)) {
 		fprintf(err, "tmusim: cannot hash the binary or the configuration\n");
 		return EXIT_RUNTIME;
 	}
 	char msg[1400], path[SIM_PATH_MAX + 240], dir[PATH_MAX], exe[PATH_MAX], src[PATH_MAX];
-	if (trace_path && !realpath(trace_path, src)) {
+	if (trace_path && (!realpath(trace_path, src) || !source_id(src, &sid))) {
 		fprintf(err, "tmusim: %s: %s\n", trace_path, strerror(errno));
 		return EXIT_USAGE;
 	}
+	if (!trace_path)
+		sid = 0;
 	struct cli_outset set;
 	if (cli_outset_begin(&set, cfg->out.dir, NULL, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: out.dir: %s\n", msg);
@@ -533,8 +620,9 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 	fprintf(o.f, "; tmusim %s split: run the jobs, then tmusim merge %s\n", TMUSIM_VERSION, dir);
 	fprintf(o.f, "source %s\n", trace_path ? src : "scene");
 	fprintf(o.f, "frames %u\nwarmup %u\nparts %u\n", frames, warmup, sp->parts);
-	fprintf(o.f, "binary %016llx%016llx\nconfig %016llx\n", (unsigned long long)binary[0],
-		(unsigned long long)binary[1], (unsigned long long)ch);
+	fprintf(o.f, "binary %016llx%016llx\nconfig %016llx\nsourceid %016llx\n",
+		(unsigned long long)binary[0], (unsigned long long)binary[1], (unsigned long long)ch,
+		(unsigned long long)sid);
 	for (unsigned k = 0; k < sp->parts; k++) {
 		uint32_t lo, hi;
 		part_range(frames, sp->parts, k, &lo, &hi);
@@ -542,15 +630,19 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 	}
 	if (cli_output_commit(&o, msg, sizeof(msg)) < 0)
 		goto fail_msg;
-	if (cli_outset_commit(&set, msg, sizeof(msg)) < 0) {
-		fprintf(err, "tmusim: %s\n", msg);
-		return EXIT_RUNTIME;
-	}
 	if (!strchr(argv0, '/') || !realpath(argv0, exe))
 		snprintf(exe, sizeof(exe), "%s", argv0);   /* found on PATH */
+	/* the jobs' file is opened before the folder is committed: a file
+	 * that cannot be written leaves an earlier split there as it was */
 	if (cli_output_open(&o, sp->jobs, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: --emit-jobs: %s\n", msg);
+		cli_outset_abort(&set);
 		return EXIT_USAGE;
+	}
+	if (cli_outset_commit(&set, msg, sizeof(msg)) < 0) {
+		fprintf(err, "tmusim: %s\n", msg);
+		cli_output_abort(&o);
+		return EXIT_RUNTIME;
 	}
 	for (unsigned k = 0; k < sp->parts; k++) {
 		uint32_t lo, hi;
@@ -599,7 +691,7 @@ struct split_def {
 	char source[PATH_MAX];
 	uint32_t frames, warmup;
 	unsigned parts;
-	uint64_t binary[2], config;
+	uint64_t binary[2], config, source_id;
 	uint32_t (*range)[2];
 };
 
@@ -657,6 +749,9 @@ static int read_split(const char *dir, struct split_def *d, FILE *err)
 		} else if (sscanf(line, "config %llx %c", &b0, &tail) == 1) {
 			d->config = b0;
 			seen |= 32;
+		} else if (sscanf(line, "sourceid %llx %c", &b0, &tail) == 1) {
+			d->source_id = b0;
+			seen |= 64;
 		} else if (d->range && sscanf(line, "part %u %u %u %c", &k, &lo, &hi, &tail) == 3 &&
 			   k == got_parts && k < d->parts && lo < hi && hi <= d->frames &&
 			   lo == (k ? d->range[k - 1][1] : 0)) {
@@ -669,9 +764,9 @@ static int read_split(const char *dir, struct split_def *d, FILE *err)
 		}
 	}
 	fclose(f);
-	if (!rc && (seen != 63 || got_parts != d->parts || d->range[d->parts - 1][1] != d->frames)) {
+	if (!rc && (seen != 127 || got_parts != d->parts || d->range[d->parts - 1][1] != d->frames)) {
 		fprintf(err, "tmusim merge: %s: incomplete (expected source, frames, warmup, parts, binary, "
-			"config and one part line a job covering every frame)\n", path);
+			"config, sourceid and one part line a job covering every frame)\n", path);
 		rc = EXIT_USAGE;
 	}
 	if (rc) {
@@ -679,6 +774,50 @@ static int read_split(const char *dir, struct split_def *d, FILE *err)
 		d->range = NULL;
 	}
 	return rc;
+}
+
+/* path made absolute, symbolic links resolved, as far as it exists (the
+ * rest appended as given); false if too long. */
+static bool resolve(const char *path, char *out, size_t n)
+{
+	char full[PATH_MAX], part[PATH_MAX], real[PATH_MAX];
+	if (snprintf(full, sizeof(full), "%s%s", path[0] == '/' ? "" : "./", path) >= (int)sizeof(full))
+		return false;
+	size_t len = strlen(full), cut = len;
+	while (len > 1 && full[len - 1] == '/')
+		full[--len] = '\0';
+	/* full[0, cut): the longest head that exists; full + cut: the rest,
+	 * from a '/' */
+	for (cut = len;;) {
+		if (cut == 0) {
+			snprintf(real, sizeof(real), "/");
+			break;
+		}
+		memcpy(part, full, cut);
+		part[cut] = '\0';
+		if (realpath(part, real))
+			break;
+		while (cut > 0 && full[--cut] != '/')
+			;
+	}
+	bool root = strcmp(real, "/") == 0;
+	const char *rest = full + cut;
+	return snprintf(out, n, "%s%s", root ? "" : real, *rest ? rest : root ? "/" : "") < (int)n;
+}
+
+/* Whether odir is the split's folder dir or is in its parts/: a merge's
+ * output set there would replace the split's files or a part's. */
+static bool inside_split(const char *dir, const char *odir)
+{
+	char d[PATH_MAX + 8], o[PATH_MAX];
+	if (!resolve(dir, d, PATH_MAX) || !resolve(odir, o, sizeof(o)))
+		return false;
+	if (!strcmp(d, o))
+		return true;
+	size_t n = strlen(d);
+	memcpy(d + n, "/parts", 7);
+	n += 6;
+	return !strncmp(o, d, n) && (o[n] == '\0' || o[n] == '/');
 }
 
 int cli_split_merge(const char *dir, const char *outdir, FILE *out, FILE *err)
@@ -712,7 +851,7 @@ int cli_split_merge(const char *dir, const char *outdir, FILE *out, FILE *err)
 	for (unsigned k = 0; k < d.parts; k++) {
 		struct part_header h;
 		snprintf(path, sizeof(path), "%s/parts/%04u/part.bin", dir, k);
-		if (read_part(path, cfg, d.binary, d.config, &h, part, msg, sizeof(msg)) < 0) {
+		if (read_part(path, cfg, d.binary, d.config, d.source_id, &h, part, msg, sizeof(msg)) < 0) {
 			fprintf(err, "tmusim merge: %s\n", msg);
 			rc = EXIT_USAGE;
 			goto out;
@@ -751,6 +890,12 @@ int cli_split_merge(const char *dir, const char *outdir, FILE *out, FILE *err)
 		snprintf(odir, sizeof(odir), "%s", outdir);
 	else if (cli_output_join(odir, sizeof(odir), dir, "merged") < 0) {
 		fprintf(err, "tmusim merge: %s: path too long\n", dir);
+		goto out;
+	}
+	if (inside_split(dir, odir)) {
+		fprintf(err, "tmusim merge: -o %s: the split's own folder or its parts (writing the "
+			"report there would replace them); give another folder\n", odir);
+		rc = EXIT_USAGE;
 		goto out;
 	}
 	struct cli_outset set;

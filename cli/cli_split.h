@@ -38,6 +38,10 @@ void cli_split_opts(const struct cli_split *sp, struct sim_opts *o);
 /* Writes a ranged run's counters (part.bin). 0, or -1 with the reason. */
 int cli_split_write_part(const char *path, const struct sim_config *cfg,
 			 const struct sim_result *res, char *msg, size_t n);
+/* A --frame-range that starts past the source's frames (the trace's, or
+ * scene.frames) counts nothing: an error. 0, or an exit code. */
+int cli_split_check_range(const struct cli_split *sp, const struct sim_config *cfg,
+			  const char *trace_path, FILE *err);
 /* --split K --emit-jobs FILE of run (trace_path NULL) or replay: the jobs
  * and the folder cfg->out.dir. Returns 0 or an exit code. */
 int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,

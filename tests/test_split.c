@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "test.h"
 
@@ -354,4 +355,70 @@ TEST(frame_range_reference_cache_keys_the_range)
 	CHECK(!test_same_file(pa, pb));
 	CHECK(test_same_output(o[1], o[2], "reference.png"));
 	CHECK(test_same_output(o[1], o[2], "report.txt"));
+}
+
+TEST(merge_refuses_another_source_and_an_output_folder_in_the_split)
+{
+	const char *tmp = test_tmpdir("split_guard");
+	char ta[1100], tb[1100], da[1100], db[1100], ja[1100], jb[1100], path[1300], pbin[1300];
+	snprintf(ta, sizeof(ta), "%s/a.tmt", tmp);
+	snprintf(tb, sizeof(tb), "%s/b.tmt", tmp);
+	snprintf(da, sizeof(da), "%s/sa", tmp);
+	snprintf(db, sizeof(db), "%s/sb", tmp);
+	snprintf(ja, sizeof(ja), "%s/ja.sh", tmp);
+	snprintf(jb, sizeof(jb), "%s/jb.sh", tmp);
+	/* two traces of one configuration (the scene is not in a replay's) */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--frames", "2", "--width", "48",
+			  "--height", "32", "-o", ta, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--frames", "2", "--width", "48",
+			  "--height", "32", "--scene", "plane45", "-o", tb, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "2", "--emit-jobs", ja,
+			  "--out", da, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tb, "--split", "2", "--emit-jobs", jb,
+			  "--out", db, NULL), 0);
+	CHECK_EQ(run_jobs(ja, NULL), 2);
+	CHECK_EQ(run_jobs(jb, NULL), 2);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	/* a part of the other trace's split */
+	snprintf(path, sizeof(path), "%s/parts/0001/part.bin", db);
+	snprintf(pbin, sizeof(pbin), "%s/parts/0001/part.bin", da);
+	size_t len, lb;
+	char *mine = test_read_file(pbin, &len), *theirs = test_read_file(path, &lb);
+	CHECK(mine && theirs && test_write_file(pbin, theirs, lb));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 2);
+	CHECK_CONTAINS(err, "0001/part.bin: run on another source");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	CHECK(mine && test_write_file(pbin, mine, len));
+	free(mine);
+	free(theirs);
+	/* -o the split's folder or a part's: refused, the parts kept */
+	static const char *const inside[] = { "", "/", "/parts", "/parts/0000", "/../sa" };
+	for (size_t i = 0; i < sizeof(inside) / sizeof(inside[0]); i++) {
+		snprintf(path, sizeof(path), "%s%s", da, inside[i]);
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, "-o", path, NULL), 2);
+		CHECK_CONTAINS(err, "the split's own folder or its parts");
+	}
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	snprintf(path, sizeof(path), "%s/elsewhere", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, "-o", path, NULL), 0);
+	/* a jobs file that cannot be written leaves the earlier split as it was */
+	snprintf(path, sizeof(path), "%s/no/such/folder/jobs.sh", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "1", "--emit-jobs", path,
+			  "--out", da, NULL), 2);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "1", "--emit-jobs", "",
+			  "--out", da, NULL), 2);
+	CHECK_CONTAINS(err, "--emit-jobs: expected a file name");
+	/* a FIFO for a part: an error, not a merge blocked in open() */
+	CHECK(remove(pbin) == 0);
+	CHECK(mkfifo(pbin, 0666) == 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 2);
+	CHECK_CONTAINS(err, "0001/part.bin: not a regular file");
+	/* a range past the source's frames counts nothing: an error */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--quiet", "--frame-range", "2:4",
+			  "--out", db, NULL), 2);
+	CHECK_CONTAINS(err, "--frame-range 2:4 counts no frame: the trace has 2 frames (0..1)");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "2", "--frame-range",
+			  "5:", "--out", db, NULL), 2);
+	CHECK_CONTAINS(err, "--frame-range 5: counts no frame: the scene has 2 frames");
 }
