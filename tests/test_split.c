@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "test.h"
 
@@ -281,4 +282,143 @@ TEST(split_and_merge_bad_inputs_are_one_line_errors)
 			  "--set", "quality.reference=false", "--out", pd, NULL), 1);
 	CHECK_CONTAINS(err, "record 1");
 	CHECK_CONTAINS(err, "frame 0 after frame 1: a frame range needs the records in frame order");
+}
+
+/* The "frame" column's records of a CSV trace (one pixel each, frames
+ * given) imported as a 4x4 trace of frames..; returns the trace's path. */
+static void gapped_trace(const char *tmp, char *tt, size_t n)
+{
+	char csv[1100];
+	snprintf(csv, sizeof(csv), "%s/gap.csv", tmp);
+	snprintf(tt, n, "%s/gap.tmt", tmp);
+	/* frames 0, 1 and 5: none in 2..4 */
+	static const char rows[] = "x,y,s,t,dsdx,dtdx,dsdy,dtdy,texture,frame\n"
+				   "0,0,0.5,0.5,0.01,0,0,0.01,0,0\n1,0,0.5,0.5,0.01,0,0,0.01,0,1\n"
+				   "2,0,0.5,0.5,0.01,0,0,0.01,0,5\n3,0,0.5,0.5,0.01,0,0,0.01,0,5\n";
+	CHECK(test_write_file(csv, rows, sizeof(rows) - 1));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "import", "--csv", csv, "--screen", "4x4",
+			  "-o", tt, NULL), 0);
+}
+
+TEST(frame_range_ends_at_its_end_after_a_warmup_in_a_gapped_trace)
+{
+	/* the record that ends the warm-up (frame 5) is past the range 2..3:
+	 * it was counted (and counted again by the next job of a split) */
+	const char *tmp = test_tmpdir("split_gap");
+	char tt[1100], o[1100], path[1300], jobs[1100], dir[1100], whole[1100];
+	gapped_trace(tmp, tt, sizeof(tt));
+	snprintf(o, sizeof(o), "%s/r", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--quiet", "--frame-range", "2:4",
+			  "--warmup", "2", "--set", "quality.reference=false", "--out", o, NULL), 0);
+	snprintf(path, sizeof(path), "%s/report.txt", o);
+	char *t = test_read_file(path, &(size_t){ 0 });
+	CHECK(t && strstr(t, "\ncovered_pixels = 0\n") && strstr(t, "\nwarmup_requests = 2\n"));
+	free(t);
+	/* split into 0..1, 2..3, 4..5 with a full warm-up: the whole replay's */
+	snprintf(whole, sizeof(whole), "%s/whole", tmp);
+	snprintf(dir, sizeof(dir), "%s/split", tmp);
+	snprintf(jobs, sizeof(jobs), "%s/jobs.sh", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--quiet", "--set",
+			  "quality.reference=false", "--set", "out.images=false", "--out", whole, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tt, "--split", "3", "--warmup", "6",
+			  "--emit-jobs", jobs, "--out", dir, NULL), 0);
+	CHECK_EQ(run_jobs(jobs, NULL), 3);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", dir, NULL), 0);
+	snprintf(path, sizeof(path), "%s/merged", dir);
+	char *a = results_of(whole), *b = results_of(path);
+	CHECK(a && b && strcmp(a, b) == 0);
+	free(a);
+	free(b);
+}
+
+TEST(frame_range_reference_cache_keys_the_range)
+{
+	/* a ranged run's reference is of its frames: a cached one of other
+	 * frames is not it */
+	const char *tmp = test_tmpdir("split_refcache");
+	char cache[1100], o[3][1100], pa[1300], pb[1300];
+	snprintf(cache, sizeof(cache), "%s/cache", tmp);
+	static const char *const range[3] = { "1:2", "3:4", "3:4" };
+	for (int i = 0; i < 3; i++) {
+		snprintf(o[i], sizeof(o[i]), "%s/o%d", tmp, i);
+		if (i < 2)
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "5",
+					  "--width", "64", "--height", "48", "--set", "scene.move=0.37",
+					  "--frame-range", range[i], "--ref-cache", cache, "--out", o[i], NULL), 0);
+		else
+			CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "5",
+					  "--width", "64", "--height", "48", "--set", "scene.move=0.37",
+					  "--frame-range", range[i], "--out", o[i], NULL), 0);
+	}
+	snprintf(pa, sizeof(pa), "%s/reference.png", o[0]);
+	snprintf(pb, sizeof(pb), "%s/reference.png", o[1]);
+	CHECK(!test_same_file(pa, pb));
+	CHECK(test_same_output(o[1], o[2], "reference.png"));
+	CHECK(test_same_output(o[1], o[2], "report.txt"));
+}
+
+TEST(merge_refuses_another_source_and_an_output_folder_in_the_split)
+{
+	const char *tmp = test_tmpdir("split_guard");
+	char ta[1100], tb[1100], da[1100], db[1100], ja[1100], jb[1100], path[1300], pbin[1300];
+	snprintf(ta, sizeof(ta), "%s/a.tmt", tmp);
+	snprintf(tb, sizeof(tb), "%s/b.tmt", tmp);
+	snprintf(da, sizeof(da), "%s/sa", tmp);
+	snprintf(db, sizeof(db), "%s/sb", tmp);
+	snprintf(ja, sizeof(ja), "%s/ja.sh", tmp);
+	snprintf(jb, sizeof(jb), "%s/jb.sh", tmp);
+	/* two traces of one configuration (the scene is not in a replay's) */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--frames", "2", "--width", "48",
+			  "--height", "32", "-o", ta, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "trace", "gen", "--frames", "2", "--width", "48",
+			  "--height", "32", "--scene", "plane45", "-o", tb, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "2", "--emit-jobs", ja,
+			  "--out", da, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", tb, "--split", "2", "--emit-jobs", jb,
+			  "--out", db, NULL), 0);
+	CHECK_EQ(run_jobs(ja, NULL), 2);
+	CHECK_EQ(run_jobs(jb, NULL), 2);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	/* a part of the other trace's split */
+	snprintf(path, sizeof(path), "%s/parts/0001/part.bin", db);
+	snprintf(pbin, sizeof(pbin), "%s/parts/0001/part.bin", da);
+	size_t len, lb;
+	char *mine = test_read_file(pbin, &len), *theirs = test_read_file(path, &lb);
+	CHECK(mine && theirs && test_write_file(pbin, theirs, lb));
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 2);
+	CHECK_CONTAINS(err, "0001/part.bin: run on another source");
+	CHECK(strchr(err, '\n') == err + strlen(err) - 1);
+	CHECK(mine && test_write_file(pbin, mine, len));
+	free(mine);
+	free(theirs);
+	/* -o the split's folder or a part's: refused, the parts kept */
+	static const char *const inside[] = { "", "/", "/parts", "/parts/0000", "/../sa" };
+	for (size_t i = 0; i < sizeof(inside) / sizeof(inside[0]); i++) {
+		snprintf(path, sizeof(path), "%s%s", da, inside[i]);
+		CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, "-o", path, NULL), 2);
+		CHECK_CONTAINS(err, "the split's own folder or its parts");
+	}
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	snprintf(path, sizeof(path), "%s/elsewhere", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, "-o", path, NULL), 0);
+	/* a jobs file that cannot be written leaves the earlier split as it was */
+	snprintf(path, sizeof(path), "%s/no/such/folder/jobs.sh", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "1", "--emit-jobs", path,
+			  "--out", da, NULL), 2);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--split", "1", "--emit-jobs", "",
+			  "--out", da, NULL), 2);
+	CHECK_CONTAINS(err, "--emit-jobs: expected a file name");
+	/* a FIFO for a part: an error, not a merge blocked in open() */
+	CHECK(remove(pbin) == 0);
+	CHECK(mkfifo(pbin, 0666) == 0);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "merge", da, NULL), 2);
+	CHECK_CONTAINS(err, "0001/part.bin: not a regular file");
+	/* a range past the source's frames counts nothing: an error */
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "replay", ta, "--quiet", "--frame-range", "2:4",
+			  "--out", db, NULL), 2);
+	CHECK_CONTAINS(err, "--frame-range 2:4 counts no frame: the trace has 2 frames (0..1)");
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "2", "--frame-range",
+			  "5:", "--out", db, NULL), 2);
+	CHECK_CONTAINS(err, "--frame-range 5: counts no frame: the scene has 2 frames");
 }
