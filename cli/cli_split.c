@@ -132,6 +132,7 @@ void cli_split_opts(const struct cli_split *sp, struct sim_opts *o)
 {
 	if (!sp->ranged)
 		return;
+	o->frame_range = true;
 	o->frame_first = sp->first;
 	o->frame_count = sp->count;
 	o->warmup_frames = sp->warmup;
@@ -582,6 +583,16 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 	c.out.images = false;
 	c.out.html = false;
 	c.quality.reference = false;
+	/* texture files by absolute path: the jobs run from anywhere */
+	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++) {
+		char *tsrc = b ? c.textures[b - 1].source : c.texture.source, abs[PATH_MAX];
+		if (tsrc[0] && access(tsrc, R_OK) == 0 && realpath(tsrc, abs) && strlen(abs) < SIM_PATH_MAX)
+			memcpy(tsrc, abs, strlen(abs) + 1);
+	}
+	if (trace_path && strchr(trace_path, '\n')) {
+		fprintf(err, "tmusim: --split: the trace's name has a newline (split.txt holds it on a line)\n");
+		return EXIT_USAGE;
+	}
 	uint64_t binary[2], ch, sid;
 	if (!cli_refcache_binary_key(binary) || !config_hash(&c, &ch)) {
 		fprintf(err, "tmusim: cannot hash the binary or the configuration\n");
@@ -667,7 +678,9 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 		fprintf(err, "tmusim: --emit-jobs: %s\n", msg);
 		return EXIT_RUNTIME;
 	}
-	fprintf(out, "wrote %u jobs to %s (frames 0..%u, %u warm-up frame%s a job; then: tmusim merge %s)\n",
+	/* jobs on stdout keep stdout to themselves */
+	fprintf(strcmp(sp->jobs, "-") ? out : err,
+		"wrote %u jobs to %s (frames 0..%u, %u warm-up frame%s a job; then: tmusim merge %s)\n",
 		sp->parts, sp->jobs, frames - 1, warmup, warmup == 1 ? "" : "s", dir);
 	return 0;
 fail_msg:

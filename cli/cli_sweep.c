@@ -687,7 +687,8 @@ static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;
 	}
-	fprintf(out, "wrote %zu jobs to %s (then: tmusim merge %s -o %s/sweep.csv)\n", s->n_points,
+	/* jobs on stdout keep stdout to themselves */
+	fprintf(strcmp(file, "-") ? out : err, "wrote %zu jobs to %s (then: tmusim merge %s -o %s/sweep.csv)\n", s->n_points,
 		file, s->dir, s->dir);
 	return 0;
 }

@@ -761,6 +761,11 @@ static int sim_next(struct sim *s, struct trace_record *rec)
 			s->pending = true;
 			return 0;
 		}
+		if (rec->frame < s->r_first) {
+			/* a warm-up with nothing to warm (no memory model): skipped */
+			s->res->range.skipped++;
+			continue;
+		}
 		if (s->r_end && rec->frame >= s->r_end) {
 			s->range_end = true;
 			return 0;
@@ -2036,7 +2041,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		if (bad)
 			goto out;
 	}
-	if (opts && (opts->frame_first || opts->frame_count || opts->warmup_frames)) {
+	if (opts && (opts->frame_range || opts->frame_first || opts->frame_count || opts->warmup_frames)) {
 		s.ranged = true;
 		res->range.on = true;
 		res->range.parts = 1;
@@ -2050,7 +2055,9 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 			goto out;
 		}
 	}
-	if (s.ranged && s.r_lo < s.r_first) {
+	if (s.ranged && s.r_lo < s.r_first && s.mem.hier) {
+		/* (without a memory model a warm-up changes nothing: its records
+		 * are skipped, not filtered; a reference render's case) */
 		if (warm_up(&s, opts) < 0)
 			goto out;
 	} else {

@@ -124,6 +124,8 @@ struct sim_opts {
 	 * before it is an error naming it); the first record past the range
 	 * ends the run. */
 	uint32_t frame_first, frame_count, warmup_frames;
+	bool frame_range;                /* a range even when the three are 0 (every frame,
+					  * reported as a range) */
 	struct sim_pool *pool;           /* the requests are filtered in batches on this
 					  * pool's threads (functional and timed; sim_pool.h;
 					  * may be shared by runs on several threads); NULL: on

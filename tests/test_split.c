@@ -422,3 +422,48 @@ TEST(merge_refuses_another_source_and_an_output_folder_in_the_split)
 			  "5:", "--out", db, NULL), 2);
 	CHECK_CONTAINS(err, "--frame-range 5: counts no frame: the scene has 2 frames");
 }
+
+/* A split's jobs run from anywhere (texture files named by absolute path
+ * in split.ini), `--emit-jobs -` keeps stdout to the jobs, and an open
+ * range of every frame is still a range (part.bin, [result.frame_range]). */
+TEST(split_jobs_name_textures_absolutely_and_stdout_is_the_jobs)
+{
+	const char *tmp = test_tmpdir("split_paths");
+	char dir[1100], path[1200];
+	snprintf(dir, sizeof(dir), "%s/split", tmp);
+	/* the binary itself: its stdout is the pipe's */
+	char cmd[2600];
+	snprintf(cmd, sizeof(cmd), "'%s' run --frames 2 --width 48 --height 32 --texture textures/brick.pgm "
+		 "--split 2 --emit-jobs - --out '%s' 2>'%s/stderr.txt'", test_binary(), dir, tmp);
+	FILE *pf = popen(cmd, "r");
+	CHECK(pf != NULL);
+	size_t got = pf ? fread(out, 1, sizeof(out) - 1, pf) : 0;
+	out[got] = '\0';
+	CHECK(pf && pclose(pf) == 0);
+	/* stdout: the two job lines and nothing else; the summary on stderr */
+	int lines = 0;
+	for (const char *p = out; (p = strchr(p, '\n')); p++)
+		lines++;
+	CHECK_EQ(lines, 2);
+	CHECK(strstr(out, "--frame-range 0:1") && strstr(out, "--frame-range 1:2"));
+	snprintf(path, sizeof(path), "%s/stderr.txt", tmp);
+	char *e = test_read_file(path, &(size_t){ 0 });
+	CHECK(e && strstr(e, "wrote 2 jobs to -"));
+	free(e);
+	snprintf(path, sizeof(path), "%s/split.ini", dir);
+	char *ini = test_read_file(path, &(size_t){ 0 });
+	CHECK(ini && strstr(ini, "source = /") && strstr(ini, "/textures/brick.pgm"));
+	free(ini);
+	/* every frame, as a range */
+	char o[1100];
+	snprintf(o, sizeof(o), "%s/all", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "run", "--quiet", "--frames", "2", "--width", "48",
+			  "--height", "32", "--frame-range", "0:", "--warmup", "0", "--set",
+			  "quality.reference=false", "--out", o, NULL), 0);
+	snprintf(path, sizeof(path), "%s/part.bin", o);
+	CHECK(test_file_exists(path));
+	snprintf(path, sizeof(path), "%s/report.txt", o);
+	char *t = test_read_file(path, &(size_t){ 0 });
+	CHECK(t && strstr(t, "[result.frame_range]\nfirst = 0\nwarmup_first = 0\n"));
+	free(t);
+}
