@@ -49,20 +49,28 @@ static void keep_line(void *ctx, const struct mem_l1_access *acc)
 	l->a[l->n++] = addr;
 }
 
-static int one(const struct sim_config *cfg, const struct tmu_texture *tex, const char *filter,
-	       bool memory, struct sim_opts *opts, struct sim_result *res, double *secs)
+/* lean: workload.texel_stats = false (no distinct texels, no bank conflicts) */
+static int one_lean(const struct sim_config *cfg, const struct tmu_texture *tex, const char *filter,
+		    bool memory, bool lean, struct sim_opts *opts, struct sim_result *res, double *secs)
 {
 	char msg[600];
 	struct sim_config c = *cfg;
 	if (sim_config_set(&c, "sampler.filter", filter, "bench", msg, sizeof(msg)) < 0)
 		return -1;
 	c.memory.enabled = memory;
+	c.workload.texel_stats = !lean;
 	double t0 = now_s();
 	int rc = sim_run_opts(&c, NULL, tex, opts, res, msg, sizeof(msg));
 	*secs = now_s() - t0;
 	if (rc < 0)
 		fprintf(stderr, "bench: %s: %s\n", filter, msg);
 	return rc;
+}
+
+static int one(const struct sim_config *cfg, const struct tmu_texture *tex, const char *filter,
+	       bool memory, struct sim_opts *opts, struct sim_result *res, double *secs)
+{
+	return one_lean(cfg, tex, filter, memory, false, opts, res, secs);
 }
 
 /* Cache-only replay of TMU 0's L1 line stream of the default run (me5). */
@@ -219,12 +227,14 @@ int main(int argc, char **argv)
 	for (int f = 0; f < 4 && !rc; f++) {
 		if (!wanted(argc, argv, parts[f]))
 			continue;
-		for (int m = 0; m < 2 && !rc; m++) {
-			if (one(&cfg, tex, parts[f], m == 1, NULL, &res, &secs) < 0) {
+		/* none, hierarchy, hierarchy with workload.texel_stats = false */
+		for (int m = 0; m < 3 && !rc; m++) {
+			if (one_lean(&cfg, tex, parts[f], m >= 1, m == 2, NULL, &res, &secs) < 0) {
 				rc = 1;
 				break;
 			}
-			printf("%-10s %-9s %9.3f %14.0f %14.0f\n", parts[f], m ? "hierarchy" : "none", secs,
+			printf("%-10s %-9s %9.3f %14.0f %14.0f\n", parts[f],
+			       m == 2 ? "hier-lean" : m ? "hierarchy" : "none", secs,
 			       res.covered_pixels / secs, res.tmu.taps / secs);
 			sim_result_free(&res);
 		}
