@@ -128,6 +128,15 @@ int cli_split_take_flags(int *argc, char **argv, struct cli_split *sp, FILE *err
 	return 0;
 }
 
+void cli_absolute_textures(struct sim_config *c)
+{
+	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++) {
+		char *tsrc = b ? c->textures[b - 1].source : c->texture.source, abs[PATH_MAX];
+		if (tsrc[0] && access(tsrc, R_OK) == 0 && realpath(tsrc, abs) && strlen(abs) < SIM_PATH_MAX)
+			memcpy(tsrc, abs, strlen(abs) + 1);
+	}
+}
+
 void cli_split_opts(const struct cli_split *sp, struct sim_opts *o)
 {
 	if (!sp->ranged)
@@ -583,12 +592,7 @@ int cli_split_emit(const struct cli_split *sp, const struct sim_config *cfg,
 	c.out.images = false;
 	c.out.html = false;
 	c.quality.reference = false;
-	/* texture files by absolute path: the jobs run from anywhere */
-	for (unsigned b = 0; b < SIM_MAX_BINDINGS; b++) {
-		char *tsrc = b ? c.textures[b - 1].source : c.texture.source, abs[PATH_MAX];
-		if (tsrc[0] && access(tsrc, R_OK) == 0 && realpath(tsrc, abs) && strlen(abs) < SIM_PATH_MAX)
-			memcpy(tsrc, abs, strlen(abs) + 1);
-	}
+	cli_absolute_textures(&c);
 	if (trace_path && strchr(trace_path, '\n')) {
 		fprintf(err, "tmusim: --split: the trace's name has a newline (split.txt holds it on a line)\n");
 		return EXIT_USAGE;

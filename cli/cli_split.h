@@ -33,6 +33,9 @@ struct cli_split {
 /* Takes --frame-range, --warmup, --split and --emit-jobs out of argv (from
  * argv[2]). 0, or an exit code (one line on err). */
 int cli_split_take_flags(int *argc, char **argv, struct cli_split *sp, FILE *err);
+/* Texture sources that name readable files, made absolute (the
+ * configuration of jobs that run from anywhere: a split's, a sweep's). */
+void cli_absolute_textures(struct sim_config *c);
 /* The range into a run's options. */
 void cli_split_opts(const struct cli_split *sp, struct sim_opts *o);
 /* Writes a ranged run's counters (part.bin). 0, or -1 with the reason. */

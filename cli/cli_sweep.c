@@ -641,7 +641,19 @@ static int emit_jobs(const struct sweep *s, struct cli_outset *set, const char *
 		return EXIT_USAGE;
 	}
 	fprintf(o.f, "; tmusim %s sweep base configuration\n", TMUSIM_VERSION);
-	sim_config_write_ini(&s->base, o.f);
+	{
+		/* texture files by absolute path: the jobs run from anywhere */
+		struct sim_config *b = malloc(sizeof(*b));
+		if (!b) {
+			cli_output_abort(&o);
+			fprintf(err, "tmusim: out of memory\n");
+			return EXIT_RUNTIME;
+		}
+		*b = s->base;
+		cli_absolute_textures(b);
+		sim_config_write_ini(b, o.f);
+		free(b);
+	}
 	if (cli_output_commit(&o, msg, sizeof(msg)) < 0) {
 		fprintf(err, "tmusim: %s\n", msg);
 		return EXIT_RUNTIME;

@@ -454,6 +454,17 @@ TEST(split_jobs_name_textures_absolutely_and_stdout_is_the_jobs)
 	char *ini = test_read_file(path, &(size_t){ 0 });
 	CHECK(ini && strstr(ini, "source = /") && strstr(ini, "/textures/brick.pgm"));
 	free(ini);
+	/* a sweep's jobs the same */
+	char sw[1100];
+	snprintf(sw, sizeof(sw), "%s/sweep", tmp);
+	snprintf(path, sizeof(path), "%s/sweep-jobs.txt", tmp);
+	CHECK_EQ(test_cli(out, sizeof(out), err, sizeof(err), "sweep", "--width", "48", "--height", "32",
+			  "--texture", "textures/brick.pgm", "--set", "l1.size_kb=1,4", "--emit-jobs", path,
+			  "--out", sw, NULL), 0);
+	snprintf(path, sizeof(path), "%s/base.ini", sw);
+	ini = test_read_file(path, &(size_t){ 0 });
+	CHECK(ini && strstr(ini, "source = /") && strstr(ini, "/textures/brick.pgm"));
+	free(ini);
 	/* every frame, as a range */
 	char o[1100];
 	snprintf(o, sizeof(o), "%s/all", tmp);
