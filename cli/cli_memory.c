@@ -44,9 +44,10 @@ static uint64_t batches_bytes(const struct sim_config *cfg, unsigned threads, bo
 	uint64_t bytes = 2ull * threads * (BATCH_BYTES + (memory ? ops * 72u : 0));
 	/* the L1 stage (3 threads or more; sim_run.c l1pipe): two chunks of
 	 * 8192 ops (addresses 32 B, lane 1, result 40, quad 28) and each
-	 * unit's index list (4 B an op) */
+	 * unit's index list (4 B an op); a chunk serial per pixel (4 B) */
 	if (memory && threads >= 3)
-		bytes += 2ull * 8192u * (32u + 1u + 40u + 28u + 4ull * cfg->memory.n_tmus);
+		bytes += 2ull * 8192u * (32u + 1u + 40u + 28u + 4ull * cfg->memory.n_tmus) +
+			 4ull * cfg->scene.width * cfg->scene.height;
 	return bytes;
 }
 /* One simulation besides its caches: the unit's plan and tap buffers, the

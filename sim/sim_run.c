@@ -653,6 +653,7 @@ struct l1chunk {
 	struct l1quad *quad;
 	uint32_t **uidx, *un;           /* per unit: its ops (indices), their count */
 	struct l1job *job;              /* per unit */
+	uint32_t serial;                /* the pipe's count of chunks when it started filling */
 	bool busy;                      /* its L1 tasks submitted, not yet taken back */
 };
 struct l1pipe {
@@ -661,6 +662,12 @@ struct l1pipe {
 	unsigned n_tmus;
 	bool have_frame;
 	uint32_t frame;                 /* of the last quad logged */
+	/* per pixel: the serial of the last chunk that logged one of its
+	 * lanes; a chunk's L2 half adds to res->misses, so a pixel whose
+	 * count sim_account resets (a new group of its requests) while an
+	 * earlier quad of it is pending takes every logged op first */
+	uint32_t *pend;
+	uint32_t serial, done;          /* chunks started; the last one finished */
 };
 
 struct sim {
@@ -943,6 +950,8 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
  * in stream order. gi: the pixel-group slot (the request's unit in timed
  * mode, whose sources interleave the units' requests; 0 in functional mode,
  * which takes them in stream order). */
+static void l1p_drain(struct sim *s);
+
 static void sim_account(struct sim *s, const struct trace_record *rec, uint64_t index,
 			const struct sim_done *d, unsigned gi)
 {
@@ -964,8 +973,13 @@ static void sim_account(struct sim *s, const struct trace_record *rec, uint64_t 
 		res->hi_mask[pi] = 0;
 		res->band[pi] = 0;
 		res->work[pi] = 0;
-		if (res->misses)
+		if (res->misses) {
+			/* quad_flush adds a quad's misses when the quad is issued:
+			 * a quad of this pixel still in the L1 stage first */
+			if (s->l1p && s->l1p->pend[pi] > s->l1p->done)
+				l1p_drain(s);
 			res->misses[pi] = 0;
+		}
 		if (res->latency)
 			res->latency[pi] = 0;
 		res->covered_pixels++;
@@ -1049,6 +1063,7 @@ static void l1p_l2(struct sim *s, struct l1chunk *c)
 	c->n_ops = c->n_quads = 0;
 	memset(c->un, 0, s->l1p->n_tmus * sizeof(*c->un));
 	c->busy = false;
+	s->l1p->done = c->serial;
 }
 
 /* Every logged op through both halves. */
@@ -1102,6 +1117,7 @@ static void l1p_free(struct sim *s)
 		tmusim_free(c->un);
 		tmusim_free(c->job);
 	}
+	tmusim_free(p->pend);
 	tmusim_free(p);
 	s->l1p = NULL;
 }
@@ -1124,6 +1140,8 @@ static int l1p_open(struct sim *s, const struct sim_opts *opts)
 		return -1;
 	s->l1p = p;
 	p->n_tmus = s->res->mem.cfg.n_tmus;
+	if (!(p->pend = tmusim_calloc((size_t)cfg->scene.width * cfg->scene.height, sizeof(*p->pend))))
+		return -1;
 	for (int i = 0; i < 2; i++) {
 		struct l1chunk *c = &p->ch[i];
 		c->addr = tmusim_malloc(L1P_OPS * sizeof(*c->addr));
@@ -1160,11 +1178,15 @@ static bool l1p_log(struct sim *s, unsigned tmu, struct qbuf *q, uint32_t most)
 		l1p_rotate(s);
 		c = &p->ch[p->fill];
 	}
+	if (!c->n_quads)
+		c->serial = ++p->serial;   /* chunks finish in the order they start */
 	struct l1quad *qd = &c->quad[c->n_quads++];
 	qd->first = c->n_ops;
 	qd->n = (uint8_t)q->n;
-	for (unsigned l = 0; l < q->n; l++)
+	for (unsigned l = 0; l < q->n; l++) {
 		qd->pixel[l] = q->pixel[l];
+		p->pend[q->pixel[l]] = c->serial;
+	}
 	uint32_t *ui = c->uidx[tmu], un = c->un[tmu], k = c->n_ops;
 	for (uint32_t i = 0; i < most; i++)
 		for (unsigned l = 0; l < q->n; l++) {

@@ -80,6 +80,19 @@ TEST(every_output_is_the_same_for_1_2_and_8_threads)
 	same_for_every_thread_count(tmp, "sweep", 9, sw, sweep_files, 2);
 }
 
+/* The L1 stage (-j 3 and more) adds a quad's misses to its pixels late:
+ * a pixel whose requests start again (the next frame, the whole of a small
+ * screen still in the stage's chunk) had its earlier quads' misses added
+ * after the new frame's reset, so misses.png counted two frames. */
+TEST(l1_stage_misses_of_a_pixel_revisited_while_pending)
+{
+	const char *tmp = test_tmpdir("l1_stage_revisit");
+	static const char *const files[] = { "misses.png", "report.txt", "report.json" };
+	const char *args[] = { "run", "--scene", "quad", "--width", "32", "--height", "24",
+			       "--frames", "3" };
+	same_for_every_thread_count(tmp, "quad", 9, args, files, 3);
+}
+
 TEST(replays_are_the_same_for_every_thread_count)
 {
 	const char *tmp = test_tmpdir("threads_replay");
