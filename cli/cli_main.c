@@ -1316,13 +1316,14 @@ static int cmd_compare(int argc, char **argv, FILE *out, FILE *err)
 				fprintf(out, " %8s", cli_report_metric(qv[8], 32, "%.3f", q->band[b].psnr_db));
 		}
 		if (!quiet)
-			fprintf(out, " %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7.2f | %6.4f %7.2f %7.2f",
+			fprintf(out, " %7s | %8.2f %5llu %5llu | %9.2f %7.3f %7s | %6.4f %7.2f %7.2f",
 				cli_report_metric(qv[9], 32, "%.4f", q->hi_ssim),
 				mean_of(&t->hist_cost),
 				(unsigned long long)tmu_hist_quantile(&t->hist_cost, 0.99),
 				(unsigned long long)t->hist_cost.max, mean_of(&t->hist_taps),
 				t->requests ? (double)t->probes / t->requests : 0.0,
-				distinct, l1_hit, m->l1.bytes_in / px, m->dram.bytes / px);
+				cli_report_metric(qv[10], 32, "%.2f", distinct), l1_hit, m->l1.bytes_in / px,
+				m->dram.bytes / px);
 		if (!quiet && res[i].timing.enabled)
 			fprintf(out, " | %6.2f", tr->cycles / px);
 		if (!quiet)
