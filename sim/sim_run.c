@@ -1582,19 +1582,22 @@ static int functional_one(struct sim *s, const struct trace_record *rec, uint64_
 {
 	struct sim_mem *m = &s->mem;
 	struct mem_hier *h = m->hier;
+	unsigned tmu = h ? sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus) : 0;
+	bool quad = h && s->cfg->memory.issue == SIM_ISSUE_QUAD;
+	/* a quad's pixels are of one frame: the last frame's quad of this unit
+	 * issued before the request is counted (its misses land in its own
+	 * frame's pixels, before the new frame's reset them) */
+	if (quad && s->qb[tmu].n && s->qb[tmu].frame[0] != rec->frame && quad_flush(s, tmu) < 0)
+		return -1;
 	if (__builtin_expect(s->warming, 0))
 		s->res->range.warmup_requests++;
 	else
 		sim_account(s, rec, index, d, 0);
 	if (!h)
 		return 0;
-	unsigned tmu = sim_mem_tmu(m, rec->x, rec->y, s->res->mem.cfg.n_tmus);
 	size_t pi = (size_t)rec->y * s->res->width + rec->x;
-	if (s->cfg->memory.issue == SIM_ISSUE_QUAD) {
+	if (quad) {
 		struct qbuf *q = &s->qb[tmu];
-		/* a quad's pixels are of one frame */
-		if (q->n && q->frame[0] != rec->frame && quad_flush(s, tmu) < 0)
-			return -1;
 		unsigned l = q->n;
 		q->lop[l] = ops;
 		q->borrowed[l] = true;
