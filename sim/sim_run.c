@@ -1135,6 +1135,9 @@ static int l1p_open(struct sim *s, const struct sim_opts *opts)
 	    cfg->timing.pipe.bilinear_ops_per_clock != 4 || (opts && opts->line_hook) ||
 	    !mem_hier_quad_split_ok(s->mem.hier, s->eb0))
 		return 0;
+	/* a timed run's functional part is its warm-up alone */
+	if (cfg->timing.mode == SIM_MODE_TIMED && !(opts && opts->warmup_frames && opts->frame_first))
+		return 0;
 	struct l1pipe *p = tmusim_calloc(1, sizeof(*p));
 	if (!p)
 		return -1;
