@@ -696,7 +696,10 @@ unsigned sim_config_key_binding(size_t i)
 	return i < NKEYS ? key_binding[i] : 0;
 }
 
-bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
+/* memo[b]: -1 not known yet, else whether sampler binding b is in use
+ * (one pass over its keys per binding, not per key: a report's writer asks
+ * for every key of 31 bindings) */
+static bool key_in_use(const struct sim_config *cfg, size_t i, signed char *memo)
 {
 	unsigned b = sim_config_key_binding(i);
 	if (b == 0)
@@ -705,6 +708,9 @@ bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
 		return true;
 	if (keys[i].name[0] == 't')
 		return false;
+	if (memo[b] >= 0)
+		return memo[b] != 0;
+	memo[b] = 1;
 	unsigned n = sim_config_n_textures(cfg);
 	for (unsigned t = 0; t < n; t++)
 		if (sim_config_texture(cfg, t)->source[0] && sim_config_texture(cfg, t)->sampler == b)
@@ -721,7 +727,15 @@ bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
 		if (strcmp(a, d) != 0)
 			return true;
 	}
+	memo[b] = 0;
 	return false;
+}
+
+bool sim_config_key_in_use(const struct sim_config *cfg, size_t i)
+{
+	signed char memo[SIM_MAX_BINDINGS];
+	memset(memo, -1, sizeof(memo));
+	return key_in_use(cfg, i, memo);
 }
 
 /* The bindings' own rules: bound textures count up from 0, every sampler
@@ -1238,8 +1252,10 @@ void sim_config_key_format(const struct sim_config *cfg, size_t i, char *buf, si
 void sim_config_write_ini(const struct sim_config *cfg, FILE *f)
 {
 	char cur[64] = "";
+	signed char memo[SIM_MAX_BINDINGS];
+	memset(memo, -1, sizeof(memo));
 	for (size_t i = 0; i < NKEYS; i++) {
-		if (!sim_config_key_in_use(cfg, i))
+		if (!key_in_use(cfg, i, memo))
 			continue;
 		const char *dot = strchr(keys[i].name, '.');
 		size_t sl = (size_t)(dot - keys[i].name);
