@@ -308,25 +308,37 @@ static inline uint64_t set_of(const struct mem_cache *c, uint64_t lineno)
 	return c->sets_pow2 ? lineno & c->set_mask : lineno % c->sets;
 }
 
+static MEM_NOINLINE bool access_rest(struct mem_cache *c, uint64_t addr, uint64_t lineno,
+				     uint64_t set, uint64_t sectors, uint64_t *fetch);
+
 bool mem_cache_access(struct mem_cache *c, uint64_t addr, uint64_t sectors, uint64_t *fetch)
 {
-	uint64_t lineno = addr >> c->line_shift, key = lineno + 1;
+	uint64_t lineno = addr >> c->line_shift;
 	if (!sectors)
 		sectors = c->all_sectors;
 	c->st.accesses++;
 	uint64_t set = set_of(c, lineno);
-	/* the common case first: a hit on the set's most recent line */
+	/* the common case first, in a function of its own size (no registers
+	 * to save): a hit on the set's most recent line */
 	if (c->mru_fast) {
 		uint32_t h = c->head[set];
 		if (h != NONE) {
 			uint64_t g0 = set * c->ways + h;
-			if (c->tag[g0] == key && !(sectors & ~c->valid[g0])) {
+			if (c->tag[g0] == lineno + 1 && !(sectors & ~c->valid[g0])) {
 				c->st.hits++;
 				*fetch = 0;
 				return true;
 			}
 		}
 	}
+	return access_rest(c, addr, lineno, set, sectors, fetch);
+}
+
+/* mem_cache_access past its most-recent-line test (accesses counted). */
+static MEM_NOINLINE bool access_rest(struct mem_cache *c, uint64_t addr, uint64_t lineno,
+				     uint64_t set, uint64_t sectors, uint64_t *fetch)
+{
+	uint64_t key = lineno + 1;
 	bool shadow_hit = false;
 	if (c->shadow) {
 		uint64_t dummy;
