@@ -677,29 +677,21 @@ struct sim {
 	unsigned n_bind;
 	struct sim_result *res;
 	struct sim_mem mem;
-	struct sim_requests rq;
 	struct trace_reader *trace;     /* replay: the requests come from a file */
 	const char *trace_path;
 	uint16_t eb0, fb0;              /* binding 0's element and fill sizes (ops' 0) */
 	struct tmu_cost_model cost;     /* workload.* */
 	bool reference;                 /* opts->reference */
-	bool failed;                    /* the source failed (err written) */
-	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
-	uint64_t n_rec;                 /* requests filtered */
-	uint64_t n_read;                /* records taken from the source */
-	uint64_t cur;                   /* the number of the record being filtered (timed
-					 * mode interleaves the units' queues) */
-	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
+	unsigned n_bands;               /* res's eccentricity bands, for the batches (res's own
+					 * cache lines are the run's thread's to write) */
+	double band_edges[SIM_MAX_BANDS];
 	struct qbuf *qb;
 	struct l1pipe *l1p;             /* the L1 stage on the pool (NULL: in line) */
 	struct rqueue *q;
-	unsigned flush_tmu;
 	struct sim_pool *pool;          /* opts->pool (NULL: batches run on this thread) */
-	struct bstream *st;             /* timed mode: the requests filtered ahead */
 	unsigned n_lanes;               /* batches in flight; lane 0's units are bind[].unit */
 	struct tmu_unit **lane_unit[SIM_MAX_LANES + 1];   /* lanes 1..: n_bind x SIM_MAX_BINDINGS;
 						   * the last: SIM_REPLAN_LANE's */
-	size_t queued_cap;              /* timed: the units' queues' ops_cap, summed */
 	bool (*stop)(void *ctx);   /* polled; true stops the run ("interrupted") */
 	void *stop_ctx;
 	void (*progress)(void *ctx, uint64_t requests);
@@ -709,6 +701,21 @@ struct sim {
 	void *sample_ctx;
 	char *err;
 	size_t errlen;
+	/* Below: what the run's thread writes per request, on cache lines of
+	 * its own (the batches' threads read the fields above for every
+	 * request: sharing a line with these made filtering on 2 threads 45%
+	 * slower than on one) */
+	_Alignas(64) struct sim_requests rq;
+	bool failed;                    /* the source failed (err written) */
+	uint64_t polls;                 /* requests taken (the interrupt check's clock) */
+	uint64_t n_rec;                 /* requests filtered */
+	uint64_t n_read;                /* records taken from the source */
+	uint64_t cur;                   /* the number of the record being filtered (timed
+					 * mode interleaves the units' queues) */
+	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
+	unsigned flush_tmu;
+	struct bstream *st;             /* timed mode: the requests filtered ahead */
+	size_t queued_cap;              /* timed: the units' queues' ops_cap, summed */
 	/* a frame range (sim_opts.frame_first ...) */
 	bool ranged, warming, range_end, seen_frame, pending;
 	uint32_t r_lo, r_first, r_end;  /* warm-up from r_lo, counted [r_first, r_end) (0: on) */
@@ -874,7 +881,6 @@ static inline struct tmu_unit *unit_of(struct sim *s, unsigned lane, uint32_t t,
 static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const struct trace_record *rec,
 					 uint64_t index, struct sim_done *d, char *err, size_t errlen)
 {
-	const struct sim_result *res = s->res;
 	char where[SIM_PATH_MAX + 80];
 	if (rec->texture >= s->n_bind || rec->sampler >= SIM_MAX_BINDINGS) {
 		where_of(s, rec, index, where, sizeof(where));
@@ -936,7 +942,7 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 		/* one eccentricity for both masks; a footprint of no size is isotropic */
 		double e = fp.r_minor > 0 ? fp.r_major / fp.r_minor : fp.r_major > 0 ? INFINITY : 1.0;
 		unsigned b = 0;   /* bands (lo, hi]: e = 16 is in 8-16, above 16 is hi_aniso's */
-		while (b < res->n_bands - 1 && e > res->band_edges[b])
+		while (b < s->n_bands - 1 && e > s->band_edges[b])
 			b++;
 		d->ecc = 1;
 		d->hi = e > 16.0;
@@ -1447,7 +1453,7 @@ static int bstream_open(struct sim *s, struct bstream *st, int (*release)(struct
 	st->release = release;
 	/* small batches on one thread keep the ops in the caches between their
 	 * writing and their reading; larger ones amortise the pool */
-	st->size = s->pool ? 256 : 32;
+	st->size = s->pool ? 128 : 32;
 	st->fill = st->size;
 	st->bs = tmusim_calloc(st->L, sizeof(*st->bs));
 	if (!st->bs) {
@@ -2022,6 +2028,8 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		if (sim_quality_bands(cfg, res->band_edges, &ne, err, errlen) < 0)
 			goto out;
 		res->n_bands = ne + 1;
+		s.n_bands = res->n_bands;
+		memcpy(s.band_edges, res->band_edges, sizeof(s.band_edges));
 	}
 	res->work = tmusim_calloc((size_t)w * h, sizeof(uint32_t));
 	if (timed)
