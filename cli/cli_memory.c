@@ -22,7 +22,8 @@
  * rows of 5 window sums (57 doubles), a heat map's row of values (8), its
  * legend (44 rows x 3) and a PNG row (3), rounded up. */
 #define PASS_BYTES_PER_COLUMN 640u
-/* A run on threads keeps 2 x threads batches of 256 requests in flight
+/* A run on threads keeps 2 x threads batches of 128 requests in flight
+ * (counted here as 256, the size before issue 19's false-sharing fix: a margin)
  * (sim_run.c): records and results, the lane's texture units' plans and,
  * with the memory model, the requests' ops (72 bytes each; at most 32768 a
  * batch, SIM_BATCH_OPS, or what the filter can plan). */
