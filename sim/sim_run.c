@@ -2,6 +2,7 @@
 #include "sim_run.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -558,11 +559,17 @@ static int sim_mem_close(struct sim_mem *m, struct sim_result *res, char *err, s
  * thread's; not counted: the request is counted by its batch's lane). */
 #define SIM_REPLAN_LANE SIM_MAX_LANES
 
+_Static_assert(offsetof(struct tmu_pipe_op, addr) == 0 && sizeof(struct tmu_pipe_op) % sizeof(uint64_t) == 0,
+	       "an op's addresses at a whole number of words from the next op's");
+
 /* One functional-mode quad buffer per texture unit (memory.issue = quad). */
 struct qbuf {
 	uint32_t n;
 	uint32_t pixel[4], frame[4], misses[4], accesses[4];
 	const struct tmu_pipe_op *lop[4]; /* the lane's ops: in a batch (borrowed) or own[] */
+	const uint64_t *a0[4];          /* op c's addresses: a0[l] + c * as[l] (the batch's
+					 * compact copy, or lop's own) */
+	uint32_t as[4];
 	struct tmu_pipe_op *own[4];     /* a lane's copy when its batch is recycled first */
 	uint32_t n_ops[4], cap[4];
 	bool borrowed[4];               /* lop[] points into the batch being consumed */
@@ -594,6 +601,8 @@ struct sim_batch {
 	uint64_t *idx;                  /* the records' numbers in the source */
 	struct sim_done *done;
 	struct tmu_pipe_op *ops;
+	uint64_t (*adr)[4];             /* s->compact: each op's addresses again, packed (what
+					 * the run's thread reads of them, from the worker's caches) */
 	uint32_t ops_cap, ops_used;
 	bool more;                      /* stopped at n_ok with its ops budget spent: the
 					 * rest is filtered when n_ok is reached */
@@ -682,6 +691,7 @@ struct sim {
 	uint16_t eb0, fb0;              /* binding 0's element and fill sizes (ops' 0) */
 	struct tmu_cost_model cost;     /* workload.* */
 	bool reference;                 /* opts->reference */
+	bool compact;                   /* batches keep packed addresses for the quads */
 	unsigned n_bands;               /* res's eccentricity bands, for the batches (res's own
 					 * cache lines are the run's thread's to write) */
 	double band_edges[SIM_MAX_BANDS];
@@ -714,6 +724,7 @@ struct sim {
 					 * mode interleaves the units' queues) */
 	struct pgroup g[MEM_HIER_MAX_TMUS];   /* timed: each unit's (a pixel stays on its unit) */
 	unsigned flush_tmu;
+	const uint64_t *cur_adr;        /* s->compact: the packed addresses of the request taken */
 	struct bstream *st;             /* timed mode: the requests filtered ahead */
 	size_t queued_cap;              /* timed: the units' queues' ops_cap, summed */
 	/* a frame range (sim_opts.frame_first ...) */
@@ -1201,7 +1212,7 @@ static bool l1p_log(struct sim *s, unsigned tmu, struct qbuf *q, uint32_t most)
 		for (unsigned l = 0; l < q->n; l++) {
 			if (i >= q->n_ops[l])
 				continue;
-			memcpy(c->addr[k], q->lop[l][i].addr, sizeof(c->addr[k]));
+			memcpy(c->addr[k], q->a0[l] + (size_t)i * q->as[l], sizeof(c->addr[k]));
 			c->lane[k] = (uint8_t)l;
 			ui[un++] = k++;
 		}
@@ -1258,22 +1269,22 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		struct mem_op_result r;
 		for (uint32_t c = 0; c < most; c++) {
 			if (c < n0) {
-				mem_hier_op_fill(h, tmu, q->lop[0][c].addr, NULL, 4, eb, 0, &r);
+				mem_hier_op_fill(h, tmu, q->a0[0] + (size_t)c * q->as[0], NULL, 4, eb, 0, &r);
 				m0 += r.l1_misses;
 				a0 += r.l1_accesses;
 			}
 			if (nl > 1 && c < n1) {
-				mem_hier_op_fill(h, tmu, q->lop[1][c].addr, NULL, 4, eb, 0, &r);
+				mem_hier_op_fill(h, tmu, q->a0[1] + (size_t)c * q->as[1], NULL, 4, eb, 0, &r);
 				m1 += r.l1_misses;
 				a1 += r.l1_accesses;
 			}
 			if (nl > 2 && c < n2) {
-				mem_hier_op_fill(h, tmu, q->lop[2][c].addr, NULL, 4, eb, 0, &r);
+				mem_hier_op_fill(h, tmu, q->a0[2] + (size_t)c * q->as[2], NULL, 4, eb, 0, &r);
 				m2 += r.l1_misses;
 				a2 += r.l1_accesses;
 			}
 			if (nl > 3 && c < n3) {
-				mem_hier_op_fill(h, tmu, q->lop[3][c].addr, NULL, 4, eb, 0, &r);
+				mem_hier_op_fill(h, tmu, q->a0[3] + (size_t)c * q->as[3], NULL, 4, eb, 0, &r);
 				m3 += r.l1_misses;
 				a3 += r.l1_accesses;
 			}
@@ -1377,6 +1388,16 @@ static void batch_run(void *arg)
 				return;
 			}
 			b->ops = n;
+			if (s->compact) {
+				uint64_t (*a)[4] = tmusim_realloc(b->adr, ncap * sizeof(*a));
+				if (!a) {
+					snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
+						 rec->x, rec->y);
+					b->n_ok = i;
+					return;
+				}
+				b->adr = a;
+			}
 			b->ops_cap = (uint32_t)ncap;
 		}
 		struct tmu_pipe_op *at = b->ops + b->ops_used;
@@ -1384,6 +1405,9 @@ static void batch_run(void *arg)
 		int64_t n = plan_ops(s, &s->bind[rec->texture], plan, &at, &cap);
 		d->op0 = b->ops_used;
 		d->n_ops = (uint32_t)n;
+		if (s->compact)
+			for (int64_t k = 0; k < n; k++)
+				memcpy(b->adr[b->ops_used + k], at[k].addr, sizeof(b->adr[0]));
 		b->ops_used += (uint32_t)n;
 	}
 	b->n_ok = b->n;
@@ -1408,6 +1432,8 @@ static int quad_keep(struct sim *s)
 			if (q->n_ops[l])
 				memcpy(q->own[l], q->lop[l], q->n_ops[l] * sizeof(*q->own[l]));
 			q->lop[l] = q->own[l];
+			q->a0[l] = q->own[l]->addr;
+			q->as[l] = (uint32_t)(sizeof(*q->own[l]) / sizeof(uint64_t));
 			q->borrowed[l] = false;
 		}
 	}
@@ -1489,6 +1515,7 @@ static void bstream_close(struct sim *s, struct bstream *st)
 		tmusim_free(st->bs[i].idx);
 		tmusim_free(st->bs[i].done);
 		tmusim_free(st->bs[i].ops);
+		tmusim_free(st->bs[i].adr);
 	}
 	tmusim_free(st->bs);
 	st->bs = NULL;
@@ -1521,6 +1548,7 @@ static int bstream_next(struct sim *s, struct bstream *st, const struct trace_re
 				*idx = b->idx[i];
 				*d = &b->done[i];
 				*ops = b->ops ? b->ops + b->done[i].op0 : NULL;
+				s->cur_adr = b->adr ? b->adr[b->done[i].op0] : NULL;
 				s->cur = b->idx[i];
 				return 1;
 			}
@@ -1609,6 +1637,13 @@ static int functional_one(struct sim *s, const struct trace_record *rec, uint64_
 		struct qbuf *q = &s->qb[tmu];
 		unsigned l = q->n;
 		q->lop[l] = ops;
+		if (s->cur_adr) {
+			q->a0[l] = s->cur_adr;
+			q->as[l] = 4;
+		} else {
+			q->a0[l] = ops ? ops->addr : NULL;
+			q->as[l] = (uint32_t)(sizeof(*ops) / sizeof(uint64_t));
+		}
 		q->borrowed[l] = true;
 		q->n_ops[l] = d->n_ops;
 		q->point[l] = d->n_point > 0;
@@ -2012,6 +2047,10 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 		goto out;
 	}
 	bool timed = s.mem.hier && cfg->timing.mode == SIM_MODE_TIMED;
+	/* packed addresses for the quads' common case (quad_flush), read by this
+	 * thread from the batches' threads' caches: 32 bytes an op, not 72 */
+	s.compact = s.mem.hier && s.pool && !timed && cfg->memory.issue == SIM_ISSUE_QUAD &&
+		    s.n_bind == 1 && !s.fb0 && cfg->timing.pipe.bilinear_ops_per_clock == 4;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
 	res->no_distinct = !cfg->workload.texel_stats;
 	res->no_bank_stats = !cfg->workload.texel_stats && !timed;
