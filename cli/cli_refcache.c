@@ -147,10 +147,9 @@ bool cli_refcache_binary_key(uint64_t out[2])
 	return g_exe_ok;
 }
 
-/* The configuration's INI text without what cannot change the reference:
- * the run's own filter and the sections of the memory model, timing and
- * outputs (the reference runs without a memory model). */
-static bool key_config(struct key *k, const struct sim_config *cfg)
+bool cli_config_lines(const struct sim_config *cfg, const char *const *skip, size_t n_skip,
+		      bool skip_sampler_filter, void (*fn)(void *ctx, const char *line, size_t n),
+		      void *ctx)
 {
 	char *text = NULL;
 	size_t len = 0;
@@ -162,27 +161,39 @@ static bool key_config(struct key *k, const struct sim_config *cfg)
 		free(text);
 		return false;
 	}
-	static const char *const skip[] = { "[memory]", "[layout]", "[l1]", "[l2]", "[dram]",
-					    "[timing]", "[out]" };
 	bool skipping = false, sampler = false;
 	for (char *line = text; *line;) {
 		char *nl = strchr(line, '\n');
 		size_t n = nl ? (size_t)(nl - line) : strlen(line);
 		if (line[0] == '[') {
 			skipping = false;
-			for (size_t i = 0; i < sizeof(skip) / sizeof(skip[0]); i++)
+			for (size_t i = 0; i < n_skip; i++)
 				skipping |= n == strlen(skip[i]) && strncmp(line, skip[i], n) == 0;
 			sampler = n == 9 && strncmp(line, "[sampler]", 9) == 0;
 		}
-		bool own_filter = sampler && strncmp(line, "filter ", 7) == 0;
-		if (!skipping && !own_filter) {
-			key_add(k, line, n);
-			key_add(k, "\n", 1);
-		}
+		bool own_filter = skip_sampler_filter && sampler && strncmp(line, "filter ", 7) == 0;
+		if (!skipping && !own_filter)
+			fn(ctx, line, n);
 		line += n + (nl != NULL);
 	}
 	free(text);
 	return true;
+}
+
+static void key_line(void *ctx, const char *line, size_t n)
+{
+	key_add(ctx, line, n);
+	key_add(ctx, "\n", 1);
+}
+
+/* The configuration's INI text without what cannot change the reference:
+ * the run's own filter and the sections of the memory model, timing and
+ * outputs (the reference runs without a memory model). */
+static bool key_config(struct key *k, const struct sim_config *cfg)
+{
+	static const char *const skip[] = { "[memory]", "[layout]", "[l1]", "[l2]", "[dram]",
+					    "[timing]", "[out]" };
+	return cli_config_lines(cfg, skip, sizeof(skip) / sizeof(skip[0]), true, key_line, k);
 }
 
 /* Every input of the reference into *k; false if one cannot be keyed. */

@@ -27,6 +27,13 @@
  * $TMUSIM_REF_CACHE if set and not empty. Makes the folder if missing.
  * Returns 0 or an exit code (one line on err). */
 int cli_refcache_take_flag(int *argc, char **argv, FILE *err);
+/* Calls fn(ctx, line, length) for every line of cfg's INI text
+ * (sim_config_write_ini) outside the sections named in skip ("[out]"),
+ * and, with skip_sampler_filter, not [sampler]'s filter line: what a key
+ * of a configuration hashes. false: out of memory. */
+bool cli_config_lines(const struct sim_config *cfg, const char *const *skip, size_t n_skip,
+		      bool skip_sampler_filter, void (*fn)(void *ctx, const char *line, size_t n),
+		      void *ctx);
 /* The binary's own bytes hashed (128 bits; false if it cannot be read):
  * what ties a saved result to the binary that made it. */
 bool cli_refcache_binary_key(uint64_t out[2]);

@@ -158,31 +158,17 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 }
 
 /* The configuration's INI text without [out] (the parts' folders differ). */
+static void hash_line(void *ctx, const char *line, size_t n)
+{
+	uint64_t *h = ctx;
+	*h = fnv(fnv(*h, line, n), "\n", 1);
+}
+
 static bool config_hash(const struct sim_config *cfg, uint64_t *h)
 {
-	char *text = NULL;
-	size_t len = 0;
-	FILE *m = open_memstream(&text, &len);
-	if (!m)
-		return false;
-	sim_config_write_ini(cfg, m);
-	if (fclose(m) != 0 || !text) {
-		free(text);
-		return false;
-	}
+	static const char *const skip[] = { "[out]" };
 	*h = 0xcbf29ce484222325ull;
-	bool skipping = false;
-	for (char *line = text; *line;) {
-		char *nl = strchr(line, '\n');
-		size_t n = nl ? (size_t)(nl - line) : strlen(line);
-		if (line[0] == '[')
-			skipping = n == 5 && !strncmp(line, "[out]", 5);
-		if (!skipping)
-			*h = fnv(*h, line, n + (nl != NULL));
-		line += n + (nl != NULL);
-	}
-	free(text);
-	return true;
+	return cli_config_lines(cfg, skip, 1, false, hash_line, h);
 }
 
 /*

@@ -27,25 +27,6 @@ _Static_assert(sizeof(struct mem_dram_stats) % sizeof(uint64_t) == 0, "counters 
 _Static_assert(sizeof(struct mem_region_stats) % sizeof(uint64_t) == 0, "counters only");
 _Static_assert(sizeof(struct mem_timed_stats) % sizeof(uint64_t) == 0, "counters only");
 
-static void pipe_add(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b)
-{
-	a->pixels += b->pixels;
-	a->quads += b->quads;
-	a->warps += b->warps;
-	a->ops += b->ops;
-	a->bilinear_ops += b->bilinear_ops;
-	a->point_ops += b->point_ops;
-	a->seq_busy_cycles += b->seq_busy_cycles;
-	a->l1_lines += b->l1_lines;
-	a->l1_misses += b->l1_misses;
-	a->l1_hits_in_flight += b->l1_hits_in_flight;
-	for (unsigned i = 0; i < TMU_STALL_COUNT; i++)
-		a->stall[i] += b->stall[i];
-	tmu_hist_merge(&a->hist_miss_latency, &b->hist_miss_latency);
-	tmu_hist_merge(&a->hist_hit_latency, &b->hist_hit_latency);
-	a->analytic_cycles += b->analytic_cycles;
-}
-
 static void dsched_add(struct mem_dsched_stats *a, const struct mem_dsched_stats *b)
 {
 	uint64_t max = a->latency_max > b->latency_max ? a->latency_max : b->latency_max;
@@ -120,7 +101,7 @@ int sim_result_merge(struct sim_result *a, const struct sim_result *b, char *err
 		/* the parts one after the other: each drains before the next */
 		x->cycles += y->cycles;
 		x->skipped_cycles += y->skipped_cycles;
-		pipe_add(&x->pipe, &y->pipe);
+		tmu_pipe_stats_add(&x->pipe, &y->pipe, false);
 		dsched_add(&x->dram, &y->dram);
 		ADD_WORDS(&x->l2, &y->l2);
 		a->timing.perfect_cycles += b->timing.perfect_cycles;

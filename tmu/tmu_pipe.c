@@ -253,7 +253,7 @@ void tmu_pipe_trace_emit(struct tmu_pipe_unit *p, uint64_t now, enum tmu_pipe_st
 	p->trace(p->trace_ctx, &e);
 }
 
-static void add_stats(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b)
+void tmu_pipe_stats_add(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b, bool parallel)
 {
 	a->pixels += b->pixels;
 	a->quads += b->quads;
@@ -269,7 +269,9 @@ static void add_stats(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b)
 		a->stall[i] += b->stall[i];
 	tmu_hist_merge(&a->hist_miss_latency, &b->hist_miss_latency);
 	tmu_hist_merge(&a->hist_hit_latency, &b->hist_hit_latency);
-	if (b->analytic_cycles > a->analytic_cycles)
+	if (!parallel)
+		a->analytic_cycles += b->analytic_cycles;  /* one after the other */
+	else if (b->analytic_cycles > a->analytic_cycles)
 		a->analytic_cycles = b->analytic_cycles;   /* the units run in parallel */
 }
 
@@ -610,7 +612,7 @@ void tmu_pipe_result(const struct tmu_pipe *p, struct tmu_timed_result *out)
 	for (unsigned k = 0; k < p->cfg.n_tmus; k++) {
 		struct tmu_pipe_stats st = p->u[k].st;
 		tmu_hist_add_n(&st.hist_hit_latency, p->cfg.l1_hit_latency, p->u[k].plain_hits);
-		add_stats(&out->pipe, &st);
+		tmu_pipe_stats_add(&out->pipe, &st, true);
 	}
 	if (p->mt) {
 		out->dram = *mem_dsched_stats(mem_timed_dram(p->mt));

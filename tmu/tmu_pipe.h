@@ -115,6 +115,11 @@ struct tmu_pipe_stats {
 	uint64_t analytic_cycles;          /* sum over quads of their sequencer cost */
 };
 
+/* a += b, every counter and histogram; analytic_cycles the larger of the
+ * two when parallel (units side by side), else their sum (runs one after
+ * the other). */
+void tmu_pipe_stats_add(struct tmu_pipe_stats *a, const struct tmu_pipe_stats *b, bool parallel);
+
 struct tmu_timed_result {
 	uint64_t cycles;                   /* first setup to last retire, + 1 */
 	uint64_t skipped_cycles;           /* cycles jumped over while idle */
