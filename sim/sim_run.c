@@ -842,6 +842,19 @@ static inline struct tmu_unit **unit_slot(struct sim *s, unsigned lane, uint32_t
 /* The unit filtering texture binding t with sampler binding k on a lane,
  * made on first use (each lane has its own: a lane's batch is filtered by
  * one thread at a time). */
+/* A unit's one-pass road (tmu_unit_set_pass): where its ops' addresses are
+ * the layout tables' sum (tmu_mem_plan_ops's 2D quads), or none are needed.
+ * Set again for binding 0's first unit once the memory side is open. */
+static void unit_pass(const struct sim *s, const struct sim_bind *b, struct tmu_unit *u)
+{
+	if (!s->mem.hier)
+		tmu_unit_set_pass(u, NULL, NULL);
+	else if (b->sep.separable && !b->sep.sliced && !b->decoded)
+		tmu_unit_set_pass(u, b->sep.col, b->sep.row);
+	else
+		tmu_unit_set_pass_off(u);
+}
+
 static struct tmu_unit *unit_make(struct sim *s, unsigned lane, uint32_t t, uint32_t k,
 				  const char *where, char *err, size_t errlen)
 {
@@ -861,6 +874,7 @@ static struct tmu_unit *unit_make(struct sim *s, unsigned lane, uint32_t t, uint
 		if (*slot) {
 			tmu_unit_set_cost_model(*slot, &s->cost);
 			tmu_unit_set_texel_stats(*slot, s->cfg->workload.texel_stats);
+			unit_pass(s, b, *slot);
 		}
 		if (!*slot) {
 			char sec[24];
@@ -889,8 +903,16 @@ static inline struct tmu_unit *unit_of(struct sim *s, unsigned lane, uint32_t t,
 /* Filters one request (record `index` of the source) on a lane's units into
  * *d; returns its plan, NULL on failure (the reason in err). Touches nothing
  * but the lane's units and *d, so batches on different lanes run at once. */
+/* The one-pass road's destinations for a request's ops (tmu_unit_pass_to). */
+struct sim_pass_to {
+	struct tmu_pipe_op *ops;
+	uint64_t (*adr)[4];
+	uint32_t cap;
+};
+
 static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const struct trace_record *rec,
-					 uint64_t index, struct sim_done *d, char *err, size_t errlen)
+					 uint64_t index, struct sim_done *d, const struct sim_pass_to *to,
+					 char *err, size_t errlen)
 {
 	char where[SIM_PATH_MAX + 80];
 	if (rec->texture >= s->n_bind || rec->sampler >= SIM_MAX_BINDINGS) {
@@ -915,6 +937,8 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 				   .kind = (enum tmu_request_kind)rec->kind, .lod = rec->lod,
 				   .x = rec->ix, .y = rec->iy, .level = rec->level, .comp = rec->comp,
 				   .r = rec->r, .drdx = rec->drdx, .drdy = rec->drdy, .layer = rec->layer };
+	if (to)
+		tmu_unit_pass_to(u, to->ops, to->adr, to->cap);
 	int rc = tmu_unit_sample(u, &req, d->rgba);
 	if (rc < 0) {
 		where_of(s, rec, index, where, sizeof(where));
@@ -1322,6 +1346,21 @@ static int quad_flush(struct sim *s, unsigned tmu)
 	return 0;
 }
 
+/* Ops of a binding whose sizes are not binding 0's carry them (plan_ops). */
+static void ops_sizes(const struct sim *s, const struct sim_bind *b, struct tmu_pipe_op *ops,
+		      int64_t n)
+{
+	if (b == s->bind)
+		return;
+	uint16_t eb = (uint16_t)b->layout.elem_bytes, fb = b->decoded ? (uint16_t)b->fill_layout.elem_bytes : 0;
+	if (eb == s->eb0 && fb == s->fb0)
+		return;
+	for (int64_t i = 0; i < n; i++) {
+		ops[i].elem_bytes = eb;
+		ops[i].fill_bytes = fb;
+	}
+}
+
 /* The ops of a request's plan for the pipeline or the quad buffer, with
  * its texture's element sizes. -1: out of memory. */
 /* Ops of binding 0's sizes keep 0 (the pipeline's and the quad buffer's
@@ -1330,20 +1369,43 @@ static int64_t plan_ops(const struct sim *s, const struct sim_bind *b, const str
 			struct tmu_pipe_op **buf, uint32_t *cap)
 {
 	int64_t n = tmu_mem_plan_ops(plan, &b->sep, b->decoded ? &b->fill_sep : NULL, buf, cap);
-	if (b == s->bind)
-		return n;
-	uint16_t eb = (uint16_t)b->layout.elem_bytes, fb = b->decoded ? (uint16_t)b->fill_layout.elem_bytes : 0;
-	if (eb == s->eb0 && fb == s->fb0)
-		return n;
-	for (int64_t i = 0; i < n; i++) {
-		(*buf)[i].elem_bytes = eb;
-		(*buf)[i].fill_bytes = fb;
-	}
+	if (n > 0)
+		ops_sizes(s, b, *buf, n);
 	return n;
 }
 
+/* Makes room in a batch for `need` ops in all (the packed addresses too
+ * when s->compact); the arrays made even for a first plan of none (an
+ * empty fetch), as the ops pointers made in batch_run and bstream_next
+ * point into them. -1: out of memory. */
+static int batch_room(const struct sim *s, struct sim_batch *b, uint64_t need)
+{
+	if (b->ops && need <= b->ops_cap)
+		return 0;
+	uint64_t ncap = b->ops_cap ? b->ops_cap : 1024;
+	while (ncap < need)
+		ncap *= 2;
+	struct tmu_pipe_op *n = ncap > UINT32_MAX ? NULL : tmusim_realloc(b->ops, ncap * sizeof(*n));
+	if (!n)
+		return -1;
+	b->ops = n;
+	if (s->compact) {
+		uint64_t (*a)[4] = tmusim_realloc(b->adr, ncap * sizeof(*a));
+		if (!a)
+			return -1;
+		b->adr = a;
+	}
+	b->ops_cap = (uint32_t)ncap;
+	return 0;
+}
+
+/* The room a batch keeps free before each request for the one-pass road
+ * to write into (a request with more ops is planned again and grows it). */
+#define SIM_PASS_ROOM 512u
+
 /* A batch's task: filters its records on its lane, and writes their ops when
- * there is a memory model. */
+ * there is a memory model: by the one-pass road straight into the batch's
+ * arrays where the unit takes it, else from the plan's taps. */
 static void batch_run(void *arg)
 {
 	struct sim_batch *b = arg;
@@ -1362,7 +1424,20 @@ static void batch_run(void *arg)
 		}
 		struct sim_done *d = &b->done[i];
 		const struct trace_record *rec = &b->rec[i];
-		const struct tmu_plan *plan = sim_filter(s, b->lane, rec, b->idx[i], d, b->err, sizeof(b->err));
+		struct sim_pass_to to = { NULL, NULL, 0 };
+		if (ops) {
+			if (batch_room(s, b, (uint64_t)b->ops_used + SIM_PASS_ROOM) < 0) {
+				snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
+					 rec->x, rec->y);
+				b->n_ok = i;
+				return;
+			}
+			to.ops = b->ops + b->ops_used;
+			to.adr = s->compact ? b->adr + b->ops_used : NULL;
+			to.cap = b->ops_cap - b->ops_used;
+		}
+		const struct tmu_plan *plan = sim_filter(s, b->lane, rec, b->idx[i], d, &to, b->err,
+							 sizeof(b->err));
 		if (!plan) {
 			b->n_ok = i;
 			return;
@@ -1373,37 +1448,25 @@ static void batch_run(void *arg)
 			d->op0 = d->n_ops = 0;
 			continue;
 		}
-		/* room for the plan's ops at the end of the batch's; the array
-		 * made even for a first plan of none (an empty fetch), as the
-		 * ops pointers made below and in bstream_next point into it */
-		if (!b->ops || (uint64_t)b->ops_used + plan->n_ops > b->ops_cap) {
-			uint64_t need = (uint64_t)b->ops_used + plan->n_ops, ncap = b->ops_cap ? b->ops_cap : 1024;
-			while (ncap < need)
-				ncap *= 2;
-			struct tmu_pipe_op *n = ncap > UINT32_MAX ? NULL : tmusim_realloc(b->ops, ncap * sizeof(*n));
-			if (!n) {
-				snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
-					 rec->x, rec->y);
-				b->n_ok = i;
-				return;
-			}
-			b->ops = n;
-			if (s->compact) {
-				uint64_t (*a)[4] = tmusim_realloc(b->adr, ncap * sizeof(*a));
-				if (!a) {
-					snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
-						 rec->x, rec->y);
-					b->n_ok = i;
-					return;
-				}
-				b->adr = a;
-			}
-			b->ops_cap = (uint32_t)ncap;
+		const struct sim_bind *bind = &s->bind[rec->texture];
+		d->op0 = b->ops_used;
+		if (plan->passed) {
+			/* the ops are in place (and their packed addresses) */
+			d->n_ops = plan->n_ops;
+			ops_sizes(s, bind, b->ops + b->ops_used, plan->n_ops);
+			b->ops_used += plan->n_ops;
+			continue;
+		}
+		/* room for the plan's ops at the end of the batch's */
+		if (batch_room(s, b, (uint64_t)b->ops_used + plan->n_ops) < 0) {
+			snprintf(b->err, sizeof(b->err), "out of memory for the ops of pixel (%u, %u)",
+				 rec->x, rec->y);
+			b->n_ok = i;
+			return;
 		}
 		struct tmu_pipe_op *at = b->ops + b->ops_used;
 		uint32_t cap = b->ops_cap - b->ops_used;
-		int64_t n = plan_ops(s, &s->bind[rec->texture], plan, &at, &cap);
-		d->op0 = b->ops_used;
+		int64_t n = plan_ops(s, bind, plan, &at, &cap);
 		d->n_ops = (uint32_t)n;
 		if (s->compact)
 			for (int64_t k = 0; k < n; k++)
@@ -1824,7 +1887,7 @@ static int timed_source(void *ctx, unsigned tmu, struct tmu_pipe_pixel *px)
 		/* queued without its ops: planned again, the plan its batch made
 		 * (a function of the record; the counters are the batch's) */
 		struct sim_done again;
-		const struct tmu_plan *plan = sim_filter(s, SIM_REPLAN_LANE, rec, idx, &again, s->err, s->errlen);
+		const struct tmu_plan *plan = sim_filter(s, SIM_REPLAN_LANE, rec, idx, &again, NULL, s->err, s->errlen);
 		if (!plan)
 			return -1;
 		if (plan_ops(s, &s->bind[rec->texture], plan, &px->buf, &px->buf_cap) < 0) {
@@ -2040,6 +2103,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	}
 	if (sim_mem_open(&s.mem, bind, s.n_bind, cfg, opts, res, err, errlen) < 0)
 		goto out;
+	unit_pass(&s, &bind[0], *unit_slot(&s, 0, 0, cfg->texture.sampler));
 	s.eb0 = (uint16_t)bind[0].layout.elem_bytes;
 	s.fb0 = bind[0].decoded ? (uint16_t)bind[0].fill_layout.elem_bytes : 0;
 	if (l1p_open(&s, opts) < 0) {

@@ -143,4 +143,5 @@ const struct tmu_filter_row tmu_filter_row_aniso = {
 	.label = aniso_label,
 	.keys = aniso_keys,
 	.n_keys = sizeof(aniso_keys) / sizeof(aniso_keys[0]),
+	.one_pass = true,
 };

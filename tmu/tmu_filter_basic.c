@@ -121,8 +121,10 @@ const struct tmu_filter_row tmu_filter_row_nearest = {
 };
 const struct tmu_filter_row tmu_filter_row_bilinear = {
 	.plan = tmu_plan_bilinear_filter, .plan_lod = bilinear_lod, .plan_3d = bilinear_3d,
+	.one_pass = true,
 };
 const struct tmu_filter_row tmu_filter_row_trilinear = {
 	.plan = tmu_plan_trilinear_filter, .plan_lod = tmu_plan_lod_trilinear,
 	.plan_3d = trilinear_3d,
+	.one_pass = true,
 };

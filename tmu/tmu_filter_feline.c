@@ -84,4 +84,5 @@ const struct tmu_filter_row tmu_filter_row_feline = {
 	.label = feline_label,
 	.keys = feline_keys,
 	.n_keys = sizeof(feline_keys) / sizeof(feline_keys[0]),
+	.one_pass = true,
 };

@@ -255,4 +255,5 @@ const struct tmu_filter_row tmu_filter_row_me = {
 	.label = me_label,
 	.keys = me_keys,
 	.n_keys = sizeof(me_keys) / sizeof(me_keys[0]),
+	.one_pass = true,
 };

@@ -45,6 +45,74 @@ void tmu_plan_reset(struct tmu_plan *p)
 	p->slice = 0;
 	p->border_quad = 0;
 	p->border_weight = 0.0;
+	p->pass = NULL;
+	p->passed = false;
+}
+
+static uint32_t set_bits_for(uint32_t expect)
+{
+	uint32_t bits = 4;
+	while ((1u << bits) < 2 * (uint64_t)expect && bits < 31)
+		bits++;
+	return bits;
+}
+
+int tmu_texel_set_begin(struct tmu_texel_set *s, uint32_t expect)
+{
+	uint32_t bits = set_bits_for(expect);
+	if ((1u << bits) > s->cap) {
+		uint64_t *t = tmusim_calloc((size_t)1 << bits, sizeof(*t));
+		if (!t)
+			return -1;
+		tmusim_free(s->slot);
+		s->slot = t;
+		s->cap = 1u << bits;
+		s->bits = bits;
+		s->stamp = 0;
+	}
+	if (++s->stamp == 1u << (64 - TMU_TEXEL_KEY_BITS)) {   /* wrapped: clear once every 2^21 requests */
+		memset(s->slot, 0, sizeof(*s->slot) * s->cap);
+		s->stamp = 1;
+	}
+	s->n = 0;
+	return 0;
+}
+
+int tmu_texel_set_grow(struct tmu_texel_set *s)
+{
+	if (s->bits >= 31)
+		return -1;
+	uint32_t bits = s->bits + 1, cap = 1u << bits;
+	uint64_t *t = tmusim_calloc(cap, sizeof(*t));
+	if (!t)
+		return -1;
+	/* the current request's entries, rehashed (a stamp of 1 keeps the
+	 * zeroed slots invalid) */
+	uint32_t n = 0;
+	for (uint32_t i = 0; i < s->cap; i++) {
+		uint64_t v = s->slot[i];
+		if ((v >> TMU_TEXEL_KEY_BITS) != s->stamp)
+			continue;
+		uint32_t key = (uint32_t)v, z = (uint32_t)(v >> 32) & 0x7ffu;
+		uint32_t h = ((key + z * 0x85ebca6bu) * 0x9e3779b1u) >> (32 - bits);
+		while (t[h])
+			h = (h + 1) & (cap - 1);
+		t[h] = (v & ((1ull << TMU_TEXEL_KEY_BITS) - 1)) | 1ull << TMU_TEXEL_KEY_BITS;
+		n++;
+	}
+	tmusim_free(s->slot);
+	s->slot = t;
+	s->cap = cap;
+	s->bits = bits;
+	s->stamp = 1;
+	s->n = n;
+	return 0;
+}
+
+void tmu_texel_set_free(struct tmu_texel_set *s)
+{
+	tmusim_free(s->slot);
+	memset(s, 0, sizeof(*s));
 }
 
 /* Grows the arrays to hold `taps` more taps and `ops` more ops (doubling,
@@ -186,6 +254,8 @@ static void emit_point_edge(struct tmu_plan *p, const struct tmu_texture *tex,
 			    const struct tmu_sampler_config *smp, unsigned level, int64_t i,
 			    int64_t j, float weight, uint16_t probe)
 {
+	if (p->pass)
+		p->pass->off = true;
 	struct tmu_tap *tap = &p->taps[p->n_taps];
 	tap->weight = weight;
 	tap->level = (uint16_t)level;
@@ -203,6 +273,8 @@ static HOT_INLINE void emit_point(struct tmu_plan *p, const struct tmu_level *l,
 				  const struct tmu_sampler_config *smp, unsigned level,
 				  int64_t i, int64_t j, float weight, uint16_t probe)
 {
+	if (p->pass)
+		p->pass->off = true;
 	struct tmu_tap *tap = &p->taps[p->n_taps];
 	tap->x = tmu_wrap_coord(i, l->width, smp->wrap_s);
 	tap->y = tmu_wrap_coord(j, l->height, smp->wrap_t);
@@ -260,6 +332,8 @@ static void emit_bilinear_edge(struct tmu_plan *p, const struct tmu_texture *tex
 			       unsigned level, int64_t i0, int64_t j0, double a, double b,
 			       double weight, uint16_t probe)
 {
+	if (p->pass)
+		p->pass->off = true;
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w[4] = { weight * (1 - a) * (1 - b), weight * a * (1 - b), weight * (1 - a) * b,
 			weight * a * b };
@@ -306,35 +380,136 @@ static HOT_INLINE void wrap_pair(int64_t i, uint32_t n, enum tmu_wrap mode, uint
 	}
 }
 
+/* The one-pass road's bilinear op (tmu_plan.h, struct tmu_pass): the
+ * texels (x0|x1, y0|y1) of a 2D level with the weights of taps 0..3. The
+ * sums are execute_8bit_2d's, channel by channel in tap order. */
+static HOT_INLINE void pass_quad(struct tmu_plan *p, const struct tmu_level *l, unsigned level,
+				 uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1, float f0,
+				 float f1, float f2, float f3)
+{
+	struct tmu_pass *ps = p->pass;
+	const double *dec = ps->dec;
+	double w0 = f0, w1 = f1, w2 = f2, w3 = f3;
+	double a0 = ps->sum[0], a1 = ps->sum[1], a2 = ps->sum[2], a3 = ps->sum[3];
+	if (ps->r8) {
+		const uint8_t *r0 = l->data + (size_t)y0 * l->width, *r1 = l->data + (size_t)y1 * l->width;
+		double v0 = dec[r0[x0]], v1 = dec[r0[x1]], v2 = dec[r1[x0]], v3 = dec[r1[x1]];
+		a0 += w0 * v0;
+		a1 += w0 * v0;
+		a2 += w0 * v0;
+		a3 += w0 * 1.0;
+		a0 += w1 * v1;
+		a1 += w1 * v1;
+		a2 += w1 * v1;
+		a3 += w1 * 1.0;
+		a0 += w2 * v2;
+		a1 += w2 * v2;
+		a2 += w2 * v2;
+		a3 += w2 * 1.0;
+		a0 += w3 * v3;
+		a1 += w3 * v3;
+		a2 += w3 * v3;
+		a3 += w3 * 1.0;
+	} else {
+		const double *dec_a = ps->dec_a;
+		const uint8_t *r0 = l->data + 4 * (size_t)y0 * l->width;
+		const uint8_t *r1 = l->data + 4 * (size_t)y1 * l->width;
+		const uint8_t *t0 = r0 + 4 * x0, *t1 = r0 + 4 * x1;
+		const uint8_t *t2 = r1 + 4 * x0, *t3 = r1 + 4 * x1;
+		a0 += w0 * dec[t0[0]];
+		a1 += w0 * dec[t0[1]];
+		a2 += w0 * dec[t0[2]];
+		a3 += w0 * dec_a[t0[3]];
+		a0 += w1 * dec[t1[0]];
+		a1 += w1 * dec[t1[1]];
+		a2 += w1 * dec[t1[2]];
+		a3 += w1 * dec_a[t1[3]];
+		a0 += w2 * dec[t2[0]];
+		a1 += w2 * dec[t2[1]];
+		a2 += w2 * dec[t2[2]];
+		a3 += w2 * dec_a[t2[3]];
+		a0 += w3 * dec[t3[0]];
+		a1 += w3 * dec[t3[1]];
+		a2 += w3 * dec[t3[2]];
+		a3 += w3 * dec_a[t3[3]];
+	}
+	ps->sum[0] = a0;
+	ps->sum[1] = a1;
+	ps->sum[2] = a2;
+	ps->sum[3] = a3;
+	if (ps->set) {
+		uint32_t k = (uint32_t)level << 28, r0 = k | y0 << 14, r1 = k | y1 << 14;
+		int e = tmu_texel_set_add(ps->set, r0 | x0, 0, false);
+		e |= tmu_texel_set_add(ps->set, r0 | x1, 0, false);
+		e |= tmu_texel_set_add(ps->set, r1 | x0, 0, false);
+		e |= tmu_texel_set_add(ps->set, r1 | x1, 0, false);
+		ps->oom |= e < 0;
+	}
+	uint32_t n = p->n_ops;
+	if (ps->col) {
+		if (__builtin_expect(n < ps->cap, 1)) {
+			const uint64_t *col = ps->col[level], *row = ps->row[level];
+			uint64_t c0 = col[x0], c1 = col[x1], r0 = row[y0], r1 = row[y1];
+			struct tmu_pipe_op *o = &ps->ops[n];
+			o->addr[0] = r0 + c0;
+			o->addr[1] = r0 + c1;
+			o->addr[2] = r1 + c0;
+			o->addr[3] = r1 + c1;
+			o->count = 4;
+			o->elem_bytes = o->fill_bytes = 0;
+			if (ps->adr) {
+				ps->adr[n][0] = r0 + c0;
+				ps->adr[n][1] = r0 + c1;
+				ps->adr[n][2] = r1 + c0;
+				ps->adr[n][3] = r1 + c1;
+			}
+		} else {
+			ps->off = true;
+		}
+	}
+	p->n_ops = n + 1;
+	p->n_taps += 4;
+	p->n_bilinear++;
+}
+
+/* A bilinear lookup's first texel (i0, j0), unwrapped, and its fractions
+ * (a, b) at normalised (s, t) on a level of w x h texels. */
+static HOT_INLINE void quad_at(enum tmu_coord_math math, uint32_t w, uint32_t h, double s, double t,
+			       int64_t *i0, int64_t *j0, double *a, double *b)
+{
+	double u, v;
+	if (math == TMU_COORD_FP32) {
+		/* softpipe: u = s * size - 0.5 and frac(u) in float */
+		float uf = (float)s * (float)w - 0.5f, vf = (float)t * (float)h - 0.5f;
+		u = clamp_coord((double)uf);
+		v = clamp_coord((double)vf);
+		*i0 = floor_i64(u);
+		*j0 = floor_i64(v);
+		*a = (double)(uf - floorf(uf));
+		*b = (double)(vf - floorf(vf));
+		if (!(*a >= 0 && *a < 1))
+			*a = u - (double)*i0;
+		if (!(*b >= 0 && *b < 1))
+			*b = v - (double)*j0;
+	} else {
+		u = clamp_coord(s * w - 0.5);
+		v = clamp_coord(t * h - 0.5);
+		*i0 = floor_i64(u);
+		*j0 = floor_i64(v);
+		*a = u - (double)*i0;
+		*b = v - (double)*j0;
+	}
+}
+
 /* One bilinear op into room already reserved; `edge`: edge_path(). */
 static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 				     const struct tmu_level *l,
 				     const struct tmu_sampler_config *smp, unsigned level,
 				     double s, double t, float weight, uint16_t probe, bool edge)
 {
-	double u, v, a, b;
+	double a, b;
 	int64_t i0, j0;
-	if (smp->coord_math == TMU_COORD_FP32) {
-		/* softpipe: u = s * size - 0.5 and frac(u) in float */
-		float uf = (float)s * (float)l->width - 0.5f, vf = (float)t * (float)l->height - 0.5f;
-		u = clamp_coord((double)uf);
-		v = clamp_coord((double)vf);
-		i0 = floor_i64(u);
-		j0 = floor_i64(v);
-		a = (double)(uf - floorf(uf));
-		b = (double)(vf - floorf(vf));
-		if (!(a >= 0 && a < 1))
-			a = u - (double)i0;
-		if (!(b >= 0 && b < 1))
-			b = v - (double)j0;
-	} else {
-		u = clamp_coord(s * l->width - 0.5);
-		v = clamp_coord(t * l->height - 0.5);
-		i0 = floor_i64(u);
-		j0 = floor_i64(v);
-		a = u - (double)i0;
-		b = v - (double)j0;
-	}
+	quad_at(smp->coord_math, l->width, l->height, s, t, &i0, &j0, &a, &b);
 	if (edge) {
 		emit_bilinear_edge(p, tex, l, smp, level, i0, j0, a, b, weight, probe);
 		return;
@@ -343,8 +518,13 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_textur
 	uint16_t z = p->slice;
 	wrap_pair(i0, l->width, smp->wrap_s, &x0, &x1);
 	wrap_pair(j0, l->height, smp->wrap_t, &y0, &y1);
-	struct tmu_tap *q = &p->taps[p->n_taps];
 	double w = weight;
+	if (p->pass) {
+		pass_quad(p, l, level, x0, x1, y0, y1, (float)(w * (1 - a) * (1 - b)),
+			  (float)(w * a * (1 - b)), (float)(w * (1 - a) * b), (float)(w * a * b));
+		return;
+	}
+	struct tmu_tap *q = &p->taps[p->n_taps];
 	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level, z };
 	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level, z };
 	q[2] = (struct tmu_tap){ x0, y1, (float)(w * (1 - a) * b), level, z };
@@ -388,6 +568,201 @@ void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 	tmu_plan_bilinear(p, tex, smp, k + 1, s, t, (float)(weight * f), probe);
 }
 
+/* A level of the one-pass line, in locals. */
+struct pass_level {
+	const uint8_t *data;
+	uint32_t w, h, key;     /* key: the level's bits of a texel key */
+	const uint64_t *col, *row;
+	double weight;          /* the op weight, a float widened */
+	float fweight;
+};
+
+/* The one-pass line's state in locals (pass_line). */
+struct pass_run {
+	const double *dec, *dec_a;
+	bool r8;
+	enum tmu_wrap ws, wt;
+	enum tmu_coord_math math;
+	/* the texel set's, while the line runs */
+	uint64_t *slot, st;
+	uint32_t mask, shift, stamp, n, cap;
+	/* the outputs */
+	struct tmu_pipe_op *ops;
+	uint64_t (*adr)[4];
+	uint32_t room, n_ops;
+	bool off;
+};
+
+/* tmu_texel_set_add with the set in locals (room for the texel checked). */
+static HOT_INLINE void run_add(struct pass_run *r, uint32_t key)
+{
+	uint64_t e = r->st | key;
+	uint32_t h = (key * 0x9e3779b1u) >> r->shift;
+	for (;;) {
+		uint64_t v = r->slot[h];
+		if (v == e)
+			return;
+		if ((v >> TMU_TEXEL_KEY_BITS) != r->stamp) {
+			r->slot[h] = e;
+			r->n++;
+			return;
+		}
+		h = (h + 1) & r->mask;
+	}
+}
+
+/* One op of the line: pass_quad's, with emit_bilinear's coordinates. */
+static HOT_INLINE void run_op(struct pass_run *r, const struct pass_level *L, double si, double ti,
+			      double *a0, double *a1, double *a2, double *a3)
+{
+	double a, b;
+	int64_t i0, j0;
+	quad_at(r->math, L->w, L->h, si, ti, &i0, &j0, &a, &b);
+	uint32_t x0, y0, x1, y1;
+	wrap_pair(i0, L->w, r->ws, &x0, &x1);
+	wrap_pair(j0, L->h, r->wt, &y0, &y1);
+	double w = L->weight;
+	double w0 = (float)(w * (1 - a) * (1 - b)), w1 = (float)(w * a * (1 - b));
+	double w2 = (float)(w * (1 - a) * b), w3 = (float)(w * a * b);
+	const double *dec = r->dec;
+	if (r->r8) {
+		const uint8_t *r0 = L->data + (size_t)y0 * L->w, *r1 = L->data + (size_t)y1 * L->w;
+		double v0 = dec[r0[x0]], v1 = dec[r0[x1]], v2 = dec[r1[x0]], v3 = dec[r1[x1]];
+		*a0 += w0 * v0;
+		*a1 += w0 * v0;
+		*a2 += w0 * v0;
+		*a3 += w0 * 1.0;
+		*a0 += w1 * v1;
+		*a1 += w1 * v1;
+		*a2 += w1 * v1;
+		*a3 += w1 * 1.0;
+		*a0 += w2 * v2;
+		*a1 += w2 * v2;
+		*a2 += w2 * v2;
+		*a3 += w2 * 1.0;
+		*a0 += w3 * v3;
+		*a1 += w3 * v3;
+		*a2 += w3 * v3;
+		*a3 += w3 * 1.0;
+	} else {
+		const double *dec_a = r->dec_a;
+		const uint8_t *r0 = L->data + 4 * (size_t)y0 * L->w;
+		const uint8_t *r1 = L->data + 4 * (size_t)y1 * L->w;
+		const uint8_t *t0 = r0 + 4 * x0, *t1 = r0 + 4 * x1;
+		const uint8_t *t2 = r1 + 4 * x0, *t3 = r1 + 4 * x1;
+		*a0 += w0 * dec[t0[0]];
+		*a1 += w0 * dec[t0[1]];
+		*a2 += w0 * dec[t0[2]];
+		*a3 += w0 * dec_a[t0[3]];
+		*a0 += w1 * dec[t1[0]];
+		*a1 += w1 * dec[t1[1]];
+		*a2 += w1 * dec[t1[2]];
+		*a3 += w1 * dec_a[t1[3]];
+		*a0 += w2 * dec[t2[0]];
+		*a1 += w2 * dec[t2[1]];
+		*a2 += w2 * dec[t2[2]];
+		*a3 += w2 * dec_a[t2[3]];
+		*a0 += w3 * dec[t3[0]];
+		*a1 += w3 * dec[t3[1]];
+		*a2 += w3 * dec[t3[2]];
+		*a3 += w3 * dec_a[t3[3]];
+	}
+	if (r->slot) {
+		uint32_t q0 = L->key | y0 << 14, q1 = L->key | y1 << 14;
+		run_add(r, q0 | x0);
+		run_add(r, q0 | x1);
+		run_add(r, q1 | x0);
+		run_add(r, q1 | x1);
+	}
+	uint32_t n = r->n_ops++;
+	if (L->col) {
+		if (__builtin_expect(n < r->room, 1)) {
+			uint64_t c0 = L->col[x0], c1 = L->col[x1], q0 = L->row[y0], q1 = L->row[y1];
+			struct tmu_pipe_op *o = &r->ops[n];
+			o->addr[0] = q0 + c0;
+			o->addr[1] = q0 + c1;
+			o->addr[2] = q1 + c0;
+			o->addr[3] = q1 + c1;
+			o->count = 4;
+			o->elem_bytes = o->fill_bytes = 0;
+			if (r->adr) {
+				r->adr[n][0] = q0 + c0;
+				r->adr[n][1] = q0 + c1;
+				r->adr[n][2] = q1 + c0;
+				r->adr[n][3] = q1 + c1;
+			}
+		} else {
+			r->off = true;
+		}
+	}
+}
+
+static void pass_level_of(struct pass_level *L, const struct tmu_pass *ps, const struct tmu_level *l,
+			  unsigned level, float weight)
+{
+	L->data = l->data;
+	L->w = l->width;
+	L->h = l->height;
+	L->key = (uint32_t)level << 28;
+	L->col = ps->col ? ps->col[level] : NULL;
+	L->row = ps->row ? ps->row[level] : NULL;
+	L->fweight = weight;
+	L->weight = weight;
+}
+
+/* tmu_plan_trilinear_line on the one-pass road (no edge path): every
+ * invariant and the sums in locals, op by op in the general road's order
+ * (so the same sums to the bit); l1 NULL: one level. */
+static void pass_line(struct tmu_plan *p, const struct tmu_sampler_config *smp,
+		      const struct tmu_level *l0, unsigned k, float w0, const struct tmu_level *l1,
+		      float w1, double s, double t, double ds, double dt, unsigned n)
+{
+	struct tmu_pass *ps = p->pass;
+	struct pass_level L0, L1;
+	pass_level_of(&L0, ps, l0, k, w0);
+	L1 = L0;
+	if (l1)
+		pass_level_of(&L1, ps, l1, k + 1, w1);
+	struct pass_run r = { .dec = ps->dec, .dec_a = ps->dec_a, .r8 = ps->r8, .ws = smp->wrap_s,
+			      .wt = smp->wrap_t, .math = smp->coord_math, .ops = ps->ops, .adr = ps->adr,
+			      .room = ps->cap, .n_ops = p->n_ops };
+	struct tmu_texel_set *set = ps->set;
+	unsigned per = l1 ? 8 : 4;   /* texels a lookup enters */
+	if (set) {
+		/* room for the whole line, so the loop never grows the table */
+		while (2 * ((uint64_t)set->n + (uint64_t)per * n) > set->cap)
+			if (tmu_texel_set_grow(set) < 0) {
+				ps->oom = true;
+				return;
+			}
+		r.slot = set->slot;
+		r.mask = set->cap - 1;
+		r.shift = 32 - set->bits;
+		r.stamp = set->stamp;
+		r.st = (uint64_t)set->stamp << TMU_TEXEL_KEY_BITS;
+		r.n = set->n;
+	}
+	double a0 = ps->sum[0], a1 = ps->sum[1], a2 = ps->sum[2], a3 = ps->sum[3];
+	for (unsigned i = 1; i <= n; i++) {
+		double off = (double)i / (n + 1) - 0.5;
+		double si = s + ds * off, ti = t + dt * off;
+		run_op(&r, &L0, si, ti, &a0, &a1, &a2, &a3);
+		if (l1)
+			run_op(&r, &L1, si, ti, &a0, &a1, &a2, &a3);
+	}
+	ps->sum[0] = a0;
+	ps->sum[1] = a1;
+	ps->sum[2] = a2;
+	ps->sum[3] = a3;
+	if (set)
+		set->n = r.n;
+	ps->off |= r.off;
+	uint32_t ops = r.n_ops - p->n_ops;
+	p->n_ops = r.n_ops;
+	p->n_taps += 4 * ops;
+	p->n_bilinear += ops;
+}
+
 void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 			     const struct tmu_sampler_config *smp, double lambda, double s,
 			     double t, double ds, double dt, unsigned n, float weight, uint16_t probe)
@@ -414,10 +789,14 @@ void tmu_plan_trilinear_line(struct tmu_plan *p, const struct tmu_texture *tex,
 		p->oom = true;
 		return;
 	}
-	if (!reserve_ops(p, 8 * n, 2 * n))
-		return;
 	const struct tmu_level *l0 = &tex->level[k], *l1 = &tex->level[k + two];
 	bool edge = edge_path(tex, smp);
+	if (p->pass && !edge) {
+		pass_line(p, smp, l0, k, w0, two ? l1 : NULL, w1, s, t, ds, dt, n);
+		return;
+	}
+	if (!reserve_ops(p, 8 * n, 2 * n))
+		return;
 	for (unsigned i = 1; i <= n; i++) {
 		double off = (double)i / (n + 1) - 0.5;
 		double si = s + ds * off, ti = t + dt * off;

@@ -24,6 +24,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "tmu_op.h"
 #include "tmu_sampler.h"
 #include "tmu_texture.h"
 
@@ -38,6 +39,79 @@ struct tmu_op {
 	uint32_t first;     /* index of the first tap */
 	uint16_t count;     /* 4 (bilinear op) or 1 (point op) */
 	uint16_t probe;     /* probe the op belongs to, 0-based */
+};
+
+/*
+ * A set of texels for counting a request's distinct ones: open addressing
+ * over (stamp << 43 | key), an entry valid when its stamp is the current
+ * request's, so a request starts by bumping the stamp (clearing once every
+ * 2^21 requests). A key packs a texel into 43 bits: level < 16, y and x <
+ * 2^14 = TMU_MAX_DIM in the low 32 (level << 28 | y << 14 | x), z < 2^11 =
+ * TMU_MAX_LAYERS above them. The table stays at most half full: it grows
+ * (keeping the current request's entries) when a request needs more.
+ */
+#define TMU_TEXEL_KEY_BITS 43
+struct tmu_texel_set {
+	uint64_t *slot;
+	uint32_t cap, bits;     /* cap = 1 << bits slots, or 0 before the first request */
+	uint32_t stamp;         /* the current request's, >= 1 */
+	uint32_t n;             /* distinct texels of the current request */
+};
+
+/* Starts a request of up to `expect` texels (the table sized for them; more
+ * grow it): 0, or -1 out of memory. */
+int tmu_texel_set_begin(struct tmu_texel_set *s, uint32_t expect);
+/* Doubles the table, keeping the current request's entries: 0 or -1. */
+int tmu_texel_set_grow(struct tmu_texel_set *s);
+void tmu_texel_set_free(struct tmu_texel_set *s);
+
+/* Adds texel `key` (2D: z is not read when !sliced) to the current request:
+ * 1 if it is new, 0 if it was there, -1 if the table could not grow. */
+static inline int tmu_texel_set_add(struct tmu_texel_set *s, uint32_t key, uint32_t z, bool sliced)
+{
+	if (__builtin_expect(2 * (s->n + 1) > s->cap, 0) && tmu_texel_set_grow(s) < 0)
+		return -1;
+	uint64_t e = (uint64_t)s->stamp << TMU_TEXEL_KEY_BITS | (sliced ? (uint64_t)z << 32 : 0) | key;
+	uint32_t h = ((sliced ? key + z * 0x85ebca6bu : key) * 0x9e3779b1u) >> (32 - s->bits);
+	uint32_t mask = s->cap - 1;
+	for (;;) {
+		uint64_t v = s->slot[h];
+		if (v == e)
+			return 0;
+		if ((v >> TMU_TEXEL_KEY_BITS) != s->stamp) {
+			s->slot[h] = e;
+			s->n++;
+			return 1;
+		}
+		h = (h + 1) & mask;
+	}
+}
+
+/*
+ * The one-pass road (docs/performance.md, "The one-pass core"). A plan whose
+ * `pass` is set takes each plain bilinear op (a 2D texture of 8-bit texels,
+ * no edge path) through planning, addressing, counting and blending in one
+ * step: its four texels are added to pass->sum in tap order (the sums
+ * tmu_plan_execute makes, so the same result to the bit), their keys into
+ * pass->set, their addresses (the layout's column + row tables) into
+ * ops[] (and adr[]) at the op's index; no tap or op is stored (the plan's
+ * counts are kept; taps[] and ops[] are not written). Any other op (a point
+ * op, the edge path, a 3D slice) or an op past `cap` sets `off`: the
+ * caller plans the request again without the pass (tmu_unit does).
+ */
+struct tmu_pass {
+	/* the unit's, set once */
+	const uint64_t *const *col, *const *row;   /* per level; NULL: no addresses */
+	const double *dec, *dec_a;                  /* the texture's decode tables */
+	bool r8;                                    /* one byte a texel (R8), else four */
+	/* the request's */
+	struct tmu_texel_set *set;                  /* NULL: distinct texels not counted */
+	struct tmu_pipe_op *ops;                    /* the ops' addresses (col set) */
+	uint64_t (*adr)[4];                         /* the same packed, or NULL */
+	uint32_t cap;                               /* entries of ops[] (and adr[]) */
+	bool off;                                   /* left the road: plan again */
+	bool oom;                                   /* the set could not grow */
+	double sum[4];                              /* the blend, in tap order */
 };
 
 struct tmu_plan {
@@ -60,6 +134,10 @@ struct tmu_plan {
 	double border_weight;   /* weight of the border colour, >= 0 */
 	float border[4];        /* the sampler's border colour (linear RGBA), copied
 				   when border_weight grows */
+	struct tmu_pass *pass;  /* the one-pass road (above), or NULL; the caller
+				   sets it after tmu_plan_reset (which clears it) */
+	bool passed;            /* the plan went by the road: taps[] and ops[] were
+				   not written (its caller says so) */
 };
 
 void tmu_plan_init(struct tmu_plan *p);

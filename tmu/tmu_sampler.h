@@ -231,6 +231,10 @@ struct tmu_filter_row {
 	void (*label)(const struct tmu_sampler_config *cfg, char *buf, size_t n);
 	const struct tmu_filter_key *keys;
 	size_t n_keys;
+	/* the 2D planner emits plain bilinear ops only (through tmu_plan's
+	 * lookups) and rewrites no tap: the one-pass road may take it
+	 * (tmu_plan.h, struct tmu_pass) */
+	bool one_pass;
 };
 
 #define TMU_FILTER_ROW_DECL_(e, name) extern const struct tmu_filter_row tmu_filter_row_##name;

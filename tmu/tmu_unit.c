@@ -27,12 +27,13 @@ struct tmu_unit {
 	tmu_3d_planner_fn plan_3d;      /* NULL: the filter samples no 3D texture */
 	struct tmu_plan plan;
 	struct tmu_stats stats;
-	/* distinct-texel counting: open addressing over (stamp << 43 | key),
-	 * an entry valid when its stamp is the current request's */
-	uint64_t *set;
-	uint32_t set_cap, set_bits, stamp;
+	struct tmu_texel_set set;       /* distinct-texel counting (tmu_plan.h) */
 	uint32_t last_distinct;
 	bool no_distinct;               /* tmu_unit_set_texel_stats(u, false) */
+	/* the one-pass road (tmu_unit_set_pass) */
+	bool pass_ok;                   /* the unit can take it */
+	bool pass_armed;                /* for the next request (tmu_unit_pass_to) */
+	struct tmu_pass pass;
 	struct tmu_cost_model cost;     /* hist_cost's model (hardware by default) */
 };
 
@@ -87,18 +88,14 @@ void tmu_unit_destroy(struct tmu_unit *u)
 {
 	if (!u)
 		return;
-	tmusim_free(u->set);
+	tmu_texel_set_free(&u->set);
 	tmu_plan_free(&u->plan);
 	tmusim_free(u);
 }
 
 /* Distinct (level, x, y, z) among the plan's taps; -1 on allocation failure.
- * A texel packs into 43 bits: level < 16, x and y < 2^14 = TMU_MAX_DIM in
- * the low 32 (as before slices), z < 2^11 = TMU_MAX_LAYERS above them; the
- * stamp takes the 21 bits above the key. A 2D texel (z = 0) hashes as it
- * always did. */
-#define KEY_BITS 43
-#define STAMP_LIMIT (1u << (64 - KEY_BITS))
+ * A texel's key is tmu_plan.h's (struct tmu_texel_set); a 2D texel (z = 0)
+ * hashes as it always did. */
 _Static_assert(TMU_MAX_LAYERS <= 2048 && TMU_MAX_DEPTH <= 2048, "z fits 11 bits");
 #if defined(__GNUC__)
 #define HOT_INLINE inline __attribute__((always_inline))
@@ -111,45 +108,16 @@ _Static_assert(TMU_MAX_LAYERS <= 2048 && TMU_MAX_DEPTH <= 2048, "z fits 11 bits"
 static HOT_INLINE int64_t count_distinct_in(struct tmu_unit *u, const struct tmu_plan *p,
 					    const bool sliced)
 {
-	uint32_t need = 16, bits = 4;
-	while (need < 2 * p->n_taps) {
-		need <<= 1;
-		bits++;
-	}
-	if (need > u->set_cap) {
-		uint64_t *t = tmusim_calloc(need, sizeof(*t));
-		if (!t)
-			return -1;
-		tmusim_free(u->set);
-		u->set = t;
-		u->set_cap = need;
-		u->set_bits = bits;
-		u->stamp = 0;
-	}
-	if (++u->stamp == STAMP_LIMIT) {   /* wrapped: clear once every 2^21 requests */
-		memset(u->set, 0, sizeof(*u->set) * u->set_cap);
-		u->stamp = 1;
-	}
-	uint32_t mask = u->set_cap - 1, n = 0, shift = 32 - u->set_bits;
-	uint64_t st = (uint64_t)u->stamp << KEY_BITS;
+	struct tmu_texel_set *set = &u->set;
+	if (tmu_texel_set_begin(set, p->n_taps) < 0)
+		return -1;
 	for (uint32_t i = 0; i < p->n_taps; i++) {
 		const struct tmu_tap *t = &p->taps[i];
 		uint32_t key = (uint32_t)t->level << 28 | t->y << 14 | t->x;
-		uint64_t e = st | (sliced ? (uint64_t)t->z << 32 : 0) | key;
-		uint32_t h = ((sliced ? key + t->z * 0x85ebca6bu : key) * 0x9e3779b1u) >> shift;
-		for (;;) {
-			uint64_t v = u->set[h];
-			if (v == e)
-				break;
-			if ((v >> KEY_BITS) != u->stamp) {
-				u->set[h] = e;
-				n++;
-				break;
-			}
-			h = (h + 1) & mask;
-		}
+		if (tmu_texel_set_add(set, key, t->z, sliced) < 0)
+			return -1;
 	}
-	return n;
+	return set->n;
 }
 
 static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
@@ -162,7 +130,7 @@ static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 static inline int count_request(struct tmu_unit *u, bool bad, unsigned kind)
 {
 	const struct tmu_plan *p = &u->plan;
-	int64_t distinct = u->no_distinct ? 0 : count_distinct(u, p);
+	int64_t distinct = u->no_distinct ? 0 : p->passed ? u->set.n : count_distinct(u, p);
 	if (distinct < 0)
 		return -1;
 	u->last_distinct = (uint32_t)distinct;
@@ -432,8 +400,10 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	/* implicit derivatives and explicit gradients are one path: the
 	 * derivatives given are the footprint's either way; the other kinds
 	 * and the other texture types are the general path's */
-	if ((unsigned)req->kind > TMU_REQ_GRAD || u->tex->type != TMU_TEX_2D)
+	if ((unsigned)req->kind > TMU_REQ_GRAD || u->tex->type != TMU_TEX_2D) {
+		u->pass_armed = false;   /* the road is this path's alone */
 		return sample_kind(u, req, rgba);
+	}
 	struct tmu_footprint fp;
 	struct tmu_plan *p = &u->plan;
 	struct tmu_plan_ctx ctx = { &u->cfg, u->tex, req->frame };
@@ -445,6 +415,30 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 		s = t = 0.0;
 	}
 	tmu_plan_reset(p);
+	if (u->pass_armed) {
+		/* the one-pass road; a request that leaves it is planned again */
+		struct tmu_pass *ps = &u->pass;
+		u->pass_armed = false;
+		ps->off = ps->oom = false;
+		ps->sum[0] = ps->sum[1] = ps->sum[2] = ps->sum[3] = 0.0;
+		ps->set = u->no_distinct ? NULL : &u->set;
+		if (ps->set && tmu_texel_set_begin(ps->set, 64) < 0)
+			return TMU_SAMPLE_NOMEM;
+		p->pass = ps;
+		u->planner(&ctx, &fp, s, t, p);
+		p->pass = NULL;
+		if (ps->oom || p->oom)
+			return TMU_SAMPLE_NOMEM;
+		if (!ps->off) {
+			p->passed = true;
+			for (int c = 0; c < 4; c++)
+				rgba[c] = (float)ps->sum[c];
+			if (count_request(u, fp.bad, req->kind) < 0)
+				return TMU_SAMPLE_NOMEM;
+			return TMU_SAMPLE_OK;
+		}
+		tmu_plan_reset(p);
+	}
 	u->planner(&ctx, &fp, s, t, p);
 	if (p->oom)
 		return TMU_SAMPLE_NOMEM;
@@ -452,6 +446,34 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	if (count_request(u, fp.bad, req->kind) < 0)
 		return TMU_SAMPLE_NOMEM;
 	return TMU_SAMPLE_OK;
+}
+
+bool tmu_unit_set_pass(struct tmu_unit *u, const uint64_t *const *col, const uint64_t *const *row)
+{
+	const struct tmu_texture *tex = u->tex;
+	u->pass_ok = tmu_filter_row(u->cfg.filter)->one_pass && tex->type == TMU_TEX_2D &&
+		     tex->depth == 1 && tex->format != TMU_FORMAT_RGBA16F &&
+		     !tmu_plan_edge_path(tex, &u->cfg);
+	u->pass.col = col;
+	u->pass.row = row;
+	u->pass.dec = tex->decode_d;
+	u->pass.dec_a = tex->decode_alpha_d;
+	u->pass.r8 = tex->format == TMU_FORMAT_R8_UNORM;
+	u->pass_armed = false;
+	return u->pass_ok;
+}
+
+void tmu_unit_set_pass_off(struct tmu_unit *u)
+{
+	u->pass_ok = u->pass_armed = false;
+}
+
+void tmu_unit_pass_to(struct tmu_unit *u, struct tmu_pipe_op *ops, uint64_t (*adr)[4], uint32_t cap)
+{
+	u->pass.ops = ops;
+	u->pass.adr = adr;
+	u->pass.cap = cap;
+	u->pass_armed = u->pass_ok && (ops || !u->pass.col);
 }
 
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u)

@@ -102,6 +102,26 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 
 /* The plan of the last request (valid until the next call). */
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u);
+
+/*
+ * The one-pass road (tmu_plan.h, struct tmu_pass; docs/performance.md):
+ * tmu_unit_set_pass gives the unit its texture layout's per-level column
+ * and row address tables (col[k][x] + row[k][y] is texel (x, y)'s address
+ * at level k; NULL, NULL: no addresses) and returns whether the unit can
+ * take the road (until tmu_unit_set_pass_off): a 2D texture of 8-bit texels, a filter whose row says
+ * one_pass, no cube map or clamp-to-border. tmu_unit_pass_to arms it for
+ * the next tmu_unit_sample alone (an implicit or gradient request): the
+ * request's ops get their addresses in ops[0..cap) (and adr[0..cap) unless
+ * adr is NULL; ops may be NULL without tables), its colour and counts are
+ * what the general road gives, and tmu_unit_last_plan(u)->passed says
+ * whether the road was taken; if not (another kind, an op past cap, a
+ * point op) the plan's taps are there as always, and ops[] holds nothing
+ * of use.
+ */
+bool tmu_unit_set_pass(struct tmu_unit *u, const uint64_t *const *col, const uint64_t *const *row);
+/* The road closed (the default). */
+void tmu_unit_set_pass_off(struct tmu_unit *u);
+void tmu_unit_pass_to(struct tmu_unit *u, struct tmu_pipe_op *ops, uint64_t (*adr)[4], uint32_t cap);
 /* Whether each request's distinct texels are counted (default true;
  * false: tmu_stats.distinct_texels and tmu_unit_last_distinct stay 0, and
  * a request costs about a tenth less). */
