@@ -698,6 +698,95 @@ static MEM_HOT_INLINE void op_quad(struct mem_hier *h, unsigned tmu, const uint6
 			l2_fetch(h, lines[j], h->l1_sector, res);
 }
 
+void mem_hier_quad_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes,
+			 const uint64_t *const a[4], const uint32_t stride[4], const uint32_t n[4],
+			 uint32_t elem_bytes, uint32_t misses[4], uint32_t accesses[4])
+{
+	uint32_t most = 0;
+	for (unsigned l = 0; l < lanes; l++)
+		most = n[l] > most ? n[l] : most;
+	if (!quad_road(h, tmu, 4, elem_bytes)) {
+		/* the general road op by op (a sectored L1, regions, the line hook) */
+		for (uint32_t c = 0; c < most; c++)
+			for (unsigned l = 0; l < lanes; l++) {
+				if (c >= n[l])
+					continue;
+				struct mem_op_result r;
+				mem_hier_op_fill(h, tmu, a[l] + (size_t)c * stride[l], NULL, 4, elem_bytes, 0, &r);
+				misses[l] += r.l1_misses;
+				accesses[l] += r.l1_accesses;
+			}
+		return;
+	}
+	struct mem_cache *l1 = h->l1[tmu];
+	const uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
+	const uint64_t sector = h->l1_sector;
+	/* the L1's most-recent-line test (mem_cache_hit_mru) in locals */
+	const bool mru = l1->mru_inline;
+	const unsigned shift = l1->line_shift;
+	const uint64_t set_mask = l1->set_mask, ways = l1->ways;
+	const uint32_t *const head = l1->head;
+	const uint64_t *const tag = l1->tag, *const valid = l1->valid;
+	const bool banks = !h->no_banks;
+	uint64_t ops = 0, coalesced = 0, conflict_ops = 0, conflict_cycles = 0, mru_hits = 0;
+	for (uint32_t c = 0; c < most; c++)
+		for (unsigned l = 0; l < lanes; l++) {
+			if (c >= n[l])
+				continue;
+			const uint64_t *q = a[l] + (size_t)c * stride[l];
+			uint64_t lines[4];
+			uint64_t q0 = q[0] & lmask, q1 = q[1] & lmask, q2 = q[2] & lmask, q3 = q[3] & lmask;
+			unsigned nl = 1, miss = 0, fetch = 0;
+			lines[0] = q0;
+			lines[nl] = q1;
+			nl += q1 != q0;
+			lines[nl] = q2;
+			nl += (q2 != q0) & (q2 != q1);
+			lines[nl] = q3;
+			nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+			ops++;
+			coalesced += 4 - nl;
+			if (banks) {
+				unsigned cycles = quad_cycles(h, q);
+				if (cycles > 1) {
+					conflict_ops++;
+					conflict_cycles += cycles - 1;
+				}
+			}
+			for (unsigned j = 0; j < nl; j++) {
+				uint64_t lineno = lines[j] >> shift, set = lineno & set_mask, f;
+				uint32_t w = head[set];
+				if (mru && w != UINT32_MAX && tag[set * ways + w] == lineno + 1 &&
+				    (valid[set * ways + w] & 1)) {
+					mru_hits++;
+					continue;
+				}
+				if (mem_cache_access(l1, lines[j], 1, &f))
+					continue;
+				miss++;
+				fetch |= 1u << j;
+				if (mem_set_insert(&h->filled, lines[j] / sector) > 0)
+					h->st.unique_l1_bytes += sector;
+			}
+			misses[l] += miss;
+			accesses[l] += nl;
+			if (fetch) {
+				struct mem_op_result r = { 0 };
+				for (unsigned j = 0; fetch >> j; j++)
+					if (fetch >> j & 1)
+						l2_fetch(h, lines[j], sector, &r);
+			}
+		}
+	h->st.ops += ops;
+	h->st.texel_reads += 4 * ops;
+	h->st.texel_bytes += 4 * ops * elem_bytes;
+	h->st.coalesced_texels += coalesced;
+	h->st.bank_conflict_ops += conflict_ops;
+	h->st.bank_conflict_cycles += conflict_cycles;
+	l1->st.accesses += mru_hits;
+	l1->st.hits += mru_hits;
+}
+
 bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes)
 {
 	return h->quad_lo == 0 && h->quad_hi == h->cfg.n_tmus && h->quad_hi > 0 &&

@@ -208,6 +208,19 @@ struct mem_quad_l1 {
 	uint8_t cycles;              /* data-array cycles */
 };
 bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes);
+/*
+ * A 2x2 quad's bilinear ops through unit tmu in a texture unit's issue
+ * order: cycle c issues op c of lane 0, 1, ... lanes - 1 (each lane that
+ * has an op c); lane l's op c has its four addresses at a[l] + c *
+ * stride[l]. Exactly mem_hier_op_fill of each op in that order, the
+ * unit's counters and its L1's hit test kept in locals; each lane's L1
+ * misses and line accesses are added to misses[l] and accesses[l]. Where
+ * the short road does not apply (a sectored L1, per-texture counting, the
+ * line hook) each op goes by mem_hier_op_fill.
+ */
+void mem_hier_quad_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes,
+			 const uint64_t *const a[4], const uint32_t stride[4], const uint32_t n[4],
+			 uint32_t elem_bytes, uint32_t misses[4], uint32_t accesses[4]);
 void mem_hier_quad_l1(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 		      struct mem_quad_l1 *q);
 void mem_hier_quad_l2(struct mem_hier *h, uint32_t elem_bytes, const struct mem_quad_l1 *q,

@@ -1286,35 +1286,8 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		/* the common case: one op a lane a cycle, one texture (every op of
 		 * binding 0's sizes), no decode on fill: the loop below without its
 		 * per-op tests */
-		struct mem_hier *h = s->mem.hier;
-		uint32_t eb = s->eb0, n0 = q->n_ops[0], n1 = q->n_ops[1], n2 = q->n_ops[2], n3 = q->n_ops[3];
-		uint32_t m0 = 0, m1 = 0, m2 = 0, m3 = 0, a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-		unsigned nl = q->n;
-		struct mem_op_result r;
-		for (uint32_t c = 0; c < most; c++) {
-			if (c < n0) {
-				mem_hier_op_fill(h, tmu, q->a0[0] + (size_t)c * q->as[0], NULL, 4, eb, 0, &r);
-				m0 += r.l1_misses;
-				a0 += r.l1_accesses;
-			}
-			if (nl > 1 && c < n1) {
-				mem_hier_op_fill(h, tmu, q->a0[1] + (size_t)c * q->as[1], NULL, 4, eb, 0, &r);
-				m1 += r.l1_misses;
-				a1 += r.l1_accesses;
-			}
-			if (nl > 2 && c < n2) {
-				mem_hier_op_fill(h, tmu, q->a0[2] + (size_t)c * q->as[2], NULL, 4, eb, 0, &r);
-				m2 += r.l1_misses;
-				a2 += r.l1_accesses;
-			}
-			if (nl > 3 && c < n3) {
-				mem_hier_op_fill(h, tmu, q->a0[3] + (size_t)c * q->as[3], NULL, 4, eb, 0, &r);
-				m3 += r.l1_misses;
-				a3 += r.l1_accesses;
-			}
-		}
-		q->misses[0] = m0, q->misses[1] = m1, q->misses[2] = m2, q->misses[3] = m3;
-		q->accesses[0] = a0, q->accesses[1] = a1, q->accesses[2] = a2, q->accesses[3] = a3;
+		mem_hier_quad_lanes(s->mem.hier, tmu, q->n, q->a0, q->as, q->n_ops, s->eb0, q->misses,
+				    q->accesses);
 	} else if (!point && bops >= 4 && bops % 4 == 0) {
 		/* only bilinear ops: each lane issues bops / 4 of them a cycle,
 		 * lane by lane (tmu_pipe_quad_order's order, without the calls) */
