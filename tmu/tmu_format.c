@@ -118,6 +118,14 @@ uint8_t tmu_srgb_encode8_exact(float linear)
  * found by bisection over the bit patterns of the floats in (0, 1), which
  * order as the values do; the encoding is non-decreasing in its input. */
 static float first_of[256];
+/* bucket_code[b]: the code of the smallest float in bucket b, the floats
+ * in [0, 1) by their top bits (exponent and 7 mantissa bits); a bucket
+ * spans less than half a code (the encoding's slope times the bucket's
+ * width: at most 0.44 near 1, 0.03 in the linear segment), so a value's
+ * code is its bucket's or one or two above. */
+#define SRGB_BUCKET_SHIFT 16
+#define SRGB_BUCKETS (0x3f800000u >> SRGB_BUCKET_SHIFT)
+static uint8_t bucket_code[SRGB_BUCKETS];
 static pthread_once_t thresholds_once = PTHREAD_ONCE_INIT;
 
 static float float_of_bits(uint32_t b)
@@ -142,7 +150,18 @@ static void build_thresholds(void)
 		}
 		first_of[v] = float_of_bits(hi);
 	}
+	/* each bucket's code at its smallest float, by the bisection below */
+	for (uint32_t b = 0; b < SRGB_BUCKETS; b++) {
+		float f = float_of_bits(b << SRGB_BUCKET_SHIFT);
+		unsigned v = 0;
+		for (unsigned step = 128; step; step >>= 1)
+			if (first_of[v + step] <= f)
+				v += step;
+		bucket_code[b] = (uint8_t)v;
+	}
 }
+
+static uint32_t bits_of_float(float f);
 
 uint8_t tmu_srgb_encode8(float linear)
 {
@@ -151,11 +170,11 @@ uint8_t tmu_srgb_encode8(float linear)
 	if (linear >= 1.0f)
 		return 255;
 	pthread_once(&thresholds_once, build_thresholds);
-	/* the number of thresholds at or below the value, by bisection */
-	unsigned v = 0;
-	for (unsigned step = 128; step; step >>= 1)
-		if (first_of[v + step] <= linear)
-			v += step;
+	/* the number of thresholds at or below the value: its bucket's code,
+	 * then up while the next threshold is at or below it */
+	unsigned v = bucket_code[bits_of_float(linear) >> SRGB_BUCKET_SHIFT];
+	while (v < 255 && first_of[v + 1] <= linear)
+		v++;
 	return (uint8_t)v;
 }
 
