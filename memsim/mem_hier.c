@@ -787,6 +787,60 @@ void mem_hier_quad_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes,
 	l1->st.hits += mru_hits;
 }
 
+void mem_hier_point_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes, uint32_t per,
+			  const uint64_t *const a[4], const uint32_t stride[4], const uint32_t n[4],
+			  uint32_t elem_bytes, uint32_t misses[4], uint32_t accesses[4])
+{
+	uint32_t most = 0;
+	for (unsigned l = 0; l < lanes; l++)
+		most = n[l] > most ? n[l] : most;
+	/* the short road's conditions (quad_road's, for one texel) */
+	bool road = tmu >= h->quad_lo && tmu < h->quad_hi && elem_bytes <= h->bank_bytes;
+	struct mem_cache *l1 = h->l1[tmu];
+	const uint64_t lmask = ~(uint64_t)(h->l1_line - 1), sector = h->l1_sector;
+	const bool mru = l1->mru_inline;
+	const unsigned shift = l1->line_shift;
+	const uint64_t set_mask = l1->set_mask, ways = l1->ways;
+	const uint32_t *const head = l1->head;
+	const uint64_t *const tag = l1->tag, *const valid = l1->valid;
+	uint64_t ops = 0, mru_hits = 0;
+	for (uint32_t c = 0; c < most; c += per)
+		for (unsigned l = 0; l < lanes; l++)
+			for (uint32_t i = c; i < c + per && i < n[l]; i++) {
+				const uint64_t *q = a[l] + (size_t)i * stride[l];
+				if (!road) {
+					struct mem_op_result r;
+					mem_hier_op_fill(h, tmu, q, NULL, 1, elem_bytes, 0, &r);
+					misses[l] += r.l1_misses;
+					accesses[l] += r.l1_accesses;
+					continue;
+				}
+				/* mem_hier_l1_lookup of one texel in one bank word: one
+				 * line, one cycle; then its fetch from the L2 */
+				uint64_t line = q[0] & lmask, lineno = line >> shift, set = lineno & set_mask, f;
+				uint32_t w = head[set];
+				ops++;
+				accesses[l]++;
+				if (mru && w != UINT32_MAX && tag[set * ways + w] == lineno + 1 &&
+				    (valid[set * ways + w] & 1)) {
+					mru_hits++;
+					continue;
+				}
+				if (mem_cache_access(l1, line, 1, &f))
+					continue;
+				misses[l]++;
+				if (mem_set_insert(&h->filled, line / sector) > 0)
+					h->st.unique_l1_bytes += sector;
+				struct mem_op_result r = { 0 };
+				l2_fetch(h, line, sector, &r);
+			}
+	h->st.ops += ops;
+	h->st.texel_reads += ops;
+	h->st.texel_bytes += ops * elem_bytes;
+	l1->st.accesses += mru_hits;
+	l1->st.hits += mru_hits;
+}
+
 bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes)
 {
 	return h->quad_lo == 0 && h->quad_hi == h->cfg.n_tmus && h->quad_hi > 0 &&

@@ -221,6 +221,12 @@ bool mem_hier_quad_split_ok(const struct mem_hier *h, uint32_t elem_bytes);
 void mem_hier_quad_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes,
 			 const uint64_t *const a[4], const uint32_t stride[4], const uint32_t n[4],
 			 uint32_t elem_bytes, uint32_t misses[4], uint32_t accesses[4]);
+/* The same for lanes of point ops (one texel each): cycle c issues ops
+ * [c * per, (c + 1) * per) of lane 0, 1, ... (a texture unit's order with
+ * per = bilinear_ops_per_clock, a point op a quarter of a bilinear one). */
+void mem_hier_point_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes, uint32_t per,
+			  const uint64_t *const a[4], const uint32_t stride[4], const uint32_t n[4],
+			  uint32_t elem_bytes, uint32_t misses[4], uint32_t accesses[4]);
 void mem_hier_quad_l1(struct mem_hier *h, unsigned tmu, const uint64_t *addrs,
 		      struct mem_quad_l1 *q);
 void mem_hier_quad_l2(struct mem_hier *h, uint32_t elem_bytes, const struct mem_quad_l1 *q,

@@ -574,6 +574,7 @@ struct qbuf {
 	uint32_t n_ops[4], cap[4];
 	bool borrowed[4];               /* lop[] points into the batch being consumed */
 	bool point[4];                  /* the lane's request has point ops */
+	bool bil[4];                    /* and bilinear ops */
 };
 
 /* What filtering one request leaves for the serial part of the run (the
@@ -1269,10 +1270,11 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		return -1;
 	}
 	uint32_t bops = s->cfg->timing.pipe.bilinear_ops_per_clock;
-	bool point = false;
+	bool point = false, bil = false;
 	uint32_t most = 0;
 	for (unsigned l = 0; l < q->n; l++) {
 		point |= q->point[l];
+		bil |= q->bil[l];
 		most = q->n_ops[l] > most ? q->n_ops[l] : most;
 	}
 	if (s->l1p && !point && l1p_log(s, tmu, q, most)) {
@@ -1288,6 +1290,10 @@ static int quad_flush(struct sim *s, unsigned tmu)
 		 * per-op tests */
 		mem_hier_quad_lanes(s->mem.hier, tmu, q->n, q->a0, q->as, q->n_ops, s->eb0, q->misses,
 				    q->accesses);
+	} else if (point && !bil && s->n_bind == 1 && !s->fb0) {
+		/* point ops only (EWA, nearest): bops of them a lane a cycle */
+		mem_hier_point_lanes(s->mem.hier, tmu, q->n, bops, q->a0, q->as, q->n_ops, s->eb0,
+				     q->misses, q->accesses);
 	} else if (!point && bops >= 4 && bops % 4 == 0) {
 		/* only bilinear ops: each lane issues bops / 4 of them a cycle,
 		 * lane by lane (tmu_pipe_quad_order's order, without the calls) */
@@ -1683,6 +1689,7 @@ static int functional_one(struct sim *s, const struct trace_record *rec, uint64_
 		q->borrowed[l] = true;
 		q->n_ops[l] = d->n_ops;
 		q->point[l] = d->n_point > 0;
+		q->bil[l] = d->n_bilinear > 0;
 		q->pixel[l] = (uint32_t)pi;
 		q->frame[l] = rec->frame;
 		if (++q->n == 4 && quad_flush(s, tmu) < 0)
