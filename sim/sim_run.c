@@ -971,6 +971,8 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 			tmu_cube_project(dd, dx, dy, &cc);
 			tmu_footprint_from_derivs(cc.dsdx, cc.dtdx, cc.dsdy, cc.dtdy, tex->width,
 						  tex->height, &fp);
+		} else if (tmu_unit_last_footprint(u)) {
+			fp = *tmu_unit_last_footprint(u);   /* the one the unit planned from */
 		} else {
 			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
 						  tex->height, &fp);

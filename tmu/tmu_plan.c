@@ -59,8 +59,8 @@ static uint32_t set_bits_for(uint32_t expect)
 
 int tmu_texel_set_begin(struct tmu_texel_set *s, uint32_t expect)
 {
-	uint32_t bits = set_bits_for(expect);
-	if ((1u << bits) > s->cap) {
+	if (s->cap < 16 || s->cap < 2 * (uint64_t)expect) {
+		uint32_t bits = set_bits_for(expect);
 		uint64_t *t = tmusim_calloc((size_t)1 << bits, sizeof(*t));
 		if (!t)
 			return -1;
@@ -380,98 +380,6 @@ static HOT_INLINE void wrap_pair(int64_t i, uint32_t n, enum tmu_wrap mode, uint
 	}
 }
 
-/* The one-pass road's bilinear op (tmu_plan.h, struct tmu_pass): the
- * texels (x0|x1, y0|y1) of a 2D level with the weights of taps 0..3. The
- * sums are execute_8bit_2d's, channel by channel in tap order. */
-static HOT_INLINE void pass_quad(struct tmu_plan *p, const struct tmu_level *l, unsigned level,
-				 uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1, float f0,
-				 float f1, float f2, float f3)
-{
-	struct tmu_pass *ps = p->pass;
-	const double *dec = ps->dec;
-	double w0 = f0, w1 = f1, w2 = f2, w3 = f3;
-	double a0 = ps->sum[0], a1 = ps->sum[1], a2 = ps->sum[2], a3 = ps->sum[3];
-	if (ps->r8) {
-		const uint8_t *r0 = l->data + (size_t)y0 * l->width, *r1 = l->data + (size_t)y1 * l->width;
-		double v0 = dec[r0[x0]], v1 = dec[r0[x1]], v2 = dec[r1[x0]], v3 = dec[r1[x1]];
-		a0 += w0 * v0;
-		a1 += w0 * v0;
-		a2 += w0 * v0;
-		a3 += w0 * 1.0;
-		a0 += w1 * v1;
-		a1 += w1 * v1;
-		a2 += w1 * v1;
-		a3 += w1 * 1.0;
-		a0 += w2 * v2;
-		a1 += w2 * v2;
-		a2 += w2 * v2;
-		a3 += w2 * 1.0;
-		a0 += w3 * v3;
-		a1 += w3 * v3;
-		a2 += w3 * v3;
-		a3 += w3 * 1.0;
-	} else {
-		const double *dec_a = ps->dec_a;
-		const uint8_t *r0 = l->data + 4 * (size_t)y0 * l->width;
-		const uint8_t *r1 = l->data + 4 * (size_t)y1 * l->width;
-		const uint8_t *t0 = r0 + 4 * x0, *t1 = r0 + 4 * x1;
-		const uint8_t *t2 = r1 + 4 * x0, *t3 = r1 + 4 * x1;
-		a0 += w0 * dec[t0[0]];
-		a1 += w0 * dec[t0[1]];
-		a2 += w0 * dec[t0[2]];
-		a3 += w0 * dec_a[t0[3]];
-		a0 += w1 * dec[t1[0]];
-		a1 += w1 * dec[t1[1]];
-		a2 += w1 * dec[t1[2]];
-		a3 += w1 * dec_a[t1[3]];
-		a0 += w2 * dec[t2[0]];
-		a1 += w2 * dec[t2[1]];
-		a2 += w2 * dec[t2[2]];
-		a3 += w2 * dec_a[t2[3]];
-		a0 += w3 * dec[t3[0]];
-		a1 += w3 * dec[t3[1]];
-		a2 += w3 * dec[t3[2]];
-		a3 += w3 * dec_a[t3[3]];
-	}
-	ps->sum[0] = a0;
-	ps->sum[1] = a1;
-	ps->sum[2] = a2;
-	ps->sum[3] = a3;
-	if (ps->set) {
-		uint32_t k = (uint32_t)level << 28, r0 = k | y0 << 14, r1 = k | y1 << 14;
-		int e = tmu_texel_set_add(ps->set, r0 | x0, 0, false);
-		e |= tmu_texel_set_add(ps->set, r0 | x1, 0, false);
-		e |= tmu_texel_set_add(ps->set, r1 | x0, 0, false);
-		e |= tmu_texel_set_add(ps->set, r1 | x1, 0, false);
-		ps->oom |= e < 0;
-	}
-	uint32_t n = p->n_ops;
-	if (ps->col) {
-		if (__builtin_expect(n < ps->cap, 1)) {
-			const uint64_t *col = ps->col[level], *row = ps->row[level];
-			uint64_t c0 = col[x0], c1 = col[x1], r0 = row[y0], r1 = row[y1];
-			struct tmu_pipe_op *o = &ps->ops[n];
-			o->addr[0] = r0 + c0;
-			o->addr[1] = r0 + c1;
-			o->addr[2] = r1 + c0;
-			o->addr[3] = r1 + c1;
-			o->count = 4;
-			o->elem_bytes = o->fill_bytes = 0;
-			if (ps->adr) {
-				ps->adr[n][0] = r0 + c0;
-				ps->adr[n][1] = r0 + c1;
-				ps->adr[n][2] = r1 + c0;
-				ps->adr[n][3] = r1 + c1;
-			}
-		} else {
-			ps->off = true;
-		}
-	}
-	p->n_ops = n + 1;
-	p->n_taps += 4;
-	p->n_bilinear++;
-}
-
 /* A bilinear lookup's first texel (i0, j0), unwrapped, and its fractions
  * (a, b) at normalised (s, t) on a level of w x h texels. */
 static HOT_INLINE void quad_at(enum tmu_coord_math math, uint32_t w, uint32_t h, double s, double t,
@@ -519,11 +427,8 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_textur
 	wrap_pair(i0, l->width, smp->wrap_s, &x0, &x1);
 	wrap_pair(j0, l->height, smp->wrap_t, &y0, &y1);
 	double w = weight;
-	if (p->pass) {
-		pass_quad(p, l, level, x0, x1, y0, y1, (float)(w * (1 - a) * (1 - b)),
-			  (float)(w * a * (1 - b)), (float)(w * (1 - a) * b), (float)(w * a * b));
-		return;
-	}
+	if (p->pass)
+		p->pass->off = true;   /* the road's lookups go by pass_line */
 	struct tmu_tap *q = &p->taps[p->n_taps];
 	q[0] = (struct tmu_tap){ x0, y0, (float)(w * (1 - a) * (1 - b)), level, z };
 	q[1] = (struct tmu_tap){ x1, y0, (float)(w * a * (1 - b)), level, z };
@@ -534,10 +439,20 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_textur
 	p->n_bilinear++;
 }
 
+static void pass_line(struct tmu_plan *p, const struct tmu_sampler_config *smp,
+		      const struct tmu_level *l0, unsigned k, float w0, const struct tmu_level *l1,
+		      float w1, double s, double t, double ds, double dt, unsigned n);
+
 void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		       const struct tmu_sampler_config *smp, unsigned level,
 		       double s, double t, float weight, uint16_t probe)
 {
+	if (p->pass && !edge_path(tex, smp)) {
+		/* the one-pass road: a line of one lookup (at s + 0 * 0, which
+		 * is s but for -0, which addresses as 0 does) */
+		pass_line(p, smp, &tex->level[level], level, weight, NULL, 0.0f, s, t, 0.0, 0.0, 1);
+		return;
+	}
 	if (reserve(p, 4))
 		emit_bilinear(p, tex, &tex->level[level], smp, level, s, t, weight, probe,
 			      edge_path(tex, smp));
@@ -547,6 +462,11 @@ void tmu_plan_trilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 			const struct tmu_sampler_config *smp, double lambda,
 			double s, double t, float weight, uint16_t probe)
 {
+	if (p->pass && !edge_path(tex, smp)) {
+		/* the same lookup as a line of one (tmu_plan_bilinear's note) */
+		tmu_plan_trilinear_line(p, tex, smp, lambda, s, t, 0.0, 0.0, 1, weight, probe);
+		return;
+	}
 	double top = (double)(tex->levels - 1);
 	p->n_samples++;
 	if (!(lambda > 0.0)) {          /* magnification, or NaN */

@@ -34,6 +34,9 @@ struct tmu_unit {
 	bool pass_ok;                   /* the unit can take it */
 	bool pass_armed;                /* for the next request (tmu_unit_pass_to) */
 	struct tmu_pass pass;
+	/* the last request's footprint, when it was planned from one in 2D */
+	struct tmu_footprint last_fp;
+	bool last_fp_ok;
 	struct tmu_cost_model cost;     /* hist_cost's model (hardware by default) */
 };
 
@@ -402,6 +405,7 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	 * and the other texture types are the general path's */
 	if ((unsigned)req->kind > TMU_REQ_GRAD || u->tex->type != TMU_TEX_2D) {
 		u->pass_armed = false;   /* the road is this path's alone */
+		u->last_fp_ok = false;
 		return sample_kind(u, req, rgba);
 	}
 	struct tmu_footprint fp;
@@ -410,6 +414,8 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 	double s = req->s, t = req->t;
 	tmu_footprint_from_derivs(req->dsdx, req->dtdx, req->dsdy, req->dtdy,
 				  u->tex->width, u->tex->height, &fp);
+	u->last_fp = fp;
+	u->last_fp_ok = true;
 	if (!isfinite(s) || !isfinite(t)) {
 		fp.bad = true;
 		s = t = 0.0;
@@ -479,6 +485,11 @@ void tmu_unit_pass_to(struct tmu_unit *u, struct tmu_pipe_op *ops, uint64_t (*ad
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u)
 {
 	return &u->plan;
+}
+
+const struct tmu_footprint *tmu_unit_last_footprint(const struct tmu_unit *u)
+{
+	return u->last_fp_ok ? &u->last_fp : NULL;
 }
 
 uint32_t tmu_unit_last_distinct(const struct tmu_unit *u)

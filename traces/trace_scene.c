@@ -65,10 +65,10 @@ struct vec3 {
 	double x, y, z;
 };
 
-/* d = Rx(pitch) * Rz(roll) * v */
-static struct vec3 rotate(struct vec3 v, double pitch, double roll)
+/* d = Rx(pitch) * Rz(roll) * v, the angles' cosines and sines given
+ * (computed once for a pixel's three vectors) */
+static struct vec3 rotate(struct vec3 v, double cp, double sp, double cr, double sr)
 {
-	double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
 	struct vec3 a = { cr * v.x - sr * v.y, sr * v.x + cr * v.y, v.z };
 	return (struct vec3){ a.x, cp * a.y - sp * a.z, sp * a.y + cp * a.z };
 }
@@ -79,9 +79,10 @@ static bool eval_plane(const struct trace_scene_config *cfg, double xi, double y
 	const double pitch = -10.0 * DEG;
 	double f = (cfg->height / 2.0) / tan(30.0 * DEG);
 	struct vec3 dc = { xi - cfg->width / 2.0, cfg->height / 2.0 - yi, -f };
-	struct vec3 d = rotate(dc, pitch, roll);
-	struct vec3 ddx = rotate((struct vec3){ 1, 0, 0 }, pitch, roll);
-	struct vec3 ddy = rotate((struct vec3){ 0, -1, 0 }, pitch, roll);
+	double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
+	struct vec3 d = rotate(dc, cp, sp, cr, sr);
+	struct vec3 ddx = rotate((struct vec3){ 1, 0, 0 }, cp, sp, cr, sr);
+	struct vec3 ddy = rotate((struct vec3){ 0, -1, 0 }, cp, sp, cr, sr);
 	double g = -d.y;
 	if (!(g > 0.0))
 		return false;
