@@ -513,6 +513,7 @@ static void ideal_job(struct render_job *j)
 	j->smp.filter = sim_reference_filter(j->cfg);
 	j->opts.no_memory = true;
 	j->opts.reference = true;
+	j->opts.no_texel_stats = true;   /* only its image and masks are used (and cached) */
 	j->cached = true;
 }
 

@@ -495,7 +495,7 @@ static void *ref_worker(void *arg)
 	struct sim_config cfg = w->s->cfg[p];
 	struct tmu_sampler_config smp = cfg.sampler;
 	smp.filter = sim_reference_filter(&cfg);
-	struct sim_opts o = { .no_memory = true, .reference = true, .stop = cli_interrupted_cb,
+	struct sim_opts o = { .no_memory = true, .reference = true, .no_texel_stats = true, .stop = cli_interrupted_cb,
 			      .pool = cli_pool() };
 	struct tmu_texture *own = NULL;
 	const struct tmu_texture *tex = w->tex;

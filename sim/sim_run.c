@@ -430,7 +430,7 @@ static int sim_mem_open(struct sim_mem *m, struct sim_bind *bind, unsigned n_bin
 	if (!m->hier || mem_hier_set_regions(m->hier, n_bind, bases, ends, err, errlen) < 0)
 		return -1;
 	/* the timed data stage takes the bank cycles: counted there always */
-	mem_hier_set_bank_stats(m->hier, cfg->workload.texel_stats ||
+	mem_hier_set_bank_stats(m->hier, (cfg->workload.texel_stats && !(opts && opts->no_texel_stats)) ||
 				cfg->timing.mode == SIM_MODE_TIMED);
 	m->tile = cfg->memory.tmu_tile;
 	m->tiles_x = (cfg->scene.width + m->tile - 1) / m->tile;
@@ -692,6 +692,7 @@ struct sim {
 	uint16_t eb0, fb0;              /* binding 0's element and fill sizes (ops' 0) */
 	struct tmu_cost_model cost;     /* workload.* */
 	bool reference;                 /* opts->reference */
+	bool texel_stats;               /* workload.texel_stats, unless opts->no_texel_stats */
 	bool compact;                   /* batches keep packed addresses for the quads */
 	unsigned n_bands;               /* res's eccentricity bands, for the batches (res's own
 					 * cache lines are the run's thread's to write) */
@@ -874,7 +875,7 @@ static struct tmu_unit *unit_make(struct sim *s, unsigned lane, uint32_t t, uint
 		*slot = tmu_unit_create(&sc, b->tex, why, sizeof(why));
 		if (*slot) {
 			tmu_unit_set_cost_model(*slot, &s->cost);
-			tmu_unit_set_texel_stats(*slot, s->cfg->workload.texel_stats);
+			tmu_unit_set_texel_stats(*slot, s->texel_stats);
 			unit_pass(s, b, *slot);
 		}
 		if (!*slot) {
@@ -2015,6 +2016,7 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	struct sim s = { .cfg = cfg, .run_smp = smp, .bind = bind, .res = res, .err = err,
 			 .errlen = errlen, .stop = opts ? opts->stop : NULL,
 			 .stop_ctx = opts ? opts->stop_ctx : NULL, .reference = opts && opts->reference,
+			 .texel_stats = cfg->workload.texel_stats && !(opts && opts->no_texel_stats),
 			 .progress = opts ? opts->progress : NULL,
 			 .progress_ctx = opts ? opts->progress_ctx : NULL,
 			 .sample_hook = opts ? opts->sample_hook : NULL,
@@ -2098,8 +2100,8 @@ int sim_run_opts(const struct sim_config *cfg, const struct tmu_sampler_config *
 	s.compact = s.mem.hier && s.pool && !timed && cfg->memory.issue == SIM_ISSUE_QUAD &&
 		    s.n_bind == 1 && !s.fb0 && cfg->timing.pipe.bilinear_ops_per_clock == 4;
 	tmu_sampler_label(smp, res->filter_label, sizeof(res->filter_label));
-	res->no_distinct = !cfg->workload.texel_stats;
-	res->no_bank_stats = !cfg->workload.texel_stats && !timed;
+	res->no_distinct = !s.texel_stats;
+	res->no_bank_stats = !s.texel_stats && !timed;
 	res->width = w;
 	res->height = h;
 	res->screen_pixels = (uint64_t)w * h;

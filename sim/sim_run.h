@@ -130,6 +130,8 @@ struct sim_opts {
 					  * pool's threads (functional and timed; sim_pool.h;
 					  * may be shared by runs on several threads); NULL: on
 					  * the calling thread. The outputs are the same either way */
+	bool no_texel_stats;             /* as workload.texel_stats = false (a reference
+					  * render, whose counters nobody reads) */
 };
 
 /* What a run with a frame range took (sim_opts.frame_first ...). */
