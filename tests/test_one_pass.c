@@ -216,3 +216,82 @@ out:
 	tmu_texture_destroy(tex);
 	tmu_texture_destroy(half);
 }
+
+static int cmp_u64(const void *a, const void *b)
+{
+	uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+	return x < y ? -1 : x > y;
+}
+
+/* The distinct texels of a plan's taps by sorting their keys. */
+static uint32_t distinct_by_sort(const struct tmu_plan *p)
+{
+	uint64_t *k = malloc(sizeof(*k) * (p->n_taps ? p->n_taps : 1));
+	if (!k)
+		return UINT32_MAX;
+	for (uint32_t i = 0; i < p->n_taps; i++) {
+		const struct tmu_tap *t = &p->taps[i];
+		k[i] = (uint64_t)t->z << 48 | (uint64_t)t->level << 40 | (uint64_t)t->y << 20 | t->x;
+	}
+	qsort(k, p->n_taps, sizeof(*k), cmp_u64);
+	uint32_t n = 0;
+	for (uint32_t i = 0; i < p->n_taps; i++)
+		n += i == 0 || k[i] != k[i - 1];
+	free(k);
+	return n;
+}
+
+TEST(ewa_rows_distinct_shortcut_counts_what_a_sort_counts)
+{
+	/* EWA's rows skip the distinct-texel set when no wrap can fold two
+	 * texels onto one: small textures (footprints wider than the level),
+	 * every wrap mode, one and two levels, Mesa's edge or not */
+	char err[300];
+	static const uint32_t sizes[] = { 4, 16, 100 };
+	static const enum tmu_wrap wraps[] = { TMU_WRAP_REPEAT, TMU_WRAP_CLAMP, TMU_WRAP_MIRROR,
+					       TMU_WRAP_BORDER };
+	uint32_t shortcut = 0, counted = 0;
+	for (size_t z = 0; z < 3; z++) {
+		struct tmu_texture *tex = tmu_procedural_create("noise", sizes[z], TMU_FORMAT_RGBA8_UNORM,
+								err, sizeof(err));
+		if (!CHECK(tex))
+			continue;
+		for (size_t w = 0; w < 4; w++)
+			for (unsigned variant = 0; variant < 4; variant++) {
+				struct tmu_sampler_config cfg;
+				tmu_sampler_config_default(&cfg);
+				CHECK(tmu_sampler_apply_spec(&cfg, "ewa", err, sizeof(err)) == 0);
+				cfg.wrap_s = wraps[w];
+				cfg.wrap_t = wraps[(w + variant) % 4];
+				cfg.ewa.levels = variant & 1 ? 2 : 1;
+				cfg.ewa.edge = variant & 2 ? TMU_EWA_EDGE_MESA : cfg.ewa.edge;
+				cfg.ewa.max_texels = variant == 3 ? 16 : 0;
+				struct tmu_unit *u = tmu_unit_create(&cfg, tex, err, sizeof(err));
+				if (!CHECK(u))
+					continue;
+				for (uint32_t i = 0; i < 400; i++) {
+					struct tmu_request r;
+					request_of(i, &r);
+					/* footprints up to many times the level */
+					r.dsdx *= 8.0;
+					r.dtdy *= 8.0;
+					float rgba[4];
+					if (tmu_unit_sample(u, &r, rgba) != TMU_SAMPLE_OK)
+						continue;
+					const struct tmu_plan *p = tmu_unit_last_plan(u);
+					shortcut += p->distinct && p->n_taps > 0;
+					counted += !p->distinct;
+					if (!CHECK_EQ(tmu_unit_last_distinct(u), distinct_by_sort(p))) {
+						fprintf(stderr, "  size %u, wrap %zu, variant %u, request %u\n",
+							sizes[z], w, variant, i);
+						break;
+					}
+				}
+				tmu_unit_destroy(u);
+			}
+		tmu_texture_destroy(tex);
+	}
+	/* both roads were taken */
+	CHECK(shortcut > 1000);
+	CHECK(counted > 1000);
+}

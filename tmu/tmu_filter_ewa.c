@@ -34,17 +34,37 @@ static void build_table(void)
 	}
 }
 
-double tmu_ewa_weight(double q, enum tmu_ewa_weights kind)
+/* tmu_ewa_weight from the table (built) or exactly: the one formula both
+ * use, inlined in ewa_level's loop */
+static inline double weight_of(double q, enum tmu_ewa_weights kind, const float *table)
 {
 	if (kind == TMU_EWA_WEIGHTS_EXACT)
 		return exp(-2.0 * q);
-	pthread_once(&table_once, build_table);
 	int i = (int)(q * (TABLE_SIZE - 1));
 	if (i < 0)
 		i = 0;
 	if (i > TABLE_SIZE - 1)
 		i = TABLE_SIZE - 1;
-	return weight_table[i];
+	return table[i];
+}
+
+/* Whether texel indices lo..hi on an axis of n texels wrap to distinct
+ * texels: inside the level every mode leaves them as they are; repeat
+ * keeps any n consecutive ones apart. */
+static bool rows_distinct(int64_t lo, int64_t hi, uint32_t n, enum tmu_wrap mode)
+{
+	return (lo >= 0 && hi < (int64_t)n) || (mode == TMU_WRAP_REPEAT && hi - lo < (int64_t)n);
+}
+
+static const float *ewa_table(void)
+{
+	pthread_once(&table_once, build_table);
+	return weight_table;
+}
+
+double tmu_ewa_weight(double q, enum tmu_ewa_weights kind)
+{
+	return weight_of(q, kind, kind == TMU_EWA_WEIGHTS_EXACT ? NULL : ewa_table());
 }
 
 /* Brings a texel-space centre coordinate into a range where int64 texel
@@ -106,7 +126,11 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 	uint32_t first = plan->n_taps;
 	double border0 = plan->border_weight;   /* border taps' weights are normalised too */
 	bool edge = tmu_plan_edge_path(ctx->tex, ctx->smp);
+	const float *table = kind == TMU_EWA_WEIGHTS_EXACT ? NULL : ewa_table();
+	uint32_t lw = ctx->tex->level[k].width, lh = ctx->tex->level[k].height;
+	enum tmu_wrap ws_s = ctx->smp->wrap_s, ws_t = ctx->smp->wrap_t;
 	double sum = 0.0, inv_f = 1.0 / q.F, ra = sqrt(q.A);
+	int64_t umin = INT64_MAX, umax = INT64_MIN, vmin = INT64_MAX, vmax = INT64_MIN;
 	/* Mesa's edge: inside while the table index q = Q 1023/F is below 1024,
 	 * over the Q < F ellipse's bounding box only (softpipe scans that box) */
 	double f_in = mesa_edge ? q.F * (TABLE_SIZE / (double)(TABLE_SIZE - 1)) : q.F;
@@ -127,18 +151,48 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 			u0 = u0 < box_u0 ? box_u0 : u0;
 			u1 = u1 > box_u1 ? box_u1 : u1;
 		}
+		if (edge || u1 < u0) {
+			for (int64_t u = u0; u <= u1; u++) {
+				double U = (double)u - q.uc;
+				double Q = (q.A * U + q.B * V) * U + q.C * V * V;
+				if (!(Q < f_in))
+					continue;
+				double w = weight_of(Q * inv_f, kind, table);
+				sum += w;
+				tmu_plan_texel(plan, ctx->tex, ctx->smp, k, u, v, (float)w, 0, edge);
+			}
+			continue;
+		}
+		/* the row's room at once, its y wrapped once, each x wrapped
+		 * in line: what tmu_plan_texel emits off the edge path */
+		if ((uint64_t)(u1 - u0) >= UINT32_MAX || !tmu_plan_reserve_points(plan, (uint32_t)(u1 - u0 + 1)))
+			return;
+		uint32_t y = tmu_wrap_coord(v, lh, ws_t);
+		umin = u0 < umin ? u0 : umin;
+		umax = u1 > umax ? u1 : umax;
+		vmin = v < vmin ? v : vmin;
+		vmax = v;
 		for (int64_t u = u0; u <= u1; u++) {
 			double U = (double)u - q.uc;
 			double Q = (q.A * U + q.B * V) * U + q.C * V * V;
 			if (!(Q < f_in))
 				continue;
-			double w = tmu_ewa_weight(Q * inv_f, kind);
+			double w = weight_of(Q * inv_f, kind, table);
 			sum += w;
-			tmu_plan_texel(plan, ctx->tex, ctx->smp, k, u, v, (float)w, 0, edge);
+			tmu_plan_point_wrapped(plan, k, tmu_wrap_coord(u, lw, ws_s), y, (float)w, 0);
 		}
 	}
 	if (plan->oom)
 		return;
+	/* the rows' texels are distinct unless a wrap folds two onto one
+	 * (docs/performance.md, "EWA"): then the request's set counts them */
+	if (!edge && plan->distinct && umin <= umax) {
+		if (!(plan->distinct_levels >> k & 1) && rows_distinct(umin, umax, lw, ws_s) &&
+		    rows_distinct(vmin, vmax, lh, ws_t))
+			plan->distinct_levels |= 1u << k;
+		else
+			plan->distinct = false;
+	}
 	if (!(sum > 0.0)) {
 		plan->n_taps = first;   /* nothing was emitted; keep the plan clean */
 		tmu_plan_bilinear(plan, ctx->tex, ctx->smp, k, s, t, (float)total, 0);

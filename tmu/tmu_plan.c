@@ -47,6 +47,8 @@ void tmu_plan_reset(struct tmu_plan *p)
 	p->border_weight = 0.0;
 	p->pass = NULL;
 	p->passed = false;
+	p->distinct = true;
+	p->distinct_levels = 0;
 }
 
 static uint32_t set_bits_for(uint32_t expect)
@@ -161,6 +163,11 @@ static inline bool reserve(struct tmu_plan *p, uint32_t count)
 	return reserve_ops(p, count, 1);
 }
 
+bool tmu_plan_reserve_points(struct tmu_plan *p, uint32_t count)
+{
+	return reserve_ops(p, count, count);
+}
+
 /* floor() for the clamped range (|u| <= COORD_LIMIT < 2^62), where the
  * int64 conversion is exact: the same integer as floor, without libm. */
 static inline int64_t floor_i64(double u)
@@ -266,6 +273,7 @@ static void emit_point_edge(struct tmu_plan *p, const struct tmu_texture *tex,
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
 	p->n_taps += 1;
 	p->n_point++;
+	p->distinct = false;
 }
 
 /* One point op at texel (i, j) of level l, wrapped, into room already reserved. */
@@ -284,6 +292,7 @@ static HOT_INLINE void emit_point(struct tmu_plan *p, const struct tmu_level *l,
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
 	p->n_taps += 1;
 	p->n_point++;
+	p->distinct = false;
 }
 
 void tmu_plan_point(struct tmu_plan *p, const struct tmu_texture *tex,
@@ -364,6 +373,7 @@ static void emit_bilinear_edge(struct tmu_plan *p, const struct tmu_texture *tex
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
 	p->n_taps += 4;
 	p->n_bilinear++;
+	p->distinct = false;
 }
 
 /* The two texel indices i and i + 1 along one axis of n texels, wrapped;
@@ -437,6 +447,7 @@ static HOT_INLINE void emit_bilinear(struct tmu_plan *p, const struct tmu_textur
 	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 4, probe };
 	p->n_taps += 4;
 	p->n_bilinear++;
+	p->distinct = false;
 }
 
 static void pass_line(struct tmu_plan *p, const struct tmu_sampler_config *smp,
@@ -678,6 +689,7 @@ static void pass_line(struct tmu_plan *p, const struct tmu_sampler_config *smp,
 		set->n = r.n;
 	ps->off |= r.off;
 	uint32_t ops = r.n_ops - p->n_ops;
+	p->distinct = false;
 	p->n_ops = r.n_ops;
 	p->n_taps += 4 * ops;
 	p->n_bilinear += ops;

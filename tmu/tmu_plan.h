@@ -138,6 +138,11 @@ struct tmu_plan {
 				   sets it after tmu_plan_reset (which clears it) */
 	bool passed;            /* the plan went by the road: taps[] and ops[] were
 				   not written (its caller says so) */
+	bool distinct;          /* every tap is a texel of its own (no count needed):
+				   true after tmu_plan_reset, false after any op
+				   but tmu_plan_point_wrapped's, whose caller clears
+				   it unless it knows (EWA: a level's rows, once) */
+	uint32_t distinct_levels; /* bit k: level k's texels are in, all distinct */
 };
 
 void tmu_plan_init(struct tmu_plan *p);
@@ -170,6 +175,23 @@ bool tmu_plan_edge_path(const struct tmu_texture *tex, const struct tmu_sampler_
 void tmu_plan_texel(struct tmu_plan *p, const struct tmu_texture *tex,
 		    const struct tmu_sampler_config *smp, unsigned level, int64_t x, int64_t y,
 		    float weight, uint16_t probe, bool edge);
+/*
+ * A row of point ops without a call a texel (EWA's inner loop): room for
+ * `count` more point ops (false, and oom set, if the arrays cannot grow),
+ * then tmu_plan_point_wrapped for each, which emits what tmu_plan_texel
+ * emits off the edge path for texel (x, y) of a level, x and y already
+ * wrapped into it (tmu_wrap_coord). Not on the one-pass road.
+ */
+bool tmu_plan_reserve_points(struct tmu_plan *p, uint32_t count);
+static inline void tmu_plan_point_wrapped(struct tmu_plan *p, unsigned level, uint32_t x,
+					  uint32_t y, float weight, uint16_t probe)
+{
+	p->taps[p->n_taps] = (struct tmu_tap){ x, y, weight, (uint16_t)level, p->slice };
+	p->ops[p->n_ops++] = (struct tmu_op){ p->n_taps, 1, probe };
+	p->n_taps += 1;
+	p->n_point++;
+}
+
 /* Emits one bilinear op at normalised (s, t) on a level, times weight. */
 void tmu_plan_bilinear(struct tmu_plan *p, const struct tmu_texture *tex,
 		       const struct tmu_sampler_config *smp, unsigned level,

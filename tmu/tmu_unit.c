@@ -125,6 +125,8 @@ static HOT_INLINE int64_t count_distinct_in(struct tmu_unit *u, const struct tmu
 
 static int64_t count_distinct(struct tmu_unit *u, const struct tmu_plan *p)
 {
+	if (p->distinct)
+		return p->n_taps;   /* the planner knows (EWA's rows) */
 	return u->tex->depth == 1 ? count_distinct_in(u, p, false) : count_distinct_in(u, p, true);
 }
 
