@@ -898,6 +898,7 @@ static int cmd_run(int argc, char **argv, const char *trace_path, FILE *out, FIL
 				      { .cfg = &cfg, .smp = cfg.sampler, .tex = tex, .res = perfect } };
 	ideal_job(&jobs[1]);
 	jobs[2].opts.perfect_memory = true;
+	jobs[2].opts.no_texel_stats = true;   /* only its cycles are used */
 	for (int j = 0; j < 3; j++) {
 		jobs[j].opts.trace_path = trace_path;
 		cli_split_opts(&sp, &jobs[j].opts);

@@ -421,7 +421,7 @@ static int run_point(struct work *w, size_t p, char *msg, size_t n)
 	if (cfg->timing.mode == SIM_MODE_TIMED && cfg->timing.efficiency) {
 		/* as run does: the same point with a perfect memory */
 		struct sim_result *pr = calloc(1, sizeof(*pr));
-		struct sim_opts po = { .perfect_memory = true, .stop = cli_interrupted_cb, .pool = cli_pool() };
+		struct sim_opts po = { .perfect_memory = true, .no_texel_stats = true, .stop = cli_interrupted_cb, .pool = cli_pool() };
 		if (!pr || sim_run_opts(cfg, NULL, tex, &po, pr, msg, n) < 0) {
 			free(pr);
 			goto out;
