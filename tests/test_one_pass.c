@@ -194,6 +194,7 @@ TEST(one_pass_road_steps_aside_where_it_does_not_apply)
 	u = tmu_unit_create(&c, half, err, sizeof(err));
 	if (CHECK(u))
 		CHECK(!tmu_unit_set_pass(u, NULL, NULL));
+	tmu_unit_destroy(u);
 	/* the road is armed for one request, of an implicit or gradient kind */
 	u = tmu_unit_create(&c, tex, err, sizeof(err));
 	if (CHECK(u) && CHECK(tmu_unit_set_pass(u, NULL, NULL))) {
