@@ -859,6 +859,17 @@ static void execute_8bit_2d(const struct tmu_plan *p, const struct tmu_texture *
 			a2 += w * v;
 			a3 += w * 1.0;
 		}
+	} else if (p->n_bilinear == 0) {
+		/* point ops only (EWA, nearest): tap by tap, without the ops */
+		for (const struct tmu_tap *tap = p->taps, *end = p->n_taps ? tap + p->n_taps : tap; tap < end; tap++) {
+			const struct tmu_level *l = &tex->level[tap->level];
+			const uint8_t *px = l->data + 4 * ((size_t)tap->y * l->width + tap->x);
+			double w = tap->weight;
+			a0 += w * dec[px[0]];
+			a1 += w * dec[px[1]];
+			a2 += w * dec[px[2]];
+			a3 += w * dec_a[px[3]];
+		}
 	} else {
 		for (uint32_t i = 0; i < p->n_ops; i++) {
 			const struct tmu_op *op = &p->ops[i];
