@@ -357,6 +357,23 @@ static MEM_HOT_INLINE unsigned quad_cycles(const struct mem_hier *h, const uint6
 	return shared ? small_op_cycles(h, a, 4) : 1;
 }
 
+/* The distinct lines of a quad's four addresses, in order of first
+ * appearance, into lines[]; returns how many (branch-free: the count
+ * depends on where the quad falls). */
+static MEM_HOT_INLINE unsigned quad_lines(const uint64_t *a, uint64_t lmask, uint64_t *lines)
+{
+	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
+	unsigned nl = 1;
+	lines[0] = q0;
+	lines[nl] = q1;
+	nl += q1 != q0;
+	lines[nl] = q2;
+	nl += (q2 != q0) & (q2 != q1);
+	lines[nl] = q3;
+	nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+	return nl;
+}
+
 /* The L1 half of a bilinear quad (four texels, each within one bank word)
  * through an unsectored L1: mem_hier_l1_lookup's result by a shorter road.
  * Fills lines[] (distinct, in order of first appearance) and fetch[] (1 for a
@@ -365,17 +382,7 @@ static MEM_HOT_INLINE unsigned l1_quad(struct mem_hier *h, struct mem_cache *l1,
 			       uint32_t elem_bytes, uint64_t *lines, uint64_t *fetch,
 			       unsigned *misses, uint32_t *cycles_out)
 {
-	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
-	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
-	unsigned nl = 1, miss = 0;
-	/* branch-free: the count of lines depends on where the quad falls */
-	lines[0] = q0;
-	lines[nl] = q1;
-	nl += q1 != q0;
-	lines[nl] = q2;
-	nl += (q2 != q0) & (q2 != q1);
-	lines[nl] = q3;
-	nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+	unsigned nl = quad_lines(a, ~(uint64_t)(h->l1_line - 1), lines), miss = 0;
 	h->st.ops++;
 	h->st.texel_reads += 4;
 	h->st.texel_bytes += 4ull * elem_bytes;
@@ -735,15 +742,7 @@ void mem_hier_quad_lanes(struct mem_hier *h, unsigned tmu, unsigned lanes,
 				continue;
 			const uint64_t *q = a[l] + (size_t)c * stride[l];
 			uint64_t lines[4];
-			uint64_t q0 = q[0] & lmask, q1 = q[1] & lmask, q2 = q[2] & lmask, q3 = q[3] & lmask;
-			unsigned nl = 1, miss = 0, fetch = 0;
-			lines[0] = q0;
-			lines[nl] = q1;
-			nl += q1 != q0;
-			lines[nl] = q2;
-			nl += (q2 != q0) & (q2 != q1);
-			lines[nl] = q3;
-			nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+			unsigned nl = quad_lines(q, lmask, lines), miss = 0, fetch = 0;
 			ops++;
 			coalesced += 4 - nl;
 			if (banks) {
@@ -851,16 +850,7 @@ void mem_hier_quad_l1(struct mem_hier *h, unsigned tmu, const uint64_t *a,
 		      struct mem_quad_l1 *q)
 {
 	struct mem_cache *l1 = h->l1[tmu];
-	uint64_t lmask = ~(uint64_t)(h->l1_line - 1);
-	uint64_t q0 = a[0] & lmask, q1 = a[1] & lmask, q2 = a[2] & lmask, q3 = a[3] & lmask;
-	unsigned nl = 1, miss = 0, fetch = 0;
-	q->line[0] = q0;
-	q->line[nl] = q1;
-	nl += q1 != q0;
-	q->line[nl] = q2;
-	nl += (q2 != q0) & (q2 != q1);
-	q->line[nl] = q3;
-	nl += (q3 != q0) & (q3 != q1) & (q3 != q2);
+	unsigned nl = quad_lines(a, ~(uint64_t)(h->l1_line - 1), q->line), miss = 0, fetch = 0;
 	q->cycles = (uint8_t)(h->no_banks ? 1 : quad_cycles(h, a));
 	for (unsigned j = 0; j < nl; j++) {
 		uint64_t f;

@@ -151,27 +151,20 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 			u0 = u0 < box_u0 ? box_u0 : u0;
 			u1 = u1 > box_u1 ? box_u1 : u1;
 		}
-		if (edge || u1 < u0) {
-			for (int64_t u = u0; u <= u1; u++) {
-				double U = (double)u - q.uc;
-				double Q = (q.A * U + q.B * V) * U + q.C * V * V;
-				if (!(Q < f_in))
-					continue;
-				double w = weight_of(Q * inv_f, kind, table);
-				sum += w;
-				tmu_plan_texel(plan, ctx->tex, ctx->smp, k, u, v, (float)w, 0, edge);
-			}
-			continue;
+		/* off the edge path, the row's room at once, its y wrapped once
+		 * and each x wrapped in line: what tmu_plan_texel emits there */
+		bool row = !edge && u1 >= u0;
+		uint32_t y = 0;
+		if (row) {
+			if ((uint64_t)(u1 - u0) >= UINT32_MAX ||
+			    !tmu_plan_reserve_points(plan, (uint32_t)(u1 - u0 + 1)))
+				return;
+			y = tmu_wrap_coord(v, lh, ws_t);
+			umin = u0 < umin ? u0 : umin;
+			umax = u1 > umax ? u1 : umax;
+			vmin = v < vmin ? v : vmin;
+			vmax = v;
 		}
-		/* the row's room at once, its y wrapped once, each x wrapped
-		 * in line: what tmu_plan_texel emits off the edge path */
-		if ((uint64_t)(u1 - u0) >= UINT32_MAX || !tmu_plan_reserve_points(plan, (uint32_t)(u1 - u0 + 1)))
-			return;
-		uint32_t y = tmu_wrap_coord(v, lh, ws_t);
-		umin = u0 < umin ? u0 : umin;
-		umax = u1 > umax ? u1 : umax;
-		vmin = v < vmin ? v : vmin;
-		vmax = v;
 		for (int64_t u = u0; u <= u1; u++) {
 			double U = (double)u - q.uc;
 			double Q = (q.A * U + q.B * V) * U + q.C * V * V;
@@ -179,7 +172,10 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 				continue;
 			double w = weight_of(Q * inv_f, kind, table);
 			sum += w;
-			tmu_plan_point_wrapped(plan, k, tmu_wrap_coord(u, lw, ws_s), y, (float)w, 0);
+			if (row)
+				tmu_plan_point_wrapped(plan, k, tmu_wrap_coord(u, lw, ws_s), y, (float)w, 0);
+			else
+				tmu_plan_texel(plan, ctx->tex, ctx->smp, k, u, v, (float)w, 0, edge);
 		}
 	}
 	if (plan->oom)
