@@ -973,7 +973,8 @@ static const struct tmu_plan *sim_filter(struct sim *s, unsigned lane, const str
 			tmu_footprint_from_derivs(cc.dsdx, cc.dtdx, cc.dsdy, cc.dtdy, tex->width,
 						  tex->height, &fp);
 		} else if (tmu_unit_last_footprint(u)) {
-			fp = *tmu_unit_last_footprint(u);   /* the one the unit planned from */
+			fp = *tmu_unit_last_footprint(u);   /* the one the unit planned from
+							     * (its radii: all the bands read) */
 		} else {
 			tmu_footprint_from_derivs(rec->dsdx, rec->dtdx, rec->dsdy, rec->dtdy, tex->width,
 						  tex->height, &fp);

@@ -156,8 +156,12 @@ static void ewa_level(const struct tmu_plan_ctx *ctx, const struct tmu_footprint
 		bool row = !edge && u1 >= u0;
 		uint32_t y = 0;
 		if (row) {
-			if ((uint64_t)(u1 - u0) >= UINT32_MAX ||
-			    !tmu_plan_reserve_points(plan, (uint32_t)(u1 - u0 + 1)))
+			if ((uint64_t)(u1 - u0) >= UINT32_MAX) {
+				plan->oom = true;   /* a row past any plan (the hard cap keeps
+						       rows far shorter) */
+				return;
+			}
+			if (!tmu_plan_reserve_points(plan, (uint32_t)(u1 - u0 + 1)))
 				return;
 			y = tmu_wrap_coord(v, lh, ws_t);
 			umin = u0 < umin ? u0 : umin;

@@ -505,7 +505,6 @@ struct pass_level {
 	uint32_t w, h, key;     /* key: the level's bits of a texel key */
 	const uint64_t *col, *row;
 	double weight;          /* the op weight, a float widened */
-	float fweight;
 };
 
 /* The one-pass line's state in locals (pass_line). */
@@ -516,7 +515,7 @@ struct pass_run {
 	enum tmu_coord_math math;
 	/* the texel set's, while the line runs */
 	uint64_t *slot, st;
-	uint32_t mask, shift, stamp, n, cap;
+	uint32_t mask, shift, stamp, n;
 	/* the outputs */
 	struct tmu_pipe_op *ops;
 	uint64_t (*adr)[4];
@@ -542,7 +541,9 @@ static HOT_INLINE void run_add(struct pass_run *r, uint32_t key)
 	}
 }
 
-/* One op of the line: pass_quad's, with emit_bilinear's coordinates. */
+/* One op of the line: emit_bilinear's coordinates, wraps and weights, the
+ * blend of execute_8bit_2d (channel by channel in tap order), the set's
+ * four keys and tmu_mem_plan_ops's four addresses. */
 static HOT_INLINE void run_op(struct pass_run *r, const struct pass_level *L, double si, double ti,
 			      double *a0, double *a1, double *a2, double *a3)
 {
@@ -637,7 +638,6 @@ static void pass_level_of(struct pass_level *L, const struct tmu_pass *ps, const
 	L->key = (uint32_t)level << 28;
 	L->col = ps->col ? ps->col[level] : NULL;
 	L->row = ps->row ? ps->row[level] : NULL;
-	L->fweight = weight;
 	L->weight = weight;
 }
 

@@ -96,8 +96,10 @@ static inline int tmu_texel_set_add(struct tmu_texel_set *s, uint32_t key, uint3
  * pass->set, their addresses (the layout's column + row tables) into
  * ops[] (and adr[]) at the op's index; no tap or op is stored (the plan's
  * counts are kept; taps[] and ops[] are not written). Any other op (a point
- * op, the edge path, a 3D slice) or an op past `cap` sets `off`: the
- * caller plans the request again without the pass (tmu_unit does).
+ * op, the edge path) or an op past `cap` sets `off`: the caller plans the
+ * request again without the pass (tmu_unit does). The road keys and
+ * addresses texels without a slice: its caller sets it only for a 2D
+ * texture of one slice (tmu_unit_set_pass refuses the others).
  */
 struct tmu_pass {
 	/* the unit's, set once */

@@ -103,7 +103,8 @@ int tmu_unit_sample(struct tmu_unit *u, const struct tmu_request *req, float rgb
 /* The plan of the last request (valid until the next call). */
 const struct tmu_plan *tmu_unit_last_plan(const struct tmu_unit *u);
 /* The footprint the last request was planned from (tmu_footprint_from_derivs
- * of its derivatives and level 0's size), when it was an implicit or
+ * of its derivatives and level 0's size; its `bad` says the derivatives
+ * alone were not finite, not the coordinates), when it was an implicit or
  * gradient request on a 2D texture; else NULL. Valid until the next call. */
 const struct tmu_footprint *tmu_unit_last_footprint(const struct tmu_unit *u);
 
